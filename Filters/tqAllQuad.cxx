@@ -1,0 +1,600 @@
+#include "tqAllQuad.h"
+
+#include "tqPairing.h"
+
+#include "vtkMath.h"
+
+#include <algorithm>
+#include <array>
+#include <tuple>
+
+namespace tritoquad
+{
+namespace
+{
+// A path to the boundary is taken only when no quad that needs a partner is found within this
+// many more steps: a boundary midpoint changes the boundary's discretisation.
+constexpr vtkIdType BoundaryPenalty = 2;
+// Pairs of quads closer than this many steps are matched shortest first.
+constexpr vtkIdType LocalRadius = 8;
+// A split quad's interior point is searched for only when a piece would be worse than this.
+constexpr double GoodPieceQuality = 0.3;
+
+// Local point numbering of a quad template: corners 0-3, side midpoints 4-7 (side i runs from
+// corner i to corner i+1), and 8 the interior point on the removed diagonal (corners 0-2).
+using LocalQuad = std::array<int, 4>;
+constexpr int Interior = 8;
+
+class AllQuadBuilder
+{
+public:
+  AllQuadBuilder(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,
+    const MeshTopology& topology, const std::vector<vtkIdType>& mate, const AllQuadOptions& options,
+    AllQuadMesh& output)
+    : Points(points)
+    , NumberOfPoints(numberOfPoints)
+    , Tris(tris)
+    , Topology(topology)
+    , Mate(mate)
+    , Options(options)
+    , Output(output)
+  {
+  }
+
+  void Run()
+  {
+    const vtkIdType n = this->Topology.NumberOfTriangles;
+    this->Output = AllQuadMesh();
+    this->Split.assign(this->Topology.GetNumberOfEdges(), 0);
+    this->Midpoint.assign(this->Topology.GetNumberOfEdges(), -1);
+    this->Divided.assign(n, 0);
+    this->Consumed.assign(n, 0);
+
+    this->MarkDividedTriangles();
+    this->MarkForcedSplits();
+    if (this->Options.Mode == AllQuadMode::Conforming)
+    {
+      this->ResolveHangingNodes();
+    }
+    this->EmitCells();
+    this->MarkHangingNodes();
+  }
+
+private:
+  bool IsQuad(vtkIdType t) const { return this->Mate[t] >= 0; }
+  bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
+  vtkIdType FaceOf(vtkIdType t) const
+  {
+    const vtkIdType m = this->Mate[t];
+    return m < 0 ? t : std::min(t, m);
+  }
+  const double* P(vtkIdType id) const { return this->Points + 3 * id; }
+
+  // The sides (half-edges) of the face whose representative is t, in the order of its corners.
+  int Sides(vtkIdType t, vtkIdType sides[4]) const
+  {
+    if (!this->IsQuad(t))
+    {
+      sides[0] = 3 * t;
+      sides[1] = 3 * t + 1;
+      sides[2] = 3 * t + 2;
+      return 3;
+    }
+    const vtkIdType h = PairHalfEdge(this->Topology, this->Mate, t);
+    const vtkIdType twin = this->Topology.Twin[h];
+    sides[0] = NextHalfEdge(h);
+    sides[1] = PrevHalfEdge(h);
+    sides[2] = NextHalfEdge(twin);
+    sides[3] = PrevHalfEdge(twin);
+    return 4;
+  }
+
+  // Step 1: the triangles stage 1 left isolated are the ones divided (unless stage 2 is off).
+  void MarkDividedTriangles()
+  {
+    if (this->Options.Mode == AllQuadMode::KeepTriangles)
+    {
+      return;
+    }
+    for (vtkIdType t = 0; t < this->Topology.NumberOfTriangles; ++t)
+    {
+      if (!this->IsQuad(t) && this->IsUsable(t))
+      {
+        this->Divided[t] = 1;
+        ++this->Output.NumberOfDividedTriangles;
+      }
+    }
+  }
+
+  // Step 2: the edges that must get a midpoint: those of divided triangles, and in
+  // subdivide-everything mode those of every quad too.
+  void MarkForcedSplits()
+  {
+    const bool all = this->Options.Mode == AllQuadMode::SubdivideAll;
+    for (vtkIdType t = 0; t < this->Topology.NumberOfTriangles; ++t)
+    {
+      if (this->Divided[t] || (all && this->IsQuad(t) && this->FaceOf(t) == t))
+      {
+        vtkIdType sides[4];
+        const int count = this->Sides(t, sides);
+        for (int i = 0; i < count; ++i)
+        {
+          this->Split[this->Topology.EdgeOf[sides[i]]] = 1;
+        }
+      }
+    }
+  }
+
+  int CountSplitSides(vtkIdType t) const
+  {
+    vtkIdType sides[4];
+    const int count = this->Sides(t, sides);
+    int split = 0;
+    for (int i = 0; i < count; ++i)
+    {
+      split += this->Split[this->Topology.EdgeOf[sides[i]]];
+    }
+    return split;
+  }
+
+  // Breadth-first search over the quad adjacency from quad s (paths cross quads only: a divided
+  // triangle's sides are all split already, and non-manifold edges are never split by a path).
+  // Stops at `target` when it is reached, or, with target < 0, at the first quad with odd[] set
+  // (taking the boundary instead when it is BoundaryPenalty levels nearer); with collect set it
+  // records every odd quad within maxLevels instead. Returns the reached quad, or -1 with the
+  // boundary edge and the quad next to it in BoundaryEdge/BoundaryFace (both -1 when none).
+  struct SearchResult
+  {
+    vtkIdType Reached = -1;
+    vtkIdType Length = 0;
+    vtkIdType BoundaryFace = -1;
+    vtkIdType BoundaryEdge = -1;
+    vtkIdType BoundaryLength = VTK_ID_MAX;
+  };
+  SearchResult Search(vtkIdType s, vtkIdType target, vtkIdType maxLevels,
+    const std::vector<unsigned char>& odd, std::vector<std::pair<vtkIdType, vtkIdType>>* collect)
+  {
+    SearchResult result;
+    ++this->SearchStamp;
+    this->SearchOf[s] = this->SearchStamp;
+    this->Current.assign(1, s);
+    for (vtkIdType level = 0; !this->Current.empty() && level < maxLevels; ++level)
+    {
+      if (!collect && target < 0 && result.BoundaryFace >= 0 &&
+        level > result.BoundaryLength - 1 + BoundaryPenalty)
+      {
+        break;
+      }
+      this->Next.clear();
+      for (vtkIdType f : this->Current)
+      {
+        vtkIdType sides[4];
+        this->Sides(f, sides);
+        for (int i = 0; i < 4; ++i)
+        {
+          const vtkIdType e = this->Topology.EdgeOf[sides[i]];
+          const vtkIdType uses = this->Topology.GetNumberOfUses(e);
+          if (uses == 1)
+          {
+            if (result.BoundaryFace < 0)
+            {
+              result.BoundaryFace = f;
+              result.BoundaryEdge = e;
+              result.BoundaryLength = level + 1;
+            }
+            continue;
+          }
+          if (uses != 2)
+          {
+            continue;
+          }
+          const vtkIdType g = this->FaceOf(TriangleOf(this->Topology.Twin[sides[i]]));
+          if (!this->IsQuad(g) || this->SearchOf[g] == this->SearchStamp)
+          {
+            continue;
+          }
+          this->SearchOf[g] = this->SearchStamp;
+          this->ParentFace[g] = f;
+          this->ParentEdge[g] = e;
+          if (collect)
+          {
+            if (odd[g])
+            {
+              collect->emplace_back(level + 1, g);
+            }
+          }
+          else if (g == target || (target < 0 && odd[g]))
+          {
+            result.Reached = g;
+            result.Length = level + 1;
+            return result;
+          }
+          this->Next.push_back(g);
+        }
+      }
+      std::swap(this->Current, this->Next);
+    }
+    return result;
+  }
+
+  // Split (toggle) the edges of the path the last search found from s to `to`.
+  void TogglePath(vtkIdType s, vtkIdType to)
+  {
+    for (vtkIdType walk = to; walk != s; walk = this->ParentFace[walk])
+    {
+      this->Split[this->ParentEdge[walk]] ^= 1;
+    }
+  }
+
+  // Step 3 (conforming mode): give every quad an even number of split sides, the condition for
+  // splitting it into quads without hanging nodes. The quads with an odd number are joined in
+  // pairs by shortest paths of quads, or to the boundary; splitting every edge a path crosses
+  // fixes the parity of its two ends and leaves the quads in between even (a T-join of the dual
+  // graph). First the pairs closer than LocalRadius are matched, shortest first (the quads
+  // around one divided triangle mostly pair with each other); the rest go to the nearest
+  // unmatched quad or, when it is clearly nearer, to the boundary.
+  void ResolveHangingNodes()
+  {
+    const vtkIdType n = this->Topology.NumberOfTriangles;
+    std::vector<unsigned char> odd(n, 0);
+    std::vector<vtkIdType> oddQuads;
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (this->IsQuad(t) && this->FaceOf(t) == t && this->CountSplitSides(t) % 2 == 1)
+      {
+        odd[t] = 1;
+        oddQuads.push_back(t);
+      }
+    }
+    this->SearchOf.assign(n, 0);
+    this->ParentFace.assign(n, -1);
+    this->ParentEdge.assign(n, -1);
+
+    // Local pairs, shortest first.
+    struct Candidate
+    {
+      vtkIdType Length, A, B;
+      bool operator<(const Candidate& o) const
+      {
+        return std::tie(this->Length, this->A, this->B) < std::tie(o.Length, o.A, o.B);
+      }
+    };
+    std::vector<Candidate> candidates;
+    std::vector<vtkIdType> boundaryLength(n, VTK_ID_MAX);
+    std::vector<std::pair<vtkIdType, vtkIdType>> found;
+    for (vtkIdType s : oddQuads)
+    {
+      found.clear();
+      const SearchResult r = this->Search(s, -1, LocalRadius, odd, &found);
+      boundaryLength[s] = r.BoundaryLength;
+      for (const auto& f : found)
+      {
+        if (f.second > s)
+        {
+          candidates.push_back({ f.first, s, f.second });
+        }
+      }
+    }
+    std::sort(candidates.begin(), candidates.end());
+    for (const Candidate& c : candidates)
+    {
+      if (!odd[c.A] || !odd[c.B])
+      {
+        continue;
+      }
+      // Two boundary paths would be shorter: leave both to the second pass.
+      const vtkIdType viaBoundary = boundaryLength[c.A] == VTK_ID_MAX || boundaryLength[c.B] == VTK_ID_MAX
+        ? VTK_ID_MAX
+        : boundaryLength[c.A] + boundaryLength[c.B] + BoundaryPenalty;
+      if (c.Length > viaBoundary)
+      {
+        continue;
+      }
+      const SearchResult r = this->Search(c.A, c.B, c.Length + 1, odd, nullptr);
+      if (r.Reached == c.B)
+      {
+        this->TogglePath(c.A, c.B);
+        odd[c.A] = odd[c.B] = 0;
+      }
+    }
+
+    // The rest: nearest unmatched quad, or the boundary.
+    for (vtkIdType s : oddQuads)
+    {
+      if (!odd[s])
+      {
+        continue;
+      }
+      odd[s] = 0; // not a target of its own search
+      const SearchResult r = this->Search(s, -1, VTK_ID_MAX, odd, nullptr);
+      if (r.Reached >= 0)
+      {
+        this->TogglePath(s, r.Reached);
+        odd[r.Reached] = 0;
+      }
+      else if (r.BoundaryFace >= 0)
+      {
+        this->Split[r.BoundaryEdge] ^= 1;
+        this->TogglePath(s, r.BoundaryFace);
+      }
+      else
+      {
+        odd[s] = 1;
+        ++this->Output.NumberOfUnresolvedQuads;
+      }
+    }
+  }
+
+  vtkIdType AddPoint(int count, const vtkIdType* ids, const double* weights)
+  {
+    NewPoint p;
+    p.NumberOfIds = count;
+    for (int i = 0; i < 3; ++i)
+    {
+      p.Ids[i] = i < count ? ids[i] : -1;
+      p.Weights[i] = i < count ? weights[i] : 0.0;
+    }
+    this->Output.NewPoints.push_back(p);
+    return this->NumberOfPoints + static_cast<vtkIdType>(this->Output.NewPoints.size()) - 1;
+  }
+
+  vtkIdType GetMidpoint(vtkIdType h)
+  {
+    const vtkIdType e = this->Topology.EdgeOf[h];
+    if (this->Midpoint[e] < 0)
+    {
+      const vtkIdType ids[2] = { HalfEdgeStart(this->Tris, h), HalfEdgeEnd(this->Tris, h) };
+      const double weights[2] = { 0.5, 0.5 };
+      this->Midpoint[e] = this->AddPoint(2, ids, weights);
+      if (this->Topology.GetNumberOfUses(e) == 1)
+      {
+        ++this->Output.NumberOfBoundaryPoints;
+      }
+    }
+    return this->Midpoint[e];
+  }
+
+  void AddCell(int count, const vtkIdType* ids, vtkIdType parent, vtkIdType partner,
+    CellOrigin origin)
+  {
+    this->Output.Connectivity.insert(this->Output.Connectivity.end(), ids, ids + count);
+    this->Output.Offsets.push_back(static_cast<vtkIdType>(this->Output.Connectivity.size()));
+    this->Output.Parent.push_back(parent);
+    this->Output.Partner.push_back(partner);
+    this->Output.Origin.push_back(origin);
+  }
+
+  // The paper's division: interior point (incentre or centroid) joined to the edge midpoints.
+  void EmitDividedTriangle(vtkIdType t)
+  {
+    const vtkIdType* c = this->Tris + 3 * t;
+    double weights[3];
+    if (this->Options.Interior == InteriorPoint::Incenter)
+    {
+      // The incentre weighs each corner by the length of the side opposite it.
+      double sum = 0.0;
+      for (int i = 0; i < 3; ++i)
+      {
+        weights[i] =
+          std::sqrt(vtkMath::Distance2BetweenPoints(this->P(c[(i + 1) % 3]), this->P(c[(i + 2) % 3])));
+        sum += weights[i];
+      }
+      for (double& w : weights)
+      {
+        w /= sum;
+      }
+    }
+    else
+    {
+      weights[0] = weights[1] = weights[2] = 1.0 / 3.0;
+    }
+    const vtkIdType interior = this->AddPoint(3, c, weights);
+    const vtkIdType m[3] = { this->GetMidpoint(3 * t), this->GetMidpoint(3 * t + 1),
+      this->GetMidpoint(3 * t + 2) };
+    for (int i = 0; i < 3; ++i)
+    {
+      const vtkIdType quad[4] = { c[i], m[i], interior, m[(i + 2) % 3] };
+      this->AddCell(4, quad, t, -1, DividedTriangle);
+    }
+    this->Consumed[t] = 1;
+  }
+
+  // The template for a quad with the split sides in mask (bit i: side i).
+  static std::vector<LocalQuad> QuadTemplate(int mask)
+  {
+    for (int r = 0; r < 4; ++r)
+    {
+      const int a = r, b = (r + 1) % 4, c = (r + 2) % 4, d = (r + 3) % 4;
+      if (mask == ((1 << a) | (1 << c)) && r < 2)
+      {
+        // Two opposite sides: cut across.
+        return { { a, 4 + a, 4 + c, d }, { 4 + a, b, c, 4 + c } };
+      }
+      if (mask == ((1 << a) | (1 << b)))
+      {
+        // Two adjacent sides around corner b: three quads about the interior point.
+        return { { 4 + a, b, 4 + b, Interior }, { a, 4 + a, Interior, d },
+          { Interior, 4 + b, c, d } };
+      }
+    }
+    // All four sides: four quads about the interior point.
+    return { { 0, 4, Interior, 7 }, { 1, 5, Interior, 4 }, { 2, 6, Interior, 5 },
+      { 3, 7, Interior, 6 } };
+  }
+
+  // The interior point of a split quad. Any point of the pair's two triangles lies on the input
+  // surface: try the middle of the removed diagonal first, and when a piece would be poor, search
+  // points of both triangles (barycentric grid) for the one whose worst piece is best.
+  vtkIdType AddQuadInterior(vtkIdType t, vtkIdType u, const vtkIdType corners[4],
+    const std::vector<LocalQuad>& pieces, double pos[9][3])
+  {
+    double nt[3], nu[3];
+    const vtkIdType* tp = this->Tris + 3 * t;
+    const vtkIdType* up = this->Tris + 3 * u;
+    TriangleNormal(this->P(tp[0]), this->P(tp[1]), this->P(tp[2]), nt);
+    TriangleNormal(this->P(up[0]), this->P(up[1]), this->P(up[2]), nu);
+    const double normal[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
+    // Candidate = weights of corners (0, 1, 2) (first triangle) or (2, 3, 0) (second).
+    auto evaluate = [&](int triangle, const double w[3]) {
+      const int c[3] = { triangle == 0 ? 0 : 2, triangle == 0 ? 1 : 3, triangle == 0 ? 2 : 0 };
+      for (int k = 0; k < 3; ++k)
+      {
+        pos[Interior][k] = w[0] * pos[c[0]][k] + w[1] * pos[c[1]][k] + w[2] * pos[c[2]][k];
+      }
+      double worst = 1.0;
+      for (const LocalQuad& q : pieces)
+      {
+        worst = std::min(worst, QuadQuality(pos[q[0]], pos[q[1]], pos[q[2]], pos[q[3]], normal));
+      }
+      return worst;
+    };
+    int bestTriangle = 0;
+    double best[3] = { 0.5, 0.0, 0.5 };
+    double bestQuality = evaluate(0, best);
+    if (bestQuality < GoodPieceQuality)
+    {
+      for (int triangle = 0; triangle < 2; ++triangle)
+      {
+        for (int i = 1; i < 10; ++i)
+        {
+          for (int j = 0; i + j < 10; ++j)
+          {
+            const double w[3] = { 0.1 * i, 0.1 * j, 1.0 - 0.1 * (i + j) };
+            const double q = evaluate(triangle, w);
+            if (q > bestQuality + 1e-12)
+            {
+              bestQuality = q;
+              bestTriangle = triangle;
+              std::copy(w, w + 3, best);
+            }
+          }
+        }
+      }
+    }
+    const vtkIdType ids[3] = { corners[bestTriangle == 0 ? 0 : 2],
+      corners[bestTriangle == 0 ? 1 : 3], corners[bestTriangle == 0 ? 2 : 0] };
+    return this->AddPoint(3, ids, best);
+  }
+
+  void EmitQuad(vtkIdType t)
+  {
+    const vtkIdType u = this->Mate[t];
+    const vtkIdType h = PairHalfEdge(this->Topology, this->Mate, t);
+    vtkIdType corners[4], sides[4];
+    QuadCorners(this->Tris, this->Topology, h, corners);
+    this->Sides(t, sides);
+    int mask = 0;
+    for (int i = 0; i < 4; ++i)
+    {
+      mask |= this->Split[this->Topology.EdgeOf[sides[i]]] << i;
+    }
+    const int splitCount = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1);
+    if (mask == 0 || splitCount % 2 == 1 || this->Options.Mode == AllQuadMode::HangingNodes)
+    {
+      this->AddCell(4, corners, t, u, JoinedPair);
+      return;
+    }
+
+    const std::vector<LocalQuad> pieces = QuadTemplate(mask);
+    vtkIdType ids[9];
+    double pos[9][3];
+    for (int i = 0; i < 4; ++i)
+    {
+      ids[i] = corners[i];
+      std::copy(this->P(corners[i]), this->P(corners[i]) + 3, pos[i]);
+      ids[4 + i] = -1;
+      if (mask & (1 << i))
+      {
+        ids[4 + i] = this->GetMidpoint(sides[i]);
+        for (int k = 0; k < 3; ++k)
+        {
+          pos[4 + i][k] = 0.5 * (pos[i][k] + this->P(corners[(i + 1) % 4])[k]);
+        }
+      }
+    }
+    if (pieces.size() > 2)
+    {
+      ids[Interior] = this->AddQuadInterior(t, u, corners, pieces, pos);
+    }
+    for (const LocalQuad& q : pieces)
+    {
+      const vtkIdType quad[4] = { ids[q[0]], ids[q[1]], ids[q[2]], ids[q[3]] };
+      this->AddCell(4, quad, t, u, SplitQuad);
+    }
+    this->Consumed[t] = 1;
+    ++this->Output.NumberOfSplitQuads;
+  }
+
+  // Step 4: the output cells, face by face in the order of their lowest triangle id.
+  void EmitCells()
+  {
+    for (vtkIdType t = 0; t < this->Topology.NumberOfTriangles; ++t)
+    {
+      if (this->FaceOf(t) != t)
+      {
+        continue;
+      }
+      if (this->IsQuad(t))
+      {
+        this->EmitQuad(t);
+      }
+      else if (this->Divided[t])
+      {
+        this->EmitDividedTriangle(t);
+      }
+      else
+      {
+        this->AddCell(3, this->Tris + 3 * t, t, -1, KeptTriangle);
+      }
+    }
+  }
+
+  // Step 5: a midpoint is a hanging node when a face on its edge was output without it.
+  void MarkHangingNodes()
+  {
+    this->Output.Hanging.assign(this->Output.NewPoints.size(), 0);
+    for (vtkIdType e = 0; e < this->Topology.GetNumberOfEdges(); ++e)
+    {
+      if (this->Midpoint[e] < 0)
+      {
+        continue;
+      }
+      for (vtkIdType i = this->Topology.EdgeOffsets[e]; i < this->Topology.EdgeOffsets[e + 1]; ++i)
+      {
+        if (!this->Consumed[this->FaceOf(TriangleOf(this->Topology.EdgeUses[i]))])
+        {
+          unsigned char& hanging = this->Output.Hanging[this->Midpoint[e] - this->NumberOfPoints];
+          this->Output.NumberOfHangingNodes += hanging ? 0 : 1;
+          hanging = 1;
+        }
+      }
+    }
+  }
+
+  const double* Points;
+  vtkIdType NumberOfPoints;
+  const vtkIdType* Tris;
+  const MeshTopology& Topology;
+  const std::vector<vtkIdType>& Mate;
+  const AllQuadOptions& Options;
+  AllQuadMesh& Output;
+
+  std::vector<unsigned char> Split;   // per edge: gets a midpoint
+  std::vector<vtkIdType> Midpoint;    // per edge: its midpoint's id, or -1
+  std::vector<unsigned char> Divided; // per triangle: an isolated triangle being divided
+  std::vector<unsigned char> Consumed; // per face: output with its split sides' midpoints
+  // Breadth-first search state, reused by every search (stamped, never cleared).
+  std::vector<vtkIdType> SearchOf, ParentFace, ParentEdge, Current, Next;
+  vtkIdType SearchStamp = 0;
+};
+} // namespace
+
+//------------------------------------------------------------------------------
+void BuildAllQuadMesh(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,
+  const MeshTopology& topology, const std::vector<vtkIdType>& mate, const AllQuadOptions& options,
+  AllQuadMesh& output)
+{
+  AllQuadBuilder(points, numberOfPoints, tris, topology, mate, options, output).Run();
+}
+
+} // namespace tritoquad

@@ -1,0 +1,82 @@
+/**
+ * @file tqMeshTopology.h
+ * @brief Step 0 of the method: the edge topology of a triangle list.
+ *
+ * Edge k of triangle t runs from its corner k to corner (k+1)%3 and is addressed as the half-edge
+ * h = 3*t + k. Half-edges that join the same two points form one (unique) edge. An edge with one
+ * half-edge is a boundary edge, with two a manifold edge (a candidate for removal when the two
+ * run in opposite directions), with three or more a non-manifold edge (never removed).
+ *
+ * Built in O(n log n) by sorting the half-edges with vtkStaticEdgeLocatorTemplate::MergeEdges.
+ */
+#ifndef tqMeshTopology_h
+#define tqMeshTopology_h
+
+#include "TriToQuadFiltersModule.h" // for the export macro
+#include "vtkType.h"                // for vtkIdType
+
+#include <vector>
+
+namespace tritoquad
+{
+
+struct TRITOQUADFILTERS_EXPORT MeshTopology
+{
+  vtkIdType NumberOfTriangles = 0;
+  /// Half-edge -> unique edge id.
+  std::vector<vtkIdType> EdgeOf;
+  /// Unique edge e uses the half-edges EdgeUses[EdgeOffsets[e] .. EdgeOffsets[e+1]), ascending.
+  std::vector<vtkIdType> EdgeOffsets;
+  std::vector<vtkIdType> EdgeUses;
+  /// Half-edge -> the other half-edge of its edge when the edge is manifold, else -1.
+  std::vector<vtkIdType> Twin;
+
+  vtkIdType NumberOfBoundaryEdges = 0;
+  vtkIdType NumberOfNonManifoldEdges = 0;
+  /// Manifold edges whose two half-edges run the same way (neighbours with opposite orientation).
+  vtkIdType NumberOfInconsistentEdges = 0;
+
+  vtkIdType GetNumberOfEdges() const
+  {
+    return static_cast<vtkIdType>(this->EdgeOffsets.empty() ? 0 : this->EdgeOffsets.size() - 1);
+  }
+  vtkIdType GetNumberOfUses(vtkIdType edge) const
+  {
+    return this->EdgeOffsets[edge + 1] - this->EdgeOffsets[edge];
+  }
+  bool IsBoundaryHalfEdge(vtkIdType h) const { return this->GetNumberOfUses(this->EdgeOf[h]) == 1; }
+};
+
+/// Half-edge helpers.
+inline vtkIdType TriangleOf(vtkIdType h)
+{
+  return h / 3;
+}
+inline vtkIdType NextHalfEdge(vtkIdType h)
+{
+  return h - h % 3 + (h + 1) % 3;
+}
+inline vtkIdType PrevHalfEdge(vtkIdType h)
+{
+  return h - h % 3 + (h + 2) % 3;
+}
+/// Start and end point of half-edge h in the flat triangle connectivity tris (3 ids a triangle).
+inline vtkIdType HalfEdgeStart(const vtkIdType* tris, vtkIdType h)
+{
+  return tris[h];
+}
+inline vtkIdType HalfEdgeEnd(const vtkIdType* tris, vtkIdType h)
+{
+  return tris[NextHalfEdge(h)];
+}
+
+/**
+ * Build the topology of numberOfTriangles triangles given as 3 point ids each. Triangles with a
+ * repeated point id must be removed by the caller.
+ */
+TRITOQUADFILTERS_EXPORT void BuildMeshTopology(
+  const vtkIdType* tris, vtkIdType numberOfTriangles, MeshTopology& topology);
+
+} // namespace tritoquad
+
+#endif

@@ -1,0 +1,396 @@
+#include "tqPairing.h"
+
+#include "vtkMath.h"
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+namespace tritoquad
+{
+namespace
+{
+// sin(1 degree): a corner must turn by more than this to count as strictly convex.
+constexpr double MinimumCornerSine = 0.0174524064372835;
+
+inline void Sub(const double* a, const double* b, double out[3])
+{
+  out[0] = a[0] - b[0];
+  out[1] = a[1] - b[1];
+  out[2] = a[2] - b[2];
+}
+
+inline const double* Point(const double* points, vtkIdType id)
+{
+  return points + 3 * id;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+double TriangleNormal(const double* a, const double* b, const double* c, double normal[3])
+{
+  double ab[3], ac[3];
+  Sub(b, a, ab);
+  Sub(c, a, ac);
+  vtkMath::Cross(ab, ac, normal);
+  const double twiceArea = vtkMath::Normalize(normal);
+  return twiceArea;
+}
+
+//------------------------------------------------------------------------------
+double QuadQuality(
+  const double* p0, const double* p1, const double* p2, const double* p3, const double* normal)
+{
+  const double* p[4] = { p0, p1, p2, p3 };
+  const double normalLength = vtkMath::Norm(normal);
+  if (!(normalLength > 0.0))
+  {
+    return -1.0;
+  }
+  double worstDeviation = 0.0;
+  for (int i = 0; i < 4; ++i)
+  {
+    double toNext[3], toPrev[3], cross[3];
+    Sub(p[(i + 1) % 4], p[i], toNext);
+    Sub(p[(i + 3) % 4], p[i], toPrev);
+    const double lengths = vtkMath::Norm(toNext) * vtkMath::Norm(toPrev);
+    if (!(lengths > 0.0))
+    {
+      return -1.0;
+    }
+    // The corner turns the right way, and by more than one degree, about the normal.
+    vtkMath::Cross(toNext, toPrev, cross);
+    const double sine = vtkMath::Dot(cross, normal) / (lengths * normalLength);
+    if (!(sine > MinimumCornerSine))
+    {
+      return -1.0;
+    }
+    const double cosine = vtkMath::Dot(toNext, toPrev) / lengths;
+    const double angle = std::acos(std::max(-1.0, std::min(1.0, cosine)));
+    worstDeviation = std::max(worstDeviation, std::abs(angle - vtkMath::Pi() / 2));
+  }
+  return std::max(0.0, 1.0 - worstDeviation / (vtkMath::Pi() / 2));
+}
+
+//------------------------------------------------------------------------------
+void QuadCorners(
+  const vtkIdType* tris, const MeshTopology& topology, vtkIdType h, vtkIdType corners[4])
+{
+  const vtkIdType twin = topology.Twin[h];
+  corners[0] = HalfEdgeEnd(tris, h);                 // B
+  corners[1] = HalfEdgeStart(tris, PrevHalfEdge(h)); // C
+  corners[2] = HalfEdgeStart(tris, h);               // A
+  corners[3] = HalfEdgeStart(tris, PrevHalfEdge(twin)); // W
+}
+
+//------------------------------------------------------------------------------
+void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const MeshTopology& topology,
+  const PairingOptions& options, std::vector<float>& quality)
+{
+  const vtkIdType numberOfHalfEdges = 3 * topology.NumberOfTriangles;
+  quality.assign(numberOfHalfEdges, -1.0f);
+  const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(options.FeatureAngle));
+
+  // Each manifold edge is scored once, from its lower half-edge, and written to both.
+  vtkSMPTools::For(0, numberOfHalfEdges, [&](vtkIdType begin, vtkIdType end) {
+    for (vtkIdType h = begin; h < end; ++h)
+    {
+      const vtkIdType twin = topology.Twin[h];
+      if (twin < h)
+      {
+        continue; // boundary, non-manifold, or scored from the twin
+      }
+      const vtkIdType t = TriangleOf(h);
+      const vtkIdType u = TriangleOf(twin);
+      if (options.Usable && (!options.Usable[t] || !options.Usable[u]))
+      {
+        continue;
+      }
+      if (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u])
+      {
+        continue;
+      }
+      // Consistent orientation: the neighbour runs the common edge the other way.
+      if (HalfEdgeStart(tris, h) != HalfEdgeEnd(tris, twin))
+      {
+        continue;
+      }
+      // Crease protection: the normals differ by at most the feature angle.
+      double nt[3], nu[3];
+      const vtkIdType* tp = tris + 3 * t;
+      TriangleNormal(Point(points, tp[0]), Point(points, tp[1]), Point(points, tp[2]), nt);
+      const vtkIdType* up = tris + 3 * u;
+      TriangleNormal(Point(points, up[0]), Point(points, up[1]), Point(points, up[2]), nu);
+      if (vtkMath::Dot(nt, nu) < cosFeature)
+      {
+        continue;
+      }
+      // Shape: strictly convex, and good enough.
+      vtkIdType c[4];
+      QuadCorners(tris, topology, h, c);
+      const double mean[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
+      const double eta = QuadQuality(Point(points, c[0]), Point(points, c[1]),
+        Point(points, c[2]), Point(points, c[3]), mean);
+      if (eta < 0.0 || eta < options.MinimumQuality)
+      {
+        continue;
+      }
+      quality[h] = quality[twin] = static_cast<float>(eta);
+    }
+  });
+}
+
+//------------------------------------------------------------------------------
+vtkIdType PairHalfEdge(const MeshTopology& topology, const std::vector<vtkIdType>& mate, vtkIdType t)
+{
+  const vtkIdType m = mate[t];
+  if (m < 0)
+  {
+    return -1;
+  }
+  for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+  {
+    const vtkIdType twin = topology.Twin[h];
+    if (twin >= 0 && TriangleOf(twin) == m)
+    {
+      return h;
+    }
+  }
+  return -1;
+}
+
+namespace
+{
+// The admissible half-edge of t leading to an unpaired triangle with the best quality (ties: the
+// lower neighbour id), or -1.
+vtkIdType BestFreeNeighbour(const MeshTopology& topology, const std::vector<float>& quality,
+  const std::vector<vtkIdType>& mate, vtkIdType t)
+{
+  vtkIdType best = -1;
+  for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+  {
+    if (quality[h] < 0.0f || mate[TriangleOf(topology.Twin[h])] >= 0)
+    {
+      continue;
+    }
+    if (best < 0 || quality[h] > quality[best] ||
+      (quality[h] == quality[best] && topology.Twin[h] < topology.Twin[best]))
+    {
+      best = h;
+    }
+  }
+  return best;
+}
+
+int FreeDegree(const MeshTopology& topology, const std::vector<float>& quality,
+  const std::vector<vtkIdType>& mate, vtkIdType t)
+{
+  int degree = 0;
+  for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+  {
+    degree += (quality[h] >= 0.0f && mate[TriangleOf(topology.Twin[h])] < 0) ? 1 : 0;
+  }
+  return degree;
+}
+
+void Join(std::vector<vtkIdType>& mate, vtkIdType t, vtkIdType u)
+{
+  mate[t] = u;
+  mate[u] = t;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+void PairByAdvancingFront(
+  const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate)
+{
+  const vtkIdType n = topology.NumberOfTriangles;
+  mate.assign(n, -1);
+  std::vector<vtkIdType> front;
+  std::vector<vtkIdType> joined;
+  std::vector<std::pair<int, vtkIdType>> order;
+  std::vector<vtkIdType> inFront(n, -1); // wave in which a triangle was last put on the front
+
+  // Initial front: the triangles on the boundary (and on non-manifold edges).
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+    {
+      if (topology.Twin[h] < 0)
+      {
+        front.push_back(t);
+        break;
+      }
+    }
+  }
+
+  vtkIdType seedCursor = 0;
+  for (vtkIdType wave = 0;; ++wave)
+  {
+    // A closed component, or a region no front reaches: seed it deterministically.
+    if (front.empty())
+    {
+      while (seedCursor < n &&
+        (mate[seedCursor] >= 0 || FreeDegree(topology, quality, mate, seedCursor) == 0))
+      {
+        ++seedCursor;
+      }
+      if (seedCursor == n)
+      {
+        break;
+      }
+      front.push_back(seedCursor);
+    }
+
+    // Triangles with the fewest remaining options are paired first: they are the ones a
+    // neighbour's choice would isolate.
+    order.clear();
+    for (vtkIdType t : front)
+    {
+      const int degree = mate[t] < 0 ? FreeDegree(topology, quality, mate, t) : 0;
+      if (degree > 0)
+      {
+        order.emplace_back(degree, t);
+      }
+    }
+    std::sort(order.begin(), order.end());
+
+    // Pair each front triangle with its best unpaired neighbour: the common edge is deleted.
+    joined.clear();
+    for (const auto& entry : order)
+    {
+      const vtkIdType t = entry.second;
+      if (mate[t] >= 0)
+      {
+        continue;
+      }
+      const vtkIdType h = BestFreeNeighbour(topology, quality, mate, t);
+      if (h >= 0)
+      {
+        const vtkIdType u = TriangleOf(topology.Twin[h]);
+        Join(mate, t, u);
+        joined.push_back(t);
+        joined.push_back(u);
+      }
+    }
+
+    // The next front: unpaired triangles across the outer edges of the new quads.
+    front.clear();
+    for (vtkIdType q : joined)
+    {
+      for (vtkIdType h = 3 * q; h < 3 * q + 3; ++h)
+      {
+        const vtkIdType twin = topology.Twin[h];
+        if (twin < 0)
+        {
+          continue;
+        }
+        const vtkIdType v = TriangleOf(twin);
+        if (mate[v] < 0 && inFront[v] != wave)
+        {
+          inFront[v] = wave;
+          front.push_back(v);
+        }
+      }
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void PairGreedy(
+  const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate)
+{
+  const vtkIdType n = topology.NumberOfTriangles;
+  mate.assign(n, -1);
+  std::vector<vtkIdType> candidates;
+  for (vtkIdType h = 0; h < 3 * n; ++h)
+  {
+    if (quality[h] >= 0.0f && h < topology.Twin[h])
+    {
+      candidates.push_back(h);
+    }
+  }
+  vtkSMPTools::Sort(candidates.begin(), candidates.end(), [&](vtkIdType a, vtkIdType b) {
+    return quality[a] > quality[b] || (quality[a] == quality[b] && a < b);
+  });
+  for (vtkIdType h : candidates)
+  {
+    const vtkIdType t = TriangleOf(h);
+    const vtkIdType u = TriangleOf(topology.Twin[h]);
+    if (mate[t] < 0 && mate[u] < 0)
+    {
+      Join(mate, t, u);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<vtkIdType>& mate, vtkIdType searchLimit)
+{
+  const vtkIdType n = topology.NumberOfTriangles;
+  std::vector<vtkIdType> visitedBy(n, -1); // the search that last reached a triangle
+  std::vector<vtkIdType> parent(n, -1);    // inner triangle -> outer triangle it was reached from
+  std::vector<vtkIdType> queue;
+  vtkIdType paths = 0;
+
+  for (vtkIdType s = 0; s < n; ++s)
+  {
+    if (mate[s] >= 0 ||
+      (quality[3 * s] < 0.0f && quality[3 * s + 1] < 0.0f && quality[3 * s + 2] < 0.0f))
+    {
+      continue;
+    }
+    // Breadth-first over alternating paths. "Outer" triangles (s, and the mates of reached
+    // triangles) are expanded along admissible edges; every triangle is visited once.
+    queue.assign(1, s);
+    visitedBy[s] = s;
+    vtkIdType found = -1;
+    for (size_t head = 0; head < queue.size() && found < 0 &&
+         static_cast<vtkIdType>(queue.size()) * 2 < searchLimit;
+         ++head)
+    {
+      const vtkIdType x = queue[head];
+      for (vtkIdType h = 3 * x; h < 3 * x + 3; ++h)
+      {
+        if (quality[h] < 0.0f)
+        {
+          continue;
+        }
+        const vtkIdType y = TriangleOf(topology.Twin[h]);
+        if (visitedBy[y] == s)
+        {
+          continue;
+        }
+        visitedBy[y] = s;
+        parent[y] = x;
+        if (mate[y] < 0)
+        {
+          found = y;
+          break;
+        }
+        visitedBy[mate[y]] = s;
+        queue.push_back(mate[y]);
+      }
+    }
+    if (found < 0)
+    {
+      continue;
+    }
+    // Swap the pairs along the path: found-x, then x's old mate with the triangle it was
+    // reached from, and so on back to s.
+    vtkIdType inner = found;
+    while (inner >= 0)
+    {
+      const vtkIdType outer = parent[inner];
+      const vtkIdType next = mate[outer];
+      Join(mate, inner, outer);
+      inner = next;
+    }
+    ++paths;
+  }
+  return paths;
+}
+
+} // namespace tritoquad

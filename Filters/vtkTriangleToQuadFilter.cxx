@@ -1,0 +1,438 @@
+#include "vtkTriangleToQuadFilter.h"
+
+#include "tqAllQuad.h"
+#include "tqMeshTopology.h"
+#include "tqPairing.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkMath.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <cmath>
+#include <vector>
+
+vtkStandardNewMacro(vtkTriangleToQuadFilter);
+
+namespace
+{
+// The triangles of the input, with the input cell each came from.
+struct InputTriangles
+{
+  std::vector<vtkIdType> Tris;   // 3 point ids per triangle
+  std::vector<vtkIdType> CellOf; // input cell id per triangle
+  std::vector<vtkIdType> OtherPolys; // input cell ids of non-triangle polygons, passed through
+  vtkIdType NumberOfDropped = 0; // triangles with a repeated point id
+  vtkIdType NumberOfStrips = 0;
+
+  vtkIdType Size() const { return static_cast<vtkIdType>(this->CellOf.size()); }
+  void Add(vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType cellId)
+  {
+    if (a == b || b == c || c == a)
+    {
+      ++this->NumberOfDropped;
+      return;
+    }
+    this->Tris.insert(this->Tris.end(), { a, b, c });
+    this->CellOf.push_back(cellId);
+  }
+};
+
+// Step 0a: collect the triangles (polygons of 3 points, and the triangles of strips).
+void CollectTriangles(vtkPolyData* input, InputTriangles& triangles)
+{
+  const vtkIdType polyBase = input->GetNumberOfVerts() + input->GetNumberOfLines();
+  vtkIdType npts;
+  const vtkIdType* pts;
+  auto polys = vtk::TakeSmartPointer(input->GetPolys()->NewIterator());
+  for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell())
+  {
+    polys->GetCurrentCell(npts, pts);
+    const vtkIdType cellId = polyBase + polys->GetCurrentCellId();
+    if (npts == 3)
+    {
+      triangles.Add(pts[0], pts[1], pts[2], cellId);
+    }
+    else
+    {
+      triangles.OtherPolys.push_back(cellId);
+    }
+  }
+  // A strip's triangle i is (i, i+1, i+2), every other one reversed to keep the orientation.
+  const vtkIdType stripBase = polyBase + input->GetNumberOfPolys();
+  auto strips = vtk::TakeSmartPointer(input->GetStrips()->NewIterator());
+  for (strips->GoToFirstCell(); !strips->IsDoneWithTraversal(); strips->GoToNextCell())
+  {
+    strips->GetCurrentCell(npts, pts);
+    const vtkIdType cellId = stripBase + strips->GetCurrentCellId();
+    ++triangles.NumberOfStrips;
+    for (vtkIdType i = 0; i + 2 < npts; ++i)
+    {
+      if (i % 2 == 0)
+      {
+        triangles.Add(pts[i], pts[i + 1], pts[i + 2], cellId);
+      }
+      else
+      {
+        triangles.Add(pts[i + 1], pts[i], pts[i + 2], cellId);
+      }
+    }
+  }
+}
+
+// Step 0b: a triangle is usable when its corners are finite and it has an area.
+vtkIdType MarkUsableTriangles(
+  const std::vector<double>& coords, const std::vector<vtkIdType>& tris, std::vector<unsigned char>& usable)
+{
+  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
+  usable.assign(n, 1);
+  vtkSMPTools::For(0, n, [&](vtkIdType begin, vtkIdType end) {
+    for (vtkIdType t = begin; t < end; ++t)
+    {
+      const double* p[3] = { &coords[3 * tris[3 * t]], &coords[3 * tris[3 * t + 1]],
+        &coords[3 * tris[3 * t + 2]] };
+      double longest2 = 0.0;
+      bool finite = true;
+      for (int i = 0; i < 3; ++i)
+      {
+        finite = finite && std::isfinite(p[i][0]) && std::isfinite(p[i][1]) && std::isfinite(p[i][2]);
+        longest2 = std::max(longest2, vtkMath::Distance2BetweenPoints(p[i], p[(i + 1) % 3]));
+      }
+      double normal[3];
+      const double twiceArea = finite ? tritoquad::TriangleNormal(p[0], p[1], p[2], normal) : 0.0;
+      usable[t] = finite && twiceArea > 1e-12 * longest2 ? 1 : 0;
+    }
+  });
+  vtkIdType unusable = 0;
+  for (unsigned char u : usable)
+  {
+    unusable += u ? 0 : 1;
+  }
+  return unusable;
+}
+
+template <typename T>
+void AddFieldValue(vtkFieldData* fd, const char* name, T value)
+{
+  vtkNew<vtkIdTypeArray> array;
+  array->SetName(name);
+  array->InsertNextValue(static_cast<vtkIdType>(value));
+  fd->AddArray(array);
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkTriangleToQuadFilter::vtkTriangleToQuadFilter() = default;
+
+//------------------------------------------------------------------------------
+int vtkTriangleToQuadFilter::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector);
+  if (!input || !output)
+  {
+    vtkErrorMacro("Input or output is not vtkPolyData.");
+    return 0;
+  }
+  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
+  if (input->GetNumberOfCells() == 0 || numberOfPoints == 0)
+  {
+    vtkWarningMacro("Empty input (" << numberOfPoints << " points, " << input->GetNumberOfCells()
+                                    << " cells): the output is empty.");
+    return 1;
+  }
+
+  // Step 0: the triangles, their coordinates in double precision, and which are usable.
+  InputTriangles triangles;
+  CollectTriangles(input, triangles);
+  const vtkIdType n = triangles.Size();
+  if (triangles.NumberOfDropped > 0)
+  {
+    vtkWarningMacro(<< triangles.NumberOfDropped
+                    << " triangles with a repeated point id have no area and were dropped.");
+  }
+  if (n == 0)
+  {
+    vtkWarningMacro("The input has no triangles: its cells are passed through unchanged.");
+  }
+  std::vector<double> coords(3 * numberOfPoints);
+  vtkSMPTools::For(0, numberOfPoints, [&](vtkIdType begin, vtkIdType end) {
+    for (vtkIdType i = begin; i < end; ++i)
+    {
+      input->GetPoints()->GetPoint(i, &coords[3 * i]);
+    }
+  });
+  std::vector<unsigned char> usable;
+  const vtkIdType unusable = MarkUsableTriangles(coords, triangles.Tris, usable);
+  if (unusable > 0)
+  {
+    vtkWarningMacro(<< unusable
+                    << " triangles have zero area or non-finite coordinates: they are kept as "
+                       "triangles and never joined nor divided.");
+  }
+  this->UpdateProgress(0.1);
+
+  // Step 1: edge topology.
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(triangles.Tris.data(), n, topology);
+  if (topology.NumberOfNonManifoldEdges > 0)
+  {
+    vtkWarningMacro(<< topology.NumberOfNonManifoldEdges
+                    << " non-manifold edges (used by 3 or more triangles): they are never removed.");
+  }
+  if (topology.NumberOfInconsistentEdges > 0)
+  {
+    vtkWarningMacro(<< topology.NumberOfInconsistentEdges
+                    << " edges join neighbours of opposite orientation: they are never removed "
+                       "(vtkPolyDataNormals with consistency on can reorient the input).");
+  }
+  this->UpdateProgress(0.25);
+  if (this->GetAbortExecute())
+  {
+    return 1;
+  }
+
+  // Step 2: admissible pairs and their quality.
+  std::vector<double> labels;
+  tritoquad::PairingOptions pairing;
+  pairing.FeatureAngle = this->FeatureAngle;
+  pairing.MinimumQuality = this->MinimumQuality;
+  pairing.Usable = usable.data();
+  if (!this->RegionArrayName.empty())
+  {
+    vtkDataArray* regions = input->GetCellData()->GetArray(this->RegionArrayName.c_str());
+    if (!regions)
+    {
+      vtkWarningMacro("Region array '" << this->RegionArrayName
+                                       << "' is not a cell data array of the input: ignored.");
+    }
+    else
+    {
+      labels.resize(n);
+      for (vtkIdType t = 0; t < n; ++t)
+      {
+        labels[t] = regions->GetComponent(triangles.CellOf[t], 0);
+      }
+      pairing.RegionLabels = labels.data();
+    }
+  }
+  std::vector<float> quality;
+  tritoquad::ScoreCandidatePairs(coords.data(), triangles.Tris.data(), topology, pairing, quality);
+  this->UpdateProgress(0.4);
+  if (this->GetAbortExecute())
+  {
+    return 1;
+  }
+
+  // Step 3: pairing, then repair of the isolated triangles.
+  std::vector<vtkIdType> mate;
+  if (this->PairingStrategy == GREEDY)
+  {
+    tritoquad::PairGreedy(topology, quality, mate);
+  }
+  else
+  {
+    tritoquad::PairByAdvancingFront(topology, quality, mate);
+  }
+  this->UpdateProgress(0.55);
+  if (this->RepairLeftovers)
+  {
+    tritoquad::RepairLeftovers(topology, quality, mate);
+  }
+  this->UpdateProgress(0.65);
+  if (this->GetAbortExecute())
+  {
+    return 1;
+  }
+
+  // Step 4: stage 2 and the output cells.
+  tritoquad::AllQuadOptions allQuad;
+  allQuad.Mode = static_cast<tritoquad::AllQuadMode>(this->AllQuadMode);
+  allQuad.Interior = static_cast<tritoquad::InteriorPoint>(this->InteriorPoint);
+  allQuad.Usable = usable.data();
+  tritoquad::AllQuadMesh mesh;
+  tritoquad::BuildAllQuadMesh(
+    coords.data(), numberOfPoints, triangles.Tris.data(), topology, mate, allQuad, mesh);
+  if (mesh.NumberOfUnresolvedQuads > 0)
+  {
+    vtkWarningMacro(<< mesh.NumberOfUnresolvedQuads
+                    << " quads could not be made conforming (no path to another split quad or "
+                       "to the boundary): their hanging nodes are marked in HangingNode.");
+  }
+  this->UpdateProgress(0.8);
+  if (this->GetAbortExecute())
+  {
+    return 1;
+  }
+
+  // Step 5: output points and point data; new points are weighted sums of input points.
+  const vtkIdType numberOfNewPoints = static_cast<vtkIdType>(mesh.NewPoints.size());
+  const vtkIdType totalPoints = numberOfPoints + numberOfNewPoints;
+  vtkNew<vtkPoints> points;
+  if (this->OutputPointsPrecision == vtkAlgorithm::DEFAULT_PRECISION)
+  {
+    points->SetDataType(input->GetPoints()->GetDataType());
+  }
+  else
+  {
+    points->SetDataType(
+      this->OutputPointsPrecision == vtkAlgorithm::SINGLE_PRECISION ? VTK_FLOAT : VTK_DOUBLE);
+  }
+  points->SetNumberOfPoints(totalPoints);
+  for (vtkIdType i = 0; i < numberOfPoints; ++i)
+  {
+    points->SetPoint(i, &coords[3 * i]);
+  }
+  vtkPointData* inPD = input->GetPointData();
+  vtkPointData* outPD = output->GetPointData();
+  outPD->InterpolateAllocate(inPD, totalPoints);
+  for (vtkIdType i = 0; i < numberOfPoints; ++i)
+  {
+    outPD->CopyData(inPD, i, i);
+  }
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType k = 0; k < numberOfNewPoints; ++k)
+  {
+    const tritoquad::NewPoint& np = mesh.NewPoints[k];
+    double x[3] = { 0.0, 0.0, 0.0 };
+    ids->SetNumberOfIds(np.NumberOfIds);
+    for (int j = 0; j < np.NumberOfIds; ++j)
+    {
+      ids->SetId(j, np.Ids[j]);
+      for (int c = 0; c < 3; ++c)
+      {
+        x[c] += np.Weights[j] * coords[3 * np.Ids[j] + c];
+      }
+    }
+    points->SetPoint(numberOfPoints + k, x);
+    outPD->InterpolatePoint(inPD, numberOfPoints + k, ids, const_cast<double*>(np.Weights));
+  }
+  output->SetPoints(points);
+  vtkNew<vtkUnsignedCharArray> hanging;
+  hanging->SetName("HangingNode");
+  hanging->SetNumberOfValues(totalPoints);
+  for (vtkIdType i = 0; i < totalPoints; ++i)
+  {
+    hanging->SetValue(i, i < numberOfPoints ? 0 : mesh.Hanging[i - numberOfPoints]);
+  }
+  outPD->AddArray(hanging);
+
+  // Step 6: output cells: verts and lines unchanged, then the converted surface, then the other
+  // polygons. Every cell copies the cell data of its parent input cell.
+  output->SetVerts(input->GetVerts());
+  output->SetLines(input->GetLines());
+  const vtkIdType numberOfVertsAndLines = input->GetNumberOfVerts() + input->GetNumberOfLines();
+  const vtkIdType numberOfConverted = mesh.GetNumberOfCells();
+  const vtkIdType numberOfOther = static_cast<vtkIdType>(triangles.OtherPolys.size());
+  const vtkIdType numberOfCells = numberOfVertsAndLines + numberOfConverted + numberOfOther;
+
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(numberOfConverted + 1);
+  std::copy(mesh.Offsets.begin(), mesh.Offsets.end(), offsets->GetPointer(0));
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(mesh.Connectivity.size()));
+  std::copy(mesh.Connectivity.begin(), mesh.Connectivity.end(), connectivity->GetPointer(0));
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  vtkIdType npts;
+  const vtkIdType* pts;
+  for (vtkIdType cellId : triangles.OtherPolys)
+  {
+    input->GetCellPoints(cellId, npts, pts);
+    polys->InsertNextCell(npts, pts);
+  }
+  output->SetPolys(polys);
+
+  vtkCellData* inCD = input->GetCellData();
+  vtkCellData* outCD = output->GetCellData();
+  outCD->CopyAllocate(inCD, numberOfCells);
+  vtkNew<vtkIdTypeArray> originalIds, pairedIds;
+  originalIds->SetName("vtkOriginalCellIds");
+  originalIds->SetNumberOfValues(numberOfCells);
+  pairedIds->SetName("vtkPairedCellIds");
+  pairedIds->SetNumberOfValues(numberOfCells);
+  vtkNew<vtkUnsignedCharArray> origin;
+  origin->SetName("TriToQuadOrigin");
+  origin->SetNumberOfValues(numberOfCells);
+  auto setCell = [&](vtkIdType outId, vtkIdType parent, vtkIdType partner, unsigned char what) {
+    outCD->CopyData(inCD, parent, outId);
+    originalIds->SetValue(outId, parent);
+    pairedIds->SetValue(outId, partner);
+    origin->SetValue(outId, what);
+  };
+  for (vtkIdType i = 0; i < numberOfVertsAndLines; ++i)
+  {
+    setCell(i, i, -1, tritoquad::PassedThrough);
+  }
+  for (vtkIdType i = 0; i < numberOfConverted; ++i)
+  {
+    const vtkIdType partner = mesh.Partner[i];
+    setCell(numberOfVertsAndLines + i, triangles.CellOf[mesh.Parent[i]],
+      partner < 0 ? -1 : triangles.CellOf[partner], mesh.Origin[i]);
+  }
+  for (vtkIdType i = 0; i < numberOfOther; ++i)
+  {
+    setCell(numberOfVertsAndLines + numberOfConverted + i, triangles.OtherPolys[i], -1,
+      tritoquad::PassedThrough);
+  }
+  outCD->AddArray(originalIds);
+  outCD->AddArray(pairedIds);
+  outCD->AddArray(origin);
+
+  // Step 7: the summary.
+  vtkIdType quads = 0, keptTriangles = 0;
+  for (vtkIdType i = 0; i < numberOfConverted; ++i)
+  {
+    const vtkIdType size = mesh.Offsets[i + 1] - mesh.Offsets[i];
+    quads += size == 4 ? 1 : 0;
+    keptTriangles += size == 3 ? 1 : 0;
+  }
+  vtkIdType pairs = 0;
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    pairs += mate[t] > t ? 1 : 0;
+  }
+  vtkFieldData* fd = output->GetFieldData();
+  fd->PassData(input->GetFieldData());
+  AddFieldValue(fd, "InputTriangles", n);
+  AddFieldValue(fd, "JoinedPairs", pairs);
+  AddFieldValue(fd, "OutputQuads", quads);
+  AddFieldValue(fd, "KeptTriangles", keptTriangles);
+  AddFieldValue(fd, "DividedTriangles", mesh.NumberOfDividedTriangles);
+  AddFieldValue(fd, "SplitQuads", mesh.NumberOfSplitQuads);
+  AddFieldValue(fd, "AddedPoints", numberOfNewPoints);
+  AddFieldValue(fd, "HangingNodes", mesh.NumberOfHangingNodes);
+  AddFieldValue(fd, "BoundaryPointsAdded", mesh.NumberOfBoundaryPoints);
+  AddFieldValue(fd, "PassedThroughCells", numberOfVertsAndLines + numberOfOther);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkTriangleToQuadFilter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "PairingStrategy: " << this->PairingStrategy << "\n";
+  os << indent << "FeatureAngle: " << this->FeatureAngle << "\n";
+  os << indent << "MinimumQuality: " << this->MinimumQuality << "\n";
+  os << indent << "RegionArrayName: " << this->RegionArrayName << "\n";
+  os << indent << "RepairLeftovers: " << (this->RepairLeftovers ? "On" : "Off") << "\n";
+  os << indent << "AllQuadMode: " << this->AllQuadMode << "\n";
+  os << indent << "InteriorPoint: " << this->InteriorPoint << "\n";
+  os << indent << "OutputPointsPrecision: " << this->OutputPointsPrecision << "\n";
+}

@@ -1,0 +1,172 @@
+/**
+ * @class   vtkTriangleToQuadFilter
+ * @brief   convert a triangle surface mesh into a quad-dominant or an all-quad mesh
+ *
+ * vtkTriangleToQuadFilter implements the two-stage method of "Automatic Generation of
+ * Quadrilateral Mesh From Triangular Mesh":
+ *
+ * 1. Pairing. Neighbouring triangles are joined across their common edge into quads. The default
+ *    strategy is the paper's advancing front: starting from the boundary edges, the triangles on
+ *    the front are paired with their best neighbour, and the edges between the new quads and the
+ *    unpaired triangles become the next front. A closed surface, or a region no front reaches, is
+ *    seeded at its unpaired triangle of lowest id. A pair is admissible only when the two
+ *    triangles are consistently oriented, their normals differ by at most FeatureAngle (creases
+ *    are never crossed), their union is a strictly convex quad whose quality is at least
+ *    MinimumQuality, and (optionally) their values of a region cell array are equal. Quad quality
+ *    is Gmsh's eta = 1 - max|90deg - corner angle| / 90deg. With RepairLeftovers on, isolated
+ *    triangles are then re-paired along alternating paths so that few remain.
+ * 2. Completion (AllQuadMode). Each isolated triangle is divided into 3 quads by joining its
+ *    incentre (or centroid) to the midpoints of its edges. In CONFORMING mode (the default) the
+ *    hanging nodes this makes are resolved by splitting the fewest quads along short paths to
+ *    another split quad or to the boundary, so that the output is a conforming all-quad mesh;
+ *    HANGING_NODES leaves them, as in the paper, and marks them; SUBDIVIDE_ALL splits every quad
+ *    into 4; KEEP_TRIANGLES keeps the isolated triangles (quad-dominant output).
+ *
+ * Output: vertices and lines pass through; the polygons are the converted surface, face by face in
+ * the order of each face's lowest input triangle, followed by the input's non-triangle polygons
+ * (unchanged). Triangle strips are decomposed into triangles and converted. Input points are kept
+ * with their ids; new points (edge midpoints, interior points) follow and get interpolated point
+ * data. Every output cell copies the cell data of its parent triangle (the lower id of a pair) and
+ * gets the arrays vtkOriginalCellIds (parent input cell), vtkPairedCellIds (the other cell of a
+ * pair, or -1) and TriToQuadOrigin (see tritoquad::CellOrigin: 0 passed through, 1 kept triangle,
+ * 2 joined pair, 3 piece of a divided triangle, 4 piece of a split quad). The point array
+ * HangingNode marks the points that lie inside an edge of some output face. Field data holds a
+ * summary (TriToQuadSummary and one array per figure).
+ *
+ * @warning
+ * Triangles with a repeated point id are dropped and zero-area or non-finite triangles are kept
+ * as they are, each with a warning. Non-manifold edges are never removed nor split by a path.
+ *
+ * @sa
+ * vtkTriangleFilter vtkLinearSubdivisionFilter vtkMeshQuality vtkPolyDataNormals
+ */
+#ifndef vtkTriangleToQuadFilter_h
+#define vtkTriangleToQuadFilter_h
+
+#include "TriToQuadFiltersModule.h" // for export macro
+#include "vtkPolyDataAlgorithm.h"
+
+#include <string> // for RegionArrayName
+
+class TRITOQUADFILTERS_EXPORT vtkTriangleToQuadFilter : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkTriangleToQuadFilter* New();
+  vtkTypeMacro(vtkTriangleToQuadFilter, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum PairingStrategies
+  {
+    ADVANCING_FRONT = 0, ///< the paper's advancing front from the boundary
+    GREEDY = 1           ///< best quality first over the whole mesh
+  };
+
+  enum AllQuadModes
+  {
+    KEEP_TRIANGLES = 0, ///< stage 2 off: quad-dominant output
+    CONFORMING = 1,     ///< all quads, no hanging nodes
+    HANGING_NODES = 2,  ///< the paper's division, neighbours untouched
+    SUBDIVIDE_ALL = 3   ///< every quad into 4, every isolated triangle into 3
+  };
+
+  enum InteriorPoints
+  {
+    INCENTER = 0,
+    CENTROID = 1
+  };
+
+  ///@{
+  /**
+   * How triangles are paired: ADVANCING_FRONT (the paper, default) or GREEDY.
+   */
+  vtkSetClampMacro(PairingStrategy, int, ADVANCING_FRONT, GREEDY);
+  vtkGetMacro(PairingStrategy, int);
+  void SetPairingStrategyToAdvancingFront() { this->SetPairingStrategy(ADVANCING_FRONT); }
+  void SetPairingStrategyToGreedy() { this->SetPairingStrategy(GREEDY); }
+  ///@}
+
+  ///@{
+  /**
+   * Largest angle in degrees between the normals of two triangles that may be joined. Default 30
+   * (as vtkPolyDataNormals), range 0..180; 180 ignores creases.
+   */
+  vtkSetClampMacro(FeatureAngle, double, 0.0, 180.0);
+  vtkGetMacro(FeatureAngle, double);
+  ///@}
+
+  ///@{
+  /**
+   * Smallest quality eta of a joined quad, 0..1. Default 0: any strictly convex quad (every
+   * corner between 1 and 179 degrees, so eta >= 0.011, about Gmsh's default of 0.01). Raise it
+   * (0.3-0.5) for better-shaped quads at the cost of more isolated triangles.
+   */
+  vtkSetClampMacro(MinimumQuality, double, 0.0, 1.0);
+  vtkGetMacro(MinimumQuality, double);
+  ///@}
+
+  ///@{
+  /**
+   * Name of a cell array (material or region ids, first component): triangles with different
+   * values are never joined. Empty (default) to ignore.
+   */
+  vtkSetStdStringFromCharMacro(RegionArrayName);
+  vtkGetCharFromStdStringMacro(RegionArrayName);
+  ///@}
+
+  ///@{
+  /**
+   * Re-pair isolated triangles along alternating paths after the pairing. Default on; off
+   * reproduces the paper's stage 1 exactly.
+   */
+  vtkSetMacro(RepairLeftovers, bool);
+  vtkGetMacro(RepairLeftovers, bool);
+  vtkBooleanMacro(RepairLeftovers, bool);
+  ///@}
+
+  ///@{
+  /**
+   * What stage 2 does with the isolated triangles: KEEP_TRIANGLES, CONFORMING (default),
+   * HANGING_NODES or SUBDIVIDE_ALL.
+   */
+  vtkSetClampMacro(AllQuadMode, int, KEEP_TRIANGLES, SUBDIVIDE_ALL);
+  vtkGetMacro(AllQuadMode, int);
+  ///@}
+
+  ///@{
+  /**
+   * The point a divided triangle's quads meet at: INCENTER (the paper, default) or CENTROID.
+   */
+  vtkSetClampMacro(InteriorPoint, int, INCENTER, CENTROID);
+  vtkGetMacro(InteriorPoint, int);
+  ///@}
+
+  ///@{
+  /**
+   * Precision of the output points (vtkAlgorithm::DesiredOutputPrecision): DEFAULT_PRECISION
+   * (same as the input, default), SINGLE_PRECISION or DOUBLE_PRECISION.
+   */
+  vtkSetClampMacro(OutputPointsPrecision, int, SINGLE_PRECISION, DEFAULT_PRECISION);
+  vtkGetMacro(OutputPointsPrecision, int);
+  ///@}
+
+protected:
+  vtkTriangleToQuadFilter();
+  ~vtkTriangleToQuadFilter() override = default;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int PairingStrategy = ADVANCING_FRONT;
+  double FeatureAngle = 30.0;
+  double MinimumQuality = 0.0;
+  std::string RegionArrayName;
+  bool RepairLeftovers = true;
+  int AllQuadMode = CONFORMING;
+  int InteriorPoint = INCENTER;
+  int OutputPointsPrecision = DEFAULT_PRECISION;
+
+private:
+  vtkTriangleToQuadFilter(const vtkTriangleToQuadFilter&) = delete;
+  void operator=(const vtkTriangleToQuadFilter&) = delete;
+};
+
+#endif

@@ -1,0 +1,147 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="TrianglesToQuads" class="vtkTriangleToQuadFilter" label="Triangles To Quads">
+      <Documentation
+        long_help="Convert a triangle surface mesh into a quad-dominant or a conforming all-quad mesh."
+        short_help="Join triangle pairs into quads; make the mesh all-quad.">
+Converts a triangle surface mesh into quads with the two-stage method of
+"Automatic Generation of Quadrilateral Mesh From Triangular Mesh".
+
+**Stage 1** joins pairs of neighbouring triangles into quads by an advancing
+front that starts at the boundary edges (or, on a closed surface, at the
+unpaired triangle of lowest id). Two triangles are joined only when their
+normals differ by at most **Feature Angle**, their union is a strictly convex
+quad whose quality (Gmsh's eta = 1 - max|90 - corner angle| / 90) is at least
+**Minimum Quality**, and their values of the optional **Region Array** agree.
+**Repair Leftovers** then re-pairs along alternating paths so that few
+triangles stay isolated.
+
+**Stage 2** (**All Quad Mode**) divides each isolated triangle into 3 quads
+by joining its incentre to its edge midpoints. *Conforming* (the default)
+also splits the fewest neighbouring quads needed to leave no hanging node;
+*Hanging Nodes* is the paper's division with the neighbours untouched;
+*Subdivide All* splits every quad into 4; *Keep Triangles* leaves the
+isolated triangles (quad-dominant output).
+
+The output keeps every input point, interpolates point data onto new points,
+copies each cell's parent cell data and adds vtkOriginalCellIds,
+vtkPairedCellIds, TriToQuadOrigin (cells) and HangingNode (points).
+      </Documentation>
+
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="cell" optional="1"/>
+        <Documentation>The triangle mesh to convert.</Documentation>
+      </InputProperty>
+
+      <IntVectorProperty name="PairingStrategy" label="Pairing Strategy"
+        command="SetPairingStrategy" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Advancing Front"/>
+          <Entry value="1" text="Greedy"/>
+        </EnumerationDomain>
+        <Documentation>
+How triangles are paired: *Advancing Front* (the paper: waves from the
+boundary inwards) or *Greedy* (best quality first over the whole mesh).
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="FeatureAngle" label="Feature Angle"
+        command="SetFeatureAngle" number_of_elements="1" default_values="30">
+        <DoubleRangeDomain name="range" min="0" max="180"/>
+        <Documentation>
+Largest angle, in degrees, between the normals of two triangles that may be
+joined. Creases sharper than this are never crossed. 180 ignores creases.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="MinimumQuality" label="Minimum Quality"
+        command="SetMinimumQuality" number_of_elements="1" default_values="0"
+        panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>
+Smallest quality eta of a joined quad (1 for a rectangle, 0 when a corner
+reaches 0 or 180 degrees). Whatever its value, joined quads are strictly
+convex (every corner between 1 and 179 degrees). Raise it (0.3 to 0.5) for
+better-shaped quads at the cost of more isolated triangles.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <StringVectorProperty name="RegionArray" label="Region Array"
+        command="SetRegionArrayName" number_of_elements="1" default_values=""
+        panel_visibility="advanced">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array"
+          none_string="None">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+Optional cell array of region or material ids: triangles with different
+values are never joined. *None* ignores regions.
+        </Documentation>
+      </StringVectorProperty>
+
+      <IntVectorProperty name="RepairLeftovers" label="Repair Leftovers"
+        command="SetRepairLeftovers" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+Re-pair isolated triangles along alternating paths after the pairing, so
+that few triangles remain. Off reproduces the paper's stage 1 exactly.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="AllQuadMode" label="All Quad Mode"
+        command="SetAllQuadMode" number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="1" text="Conforming"/>
+          <Entry value="2" text="Hanging Nodes"/>
+          <Entry value="3" text="Subdivide All"/>
+          <Entry value="0" text="Keep Triangles"/>
+        </EnumerationDomain>
+        <Documentation>
+What happens to the triangles stage 1 leaves isolated. *Conforming*: divided
+into 3 quads each, with the fewest neighbouring quads split so that no
+hanging node remains (an all-quad, conforming mesh). *Hanging Nodes*: the
+paper's division, neighbours untouched; hanging nodes are marked in the
+HangingNode point array. *Subdivide All*: every quad into 4 and every
+isolated triangle into 3. *Keep Triangles*: a quad-dominant mesh.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="InteriorPoint" label="Interior Point"
+        command="SetInteriorPoint" number_of_elements="1" default_values="0"
+        panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Incenter"/>
+          <Entry value="1" text="Centroid"/>
+        </EnumerationDomain>
+        <Documentation>
+The point where the 3 quads of a divided triangle meet: its incentre (the
+paper) or its centroid.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="OutputPointsPrecision" label="Output Points Precision"
+        command="SetOutputPointsPrecision" number_of_elements="1" default_values="2"
+        panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Single"/>
+          <Entry value="1" text="Double"/>
+          <Entry value="2" text="Same as input"/>
+        </EnumerationDomain>
+        <Documentation>Precision of the output points.</Documentation>
+      </IntVectorProperty>
+
+      <Hints>
+        <ShowInMenu category="TriToQuad"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,580 @@
+#include "TestHelpers.h"
+
+#include "tqMeshTopology.h"
+#include "tqPairing.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDelaunay2D.h"
+#include "vtkFieldData.h"
+#include "vtkGenericCell.h"
+#include "vtkIdList.h"
+#include "vtkMath.h"
+#include "vtkMeshQuality.h"
+#include "vtkMinimalStandardRandomSequence.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkStaticCellLocator.h"
+#include "vtkStaticPointLocator.h"
+#include "vtkXMLPolyDataReader.h"
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/max_cardinality_matching.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace tqtest
+{
+namespace
+{
+std::vector<std::vector<vtkIdType>> Faces(vtkPolyData* mesh)
+{
+  std::vector<std::vector<vtkIdType>> faces;
+  auto it = vtk::TakeSmartPointer(mesh->GetPolys()->NewIterator());
+  vtkIdType n;
+  const vtkIdType* ids;
+  for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell())
+  {
+    it->GetCurrentCell(n, ids);
+    faces.emplace_back(ids, ids + n);
+  }
+  return faces;
+}
+
+std::map<std::pair<vtkIdType, vtkIdType>, std::vector<int>> EdgeUses(vtkPolyData* mesh)
+{
+  // value: +1 for a use a->b with a<b, -1 for b->a
+  std::map<std::pair<vtkIdType, vtkIdType>, std::vector<int>> uses;
+  for (const auto& f : Faces(mesh))
+  {
+    for (size_t i = 0; i < f.size(); ++i)
+    {
+      const vtkIdType a = f[i], b = f[(i + 1) % f.size()];
+      uses[{ std::min(a, b), std::max(a, b) }].push_back(a < b ? 1 : -1);
+    }
+  }
+  return uses;
+}
+
+void Newell(vtkPolyData* mesh, const std::vector<vtkIdType>& f, double n[3])
+{
+  n[0] = n[1] = n[2] = 0.0;
+  for (size_t i = 0; i < f.size(); ++i)
+  {
+    double a[3], b[3];
+    mesh->GetPoint(f[i], a);
+    mesh->GetPoint(f[(i + 1) % f.size()], b);
+    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+}
+
+double TriangleArea(const double* a, const double* b, const double* c)
+{
+  double n[3];
+  return 0.5 * tritoquad::TriangleNormal(a, b, c, n);
+}
+
+double SegmentDistance(const double* p, const double* a, const double* b)
+{
+  double ab[3], ap[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    ab[k] = b[k] - a[k];
+    ap[k] = p[k] - a[k];
+  }
+  const double len2 = vtkMath::Dot(ab, ab);
+  double t = len2 > 0 ? vtkMath::Dot(ap, ab) / len2 : 0.0;
+  t = std::max(0.0, std::min(1.0, t));
+  double q[3] = { a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2] };
+  return std::sqrt(vtkMath::Distance2BetweenPoints(p, q));
+}
+
+std::set<vtkIdType> UsedPoints(vtkPolyData* mesh)
+{
+  std::set<vtkIdType> used;
+  for (const auto& f : Faces(mesh))
+  {
+    used.insert(f.begin(), f.end());
+  }
+  return used;
+}
+} // namespace
+
+vtkSmartPointer<vtkPolyData> ReadData(const std::string& name)
+{
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName((std::string(TRITOQUAD_DATA_DIR) + "/" + name).c_str());
+  reader->Update();
+  vtkSmartPointer<vtkPolyData> mesh = reader->GetOutput();
+  if (mesh->GetNumberOfCells() == 0)
+  {
+    throw std::runtime_error("cannot read sample " + name);
+  }
+  return mesh;
+}
+
+vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints, int seed)
+{
+  vtkNew<vtkMinimalStandardRandomSequence> random;
+  random->SetSeed(seed);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (int i = 0; i < numberOfPoints; ++i)
+  {
+    const double x = random->GetNextValue();
+    const double y = random->GetNextValue();
+    points->InsertNextPoint(x, y, 0.0);
+  }
+  vtkNew<vtkPolyData> cloud;
+  cloud->SetPoints(points);
+  vtkNew<vtkDelaunay2D> delaunay;
+  delaunay->SetInputData(cloud);
+  delaunay->Update();
+  vtkSmartPointer<vtkPolyData> mesh = vtkSmartPointer<vtkPolyData>::New();
+  mesh->DeepCopy(delaunay->GetOutput());
+  return mesh;
+}
+
+vtkSmartPointer<vtkPolyData> MakeMesh(
+  const std::vector<double>& xyz, const std::vector<std::vector<vtkIdType>>& cells)
+{
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (size_t i = 0; i + 2 < xyz.size(); i += 3)
+  {
+    points->InsertNextPoint(xyz[i], xyz[i + 1], xyz[i + 2]);
+  }
+  vtkNew<vtkCellArray> polys;
+  for (const auto& c : cells)
+  {
+    polys->InsertNextCell(static_cast<vtkIdType>(c.size()), c.data());
+  }
+  auto mesh = vtkSmartPointer<vtkPolyData>::New();
+  mesh->SetPoints(points);
+  mesh->SetPolys(polys);
+  return mesh;
+}
+
+vtkSmartPointer<vtkPolyData> TriangulatedCube(int n)
+{
+  // Each face: (n+1)^2 own points (duplicates on shared edges are merged below by key).
+  std::map<std::array<long, 3>, vtkIdType> ids;
+  std::vector<double> xyz;
+  auto point = [&](double x, double y, double z) {
+    const std::array<long, 3> key = { std::lround(x * 1000), std::lround(y * 1000),
+      std::lround(z * 1000) };
+    auto it = ids.find(key);
+    if (it != ids.end())
+    {
+      return it->second;
+    }
+    const vtkIdType id = static_cast<vtkIdType>(xyz.size() / 3);
+    xyz.insert(xyz.end(), { x, y, z });
+    ids[key] = id;
+    return id;
+  };
+  std::vector<std::vector<vtkIdType>> cells;
+  // Face frames (origin corner, u axis, v axis) with u x v pointing outward.
+  const double frames[6][9] = {
+    { 1, -1, -1, 0, 1, 0, 0, 0, 1 }, { -1, -1, -1, 0, 0, 1, 0, 1, 0 },
+    { -1, 1, -1, 0, 0, 1, 1, 0, 0 }, { -1, -1, -1, 1, 0, 0, 0, 0, 1 },
+    { -1, -1, 1, 1, 0, 0, 0, 1, 0 }, { -1, -1, -1, 0, 1, 0, 1, 0, 0 },
+  };
+  for (const auto& f : frames)
+  {
+    auto at = [&](int i, int j) {
+      const double s = 2.0 * i / n, t = 2.0 * j / n;
+      return point(f[0] + s * f[3] + t * f[6], f[1] + s * f[4] + t * f[7], f[2] + s * f[5] + t * f[8]);
+    };
+    for (int i = 0; i < n; ++i)
+    {
+      for (int j = 0; j < n; ++j)
+      {
+        const vtkIdType a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+        if ((i + j) % 2 == 0)
+        {
+          cells.push_back({ a, b, c });
+          cells.push_back({ a, c, d });
+        }
+        else
+        {
+          cells.push_back({ a, b, d });
+          cells.push_back({ b, c, d });
+        }
+      }
+    }
+  }
+  return MakeMesh(xyz, cells);
+}
+
+vtkSmartPointer<vtkPolyData> TriangulatedCylinder(int resolution)
+{
+  // Side: 4 rings of `resolution` points, z in [0, 1]; caps: fans around a centre point.
+  std::vector<double> xyz;
+  const int rings = 4;
+  for (int r = 0; r < rings; ++r)
+  {
+    for (int i = 0; i < resolution; ++i)
+    {
+      const double phi = 2.0 * vtkMath::Pi() * i / resolution;
+      xyz.insert(xyz.end(), { std::cos(phi), std::sin(phi), r / (rings - 1.0) });
+    }
+  }
+  const vtkIdType bottom = static_cast<vtkIdType>(xyz.size() / 3);
+  xyz.insert(xyz.end(), { 0.0, 0.0, 0.0 });
+  const vtkIdType top = bottom + 1;
+  xyz.insert(xyz.end(), { 0.0, 0.0, 1.0 });
+  std::vector<std::vector<vtkIdType>> cells;
+  for (int r = 0; r + 1 < rings; ++r)
+  {
+    for (int i = 0; i < resolution; ++i)
+    {
+      const vtkIdType a = r * resolution + i, b = r * resolution + (i + 1) % resolution;
+      const vtkIdType c = b + resolution, d = a + resolution;
+      cells.push_back({ a, b, c });
+      cells.push_back({ a, c, d });
+    }
+  }
+  for (int i = 0; i < resolution; ++i)
+  {
+    const vtkIdType a = i, b = (i + 1) % resolution;
+    cells.push_back({ bottom, b, a });
+    const vtkIdType c = (rings - 1) * resolution + i, d = (rings - 1) * resolution + (i + 1) % resolution;
+    cells.push_back({ top, c, d });
+  }
+  return MakeMesh(xyz, cells);
+}
+
+vtkSmartPointer<vtkPolyData> Convert(
+  vtkPolyData* input, const std::function<void(vtkTriangleToQuadFilter*)>& configure)
+{
+  vtkNew<vtkTriangleToQuadFilter> filter;
+  filter->SetInputData(input);
+  if (configure)
+  {
+    configure(filter);
+  }
+  filter->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->ShallowCopy(filter->GetOutput());
+  return out;
+}
+
+CellCounts CountCells(vtkPolyData* mesh)
+{
+  CellCounts counts;
+  for (vtkIdType i = 0; i < mesh->GetNumberOfCells(); ++i)
+  {
+    switch (mesh->GetCellType(i))
+    {
+      case VTK_TRIANGLE:
+        ++counts.Triangles;
+        break;
+      case VTK_QUAD:
+        ++counts.Quads;
+        break;
+      default:
+        ++counts.Other;
+    }
+  }
+  return counts;
+}
+
+EdgeReport CheckEdges(vtkPolyData* mesh)
+{
+  EdgeReport report;
+  for (const auto& entry : EdgeUses(mesh))
+  {
+    const auto& uses = entry.second;
+    if (uses.size() == 1)
+    {
+      ++report.Boundary;
+    }
+    else if (uses.size() == 2)
+    {
+      ++report.Interior;
+      report.SameDirection += uses[0] == uses[1] ? 1 : 0;
+    }
+    else
+    {
+      ++report.OverUsed;
+    }
+  }
+  return report;
+}
+
+double Diagonal(vtkPolyData* mesh)
+{
+  double b[6];
+  mesh->GetBounds(b);
+  return std::sqrt(
+    (b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+}
+
+std::set<vtkIdType> HangingNodes(vtkPolyData* mesh, double relativeTolerance)
+{
+  const double tol = relativeTolerance * Diagonal(mesh);
+  vtkNew<vtkStaticPointLocator> locator;
+  locator->SetDataSet(mesh);
+  locator->BuildLocator();
+  const std::set<vtkIdType> used = UsedPoints(mesh);
+  std::set<vtkIdType> hanging;
+  vtkNew<vtkIdList> near;
+  for (const auto& entry : EdgeUses(mesh))
+  {
+    double a[3], b[3], mid[3];
+    mesh->GetPoint(entry.first.first, a);
+    mesh->GetPoint(entry.first.second, b);
+    for (int k = 0; k < 3; ++k)
+    {
+      mid[k] = 0.5 * (a[k] + b[k]);
+    }
+    const double radius = 0.5 * std::sqrt(vtkMath::Distance2BetweenPoints(a, b)) + tol;
+    locator->FindPointsWithinRadius(radius, mid, near);
+    for (vtkIdType i = 0; i < near->GetNumberOfIds(); ++i)
+    {
+      const vtkIdType p = near->GetId(i);
+      if (p == entry.first.first || p == entry.first.second || !used.count(p))
+      {
+        continue;
+      }
+      double x[3];
+      mesh->GetPoint(p, x);
+      if (SegmentDistance(x, a, b) <= tol && vtkMath::Distance2BetweenPoints(x, a) > tol * tol &&
+        vtkMath::Distance2BetweenPoints(x, b) > tol * tol)
+      {
+        hanging.insert(p);
+      }
+    }
+  }
+  return hanging;
+}
+
+double SurfaceArea(vtkPolyData* mesh)
+{
+  double area = 0.0;
+  for (const auto& f : Faces(mesh))
+  {
+    double p0[3], p1[3], p2[3];
+    mesh->GetPoint(f[0], p0);
+    for (size_t i = 1; i + 1 < f.size(); ++i)
+    {
+      mesh->GetPoint(f[i], p1);
+      mesh->GetPoint(f[i + 1], p2);
+      area += TriangleArea(p0, p1, p2);
+    }
+  }
+  return area;
+}
+
+double MaxDistanceToSurface(vtkPolyData* mesh, vtkPolyData* input)
+{
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(input);
+  locator->BuildLocator();
+  vtkNew<vtkGenericCell> cell;
+  double worst = 0.0;
+  for (vtkIdType p : UsedPoints(mesh))
+  {
+    double x[3], closest[3], dist2;
+    vtkIdType cellId;
+    int subId;
+    mesh->GetPoint(p, x);
+    locator->FindClosestPoint(x, closest, cell, cellId, subId, dist2);
+    worst = std::max(worst, std::sqrt(dist2));
+  }
+  return worst;
+}
+
+double MaxBoundaryDistance(vtkPolyData* mesh, vtkPolyData* input)
+{
+  std::vector<std::pair<vtkIdType, vtkIdType>> inputBoundary;
+  for (const auto& entry : EdgeUses(input))
+  {
+    if (entry.second.size() == 1)
+    {
+      inputBoundary.push_back(entry.first);
+    }
+  }
+  std::set<vtkIdType> outputBoundaryPoints;
+  for (const auto& entry : EdgeUses(mesh))
+  {
+    if (entry.second.size() == 1)
+    {
+      outputBoundaryPoints.insert(entry.first.first);
+      outputBoundaryPoints.insert(entry.first.second);
+    }
+  }
+  double worst = 0.0;
+  for (vtkIdType p : outputBoundaryPoints)
+  {
+    double x[3];
+    mesh->GetPoint(p, x);
+    double best = VTK_DOUBLE_MAX;
+    for (const auto& e : inputBoundary)
+    {
+      double a[3], b[3];
+      input->GetPoint(e.first, a);
+      input->GetPoint(e.second, b);
+      best = std::min(best, SegmentDistance(x, a, b));
+    }
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+vtkIdType CountFlippedFaces(vtkPolyData* output, vtkPolyData* input)
+{
+  vtkDataArray* parents = output->GetCellData()->GetArray("vtkOriginalCellIds");
+  if (!parents)
+  {
+    return -1;
+  }
+  const vtkIdType firstPoly = output->GetNumberOfVerts() + output->GetNumberOfLines();
+  vtkIdType flipped = 0;
+  vtkIdType i = 0;
+  for (const auto& f : Faces(output))
+  {
+    double n[3], m[3];
+    Newell(output, f, n);
+    vtkIdType npts;
+    const vtkIdType* pts;
+    input->GetCellPoints(static_cast<vtkIdType>(parents->GetTuple1(firstPoly + i)), npts, pts);
+    Newell(input, std::vector<vtkIdType>(pts, pts + npts), m);
+    flipped += vtkMath::Dot(n, m) > 0.0 ? 0 : 1;
+    ++i;
+  }
+  return flipped;
+}
+
+void ScaledJacobian(vtkPolyData* mesh, double& minimum, double& mean)
+{
+  vtkNew<vtkMeshQuality> quality;
+  quality->SetInputData(mesh);
+  quality->SetQuadQualityMeasureToScaledJacobian();
+  quality->Update();
+  vtkDataArray* values = quality->GetOutput()->GetCellData()->GetArray("Quality");
+  minimum = VTK_DOUBLE_MAX;
+  double sum = 0.0;
+  vtkIdType count = 0;
+  for (vtkIdType i = 0; i < mesh->GetNumberOfCells(); ++i)
+  {
+    if (mesh->GetCellType(i) == VTK_QUAD)
+    {
+      minimum = std::min(minimum, values->GetTuple1(i));
+      sum += values->GetTuple1(i);
+      ++count;
+    }
+  }
+  mean = count ? sum / count : 0.0;
+}
+
+void QuadEta(vtkPolyData* mesh, double& minimum, double& mean)
+{
+  minimum = VTK_DOUBLE_MAX;
+  double sum = 0.0;
+  vtkIdType count = 0;
+  for (const auto& f : Faces(mesh))
+  {
+    if (f.size() != 4)
+    {
+      continue;
+    }
+    double p[4][3], n[3];
+    for (int i = 0; i < 4; ++i)
+    {
+      mesh->GetPoint(f[i], p[i]);
+    }
+    Newell(mesh, f, n);
+    const double eta = tritoquad::QuadQuality(p[0], p[1], p[2], p[3], n);
+    minimum = std::min(minimum, eta);
+    sum += eta;
+    ++count;
+  }
+  mean = count ? sum / count : 0.0;
+}
+
+vtkIdType CountDegenerateQuads(vtkPolyData* mesh)
+{
+  vtkIdType bad = 0;
+  for (const auto& f : Faces(mesh))
+  {
+    if (f.size() != 4)
+    {
+      continue;
+    }
+    double n[3];
+    Newell(mesh, f, n);
+    vtkMath::Normalize(n);
+    bool ok = true;
+    for (int i = 0; i < 4; ++i)
+    {
+      double p[3], next[3], prev[3], a[3], b[3], c[3];
+      mesh->GetPoint(f[i], p);
+      mesh->GetPoint(f[(i + 1) % 4], next);
+      mesh->GetPoint(f[(i + 3) % 4], prev);
+      vtkMath::Subtract(next, p, a);
+      vtkMath::Subtract(prev, p, b);
+      vtkMath::Cross(a, b, c);
+      const double lengths = vtkMath::Norm(a) * vtkMath::Norm(b);
+      ok = ok && lengths > 0.0 && vtkMath::Dot(c, n) > 1e-9 * lengths;
+    }
+    bad += ok ? 0 : 1;
+  }
+  return bad;
+}
+
+vtkIdType MaximumMatchingSize(vtkPolyData* triangles, double featureAngle, double minimumQuality)
+{
+  std::vector<vtkIdType> tris;
+  for (const auto& f : Faces(triangles))
+  {
+    if (f.size() != 3)
+    {
+      throw std::runtime_error("MaximumMatchingSize needs a pure triangle mesh");
+    }
+    tris.insert(tris.end(), f.begin(), f.end());
+  }
+  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
+  std::vector<double> coords(3 * triangles->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < triangles->GetNumberOfPoints(); ++i)
+  {
+    triangles->GetPoint(i, &coords[3 * i]);
+  }
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(tris.data(), n, topology);
+  tritoquad::PairingOptions options;
+  options.FeatureAngle = featureAngle;
+  options.MinimumQuality = minimumQuality;
+  std::vector<float> quality;
+  tritoquad::ScoreCandidatePairs(coords.data(), tris.data(), topology, options, quality);
+
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
+  Graph graph(n);
+  for (vtkIdType h = 0; h < 3 * n; ++h)
+  {
+    if (quality[h] >= 0.0f && h < topology.Twin[h])
+    {
+      boost::add_edge(h / 3, topology.Twin[h] / 3, graph);
+    }
+  }
+  std::vector<boost::graph_traits<Graph>::vertex_descriptor> mate(n);
+  boost::edmonds_maximum_cardinality_matching(graph, &mate[0]);
+  return static_cast<vtkIdType>(boost::matching_size(graph, &mate[0]));
+}
+
+vtkIdType FieldValue(vtkPolyData* mesh, const char* name)
+{
+  vtkDataArray* a = mesh->GetFieldData()->GetArray(name);
+  return a ? static_cast<vtkIdType>(a->GetTuple1(0)) : -1;
+}
+}

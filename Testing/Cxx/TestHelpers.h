@@ -1,0 +1,70 @@
+// Helpers shared by the C++ tests: sample meshes, and checks of real properties of outputs
+// (conformity, hanging nodes, orientation, area, boundary, points on the input surface).
+#ifndef TestHelpers_h
+#define TestHelpers_h
+
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkTriangleToQuadFilter.h"
+
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace tqtest
+{
+// --- meshes
+vtkSmartPointer<vtkPolyData> ReadData(const std::string& name);
+/// Delaunay triangulation of numberOfPoints random points in the unit square (fixed seed).
+vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints, int seed);
+/// A mesh from explicit points (x, y, z triples) and triangles.
+vtkSmartPointer<vtkPolyData> MakeMesh(
+  const std::vector<double>& xyz, const std::vector<std::vector<vtkIdType>>& cells);
+/// A triangulated cube ([-1,1]^3, each face an n x n grid of triangle pairs with alternating
+/// diagonals) and a capped cylinder; both have sharp 90-degree creases.
+vtkSmartPointer<vtkPolyData> TriangulatedCube(int n);
+vtkSmartPointer<vtkPolyData> TriangulatedCylinder(int resolution);
+
+// --- running the filter
+vtkSmartPointer<vtkPolyData> Convert(
+  vtkPolyData* input, const std::function<void(vtkTriangleToQuadFilter*)>& configure = nullptr);
+
+// --- properties
+struct CellCounts
+{
+  vtkIdType Triangles = 0, Quads = 0, Other = 0;
+};
+CellCounts CountCells(vtkPolyData* mesh);
+/// Number of edges used by more than two faces, and of two-face edges whose faces run them the
+/// same way (inconsistent orientation).
+struct EdgeReport
+{
+  vtkIdType Boundary = 0, Interior = 0, OverUsed = 0, SameDirection = 0;
+};
+EdgeReport CheckEdges(vtkPolyData* mesh);
+/// Points that lie strictly inside some face's edge (geometric T-junctions), relative tolerance.
+std::set<vtkIdType> HangingNodes(vtkPolyData* mesh, double relativeTolerance = 1e-9);
+/// Sum of face areas (quads as two triangles over their 0-2 diagonal).
+double SurfaceArea(vtkPolyData* mesh);
+/// Largest distance from a point of `mesh` used by a cell to the surface of `input`, and from a
+/// boundary point of `mesh` to the boundary edges of `input`.
+double MaxDistanceToSurface(vtkPolyData* mesh, vtkPolyData* input);
+double MaxBoundaryDistance(vtkPolyData* mesh, vtkPolyData* input);
+double Diagonal(vtkPolyData* mesh);
+/// Faces whose normal points against the normal of their parent input triangle.
+vtkIdType CountFlippedFaces(vtkPolyData* output, vtkPolyData* input);
+/// Smallest scaled Jacobian (vtkMeshQuality) over the quads, and their mean.
+void ScaledJacobian(vtkPolyData* mesh, double& minimum, double& mean);
+/// Smallest and mean Gmsh eta over the quads (-1 where a quad is not strictly convex).
+void QuadEta(vtkPolyData* mesh, double& minimum, double& mean);
+/// Quads with a corner of 180 degrees or more, or three collinear corners (a corner whose turn
+/// about the quad's Newell normal has a sine at or below 1e-9), or a repeated point.
+vtkIdType CountDegenerateQuads(vtkPolyData* mesh);
+/// Size of a maximum-cardinality matching (Boost.Graph, Edmonds) of the admissible pairs that
+/// tritoquad::ScoreCandidatePairs finds on a pure triangle mesh with the given options.
+vtkIdType MaximumMatchingSize(vtkPolyData* triangles, double featureAngle, double minimumQuality);
+vtkIdType FieldValue(vtkPolyData* mesh, const char* name);
+}
+
+#endif

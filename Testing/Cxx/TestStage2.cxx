@@ -1,0 +1,198 @@
+// Stage 2: all-quad output (conforming, hanging nodes, subdivide everything).
+#include "TestHelpers.h"
+
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkMath.h"
+#include "vtkPointData.h"
+
+#include <gtest/gtest.h>
+
+using namespace tqtest;
+
+namespace
+{
+struct Case
+{
+  std::string Name;
+  std::function<vtkSmartPointer<vtkPolyData>()> Make;
+  bool Planar;
+};
+
+// A regular polygon wheel: `sides` triangles around a centre (odd sides: odd triangles and odd
+// boundary edges).
+vtkSmartPointer<vtkPolyData> Wheel(int sides)
+{
+  std::vector<double> xyz = { 0, 0, 0 };
+  std::vector<std::vector<vtkIdType>> cells;
+  for (int i = 0; i < sides; ++i)
+  {
+    const double phi = 2 * vtkMath::Pi() * i / sides;
+    xyz.insert(xyz.end(), { std::cos(phi), std::sin(phi), 0.0 });
+    cells.push_back({ 0, 1 + i, 1 + (i + 1) % sides });
+  }
+  return MakeMesh(xyz, cells);
+}
+
+// A Delaunay disk whose triangle count, and so boundary edge count, is odd.
+vtkSmartPointer<vtkPolyData> OddDelaunay()
+{
+  for (int seed = 1;; ++seed)
+  {
+    vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(300, seed);
+    if (mesh->GetNumberOfCells() % 2 == 1 && CheckEdges(mesh).Boundary % 2 == 1)
+    {
+      return mesh;
+    }
+  }
+}
+
+std::vector<Case> Cases()
+{
+  return {
+    { "hemisphere_uniform", [] { return ReadData("hemisphere_uniform.vtp"); }, false },
+    { "hemisphere_scattered", [] { return ReadData("hemisphere_scattered.vtp"); }, false },
+    { "torus", [] { return ReadData("torus.vtp"); }, false },
+    { "odd_delaunay_disk", [] { return OddDelaunay(); }, true },
+    { "wheel_7", [] { return Wheel(7); }, true },
+    // A triangle split in four: the centre triangle's three neighbours have no other neighbour,
+    // so the dual graph (a star) has no perfect matching.
+    { "split_triangle",
+      [] {
+        return MakeMesh({ 0, 0, 0, 2, 0, 0, 1, 1.7, 0, 1, 0, 0, 1.5, 0.85, 0, 0.5, 0.85, 0 },
+          { { 0, 3, 5 }, { 3, 1, 4 }, { 5, 4, 2 }, { 3, 4, 5 } });
+      },
+      true },
+    { "fan_3",
+      [] {
+        return MakeMesh({ 0, 0, 0, 1, 0, 0, 0.8, 0.6, 0, 0.2, 1, 0, -0.5, 0.85, 0 },
+          { { 0, 1, 2 }, { 0, 2, 3 }, { 0, 3, 4 } });
+      },
+      true },
+    { "delaunay_3000", [] { return PlanarDelaunay(3000, 11); }, true },
+  };
+}
+
+vtkSmartPointer<vtkPolyData> ConvertMode(vtkPolyData* input, int mode, int interior = 0)
+{
+  return Convert(input, [&](vtkTriangleToQuadFilter* f) {
+    f->SetAllQuadMode(mode);
+    f->SetInteriorPoint(interior);
+  });
+}
+
+void CheckConformingAllQuad(const Case& c, vtkPolyData* input, vtkPolyData* output)
+{
+  SCOPED_TRACE(c.Name);
+  const CellCounts counts = CountCells(output);
+  EXPECT_EQ(counts.Triangles, 0);
+  EXPECT_EQ(counts.Other, 0);
+  EXPECT_GT(counts.Quads, 0);
+  const EdgeReport edges = CheckEdges(output);
+  EXPECT_EQ(edges.OverUsed, 0);
+  EXPECT_EQ(edges.SameDirection, 0);
+  EXPECT_EQ(HangingNodes(output).size(), 0u);
+  EXPECT_EQ(FieldValue(output, "HangingNodes"), 0);
+  // Every input point kept, with its id and position.
+  ASSERT_GE(output->GetNumberOfPoints(), input->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    double a[3], b[3];
+    input->GetPoint(i, a);
+    output->GetPoint(i, b);
+    ASSERT_EQ(vtkMath::Distance2BetweenPoints(a, b), 0.0) << "point " << i;
+  }
+  const double diagonal = Diagonal(input);
+  EXPECT_LE(MaxDistanceToSurface(output, input), 1e-9 * diagonal);
+  EXPECT_LE(MaxBoundaryDistance(output, input), 1e-9 * diagonal);
+  if (c.Planar)
+  {
+    EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-9 * SurfaceArea(input));
+  }
+  EXPECT_EQ(CountFlippedFaces(output, input), 0);
+  double minJ, meanJ, minEta, meanEta;
+  ScaledJacobian(output, minJ, meanJ);
+  QuadEta(output, minEta, meanEta);
+  EXPECT_GT(minJ, 0.0);
+  EXPECT_EQ(CountDegenerateQuads(output), 0); // no corner of 180 degrees or more, none collinear
+}
+} // namespace
+
+class AllQuad : public ::testing::TestWithParam<int>
+{
+};
+
+TEST_P(AllQuad, ConformingGivesOnlyQuadsWithoutHangingNodes)
+{
+  const Case c = Cases()[GetParam()];
+  vtkSmartPointer<vtkPolyData> input = c.Make();
+  for (int interior : { vtkTriangleToQuadFilter::INCENTER, vtkTriangleToQuadFilter::CENTROID })
+  {
+    vtkSmartPointer<vtkPolyData> output = ConvertMode(input, vtkTriangleToQuadFilter::CONFORMING, interior);
+    CheckConformingAllQuad(c, input, output);
+    std::cout << c.Name << " (interior " << interior << "): " << input->GetNumberOfCells()
+              << " triangles -> " << CountCells(output).Quads << " quads, "
+              << FieldValue(output, "DividedTriangles") << " divided, "
+              << FieldValue(output, "SplitQuads") << " quads split, "
+              << FieldValue(output, "BoundaryPointsAdded") << " boundary points added\n";
+  }
+}
+
+TEST_P(AllQuad, SubdivideAllIsConformingWithFourQuadsPerQuad)
+{
+  const Case c = Cases()[GetParam()];
+  vtkSmartPointer<vtkPolyData> input = c.Make();
+  const CellCounts dominant = CountCells(ConvertMode(input, vtkTriangleToQuadFilter::KEEP_TRIANGLES));
+  vtkSmartPointer<vtkPolyData> output = ConvertMode(input, vtkTriangleToQuadFilter::SUBDIVIDE_ALL);
+  CheckConformingAllQuad(c, input, output);
+  EXPECT_EQ(CountCells(output).Quads, 4 * dominant.Quads + 3 * dominant.Triangles);
+}
+
+TEST_P(AllQuad, HangingNodesModeDividesEachIsolatedTriangleIntoThreeAndMarksTheNodes)
+{
+  const Case c = Cases()[GetParam()];
+  vtkSmartPointer<vtkPolyData> input = c.Make();
+  const CellCounts dominant = CountCells(ConvertMode(input, vtkTriangleToQuadFilter::KEEP_TRIANGLES));
+  vtkSmartPointer<vtkPolyData> output = ConvertMode(input, vtkTriangleToQuadFilter::HANGING_NODES);
+  const CellCounts counts = CountCells(output);
+  EXPECT_EQ(counts.Triangles, 0);
+  EXPECT_EQ(counts.Quads, dominant.Quads + 3 * dominant.Triangles);
+  vtkDataArray* origin = output->GetCellData()->GetArray("TriToQuadOrigin");
+  vtkIdType pieces = 0;
+  for (vtkIdType i = 0; i < output->GetNumberOfCells(); ++i)
+  {
+    pieces += origin->GetTuple1(i) == 3 ? 1 : 0;
+  }
+  EXPECT_EQ(pieces, 3 * dominant.Triangles);
+  // The marked points are exactly the geometric T-junctions.
+  vtkDataArray* marks = output->GetPointData()->GetArray("HangingNode");
+  ASSERT_NE(marks, nullptr);
+  std::set<vtkIdType> marked;
+  for (vtkIdType i = 0; i < output->GetNumberOfPoints(); ++i)
+  {
+    if (marks->GetTuple1(i) != 0)
+    {
+      marked.insert(i);
+    }
+  }
+  EXPECT_EQ(marked, HangingNodes(output));
+  EXPECT_EQ(FieldValue(output, "HangingNodes"), static_cast<vtkIdType>(marked.size()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, AllQuad, ::testing::Range(0, 8));
+
+TEST(AllQuadCounts, FewQuadsPerTriangle)
+{
+  // Conforming mode keeps the element count low: at most 0.55 quads per input triangle on the
+  // uniform hemisphere and the torus, 0.75 on the scattered hemisphere.
+  const std::pair<const char*, double> limits[] = { { "hemisphere_uniform.vtp", 0.55 },
+    { "torus.vtp", 0.55 }, { "hemisphere_scattered.vtp", 0.75 } };
+  for (const auto& limit : limits)
+  {
+    vtkSmartPointer<vtkPolyData> input = ReadData(limit.first);
+    vtkSmartPointer<vtkPolyData> output = ConvertMode(input, vtkTriangleToQuadFilter::CONFORMING);
+    const double ratio = static_cast<double>(CountCells(output).Quads) / input->GetNumberOfCells();
+    std::cout << limit.first << ": " << ratio << " quads per input triangle\n";
+    EXPECT_LE(ratio, limit.second) << limit.first;
+  }
+}
