@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Make the sample meshes of Data/: the paper's own cases.
 
-  hemisphere_uniform.vtp    a uniformly triangulated unit hemisphere (rings of 6i points,
-                            near-equilateral triangles), 2400 triangles
+  hemisphere_uniform.vtp    a uniformly triangulated unit hemisphere: rings parallel to the rim
+                            with evenly spaced points, near-equilateral triangles (a frontal-style
+                            mesh), 2188 triangles
   hemisphere_scattered.vtp  the same surface with scattered points: 200 on the rim and 3000
                             random interior points (fixed seed), Delaunay, 6198 triangles
   torus.vtp                 a closed torus (R = 1, r = 0.35), 48 x 24 cells split into triangles
@@ -52,9 +53,10 @@ def delaunay_hemisphere(planar_points):
     return mesh
 
 
-def hemisphere_uniform(rings=20):
-    """Rings of 6i points at equal polar steps, each pair of rings zipped into a strip of
-    triangles (always advancing on the ring whose next point comes first in angle)."""
+def hemisphere_uniform(rings=22):
+    """A frontal-style mesh: rings parallel to the rim at equal polar steps h, each with an even
+    number of points about h apart, each pair of rings zipped into a strip of triangles (always
+    advancing on the ring whose next point comes first in angle)."""
     points = vtkPoints()
     points.SetDataTypeToDouble()
     ring_start = [0]
@@ -62,7 +64,7 @@ def hemisphere_uniform(rings=20):
     angles = [[0.0]]
     for i in range(1, rings + 1):
         theta = 0.5 * math.pi * i / rings
-        count = 6 * i
+        count = 2 * max(3, round(math.sin(theta) * rings * 2))
         ring_start.append(points.GetNumberOfPoints())
         ring = []
         for j in range(count):
@@ -73,8 +75,8 @@ def hemisphere_uniform(rings=20):
                                    math.cos(theta))
         angles.append(ring)
     cells = vtkCellArray()
-    for j in range(6):
-        cells.InsertNextCell(3, (0, 1 + j, 1 + (j + 1) % 6))
+    for j in range(len(angles[1])):
+        cells.InsertNextCell(3, (0, 1 + j, 1 + (j + 1) % len(angles[1])))
     for i in range(1, rings):
         inner, outer = angles[i], angles[i + 1]
         a, b = 0, 0

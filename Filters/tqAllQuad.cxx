@@ -6,17 +6,18 @@
 
 #include <algorithm>
 #include <array>
+#include <queue>
 #include <tuple>
 
 namespace tritoquad
 {
 namespace
 {
-// A path to the boundary is taken only when no quad that needs a partner is found within this
-// many more steps: a boundary midpoint changes the boundary's discretisation.
+// A path that ends on the boundary costs this much more (in added quads): a boundary midpoint
+// changes the boundary's discretisation.
 constexpr vtkIdType BoundaryPenalty = 2;
-// Pairs of quads closer than this many steps are matched shortest first.
-constexpr vtkIdType LocalRadius = 8;
+// Pairs of odd quads joined by paths cheaper than this are matched cheapest first.
+constexpr vtkIdType LocalCost = 14;
 // A split quad's interior point is searched for only when a piece would be worse than this.
 constexpr double GoodPieceQuality = 0.3;
 
@@ -137,102 +138,178 @@ private:
     return split;
   }
 
-  // Breadth-first search over the quad adjacency from quad s (paths cross quads only: a divided
-  // triangle's sides are all split already, and non-manifold edges are never split by a path).
-  // Stops at `target` when it is reached, or, with target < 0, at the first quad with odd[] set
-  // (taking the boundary instead when it is BoundaryPenalty levels nearer); with collect set it
-  // records every odd quad within maxLevels instead. Returns the reached quad, or -1 with the
-  // boundary edge and the quad next to it in BoundaryEdge/BoundaryFace (both -1 when none).
-  struct SearchResult
+  // --- Step 3 (conforming mode): paths between the quads that have an odd number of split sides.
+  //
+  // A path runs through quads, entering each by one side and leaving by another; every side it
+  // crosses gets split. What a quad costs is the number of quads it adds: 1 when the path goes
+  // straight through (opposite sides: cut in 2), 2 when it turns (3 pieces about an interior
+  // point). The search is Dijkstra's over (quad, entry side) states with these costs. Paths
+  // cross quads only: a divided triangle's sides are all split already, and non-manifold edges
+  // are never split by a path.
+
+  int SplitMask(vtkIdType f) const
   {
-    vtkIdType Reached = -1;
-    vtkIdType Length = 0;
-    vtkIdType BoundaryFace = -1;
-    vtkIdType BoundaryEdge = -1;
-    vtkIdType BoundaryLength = VTK_ID_MAX;
-  };
-  SearchResult Search(vtkIdType s, vtkIdType target, vtkIdType maxLevels,
-    const std::vector<unsigned char>& odd, std::vector<std::pair<vtkIdType, vtkIdType>>* collect)
-  {
-    SearchResult result;
-    ++this->SearchStamp;
-    this->SearchOf[s] = this->SearchStamp;
-    this->Current.assign(1, s);
-    for (vtkIdType level = 0; !this->Current.empty() && level < maxLevels; ++level)
+    vtkIdType sides[4];
+    this->Sides(f, sides);
+    int mask = 0;
+    for (int i = 0; i < 4; ++i)
     {
-      if (!collect && target < 0 && result.BoundaryFace >= 0 &&
-        level > result.BoundaryLength - 1 + BoundaryPenalty)
+      mask |= this->Split[this->Topology.EdgeOf[sides[i]]] << i;
+    }
+    return mask;
+  }
+
+  // Cost of adding side j to an end quad whose split sides are mask (one or three of them).
+  static vtkIdType EndCost(int mask, int j)
+  {
+    if (mask == 1 << ((j + 2) % 4))
+    {
+      return 1; // opposite its single split side: cut in 2
+    }
+    return (mask & (mask - 1)) == 0 ? 2 : 3; // adjacent: 3 pieces; a fourth side: 4 pieces
+  }
+
+  static vtkIdType ThroughCost(int entry, int exit) { return exit == (entry + 2) % 4 ? 1 : 2; }
+
+  struct PathEnd
+  {
+    vtkIdType Cost = VTK_ID_MAX;
+    vtkIdType Target = -1;    // the odd quad reached, or -1 for the boundary
+    vtkIdType LastEdge = -1;  // the edge entering Target, or the boundary edge
+    vtkIdType LastState = -1; // the state the last edge was crossed from (-1: from s itself)
+  };
+
+  // Search from odd quad s. Ends: the quad `target` (when >= 0), else any quad with odd[] set,
+  // or a boundary edge (at BoundaryPenalty extra). With maxCost, stops beyond that cost; with
+  // collect, records the cheapest end at every odd quad instead of stopping.
+  PathEnd Search(vtkIdType s, vtkIdType target, vtkIdType maxCost,
+    const std::vector<unsigned char>& odd, std::vector<std::pair<vtkIdType, vtkIdType>>* collect,
+    vtkIdType* boundaryCost = nullptr)
+  {
+    using Entry = std::tuple<vtkIdType, int, vtkIdType, vtkIdType, vtkIdType>;
+    // (cost, kind 0: state / 1: odd quad end / 2: boundary end, state or edge, target, parent)
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    ++this->SearchStamp;
+    PathEnd best;
+    if (boundaryCost)
+    {
+      *boundaryCost = VTK_ID_MAX;
+    }
+    const int startMask = this->SplitMask(s);
+    auto expand = [&](vtkIdType f, int entry, vtkIdType cost, vtkIdType state, int mask)
+    {
+      vtkIdType sides[4];
+      this->Sides(f, sides);
+      for (int j = 0; j < 4; ++j)
+      {
+        if (j == entry || (mask & (1 << j)))
+        {
+          continue;
+        }
+        const vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
+        const vtkIdType e = this->Topology.EdgeOf[sides[j]];
+        const vtkIdType uses = this->Topology.GetNumberOfUses(e);
+        if (uses == 1)
+        {
+          queue.emplace(cost + step + BoundaryPenalty, 2, e, -1, state);
+          continue;
+        }
+        if (uses != 2)
+        {
+          continue;
+        }
+        const vtkIdType other = this->Topology.Twin[sides[j]];
+        const vtkIdType g = this->FaceOf(TriangleOf(other));
+        if (!this->IsQuad(g) || g == s)
+        {
+          continue;
+        }
+        vtkIdType gSides[4];
+        this->Sides(g, gSides);
+        int i = 0;
+        while (gSides[i] != other)
+        {
+          ++i;
+        }
+        if (g == target || (target < 0 && odd[g]))
+        {
+          queue.emplace(cost + step + EndCost(this->SplitMask(g), i), 1, e, g, state);
+        }
+        if (target < 0 || g != target)
+        {
+          queue.emplace(cost + step, 0, 4 * g + i, -1, state);
+        }
+      }
+    };
+    expand(s, -1, 0, -1, startMask);
+    while (!queue.empty())
+    {
+      const Entry top = queue.top();
+      queue.pop();
+      const vtkIdType cost = std::get<0>(top);
+      if (cost > maxCost || cost >= best.Cost)
       {
         break;
       }
-      this->Next.clear();
-      for (vtkIdType f : this->Current)
+      const int kind = std::get<1>(top);
+      if (kind == 2)
       {
-        vtkIdType sides[4];
-        this->Sides(f, sides);
-        for (int i = 0; i < 4; ++i)
+        if (boundaryCost && *boundaryCost == VTK_ID_MAX)
         {
-          const vtkIdType e = this->Topology.EdgeOf[sides[i]];
-          const vtkIdType uses = this->Topology.GetNumberOfUses(e);
-          if (uses == 1)
-          {
-            if (result.BoundaryFace < 0)
-            {
-              result.BoundaryFace = f;
-              result.BoundaryEdge = e;
-              result.BoundaryLength = level + 1;
-            }
-            continue;
-          }
-          if (uses != 2)
-          {
-            continue;
-          }
-          const vtkIdType g = this->FaceOf(TriangleOf(this->Topology.Twin[sides[i]]));
-          if (!this->IsQuad(g) || this->SearchOf[g] == this->SearchStamp)
-          {
-            continue;
-          }
-          this->SearchOf[g] = this->SearchStamp;
-          this->ParentFace[g] = f;
-          this->ParentEdge[g] = e;
-          if (collect)
-          {
-            if (odd[g])
-            {
-              collect->emplace_back(level + 1, g);
-            }
-          }
-          else if (g == target || (target < 0 && odd[g]))
-          {
-            result.Reached = g;
-            result.Length = level + 1;
-            return result;
-          }
-          this->Next.push_back(g);
+          *boundaryCost = cost;
         }
+        if (!collect && target < 0)
+        {
+          best = { cost, -1, std::get<2>(top), std::get<4>(top) };
+        }
+        continue;
       }
-      std::swap(this->Current, this->Next);
+      if (kind == 1)
+      {
+        const vtkIdType g = std::get<3>(top);
+        if (collect)
+        {
+          if (this->EndStamp[g] != this->SearchStamp)
+          {
+            this->EndStamp[g] = this->SearchStamp;
+            collect->emplace_back(cost, g);
+          }
+          continue;
+        }
+        best = { cost, g, std::get<2>(top), std::get<4>(top) };
+        break;
+      }
+      const vtkIdType state = std::get<2>(top);
+      if (this->StateStamp[state] == this->SearchStamp)
+      {
+        continue;
+      }
+      this->StateStamp[state] = this->SearchStamp;
+      this->StateParent[state] = std::get<4>(top);
+      expand(state / 4, static_cast<int>(state % 4), cost, state, 0);
     }
-    return result;
+    return best;
   }
 
-  // Split (toggle) the edges of the path the last search found from s to `to`.
-  void TogglePath(vtkIdType s, vtkIdType to)
+  // Split the edges of a path found by the last search.
+  void TogglePath(const PathEnd& end)
   {
-    for (vtkIdType walk = to; walk != s; walk = this->ParentFace[walk])
+    this->Split[end.LastEdge] ^= 1;
+    for (vtkIdType state = end.LastState; state >= 0; state = this->StateParent[state])
     {
-      this->Split[this->ParentEdge[walk]] ^= 1;
+      vtkIdType sides[4];
+      this->Sides(state / 4, sides);
+      this->Split[this->Topology.EdgeOf[sides[state % 4]]] ^= 1;
     }
   }
 
   // Step 3 (conforming mode): give every quad an even number of split sides, the condition for
   // splitting it into quads without hanging nodes. The quads with an odd number are joined in
-  // pairs by shortest paths of quads, or to the boundary; splitting every edge a path crosses
-  // fixes the parity of its two ends and leaves the quads in between even (a T-join of the dual
-  // graph). First the pairs closer than LocalRadius are matched, shortest first (the quads
-  // around one divided triangle mostly pair with each other); the rest go to the nearest
-  // unmatched quad or, when it is clearly nearer, to the boundary.
+  // pairs by cheapest paths, or to the boundary; splitting every edge a path crosses fixes the
+  // parity of its two ends and leaves the quads in between even (a T-join of the dual graph).
+  // First the pairs cheaper than LocalCost are matched, cheapest first (the quads around one
+  // divided triangle mostly pair with each other); the rest go to the cheapest unmatched quad or
+  // the boundary.
   void ResolveHangingNodes()
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
@@ -246,27 +323,26 @@ private:
         oddQuads.push_back(t);
       }
     }
-    this->SearchOf.assign(n, 0);
-    this->ParentFace.assign(n, -1);
-    this->ParentEdge.assign(n, -1);
+    this->StateStamp.assign(4 * n, 0);
+    this->StateParent.assign(4 * n, -1);
+    this->EndStamp.assign(n, 0);
 
-    // Local pairs, shortest first.
+    // Local pairs, cheapest first.
     struct Candidate
     {
-      vtkIdType Length, A, B;
+      vtkIdType Cost, A, B;
       bool operator<(const Candidate& o) const
       {
-        return std::tie(this->Length, this->A, this->B) < std::tie(o.Length, o.A, o.B);
+        return std::tie(this->Cost, this->A, this->B) < std::tie(o.Cost, o.A, o.B);
       }
     };
     std::vector<Candidate> candidates;
-    std::vector<vtkIdType> boundaryLength(n, VTK_ID_MAX);
+    std::vector<vtkIdType> boundaryCost(n, VTK_ID_MAX);
     std::vector<std::pair<vtkIdType, vtkIdType>> found;
     for (vtkIdType s : oddQuads)
     {
       found.clear();
-      const SearchResult r = this->Search(s, -1, LocalRadius, odd, &found);
-      boundaryLength[s] = r.BoundaryLength;
+      this->Search(s, -1, LocalCost, odd, &found, &boundaryCost[s]);
       for (const auto& f : found)
       {
         if (f.second > s)
@@ -282,23 +358,21 @@ private:
       {
         continue;
       }
-      // Two boundary paths would be shorter: leave both to the second pass.
-      const vtkIdType viaBoundary = boundaryLength[c.A] == VTK_ID_MAX || boundaryLength[c.B] == VTK_ID_MAX
-        ? VTK_ID_MAX
-        : boundaryLength[c.A] + boundaryLength[c.B] + BoundaryPenalty;
-      if (c.Length > viaBoundary)
+      // Two boundary paths would be cheaper: leave both to the second pass.
+      if (boundaryCost[c.A] != VTK_ID_MAX && boundaryCost[c.B] != VTK_ID_MAX &&
+        c.Cost > boundaryCost[c.A] + boundaryCost[c.B])
       {
         continue;
       }
-      const SearchResult r = this->Search(c.A, c.B, c.Length + 1, odd, nullptr);
-      if (r.Reached == c.B)
+      const PathEnd end = this->Search(c.A, c.B, VTK_ID_MAX, odd, nullptr);
+      if (end.Target == c.B)
       {
-        this->TogglePath(c.A, c.B);
+        this->TogglePath(end);
         odd[c.A] = odd[c.B] = 0;
       }
     }
 
-    // The rest: nearest unmatched quad, or the boundary.
+    // The rest: the cheapest unmatched quad, or the boundary.
     for (vtkIdType s : oddQuads)
     {
       if (!odd[s])
@@ -306,21 +380,17 @@ private:
         continue;
       }
       odd[s] = 0; // not a target of its own search
-      const SearchResult r = this->Search(s, -1, VTK_ID_MAX, odd, nullptr);
-      if (r.Reached >= 0)
-      {
-        this->TogglePath(s, r.Reached);
-        odd[r.Reached] = 0;
-      }
-      else if (r.BoundaryFace >= 0)
-      {
-        this->Split[r.BoundaryEdge] ^= 1;
-        this->TogglePath(s, r.BoundaryFace);
-      }
-      else
+      const PathEnd end = this->Search(s, -1, VTK_ID_MAX, odd, nullptr);
+      if (end.Cost == VTK_ID_MAX)
       {
         odd[s] = 1;
         ++this->Output.NumberOfUnresolvedQuads;
+        continue;
+      }
+      this->TogglePath(end);
+      if (end.Target >= 0)
+      {
+        odd[end.Target] = 0;
       }
     }
   }
@@ -354,8 +424,8 @@ private:
     return this->Midpoint[e];
   }
 
-  void AddCell(int count, const vtkIdType* ids, vtkIdType parent, vtkIdType partner,
-    CellOrigin origin)
+  void AddCell(
+    int count, const vtkIdType* ids, vtkIdType parent, vtkIdType partner, CellOrigin origin)
   {
     this->Output.Connectivity.insert(this->Output.Connectivity.end(), ids, ids + count);
     this->Output.Offsets.push_back(static_cast<vtkIdType>(this->Output.Connectivity.size()));
@@ -375,8 +445,8 @@ private:
       double sum = 0.0;
       for (int i = 0; i < 3; ++i)
       {
-        weights[i] =
-          std::sqrt(vtkMath::Distance2BetweenPoints(this->P(c[(i + 1) % 3]), this->P(c[(i + 2) % 3])));
+        weights[i] = std::sqrt(
+          vtkMath::Distance2BetweenPoints(this->P(c[(i + 1) % 3]), this->P(c[(i + 2) % 3])));
         sum += weights[i];
       }
       for (double& w : weights)
@@ -435,7 +505,8 @@ private:
     TriangleNormal(this->P(up[0]), this->P(up[1]), this->P(up[2]), nu);
     const double normal[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
     // Candidate = weights of corners (0, 1, 2) (first triangle) or (2, 3, 0) (second).
-    auto evaluate = [&](int triangle, const double w[3]) {
+    auto evaluate = [&](int triangle, const double w[3])
+    {
       const int c[3] = { triangle == 0 ? 0 : 2, triangle == 0 ? 1 : 3, triangle == 0 ? 2 : 0 };
       for (int k = 0; k < 3; ++k)
       {
@@ -579,12 +650,12 @@ private:
   const AllQuadOptions& Options;
   AllQuadMesh& Output;
 
-  std::vector<unsigned char> Split;   // per edge: gets a midpoint
-  std::vector<vtkIdType> Midpoint;    // per edge: its midpoint's id, or -1
-  std::vector<unsigned char> Divided; // per triangle: an isolated triangle being divided
+  std::vector<unsigned char> Split;    // per edge: gets a midpoint
+  std::vector<vtkIdType> Midpoint;     // per edge: its midpoint's id, or -1
+  std::vector<unsigned char> Divided;  // per triangle: an isolated triangle being divided
   std::vector<unsigned char> Consumed; // per face: output with its split sides' midpoints
-  // Breadth-first search state, reused by every search (stamped, never cleared).
-  std::vector<vtkIdType> SearchOf, ParentFace, ParentEdge, Current, Next;
+  // Path search state, reused by every search (stamped, never cleared).
+  std::vector<vtkIdType> StateStamp, StateParent, EndStamp;
   vtkIdType SearchStamp = 0;
 };
 } // namespace

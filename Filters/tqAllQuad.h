@@ -89,7 +89,7 @@ struct AllQuadMesh
   vtkIdType NumberOfDividedTriangles = 0;
   vtkIdType NumberOfSplitQuads = 0;
   vtkIdType NumberOfHangingNodes = 0;
-  vtkIdType NumberOfBoundaryPoints = 0; ///< new points put on boundary edges
+  vtkIdType NumberOfBoundaryPoints = 0;  ///< new points put on boundary edges
   vtkIdType NumberOfUnresolvedQuads = 0; ///< conforming mode: quads left with a hanging node
 
   vtkIdType GetNumberOfCells() const { return static_cast<vtkIdType>(this->Parent.size()); }
@@ -102,9 +102,8 @@ struct AllQuadMesh
  * lowest triangle id.
  */
 TRITOQUADFILTERS_EXPORT void BuildAllQuadMesh(const double* points, vtkIdType numberOfPoints,
-  const vtkIdType* tris,
-  const MeshTopology& topology, const std::vector<vtkIdType>& mate, const AllQuadOptions& options,
-  AllQuadMesh& output);
+  const vtkIdType* tris, const MeshTopology& topology, const std::vector<vtkIdType>& mate,
+  const AllQuadOptions& options, AllQuadMesh& output);
 
 } // namespace tritoquad
 

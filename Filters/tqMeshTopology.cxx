@@ -18,12 +18,14 @@ void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshT
   // Every half-edge as an (ordered point pair, half-edge id) tuple; sorting groups the uses of
   // each edge together.
   std::vector<EdgeTupleType> tuples(numberOfHalfEdges);
-  vtkSMPTools::For(0, numberOfHalfEdges, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType h = begin; h < end; ++h)
+  vtkSMPTools::For(0, numberOfHalfEdges,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      tuples[h] = EdgeTupleType(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h), h);
-    }
-  });
+      for (vtkIdType h = begin; h < end; ++h)
+      {
+        tuples[h] = EdgeTupleType(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h), h);
+      }
+    });
   vtkStaticEdgeLocatorTemplate<vtkIdType, vtkIdType> locator;
   vtkIdType numberOfEdges = 0;
   const vtkIdType* offsets = locator.MergeEdges(numberOfHalfEdges, tuples.data(), numberOfEdges);
@@ -38,27 +40,29 @@ void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshT
 
   // Per edge: its uses in ascending order (the sort leaves duplicates in any order, and the
   // result must not depend on it), the half-edge -> edge map and the manifold twins.
-  vtkSMPTools::For(0, numberOfEdges, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType e = begin; e < end; ++e)
+  vtkSMPTools::For(0, numberOfEdges,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      const vtkIdType first = topology.EdgeOffsets[e];
-      const vtkIdType last = topology.EdgeOffsets[e + 1];
-      for (vtkIdType i = first; i < last; ++i)
+      for (vtkIdType e = begin; e < end; ++e)
       {
-        topology.EdgeUses[i] = tuples[i].Data;
+        const vtkIdType first = topology.EdgeOffsets[e];
+        const vtkIdType last = topology.EdgeOffsets[e + 1];
+        for (vtkIdType i = first; i < last; ++i)
+        {
+          topology.EdgeUses[i] = tuples[i].Data;
+        }
+        std::sort(topology.EdgeUses.begin() + first, topology.EdgeUses.begin() + last);
+        for (vtkIdType i = first; i < last; ++i)
+        {
+          topology.EdgeOf[topology.EdgeUses[i]] = e;
+        }
+        if (last - first == 2)
+        {
+          topology.Twin[topology.EdgeUses[first]] = topology.EdgeUses[first + 1];
+          topology.Twin[topology.EdgeUses[first + 1]] = topology.EdgeUses[first];
+        }
       }
-      std::sort(topology.EdgeUses.begin() + first, topology.EdgeUses.begin() + last);
-      for (vtkIdType i = first; i < last; ++i)
-      {
-        topology.EdgeOf[topology.EdgeUses[i]] = e;
-      }
-      if (last - first == 2)
-      {
-        topology.Twin[topology.EdgeUses[first]] = topology.EdgeUses[first + 1];
-        topology.Twin[topology.EdgeUses[first + 1]] = topology.EdgeUses[first];
-      }
-    }
-  });
+    });
 
   // Counts for the filter's messages.
   for (vtkIdType e = 0; e < numberOfEdges; ++e)

@@ -78,9 +78,9 @@ void QuadCorners(
   const vtkIdType* tris, const MeshTopology& topology, vtkIdType h, vtkIdType corners[4])
 {
   const vtkIdType twin = topology.Twin[h];
-  corners[0] = HalfEdgeEnd(tris, h);                 // B
-  corners[1] = HalfEdgeStart(tris, PrevHalfEdge(h)); // C
-  corners[2] = HalfEdgeStart(tris, h);               // A
+  corners[0] = HalfEdgeEnd(tris, h);                    // B
+  corners[1] = HalfEdgeStart(tris, PrevHalfEdge(h));    // C
+  corners[2] = HalfEdgeStart(tris, h);                  // A
   corners[3] = HalfEdgeStart(tris, PrevHalfEdge(twin)); // W
 }
 
@@ -93,56 +93,59 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
   const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(options.FeatureAngle));
 
   // Each manifold edge is scored once, from its lower half-edge, and written to both.
-  vtkSMPTools::For(0, numberOfHalfEdges, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType h = begin; h < end; ++h)
+  vtkSMPTools::For(0, numberOfHalfEdges,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      const vtkIdType twin = topology.Twin[h];
-      if (twin < h)
+      for (vtkIdType h = begin; h < end; ++h)
       {
-        continue; // boundary, non-manifold, or scored from the twin
+        const vtkIdType twin = topology.Twin[h];
+        if (twin < h)
+        {
+          continue; // boundary, non-manifold, or scored from the twin
+        }
+        const vtkIdType t = TriangleOf(h);
+        const vtkIdType u = TriangleOf(twin);
+        if (options.Usable && (!options.Usable[t] || !options.Usable[u]))
+        {
+          continue;
+        }
+        if (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u])
+        {
+          continue;
+        }
+        // Consistent orientation: the neighbour runs the common edge the other way.
+        if (HalfEdgeStart(tris, h) != HalfEdgeEnd(tris, twin))
+        {
+          continue;
+        }
+        // Crease protection: the normals differ by at most the feature angle.
+        double nt[3], nu[3];
+        const vtkIdType* tp = tris + 3 * t;
+        TriangleNormal(Point(points, tp[0]), Point(points, tp[1]), Point(points, tp[2]), nt);
+        const vtkIdType* up = tris + 3 * u;
+        TriangleNormal(Point(points, up[0]), Point(points, up[1]), Point(points, up[2]), nu);
+        if (vtkMath::Dot(nt, nu) < cosFeature)
+        {
+          continue;
+        }
+        // Shape: strictly convex, and good enough.
+        vtkIdType c[4];
+        QuadCorners(tris, topology, h, c);
+        const double mean[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
+        const double eta = QuadQuality(
+          Point(points, c[0]), Point(points, c[1]), Point(points, c[2]), Point(points, c[3]), mean);
+        if (eta < 0.0 || eta < options.MinimumQuality)
+        {
+          continue;
+        }
+        quality[h] = quality[twin] = static_cast<float>(eta);
       }
-      const vtkIdType t = TriangleOf(h);
-      const vtkIdType u = TriangleOf(twin);
-      if (options.Usable && (!options.Usable[t] || !options.Usable[u]))
-      {
-        continue;
-      }
-      if (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u])
-      {
-        continue;
-      }
-      // Consistent orientation: the neighbour runs the common edge the other way.
-      if (HalfEdgeStart(tris, h) != HalfEdgeEnd(tris, twin))
-      {
-        continue;
-      }
-      // Crease protection: the normals differ by at most the feature angle.
-      double nt[3], nu[3];
-      const vtkIdType* tp = tris + 3 * t;
-      TriangleNormal(Point(points, tp[0]), Point(points, tp[1]), Point(points, tp[2]), nt);
-      const vtkIdType* up = tris + 3 * u;
-      TriangleNormal(Point(points, up[0]), Point(points, up[1]), Point(points, up[2]), nu);
-      if (vtkMath::Dot(nt, nu) < cosFeature)
-      {
-        continue;
-      }
-      // Shape: strictly convex, and good enough.
-      vtkIdType c[4];
-      QuadCorners(tris, topology, h, c);
-      const double mean[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
-      const double eta = QuadQuality(Point(points, c[0]), Point(points, c[1]),
-        Point(points, c[2]), Point(points, c[3]), mean);
-      if (eta < 0.0 || eta < options.MinimumQuality)
-      {
-        continue;
-      }
-      quality[h] = quality[twin] = static_cast<float>(eta);
-    }
-  });
+    });
 }
 
 //------------------------------------------------------------------------------
-vtkIdType PairHalfEdge(const MeshTopology& topology, const std::vector<vtkIdType>& mate, vtkIdType t)
+vtkIdType PairHalfEdge(
+  const MeshTopology& topology, const std::vector<vtkIdType>& mate, vtkIdType t)
 {
   const vtkIdType m = mate[t];
   if (m < 0)
@@ -311,9 +314,9 @@ void PairGreedy(
       candidates.push_back(h);
     }
   }
-  vtkSMPTools::Sort(candidates.begin(), candidates.end(), [&](vtkIdType a, vtkIdType b) {
-    return quality[a] > quality[b] || (quality[a] == quality[b] && a < b);
-  });
+  vtkSMPTools::Sort(candidates.begin(), candidates.end(),
+    [&](vtkIdType a, vtkIdType b)
+    { return quality[a] > quality[b] || (quality[a] == quality[b] && a < b); });
   for (vtkIdType h : candidates)
   {
     const vtkIdType t = TriangleOf(h);
@@ -325,70 +328,197 @@ void PairGreedy(
   }
 }
 
+namespace
+{
+// Edmonds' search for an augmenting path from one unpaired triangle, over the admissible pairs,
+// contracting odd cycles (blossoms) so that every augmenting path within reach is found. The
+// per-triangle state is initialised lazily, when the search first touches a triangle, so one
+// search costs only what it visits; it gives up after `limit` triangles.
+class AugmentingPathSearch
+{
+public:
+  AugmentingPathSearch(
+    const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate)
+    : Topology(topology)
+    , Quality(quality)
+    , Mate(mate)
+  {
+    const vtkIdType n = topology.NumberOfTriangles;
+    this->Stamp.assign(n, 0);
+    this->Parent.resize(n);
+    this->Base.resize(n);
+    this->InQueue.resize(n);
+    this->InBlossom.resize(n);
+    this->OnRootPath.resize(n);
+  }
+
+  /// Augment from the unpaired triangle root; true when a path was found and applied.
+  bool Augment(vtkIdType root, vtkIdType limit)
+  {
+    ++this->Search;
+    this->Touched.clear();
+    this->Queue.clear();
+    this->Touch(root);
+    this->InQueue[root] = 1;
+    this->Queue.push_back(root);
+    for (size_t head = 0; head < this->Queue.size(); ++head)
+    {
+      const vtkIdType v = this->Queue[head];
+      for (vtkIdType h = 3 * v; h < 3 * v + 3; ++h)
+      {
+        if (this->Quality[h] < 0.0f)
+        {
+          continue;
+        }
+        const vtkIdType to = TriangleOf(this->Topology.Twin[h]);
+        this->Touch(to);
+        if (this->Base[v] == this->Base[to] || this->Mate[v] == to)
+        {
+          continue;
+        }
+        if (to == root ||
+          (this->Mate[to] >= 0 && this->Touch(this->Mate[to]) && this->Parent[this->Mate[to]] >= 0))
+        {
+          this->ContractBlossom(v, to);
+        }
+        else if (this->Parent[to] < 0)
+        {
+          this->Parent[to] = v;
+          if (this->Mate[to] < 0)
+          {
+            this->Flip(to);
+            return true;
+          }
+          const vtkIdType next = this->Mate[to];
+          this->InQueue[next] = 1;
+          this->Queue.push_back(next);
+        }
+      }
+      if (static_cast<vtkIdType>(this->Touched.size()) > limit)
+      {
+        return false;
+      }
+    }
+    return false;
+  }
+
+private:
+  // Initialise a triangle's state for this search; always true (for use inside conditions).
+  bool Touch(vtkIdType v)
+  {
+    if (this->Stamp[v] != this->Search)
+    {
+      this->Stamp[v] = this->Search;
+      this->Parent[v] = -1;
+      this->Base[v] = v;
+      this->InQueue[v] = 0;
+      this->InBlossom[v] = 0;
+      this->OnRootPath[v] = 0;
+      this->Touched.push_back(v);
+    }
+    return true;
+  }
+
+  vtkIdType LowestCommonAncestor(vtkIdType a, vtkIdType b)
+  {
+    for (vtkIdType v : this->Touched)
+    {
+      this->OnRootPath[v] = 0;
+    }
+    for (;;)
+    {
+      a = this->Base[a];
+      this->OnRootPath[a] = 1;
+      if (this->Mate[a] < 0)
+      {
+        break;
+      }
+      a = this->Parent[this->Mate[a]];
+    }
+    for (;;)
+    {
+      b = this->Base[b];
+      if (this->OnRootPath[b])
+      {
+        return b;
+      }
+      b = this->Parent[this->Mate[b]];
+    }
+  }
+
+  void MarkPath(vtkIdType v, vtkIdType base, vtkIdType child)
+  {
+    while (this->Base[v] != base)
+    {
+      this->InBlossom[this->Base[v]] = 1;
+      this->InBlossom[this->Base[this->Mate[v]]] = 1;
+      this->Parent[v] = child;
+      child = this->Mate[v];
+      v = this->Parent[this->Mate[v]];
+    }
+  }
+
+  void ContractBlossom(vtkIdType v, vtkIdType to)
+  {
+    const vtkIdType base = this->LowestCommonAncestor(v, to);
+    for (vtkIdType x : this->Touched)
+    {
+      this->InBlossom[x] = 0;
+    }
+    this->MarkPath(v, base, to);
+    this->MarkPath(to, base, v);
+    const size_t count = this->Touched.size();
+    for (size_t i = 0; i < count; ++i)
+    {
+      const vtkIdType x = this->Touched[i];
+      if (this->InBlossom[this->Base[x]])
+      {
+        this->Base[x] = base;
+        if (!this->InQueue[x])
+        {
+          this->InQueue[x] = 1;
+          this->Queue.push_back(x);
+        }
+      }
+    }
+  }
+
+  // Swap the pairs along the path that ends at the unpaired triangle v.
+  void Flip(vtkIdType v)
+  {
+    while (v >= 0)
+    {
+      const vtkIdType pv = this->Parent[v];
+      const vtkIdType next = this->Mate[pv];
+      this->Mate[v] = pv;
+      this->Mate[pv] = v;
+      v = next;
+    }
+  }
+
+  const MeshTopology& Topology;
+  const std::vector<float>& Quality;
+  std::vector<vtkIdType>& Mate;
+  vtkIdType Search = 0;
+  std::vector<vtkIdType> Stamp, Parent, Base, Queue, Touched;
+  std::vector<unsigned char> InQueue, InBlossom, OnRootPath;
+};
+} // namespace
+
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
   std::vector<vtkIdType>& mate, vtkIdType searchLimit)
 {
-  const vtkIdType n = topology.NumberOfTriangles;
-  std::vector<vtkIdType> visitedBy(n, -1); // the search that last reached a triangle
-  std::vector<vtkIdType> parent(n, -1);    // inner triangle -> outer triangle it was reached from
-  std::vector<vtkIdType> queue;
+  AugmentingPathSearch search(topology, quality, mate);
   vtkIdType paths = 0;
-
-  for (vtkIdType s = 0; s < n; ++s)
+  for (vtkIdType s = 0; s < topology.NumberOfTriangles; ++s)
   {
-    if (mate[s] >= 0 ||
-      (quality[3 * s] < 0.0f && quality[3 * s + 1] < 0.0f && quality[3 * s + 2] < 0.0f))
+    if (mate[s] < 0 &&
+      (quality[3 * s] >= 0.0f || quality[3 * s + 1] >= 0.0f || quality[3 * s + 2] >= 0.0f) &&
+      search.Augment(s, searchLimit))
     {
-      continue;
+      ++paths;
     }
-    // Breadth-first over alternating paths. "Outer" triangles (s, and the mates of reached
-    // triangles) are expanded along admissible edges; every triangle is visited once.
-    queue.assign(1, s);
-    visitedBy[s] = s;
-    vtkIdType found = -1;
-    for (size_t head = 0; head < queue.size() && found < 0 &&
-         static_cast<vtkIdType>(queue.size()) * 2 < searchLimit;
-         ++head)
-    {
-      const vtkIdType x = queue[head];
-      for (vtkIdType h = 3 * x; h < 3 * x + 3; ++h)
-      {
-        if (quality[h] < 0.0f)
-        {
-          continue;
-        }
-        const vtkIdType y = TriangleOf(topology.Twin[h]);
-        if (visitedBy[y] == s)
-        {
-          continue;
-        }
-        visitedBy[y] = s;
-        parent[y] = x;
-        if (mate[y] < 0)
-        {
-          found = y;
-          break;
-        }
-        visitedBy[mate[y]] = s;
-        queue.push_back(mate[y]);
-      }
-    }
-    if (found < 0)
-    {
-      continue;
-    }
-    // Swap the pairs along the path: found-x, then x's old mate with the triangle it was
-    // reached from, and so on back to s.
-    vtkIdType inner = found;
-    while (inner >= 0)
-    {
-      const vtkIdType outer = parent[inner];
-      const vtkIdType next = mate[outer];
-      Join(mate, inner, outer);
-      inner = next;
-    }
-    ++paths;
   }
   return paths;
 }

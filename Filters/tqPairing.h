@@ -83,10 +83,12 @@ TRITOQUADFILTERS_EXPORT void PairGreedy(
   const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate);
 
 /**
- * Leftover repair: for every unpaired triangle, a breadth-first search over alternating paths
- * (admissible non-pair edge, then pair edge) looks for another unpaired triangle; when found, the
- * pairs along the path are swapped, pairing both ends. Each search visits at most searchLimit
- * triangles, so the cost stays linear in the number of leftovers. Returns the number of paths.
+ * Leftover repair: for every unpaired triangle, Edmonds' search (breadth-first over alternating
+ * paths, admissible non-pair edge then pair edge, contracting blossoms) looks for another
+ * unpaired triangle; when found, the pairs along the path are swapped, pairing both ends. Each
+ * search touches at most searchLimit triangles, so the cost stays linear in the number of
+ * leftovers; within that reach the result is a maximum matching (Berge's theorem).
+ * Returns the number of paths.
  */
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096);

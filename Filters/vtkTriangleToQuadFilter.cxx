@@ -34,10 +34,10 @@ namespace
 // The triangles of the input, with the input cell each came from.
 struct InputTriangles
 {
-  std::vector<vtkIdType> Tris;   // 3 point ids per triangle
-  std::vector<vtkIdType> CellOf; // input cell id per triangle
+  std::vector<vtkIdType> Tris;       // 3 point ids per triangle
+  std::vector<vtkIdType> CellOf;     // input cell id per triangle
   std::vector<vtkIdType> OtherPolys; // input cell ids of non-triangle polygons, passed through
-  vtkIdType NumberOfDropped = 0; // triangles with a repeated point id
+  vtkIdType NumberOfDropped = 0;     // triangles with a repeated point id
   vtkIdType NumberOfStrips = 0;
 
   vtkIdType Size() const { return static_cast<vtkIdType>(this->CellOf.size()); }
@@ -96,28 +96,31 @@ void CollectTriangles(vtkPolyData* input, InputTriangles& triangles)
 }
 
 // Step 0b: a triangle is usable when its corners are finite and it has an area.
-vtkIdType MarkUsableTriangles(
-  const std::vector<double>& coords, const std::vector<vtkIdType>& tris, std::vector<unsigned char>& usable)
+vtkIdType MarkUsableTriangles(const std::vector<double>& coords, const std::vector<vtkIdType>& tris,
+  std::vector<unsigned char>& usable)
 {
   const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
   usable.assign(n, 1);
-  vtkSMPTools::For(0, n, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType t = begin; t < end; ++t)
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      const double* p[3] = { &coords[3 * tris[3 * t]], &coords[3 * tris[3 * t + 1]],
-        &coords[3 * tris[3 * t + 2]] };
-      double longest2 = 0.0;
-      bool finite = true;
-      for (int i = 0; i < 3; ++i)
+      for (vtkIdType t = begin; t < end; ++t)
       {
-        finite = finite && std::isfinite(p[i][0]) && std::isfinite(p[i][1]) && std::isfinite(p[i][2]);
-        longest2 = std::max(longest2, vtkMath::Distance2BetweenPoints(p[i], p[(i + 1) % 3]));
+        const double* p[3] = { &coords[3 * tris[3 * t]], &coords[3 * tris[3 * t + 1]],
+          &coords[3 * tris[3 * t + 2]] };
+        double longest2 = 0.0;
+        bool finite = true;
+        for (int i = 0; i < 3; ++i)
+        {
+          finite =
+            finite && std::isfinite(p[i][0]) && std::isfinite(p[i][1]) && std::isfinite(p[i][2]);
+          longest2 = std::max(longest2, vtkMath::Distance2BetweenPoints(p[i], p[(i + 1) % 3]));
+        }
+        double normal[3];
+        const double twiceArea = finite ? tritoquad::TriangleNormal(p[0], p[1], p[2], normal) : 0.0;
+        usable[t] = finite && twiceArea > 1e-12 * longest2 ? 1 : 0;
       }
-      double normal[3];
-      const double twiceArea = finite ? tritoquad::TriangleNormal(p[0], p[1], p[2], normal) : 0.0;
-      usable[t] = finite && twiceArea > 1e-12 * longest2 ? 1 : 0;
-    }
-  });
+    });
   vtkIdType unusable = 0;
   for (unsigned char u : usable)
   {
@@ -172,12 +175,14 @@ int vtkTriangleToQuadFilter::RequestData(
     vtkWarningMacro("The input has no triangles: its cells are passed through unchanged.");
   }
   std::vector<double> coords(3 * numberOfPoints);
-  vtkSMPTools::For(0, numberOfPoints, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType i = begin; i < end; ++i)
+  vtkSMPTools::For(0, numberOfPoints,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      input->GetPoints()->GetPoint(i, &coords[3 * i]);
-    }
-  });
+      for (vtkIdType i = begin; i < end; ++i)
+      {
+        input->GetPoints()->GetPoint(i, &coords[3 * i]);
+      }
+    });
   std::vector<unsigned char> usable;
   const vtkIdType unusable = MarkUsableTriangles(coords, triangles.Tris, usable);
   if (unusable > 0)
@@ -193,8 +198,9 @@ int vtkTriangleToQuadFilter::RequestData(
   tritoquad::BuildMeshTopology(triangles.Tris.data(), n, topology);
   if (topology.NumberOfNonManifoldEdges > 0)
   {
-    vtkWarningMacro(<< topology.NumberOfNonManifoldEdges
-                    << " non-manifold edges (used by 3 or more triangles): they are never removed.");
+    vtkWarningMacro(
+      << topology.NumberOfNonManifoldEdges
+      << " non-manifold edges (used by 3 or more triangles): they are never removed.");
   }
   if (topology.NumberOfInconsistentEdges > 0)
   {
@@ -369,7 +375,8 @@ int vtkTriangleToQuadFilter::RequestData(
   vtkNew<vtkUnsignedCharArray> origin;
   origin->SetName("TriToQuadOrigin");
   origin->SetNumberOfValues(numberOfCells);
-  auto setCell = [&](vtkIdType outId, vtkIdType parent, vtkIdType partner, unsigned char what) {
+  auto setCell = [&](vtkIdType outId, vtkIdType parent, vtkIdType partner, unsigned char what)
+  {
     outCD->CopyData(inCD, parent, outId);
     originalIds->SetValue(outId, parent);
     pairedIds->SetValue(outId, partner);

@@ -7,9 +7,9 @@
 // properties (see --help).
 #include "vtkTriangleToQuadFilter.h"
 
+#include "vtkCallbackCommand.h"
 #include "vtkCellData.h"
 #include "vtkCellTypes.h"
-#include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDataSetSurfaceFilter.h"
@@ -27,8 +27,8 @@
 #include "vtkSmartPointer.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
-#include "vtkXMLPolyDataWriter.h"
 #include "vtkXMLGenericDataObjectReader.h"
+#include "vtkXMLPolyDataWriter.h"
 #include "vtksys/SystemTools.hxx"
 
 #include <algorithm>
@@ -74,7 +74,8 @@ void Usage()
 
 vtkSmartPointer<vtkPolyData> ReadMesh(const std::string& path)
 {
-  const std::string ext = vtksys::SystemTools::LowerCase(vtksys::SystemTools::GetFilenameLastExtension(path));
+  const std::string ext =
+    vtksys::SystemTools::LowerCase(vtksys::SystemTools::GetFilenameLastExtension(path));
   vtkSmartPointer<vtkDataObject> data;
   if (ext == ".stl")
   {
@@ -129,7 +130,8 @@ vtkSmartPointer<vtkPolyData> ReadMesh(const std::string& path)
 
 bool WriteMesh(vtkPolyData* mesh, const std::string& path)
 {
-  const std::string ext = vtksys::SystemTools::LowerCase(vtksys::SystemTools::GetFilenameLastExtension(path));
+  const std::string ext =
+    vtksys::SystemTools::LowerCase(vtksys::SystemTools::GetFilenameLastExtension(path));
   if (ext == ".stl")
   {
     vtkNew<vtkSTLWriter> writer; // STL holds triangles only: VTK triangulates the quads
@@ -183,7 +185,8 @@ int main(int argc, char* argv[])
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
+    auto value = [&]() -> std::string
+    {
       if (i + 1 >= argc)
       {
         std::cerr << "tritoquad: " << arg << " needs a value\n";
@@ -191,7 +194,8 @@ int main(int argc, char* argv[])
       }
       return argv[++i];
     };
-    auto choose = [&](const std::map<std::string, int>& choices) {
+    auto choose = [&](const std::map<std::string, int>& choices)
+    {
       const std::string v = value();
       auto it = choices.find(Normalised(v));
       if (it == choices.end())
@@ -282,11 +286,13 @@ int main(int argc, char* argv[])
   if (!quiet)
   {
     vtkNew<vtkCallbackCommand> progress;
-    progress->SetCallback([](vtkObject* caller, unsigned long, void*, void*) {
-      auto* algorithm = static_cast<vtkAlgorithm*>(caller);
-      std::cerr << "\rconverting: " << static_cast<int>(100 * algorithm->GetProgress()) << "%"
-                << std::flush;
-    });
+    progress->SetCallback(
+      [](vtkObject* caller, unsigned long, void*, void*)
+      {
+        auto* algorithm = static_cast<vtkAlgorithm*>(caller);
+        std::cerr << "\rconverting: " << static_cast<int>(100 * algorithm->GetProgress()) << "%"
+                  << std::flush;
+      });
     filter->AddObserver(vtkCommand::ProgressEvent, progress);
   }
   filter->SetInputData(mesh);

@@ -169,7 +169,8 @@ vtkSmartPointer<vtkPolyData> TriangulatedCube(int n)
   // Each face: (n+1)^2 own points (duplicates on shared edges are merged below by key).
   std::map<std::array<long, 3>, vtkIdType> ids;
   std::vector<double> xyz;
-  auto point = [&](double x, double y, double z) {
+  auto point = [&](double x, double y, double z)
+  {
     const std::array<long, 3> key = { std::lround(x * 1000), std::lround(y * 1000),
       std::lround(z * 1000) };
     auto it = ids.find(key);
@@ -185,15 +186,20 @@ vtkSmartPointer<vtkPolyData> TriangulatedCube(int n)
   std::vector<std::vector<vtkIdType>> cells;
   // Face frames (origin corner, u axis, v axis) with u x v pointing outward.
   const double frames[6][9] = {
-    { 1, -1, -1, 0, 1, 0, 0, 0, 1 }, { -1, -1, -1, 0, 0, 1, 0, 1, 0 },
-    { -1, 1, -1, 0, 0, 1, 1, 0, 0 }, { -1, -1, -1, 1, 0, 0, 0, 0, 1 },
-    { -1, -1, 1, 1, 0, 0, 0, 1, 0 }, { -1, -1, -1, 0, 1, 0, 1, 0, 0 },
+    { 1, -1, -1, 0, 1, 0, 0, 0, 1 },
+    { -1, -1, -1, 0, 0, 1, 0, 1, 0 },
+    { -1, 1, -1, 0, 0, 1, 1, 0, 0 },
+    { -1, -1, -1, 1, 0, 0, 0, 0, 1 },
+    { -1, -1, 1, 1, 0, 0, 0, 1, 0 },
+    { -1, -1, -1, 0, 1, 0, 1, 0, 0 },
   };
   for (const auto& f : frames)
   {
-    auto at = [&](int i, int j) {
+    auto at = [&](int i, int j)
+    {
       const double s = 2.0 * i / n, t = 2.0 * j / n;
-      return point(f[0] + s * f[3] + t * f[6], f[1] + s * f[4] + t * f[7], f[2] + s * f[5] + t * f[8]);
+      return point(
+        f[0] + s * f[3] + t * f[6], f[1] + s * f[4] + t * f[7], f[2] + s * f[5] + t * f[8]);
     };
     for (int i = 0; i < n; ++i)
     {
@@ -248,7 +254,8 @@ vtkSmartPointer<vtkPolyData> TriangulatedCylinder(int resolution)
   {
     const vtkIdType a = i, b = (i + 1) % resolution;
     cells.push_back({ bottom, b, a });
-    const vtkIdType c = (rings - 1) * resolution + i, d = (rings - 1) * resolution + (i + 1) % resolution;
+    const vtkIdType c = (rings - 1) * resolution + i,
+                    d = (rings - 1) * resolution + (i + 1) % resolution;
     cells.push_back({ top, c, d });
   }
   return MakeMesh(xyz, cells);

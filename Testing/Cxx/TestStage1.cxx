@@ -116,12 +116,14 @@ void CheckPairing(vtkPolyData* input, vtkPolyData* output, double featureAngle, 
 vtkSmartPointer<vtkPolyData> QuadDominant(
   vtkPolyData* input, int strategy, bool repair, double minimumQuality = 0.0)
 {
-  return Convert(input, [&](vtkTriangleToQuadFilter* f) {
-    f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
-    f->SetPairingStrategy(strategy);
-    f->SetRepairLeftovers(repair);
-    f->SetMinimumQuality(minimumQuality);
-  });
+  return Convert(input,
+    [&](vtkTriangleToQuadFilter* f)
+    {
+      f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
+      f->SetPairingStrategy(strategy);
+      f->SetRepairLeftovers(repair);
+      f->SetMinimumQuality(minimumQuality);
+    });
 }
 } // namespace
 
@@ -164,12 +166,14 @@ TEST(Pairing, TorusHasPerfectPairingWhenEveryPairIsAdmissible)
   ASSERT_EQ(2 * MaximumMatchingSize(torus, 180.0, 0.0), n);
   for (int strategy : { vtkTriangleToQuadFilter::ADVANCING_FRONT, vtkTriangleToQuadFilter::GREEDY })
   {
-    vtkSmartPointer<vtkPolyData> output = Convert(torus, [&](vtkTriangleToQuadFilter* f) {
-      f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
-      f->SetPairingStrategy(strategy);
-      f->SetFeatureAngle(180.0);
-      f->SetMinimumQuality(0.0);
-    });
+    vtkSmartPointer<vtkPolyData> output = Convert(torus,
+      [&](vtkTriangleToQuadFilter* f)
+      {
+        f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
+        f->SetPairingStrategy(strategy);
+        f->SetFeatureAngle(180.0);
+        f->SetMinimumQuality(0.0);
+      });
     const CellCounts counts = CountCells(output);
     EXPECT_EQ(counts.Triangles, 0);
     EXPECT_EQ(counts.Quads, n / 2);
@@ -181,14 +185,16 @@ TEST(Pairing, NeverCrossesACrease)
 {
   for (auto mesh : { TriangulatedCube(6), TriangulatedCylinder(24) })
   {
-    vtkSmartPointer<vtkPolyData> output = QuadDominant(mesh, vtkTriangleToQuadFilter::ADVANCING_FRONT, true);
+    vtkSmartPointer<vtkPolyData> output =
+      QuadDominant(mesh, vtkTriangleToQuadFilter::ADVANCING_FRONT, true);
     CheckPairing(mesh, output, 30.0, 0.0); // includes: parents' normals within 30 degrees
     const CellCounts counts = CountCells(output);
     EXPECT_GT(counts.Quads, mesh->GetNumberOfCells() / 3);
   }
   // On the cube, every quad lies in one face plane.
   vtkSmartPointer<vtkPolyData> cube = TriangulatedCube(6);
-  vtkSmartPointer<vtkPolyData> output = QuadDominant(cube, vtkTriangleToQuadFilter::ADVANCING_FRONT, true);
+  vtkSmartPointer<vtkPolyData> output =
+    QuadDominant(cube, vtkTriangleToQuadFilter::ADVANCING_FRONT, true);
   for (vtkIdType c = 0; c < output->GetNumberOfCells(); ++c)
   {
     vtkIdType npts;
@@ -210,20 +216,25 @@ TEST(Pairing, NeverCrossesACrease)
     EXPECT_TRUE(onePlane) << "cell " << c << " crosses a cube edge";
   }
   // With the feature angle at 180 the same cube has pairs across its edges.
-  vtkSmartPointer<vtkPolyData> loose = Convert(cube, [](vtkTriangleToQuadFilter* f) {
-    f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
-    f->SetFeatureAngle(180.0);
-    f->SetMinimumQuality(0.0);
-  });
+  vtkSmartPointer<vtkPolyData> loose = Convert(cube,
+    [](vtkTriangleToQuadFilter* f)
+    {
+      f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
+      f->SetFeatureAngle(180.0);
+      f->SetMinimumQuality(0.0);
+    });
   EXPECT_EQ(CountCells(loose).Triangles, 0);
 }
 
 TEST(Pairing, RepairLeavesFewerLeftoversThanThePaperAlone)
 {
   vtkSmartPointer<vtkPolyData> input = ReadData("hemisphere_scattered.vtp");
-  const vtkIdType paper = CountCells(QuadDominant(input, vtkTriangleToQuadFilter::ADVANCING_FRONT, false)).Triangles;
-  const vtkIdType repaired = CountCells(QuadDominant(input, vtkTriangleToQuadFilter::ADVANCING_FRONT, true)).Triangles;
-  std::cout << "scattered hemisphere leftovers: paper " << paper << ", with repair " << repaired << "\n";
+  const vtkIdType paper =
+    CountCells(QuadDominant(input, vtkTriangleToQuadFilter::ADVANCING_FRONT, false)).Triangles;
+  const vtkIdType repaired =
+    CountCells(QuadDominant(input, vtkTriangleToQuadFilter::ADVANCING_FRONT, true)).Triangles;
+  std::cout << "scattered hemisphere leftovers: paper " << paper << ", with repair " << repaired
+            << "\n";
   EXPECT_LT(repaired, paper);
 }
 
@@ -237,17 +248,22 @@ TEST(Pairing, RegionArrayIsNeverCrossed)
     vtkIdType npts;
     const vtkIdType* pts;
     input->GetCellPoints(c, npts, pts);
-    const double x = (input->GetPoint(pts[0])[0] + input->GetPoint(pts[1])[0] + input->GetPoint(pts[2])[0]) / 3;
+    const double x =
+      (input->GetPoint(pts[0])[0] + input->GetPoint(pts[1])[0] + input->GetPoint(pts[2])[0]) / 3;
     region->InsertNextValue(x < 0.5 ? 1 : 2);
   }
   input->GetCellData()->AddArray(region);
-  auto run = [&](const char* name) {
-    return Convert(input, [&](vtkTriangleToQuadFilter* f) {
-      f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
-      f->SetRegionArrayName(name);
-    });
+  auto run = [&](const char* name)
+  {
+    return Convert(input,
+      [&](vtkTriangleToQuadFilter* f)
+      {
+        f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
+        f->SetRegionArrayName(name);
+      });
   };
-  auto crossings = [&](vtkPolyData* out) {
+  auto crossings = [&](vtkPolyData* out)
+  {
     vtkDataArray* a = out->GetCellData()->GetArray("vtkOriginalCellIds");
     vtkDataArray* b = out->GetCellData()->GetArray("vtkPairedCellIds");
     int count = 0;
@@ -276,7 +292,8 @@ TEST(Pairing, InconsistentlyOrientedNeighboursAreNotJoined)
   input->GetCellPoints(10, npts, pts);
   const vtkIdType reversed[3] = { pts[0], pts[2], pts[1] };
   input->ReplaceCell(10, 3, reversed);
-  vtkSmartPointer<vtkPolyData> out = QuadDominant(input, vtkTriangleToQuadFilter::ADVANCING_FRONT, true);
+  vtkSmartPointer<vtkPolyData> out =
+    QuadDominant(input, vtkTriangleToQuadFilter::ADVANCING_FRONT, true);
   vtkDataArray* a = out->GetCellData()->GetArray("vtkOriginalCellIds");
   vtkDataArray* b = out->GetCellData()->GetArray("vtkPairedCellIds");
   for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
@@ -289,7 +306,8 @@ TEST(Pairing, InconsistentlyOrientedNeighboursAreNotJoined)
 TEST(Pairing, SameOutputOnEveryRunAndEveryBackend)
 {
   vtkSmartPointer<vtkPolyData> input = ReadData("hemisphere_scattered.vtp");
-  auto connectivity = [&](const char* backend) {
+  auto connectivity = [&](const char* backend)
+  {
     vtkSMPTools::SetBackend(backend);
     vtkSmartPointer<vtkPolyData> out = Convert(input);
     std::vector<vtkIdType> ids;

@@ -58,13 +58,15 @@ std::vector<Case> Cases()
     // A triangle split in four: the centre triangle's three neighbours have no other neighbour,
     // so the dual graph (a star) has no perfect matching.
     { "split_triangle",
-      [] {
+      []
+      {
         return MakeMesh({ 0, 0, 0, 2, 0, 0, 1, 1.7, 0, 1, 0, 0, 1.5, 0.85, 0, 0.5, 0.85, 0 },
           { { 0, 3, 5 }, { 3, 1, 4 }, { 5, 4, 2 }, { 3, 4, 5 } });
       },
       true },
     { "fan_3",
-      [] {
+      []
+      {
         return MakeMesh({ 0, 0, 0, 1, 0, 0, 0.8, 0.6, 0, 0.2, 1, 0, -0.5, 0.85, 0 },
           { { 0, 1, 2 }, { 0, 2, 3 }, { 0, 3, 4 } });
       },
@@ -75,10 +77,12 @@ std::vector<Case> Cases()
 
 vtkSmartPointer<vtkPolyData> ConvertMode(vtkPolyData* input, int mode, int interior = 0)
 {
-  return Convert(input, [&](vtkTriangleToQuadFilter* f) {
-    f->SetAllQuadMode(mode);
-    f->SetInteriorPoint(interior);
-  });
+  return Convert(input,
+    [&](vtkTriangleToQuadFilter* f)
+    {
+      f->SetAllQuadMode(mode);
+      f->SetInteriorPoint(interior);
+    });
 }
 
 void CheckConformingAllQuad(const Case& c, vtkPolyData* input, vtkPolyData* output)
@@ -128,7 +132,8 @@ TEST_P(AllQuad, ConformingGivesOnlyQuadsWithoutHangingNodes)
   vtkSmartPointer<vtkPolyData> input = c.Make();
   for (int interior : { vtkTriangleToQuadFilter::INCENTER, vtkTriangleToQuadFilter::CENTROID })
   {
-    vtkSmartPointer<vtkPolyData> output = ConvertMode(input, vtkTriangleToQuadFilter::CONFORMING, interior);
+    vtkSmartPointer<vtkPolyData> output =
+      ConvertMode(input, vtkTriangleToQuadFilter::CONFORMING, interior);
     CheckConformingAllQuad(c, input, output);
     std::cout << c.Name << " (interior " << interior << "): " << input->GetNumberOfCells()
               << " triangles -> " << CountCells(output).Quads << " quads, "
@@ -142,7 +147,8 @@ TEST_P(AllQuad, SubdivideAllIsConformingWithFourQuadsPerQuad)
 {
   const Case c = Cases()[GetParam()];
   vtkSmartPointer<vtkPolyData> input = c.Make();
-  const CellCounts dominant = CountCells(ConvertMode(input, vtkTriangleToQuadFilter::KEEP_TRIANGLES));
+  const CellCounts dominant =
+    CountCells(ConvertMode(input, vtkTriangleToQuadFilter::KEEP_TRIANGLES));
   vtkSmartPointer<vtkPolyData> output = ConvertMode(input, vtkTriangleToQuadFilter::SUBDIVIDE_ALL);
   CheckConformingAllQuad(c, input, output);
   EXPECT_EQ(CountCells(output).Quads, 4 * dominant.Quads + 3 * dominant.Triangles);
@@ -152,7 +158,8 @@ TEST_P(AllQuad, HangingNodesModeDividesEachIsolatedTriangleIntoThreeAndMarksTheN
 {
   const Case c = Cases()[GetParam()];
   vtkSmartPointer<vtkPolyData> input = c.Make();
-  const CellCounts dominant = CountCells(ConvertMode(input, vtkTriangleToQuadFilter::KEEP_TRIANGLES));
+  const CellCounts dominant =
+    CountCells(ConvertMode(input, vtkTriangleToQuadFilter::KEEP_TRIANGLES));
   vtkSmartPointer<vtkPolyData> output = ConvertMode(input, vtkTriangleToQuadFilter::HANGING_NODES);
   const CellCounts counts = CountCells(output);
   EXPECT_EQ(counts.Triangles, 0);
