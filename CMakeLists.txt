@@ -22,6 +22,9 @@ include(CTest)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+# Installed binaries find libTriToQuadFilters relative to themselves: from bin/, from lib/, and
+# from lib/paraview-5.11/plugins/TriToQuadPlugin/ or lib/python3.x/site-packages/tritoquad/.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN;$ORIGIN/../../..")
 
 # The VTK modules the library, the tools and the tests use.
 set(tritoquad_vtk_components
@@ -35,8 +38,13 @@ if (TRITOQUAD_USE_PARAVIEW)
   # ParaView's find_package brings its VTK; ask it for the modules used outside the plugin.
   find_package(VTK REQUIRED COMPONENTS ${tritoquad_vtk_components})
 else ()
-  find_package(VTK 9.1 REQUIRED COMPONENTS ${tritoquad_vtk_components})
-  set(tritoquad_have_python "${VTK_WRAP_PYTHON}")
+  # Asking for VTK's Python components also brings the Python3 targets its wrapping needs.
+  find_package(VTK 9.1 REQUIRED COMPONENTS ${tritoquad_vtk_components}
+    OPTIONAL_COMPONENTS Python WrappingPythonCore)
+  set(tritoquad_have_python OFF)
+  if (VTK_WRAP_PYTHON AND TARGET VTK::WrappingPythonCore)
+    set(tritoquad_have_python ON)
+  endif ()
 endif ()
 message(STATUS "TriToQuad: VTK ${VTK_VERSION}, ParaView plugin: ${TRITOQUAD_USE_PARAVIEW}")
 
@@ -97,6 +105,11 @@ endif ()
 
 # The command-line tool.
 add_subdirectory(Filters/Tool)
+
+set(tritoquad_plugin_dir "")
+if (TRITOQUAD_USE_PARAVIEW)
+  set(tritoquad_plugin_dir "${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/TriToQuadPlugin")
+endif ()
 
 # Package config for downstream projects: find_package(TriToQuad) then link TriToQuad::Filters.
 include(CMakePackageConfigHelpers)

@@ -220,7 +220,8 @@ int vtkTriangleToQuadFilter::RequestData(
   pairing.FeatureAngle = this->FeatureAngle;
   pairing.MinimumQuality = this->MinimumQuality;
   pairing.Usable = usable.data();
-  if (!this->RegionArrayName.empty())
+  // "None" is what ParaView's array chooser passes for no array.
+  if (!this->RegionArrayName.empty() && this->RegionArrayName != "None")
   {
     vtkDataArray* regions = input->GetCellData()->GetArray(this->RegionArrayName.c_str());
     if (!regions)

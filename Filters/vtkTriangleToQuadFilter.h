@@ -107,7 +107,8 @@ public:
   ///@{
   /**
    * Name of a cell array (material or region ids, first component): triangles with different
-   * values are never joined. Empty (default) to ignore.
+   * values are never joined. Empty (default) or "None" (ParaView's choice for no array) to
+   * ignore.
    */
   vtkSetStdStringFromCharMacro(RegionArrayName);
   vtkGetCharFromStdStringMacro(RegionArrayName);

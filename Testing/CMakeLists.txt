@@ -17,3 +17,79 @@ target_include_directories(TriToQuadTests PRIVATE "${PROJECT_SOURCE_DIR}/Filters
 target_compile_definitions(TriToQuadTests PRIVATE
   "TRITOQUAD_DATA_DIR=\"${PROJECT_SOURCE_DIR}/Data\"")
 gtest_discover_tests(TriToQuadTests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "cxx")
+
+# Sources are formatted with the project's (VTK's) .clang-format.
+find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format-14 clang-format)
+if (CLANG_FORMAT_EXECUTABLE)
+  file(GLOB_RECURSE tritoquad_sources CONFIGURE_DEPENDS
+    "${PROJECT_SOURCE_DIR}/Filters/*.h" "${PROJECT_SOURCE_DIR}/Filters/*.cxx"
+    "${PROJECT_SOURCE_DIR}/Testing/*.h" "${PROJECT_SOURCE_DIR}/Testing/*.cxx")
+  add_test(NAME FormatCheck
+    COMMAND "${CLANG_FORMAT_EXECUTABLE}" --dry-run -Werror ${tritoquad_sources})
+  set_tests_properties(FormatCheck PROPERTIES LABELS "style")
+endif ()
+
+# The command-line tool: the README's main job, and every input format.
+find_program(TRITOQUAD_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if (TRITOQUAD_SYSTEM_PYTHON)
+  add_test(NAME CommandLine
+    COMMAND "${TRITOQUAD_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestCommandLine.py"
+      "$<TARGET_FILE:tritoquad>" "${PROJECT_SOURCE_DIR}/Data")
+  set_tests_properties(CommandLine PROPERTIES LABELS "tool")
+endif ()
+
+# Install, then build and run a downstream project with find_package(TriToQuad).
+add_test(NAME DownstreamProject
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Downstream/run.sh" "${CMAKE_BINARY_DIR}"
+    "${PROJECT_SOURCE_DIR}" "${TRITOQUAD_USE_PARAVIEW}")
+set_tests_properties(DownstreamProject PROPERTIES LABELS "install" TIMEOUT 600)
+
+# The Python-wrapped class in a plain vtkmodules pipeline.
+if (tritoquad_python_destination AND TRITOQUAD_SYSTEM_PYTHON)
+  add_test(NAME VTKPython
+    COMMAND "${TRITOQUAD_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVTKPython.py"
+      "${PROJECT_SOURCE_DIR}/Data")
+  set_tests_properties(VTKPython PROPERTIES LABELS "python"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/${tritoquad_python_destination}")
+endif ()
+
+# ParaView: the plugin in pvpython, and in the GUI under Xvfb.
+if (TRITOQUAD_USE_PARAVIEW)
+  find_program(PVPYTHON_EXECUTABLE NAMES pvpython REQUIRED)
+  set(tritoquad_plugin_file
+    "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/TriToQuadPlugin/TriToQuadPlugin.so")
+  add_test(NAME ParaViewPlugin
+    COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPlugin.py" "${tritoquad_plugin_file}"
+      "${PROJECT_SOURCE_DIR}/Data")
+  set_tests_properties(ParaViewPlugin PROPERTIES LABELS "paraview")
+endif ()
+
+# GUI: a recorded pqevents script applies the filter from the Filters menu, changes a property,
+# applies again; ParaView compares the view with the baseline. Two negative twins check that the
+# test can fail: a wrong filter name, and a different baseline image.
+find_program(XVFB_RUN_EXECUTABLE NAMES xvfb-run)
+find_program(PARAVIEW_GUI_EXECUTABLE NAMES paraview)
+if (TRITOQUAD_USE_PARAVIEW AND XVFB_RUN_EXECUTABLE AND PARAVIEW_GUI_EXECUTABLE)
+  function (tritoquad_gui_test name filter baseline)
+    set(TRITOQUAD_GUI_FILTER "${filter}")
+    set(TRITOQUAD_GUI_DATA "${PROJECT_SOURCE_DIR}/Data/hemisphere_uniform.vtp")
+    set(script "${CMAKE_CURRENT_BINARY_DIR}/GUI/${name}.xml")
+    configure_file("${CMAKE_CURRENT_SOURCE_DIR}/GUI/TrianglesToQuads.xml.in" "${script}" @ONLY)
+    set(workdir "${CMAKE_CURRENT_BINARY_DIR}/GUI/${name}")
+    file(MAKE_DIRECTORY "${workdir}")
+    add_test(NAME ${name}
+      COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24"
+        "${PARAVIEW_GUI_EXECUTABLE}" --dr
+        "--plugin-search-paths=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/TriToQuadPlugin"
+        --plugins=TriToQuadPlugin "--test-script=${script}" "--test-directory=${workdir}"
+        "--test-baseline=${CMAKE_CURRENT_SOURCE_DIR}/GUI/Baseline/${baseline}"
+        --test-threshold=1 --exit)
+    set_tests_properties(${name} PROPERTIES LABELS "gui" TIMEOUT 300 ${ARGN})
+  endfunction ()
+  tritoquad_gui_test(GUIFiltersMenu TrianglesToQuads TrianglesToQuads.png)
+  tritoquad_gui_test(GUIFiltersMenuWrongName TrianglesToQuadsMisspelt TrianglesToQuads.png
+    WILL_FAIL TRUE)
+  tritoquad_gui_test(GUIFiltersMenuWrongBaseline TrianglesToQuads DifferentImage.png
+    WILL_FAIL TRUE)
+endif ()

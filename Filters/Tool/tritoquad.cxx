@@ -156,6 +156,9 @@ bool WriteMesh(vtkPolyData* mesh, const std::string& path)
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(mesh);
   writer->SetFileName(path.c_str());
+  // Inline binary, not appended: ParaView 5.11's readers on Debian bookworm (with its patched
+  // expat) fail on appended data of more than a few kilobytes.
+  writer->SetDataModeToBinary();
   return writer->Write() == 1;
 }
 
