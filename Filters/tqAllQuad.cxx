@@ -17,7 +17,7 @@ namespace
 // changes the boundary's discretisation.
 constexpr vtkIdType BoundaryPenalty = 2;
 // Pairs of odd quads joined by paths cheaper than this are matched cheapest first.
-constexpr vtkIdType LocalCost = 14;
+constexpr vtkIdType LocalCost = 8;
 // A split quad's interior point is searched for only when a piece would be worse than this.
 constexpr double GoodPieceQuality = 0.3;
 

@@ -93,3 +93,11 @@ if (TRITOQUAD_USE_PARAVIEW AND XVFB_RUN_EXECUTABLE AND PARAVIEW_GUI_EXECUTABLE)
   tritoquad_gui_test(GUIFiltersMenuWrongBaseline TrianglesToQuads DifferentImage.png
     WILL_FAIL TRUE)
 endif ()
+
+# Benchmark (prints figures; not a test).
+add_executable(tritoquad_benchmark Benchmarks/TriToQuadBenchmark.cxx)
+target_link_libraries(tritoquad_benchmark PRIVATE TriToQuad::Filters VTK::CommonCore
+  VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore VTK::FiltersVerdict VTK::IOXML)
+target_include_directories(tritoquad_benchmark PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
+target_compile_definitions(tritoquad_benchmark PRIVATE
+  "TRITOQUAD_DATA_DIR=\"${PROJECT_SOURCE_DIR}/Data\"")
