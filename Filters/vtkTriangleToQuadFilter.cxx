@@ -7,6 +7,7 @@
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
+#include "vtkCellTypes.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -22,7 +23,9 @@
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
+#include "vtkStaticPointLocator.h"
 #include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
 
 #include <cmath>
 #include <vector>
@@ -40,9 +43,17 @@ struct InputTriangles
   vtkIdType NumberOfDropped = 0;     // triangles with a repeated point id
   vtkIdType NumberOfStrips = 0;
 
+  const vtkIdType* MergeMap = nullptr; // point -> the point it is merged with, or null
+
   vtkIdType Size() const { return static_cast<vtkIdType>(this->CellOf.size()); }
   void Add(vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType cellId)
   {
+    if (this->MergeMap)
+    {
+      a = this->MergeMap[a];
+      b = this->MergeMap[b];
+      c = this->MergeMap[c];
+    }
     if (a == b || b == c || c == a)
     {
       ++this->NumberOfDropped;
@@ -129,6 +140,100 @@ vtkIdType MarkUsableTriangles(const std::vector<double>& coords, const std::vect
   return unusable;
 }
 
+// Step 0 for an unstructured grid: its surface cells as polydata (with their cell data, in
+// polydata's cell order: vertices, lines, polygons, strips); other cells are counted, skipped.
+vtkSmartPointer<vtkPolyData> SurfaceCells(vtkUnstructuredGrid* grid, vtkIdType& skipped)
+{
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(grid->GetPoints());
+  poly->GetPointData()->ShallowCopy(grid->GetPointData());
+  poly->GetFieldData()->ShallowCopy(grid->GetFieldData());
+  vtkNew<vtkCellArray> cells[4]; // verts, lines, polys, strips
+  std::vector<vtkIdType> sources[4];
+  vtkNew<vtkIdList> ids;
+  skipped = 0;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    int kind = -1;
+    switch (grid->GetCellType(c))
+    {
+      case VTK_VERTEX:
+      case VTK_POLY_VERTEX:
+        kind = 0;
+        break;
+      case VTK_LINE:
+      case VTK_POLY_LINE:
+        kind = 1;
+        break;
+      case VTK_TRIANGLE:
+      case VTK_QUAD:
+      case VTK_POLYGON:
+      case VTK_PIXEL:
+        kind = 2;
+        break;
+      case VTK_TRIANGLE_STRIP:
+        kind = 3;
+        break;
+      default:
+        ++skipped;
+        continue;
+    }
+    grid->GetCellPoints(c, ids);
+    if (grid->GetCellType(c) == VTK_PIXEL)
+    {
+      // A pixel's points run 0 1 3 2 around it.
+      const vtkIdType p2 = ids->GetId(2);
+      ids->SetId(2, ids->GetId(3));
+      ids->SetId(3, p2);
+    }
+    cells[kind]->InsertNextCell(ids);
+    sources[kind].push_back(c);
+  }
+  poly->SetVerts(cells[0]);
+  poly->SetLines(cells[1]);
+  poly->SetPolys(cells[2]);
+  poly->SetStrips(cells[3]);
+  vtkCellData* outCD = poly->GetCellData();
+  outCD->CopyAllocate(grid->GetCellData(), poly->GetNumberOfCells());
+  vtkIdType next = 0;
+  for (const auto& kind : sources)
+  {
+    for (vtkIdType source : kind)
+    {
+      outCD->CopyData(grid->GetCellData(), source, next++);
+    }
+  }
+  return poly;
+}
+
+// Points used by no cell (they are kept, unchanged).
+vtkIdType CountUnusedPoints(vtkPolyData* input)
+{
+  std::vector<unsigned char> used(input->GetNumberOfPoints(), 0);
+  for (vtkCellArray* cells :
+    { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
+  {
+    vtkDataArray* connectivity = cells->GetConnectivityArray();
+    for (vtkIdType i = 0; i < connectivity->GetNumberOfValues(); ++i)
+    {
+      used[static_cast<vtkIdType>(connectivity->GetTuple1(i))] = 1;
+    }
+  }
+  return static_cast<vtkIdType>(std::count(used.begin(), used.end(), 0));
+}
+
+// Merge map of the input points within tol (absolute); deterministic (point order).
+std::vector<vtkIdType> MergeMapOf(vtkPolyData* input, double tol)
+{
+  vtkNew<vtkStaticPointLocator> locator;
+  locator->SetDataSet(input);
+  locator->SetTraversalOrder(vtkStaticPointLocator::POINT_ORDER);
+  locator->BuildLocator();
+  std::vector<vtkIdType> map(input->GetNumberOfPoints());
+  locator->MergePoints(tol, map.data());
+  return map;
+}
+
 template <typename T>
 void AddFieldValue(vtkFieldData* fd, const char* name, T value)
 {
@@ -143,14 +248,35 @@ void AddFieldValue(vtkFieldData* fd, const char* name, T value)
 vtkTriangleToQuadFilter::vtkTriangleToQuadFilter() = default;
 
 //------------------------------------------------------------------------------
+int vtkTriangleToQuadFilter::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
 int vtkTriangleToQuadFilter::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inputVector[0]);
+  vtkDataSet* inputData = vtkDataSet::GetData(inputVector[0]);
   vtkPolyData* output = vtkPolyData::GetData(outputVector);
+  vtkSmartPointer<vtkPolyData> input = vtkPolyData::SafeDownCast(inputData);
+  if (auto* grid = vtkUnstructuredGrid::SafeDownCast(inputData))
+  {
+    vtkIdType skipped = 0;
+    input = SurfaceCells(grid, skipped);
+    if (skipped > 0)
+    {
+      vtkWarningMacro(<< skipped
+                      << " cells of the unstructured grid are not linear surface cells (3D or "
+                         "higher-order cells): they were skipped.");
+    }
+  }
   if (!input || !output)
   {
-    vtkErrorMacro("Input or output is not vtkPolyData.");
+    vtkErrorMacro("The input must be vtkPolyData or vtkUnstructuredGrid.");
     return 0;
   }
   const vtkIdType numberOfPoints = input->GetNumberOfPoints();
@@ -161,8 +287,15 @@ int vtkTriangleToQuadFilter::RequestData(
     return 1;
   }
 
-  // Step 0: the triangles, their coordinates in double precision, and which are usable.
+  // Step 0: the triangles (with coincident points merged on request), their coordinates in
+  // double precision, and which are usable.
   InputTriangles triangles;
+  std::vector<vtkIdType> mergeMap;
+  if (this->MergePoints)
+  {
+    mergeMap = MergeMapOf(input, this->MergeTolerance * input->GetLength());
+    triangles.MergeMap = mergeMap.data();
+  }
   CollectTriangles(input, triangles);
   const vtkIdType n = triangles.Size();
   if (triangles.NumberOfDropped > 0)
@@ -205,8 +338,31 @@ int vtkTriangleToQuadFilter::RequestData(
   if (topology.NumberOfInconsistentEdges > 0)
   {
     vtkWarningMacro(<< topology.NumberOfInconsistentEdges
-                    << " edges join neighbours of opposite orientation: they are never removed "
-                       "(vtkPolyDataNormals with consistency on can reorient the input).");
+                    << " edges join neighbours of opposite orientation: they are never removed. "
+                       "vtkPolyDataNormals (Consistency on) can reorient an orientable input; a "
+                       "non-orientable surface (a Moebius strip) always keeps some.");
+  }
+  // An unmerged soup (a raw STL) has almost only boundary edges, through coincident points.
+  if (!this->MergePoints && 4 * topology.NumberOfBoundaryEdges > topology.GetNumberOfEdges())
+  {
+    const std::vector<vtkIdType> exact = MergeMapOf(input, 0.0);
+    vtkIdType coincident = 0;
+    for (vtkIdType i = 0; i < numberOfPoints; ++i)
+    {
+      coincident += exact[i] != i ? 1 : 0;
+    }
+    if (coincident > 0)
+    {
+      vtkWarningMacro(<< coincident << " points coincide with another point and "
+                      << topology.NumberOfBoundaryEdges << " of " << topology.GetNumberOfEdges()
+                      << " edges are boundary edges: this looks like an unmerged triangle soup, "
+                         "whose triangles cannot be joined. Turn MergePoints on.");
+    }
+  }
+  const vtkIdType unusedPoints = CountUnusedPoints(input);
+  if (unusedPoints > 0)
+  {
+    vtkWarningMacro(<< unusedPoints << " points are used by no cell: they are kept unchanged.");
   }
   this->UpdateProgress(0.25);
   if (this->GetAbortExecute())
@@ -443,4 +599,6 @@ void vtkTriangleToQuadFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AllQuadMode: " << this->AllQuadMode << "\n";
   os << indent << "InteriorPoint: " << this->InteriorPoint << "\n";
   os << indent << "OutputPointsPrecision: " << this->OutputPointsPrecision << "\n";
+  os << indent << "MergePoints: " << (this->MergePoints ? "On" : "Off") << "\n";
+  os << indent << "MergeTolerance: " << this->MergeTolerance << "\n";
 }

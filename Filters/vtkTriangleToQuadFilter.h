@@ -33,9 +33,14 @@
  * HangingNode marks the points that lie inside an edge of some output face. Field data holds a
  * summary (TriToQuadSummary and one array per figure).
  *
+ * Input: vtkPolyData, or vtkUnstructuredGrid whose surface cells (vertices, lines, triangles,
+ * quads, pixels, polygons, strips) are converted as above; its 3D and non-linear cells are
+ * skipped with a warning. Composite data is processed block by block by the pipeline.
+ *
  * @warning
  * Triangles with a repeated point id are dropped and zero-area or non-finite triangles are kept
  * as they are, each with a warning. Non-manifold edges are never removed nor split by a path.
+ * Unused input points are kept. An unmerged triangle soup is reported (see MergePoints).
  *
  * @sa
  * vtkTriangleFilter vtkLinearSubdivisionFilter vtkMeshQuality vtkPolyDataNormals
@@ -143,6 +148,27 @@ public:
 
   ///@{
   /**
+   * Merge coincident points (within MergeTolerance) before pairing, as a raw STL needs: its
+   * triangles share no point ids, so every edge looks like a boundary. Default off; when off, an
+   * input that looks like such a soup is reported. Merged duplicates stay in the output as unused
+   * points, so input point ids keep their meaning.
+   */
+  vtkSetMacro(MergePoints, bool);
+  vtkGetMacro(MergePoints, bool);
+  vtkBooleanMacro(MergePoints, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Tolerance of MergePoints as a fraction of the input's bounding-box diagonal (as
+   * vtkCleanPolyData's). Default 1e-6, range 0..1.
+   */
+  vtkSetClampMacro(MergeTolerance, double, 0.0, 1.0);
+  vtkGetMacro(MergeTolerance, double);
+  ///@}
+
+  ///@{
+  /**
    * Precision of the output points (vtkAlgorithm::DesiredOutputPrecision): DEFAULT_PRECISION
    * (same as the input, default), SINGLE_PRECISION or DOUBLE_PRECISION.
    */
@@ -154,6 +180,7 @@ protected:
   vtkTriangleToQuadFilter();
   ~vtkTriangleToQuadFilter() override = default;
 
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int PairingStrategy = ADVANCING_FRONT;
@@ -164,6 +191,8 @@ protected:
   int AllQuadMode = CONFORMING;
   int InteriorPoint = INCENTER;
   int OutputPointsPrecision = DEFAULT_PRECISION;
+  bool MergePoints = false;
+  double MergeTolerance = 1e-6;
 
 private:
   vtkTriangleToQuadFilter(const vtkTriangleToQuadFilter&) = delete;

@@ -35,9 +35,14 @@ vtkPairedCellIds, TriToQuadOrigin (cells) and HangingNode (points).
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData"/>
+          <DataType value="vtkUnstructuredGrid"/>
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="cell" optional="1"/>
-        <Documentation>The triangle mesh to convert.</Documentation>
+        <Documentation>
+The triangle mesh to convert: polygonal data, or an unstructured grid whose
+surface cells are converted (3D cells are skipped with a warning). Composite
+data is converted block by block.
+        </Documentation>
       </InputProperty>
 
       <IntVectorProperty name="PairingStrategy" label="Pairing Strategy"
@@ -127,6 +132,30 @@ The point where the 3 quads of a divided triangle meet: its incentre (the
 paper) or its centroid.
         </Documentation>
       </IntVectorProperty>
+
+      <IntVectorProperty name="MergePoints" label="Merge Points"
+        command="SetMergePoints" number_of_elements="1" default_values="0"
+        panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+Merge coincident points (within Merge Tolerance) before pairing, as a raw STL
+file needs: its triangles share no points, so no two can be joined. Merged
+duplicates stay in the output as unused points.
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="MergeTolerance" label="Merge Tolerance"
+        command="SetMergeTolerance" number_of_elements="1" default_values="1e-6"
+        panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+            property="MergePoints" value="1"/>
+        </Hints>
+        <Documentation>
+Tolerance of Merge Points, as a fraction of the bounding-box diagonal.
+        </Documentation>
+      </DoubleVectorProperty>
 
       <IntVectorProperty name="OutputPointsPrecision" label="Output Points Precision"
         command="SetOutputPointsPrecision" number_of_elements="1" default_values="2"

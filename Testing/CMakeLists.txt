@@ -6,12 +6,13 @@ include(GoogleTest)
 add_executable(TriToQuadTests
   Cxx/TestHelpers.cxx
   Cxx/TestStage1.cxx
-  Cxx/TestStage2.cxx)
+  Cxx/TestStage2.cxx
+  Cxx/TestRealData.cxx)
 target_link_libraries(TriToQuadTests PRIVATE
   TriToQuad::Filters GTest::gtest_main Boost::headers
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
   VTK::FiltersGeneral VTK::FiltersModeling VTK::FiltersSources VTK::FiltersVerdict VTK::IOXML
-  VTK::IOGeometry)
+  VTK::IOGeometry VTK::FiltersCore)
 # The tests drive the algorithm's steps directly too (the tq*.h headers are not installed).
 target_include_directories(TriToQuadTests PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 target_compile_definitions(TriToQuadTests PRIVATE

@@ -1,0 +1,507 @@
+// Real data in, nothing lost out: attributes, mixed cells, unstructured grids, composite data and
+// bad input (each with its message, a well-defined output, and the usable area accounted for).
+#include "TestHelpers.h"
+
+#include "tqAllQuad.h"
+#include "tqPairing.h"
+
+#include "vtkAppendFilter.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkMath.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkSTLReader.h"
+#include "vtkTetra.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkXMLUnstructuredGridReader.h"
+#include "vtkXMLUnstructuredGridWriter.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <limits>
+
+using namespace tqtest;
+
+namespace
+{
+// Collects the warnings and errors an algorithm emits.
+class MessageObserver : public vtkCommand
+{
+public:
+  static MessageObserver* New() { return new MessageObserver; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings) +=
+      std::string(static_cast<const char*>(data)) + "\n";
+  }
+  std::string Warnings, Errors;
+};
+
+struct Observed
+{
+  vtkSmartPointer<vtkPolyData> Output;
+  std::string Warnings, Errors;
+};
+
+Observed ConvertObserved(
+  vtkDataObject* input, const std::function<void(vtkTriangleToQuadFilter*)>& configure = nullptr)
+{
+  vtkNew<vtkTriangleToQuadFilter> filter;
+  vtkNew<MessageObserver> observer;
+  filter->AddObserver(vtkCommand::WarningEvent, observer);
+  filter->AddObserver(vtkCommand::ErrorEvent, observer);
+  filter->SetInputData(input);
+  if (configure)
+  {
+    configure(filter);
+  }
+  filter->Update();
+  Observed run;
+  run.Output = vtkSmartPointer<vtkPolyData>::New();
+  run.Output->ShallowCopy(filter->GetOutput());
+  run.Warnings = observer->Warnings;
+  run.Errors = observer->Errors;
+  return run;
+}
+
+// Area of the input's usable (finite, non-degenerate) triangles and other polygons.
+double UsableArea(vtkPolyData* mesh)
+{
+  double area = 0.0;
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    if (mesh->GetCellType(c) != VTK_TRIANGLE && mesh->GetCellType(c) != VTK_QUAD &&
+      mesh->GetCellType(c) != VTK_POLYGON)
+    {
+      continue;
+    }
+    vtkIdType npts;
+    const vtkIdType* pts;
+    mesh->GetCellPoints(c, npts, pts);
+    double p0[3], p1[3], p2[3], n[3];
+    mesh->GetPoint(pts[0], p0);
+    for (vtkIdType i = 1; i + 1 < npts; ++i)
+    {
+      mesh->GetPoint(pts[i], p1);
+      mesh->GetPoint(pts[i + 1], p2);
+      const double a = 0.5 * tritoquad::TriangleNormal(p0, p1, p2, n);
+      area += std::isfinite(a) ? a : 0.0;
+    }
+  }
+  return area;
+}
+
+bool Contains(const std::string& text, const std::string& part)
+{
+  return text.find(part) != std::string::npos;
+}
+
+double Linear(const double* x)
+{
+  return 2.0 * x[0] - 3.0 * x[1] + 0.5 * x[2] + 1.0;
+}
+} // namespace
+
+TEST(BadInput, EmptyInputWarnsAndGivesAnEmptyOutput)
+{
+  vtkNew<vtkPolyData> empty;
+  const Observed run = ConvertObserved(empty);
+  EXPECT_TRUE(Contains(run.Warnings, "Empty input")) << run.Warnings;
+  EXPECT_EQ(run.Output->GetNumberOfCells(), 0);
+  EXPECT_TRUE(run.Errors.empty());
+}
+
+TEST(BadInput, NoTrianglesPassesCellsThrough)
+{
+  vtkSmartPointer<vtkPolyData> mesh =
+    MakeMesh({ 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0 }, { { 0, 1, 2, 3 }, { 1, 4, 2 } });
+  // Make the triangle a line so that only the quad and a line remain.
+  vtkSmartPointer<vtkPolyData> quadOnly =
+    MakeMesh({ 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0 }, { { 0, 1, 2, 3 } });
+  vtkNew<vtkCellArray> lines;
+  const vtkIdType line[2] = { 0, 2 };
+  lines->InsertNextCell(2, line);
+  quadOnly->SetLines(lines);
+  const Observed run = ConvertObserved(quadOnly);
+  EXPECT_TRUE(Contains(run.Warnings, "no triangles")) << run.Warnings;
+  EXPECT_EQ(run.Output->GetNumberOfCells(), 2);
+  EXPECT_EQ(run.Output->GetNumberOfLines(), 1);
+  EXPECT_EQ(CountCells(run.Output).Quads, 1);
+  EXPECT_NEAR(SurfaceArea(run.Output), 1.0, 1e-12);
+}
+
+TEST(BadInput, NonManifoldEdgesAreReportedAndNeverRemoved)
+{
+  // A fin: three triangles on edge 0-1, plus a planar neighbour for each.
+  vtkSmartPointer<vtkPolyData> mesh =
+    MakeMesh({ 0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0, 0.5, 0, 1, 1.5, 1, 0, 1.5, -1, 0 },
+      { { 0, 1, 2 }, { 1, 0, 3 }, { 0, 1, 4 }, { 1, 5, 2 }, { 3, 6, 1 } });
+  const Observed run = ConvertObserved(mesh);
+  EXPECT_TRUE(Contains(run.Warnings, "non-manifold")) << run.Warnings;
+  EXPECT_NEAR(SurfaceArea(run.Output), UsableArea(mesh), 1e-12);
+  vtkDataArray* a = run.Output->GetCellData()->GetArray("vtkOriginalCellIds");
+  vtkDataArray* b = run.Output->GetCellData()->GetArray("vtkPairedCellIds");
+  for (vtkIdType c = 0; c < run.Output->GetNumberOfCells(); ++c)
+  {
+    const std::set<vtkIdType> pair = { static_cast<vtkIdType>(a->GetTuple1(c)),
+      static_cast<vtkIdType>(b->GetTuple1(c)) };
+    EXPECT_FALSE(pair == std::set<vtkIdType>({ 0, 1 }) || pair == std::set<vtkIdType>({ 0, 2 }) ||
+      pair == std::set<vtkIdType>({ 1, 2 }))
+      << "a pair across the non-manifold edge";
+  }
+}
+
+TEST(BadInput, DegenerateTrianglesAreReported)
+{
+  vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(200, 9);
+  const vtkIdType n = mesh->GetNumberOfCells();
+  const double area = UsableArea(mesh);
+  // A repeated point id, and a zero-area (collinear) triangle on a new point.
+  vtkIdType npts;
+  const vtkIdType* pts;
+  mesh->GetCellPoints(0, npts, pts);
+  const vtkIdType repeated[3] = { pts[0], pts[0], pts[1] };
+  mesh->GetPolys()->InsertNextCell(3, repeated);
+  double a[3], b[3];
+  mesh->GetPoint(pts[0], a);
+  mesh->GetPoint(pts[1], b);
+  const vtkIdType middle =
+    mesh->GetPoints()->InsertNextPoint(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.0);
+  const vtkIdType collinear[3] = { pts[0], middle, pts[1] };
+  mesh->GetPolys()->InsertNextCell(3, collinear);
+  mesh->BuildCells();
+  const Observed run = ConvertObserved(mesh);
+  EXPECT_TRUE(Contains(run.Warnings, "repeated point id")) << run.Warnings;
+  EXPECT_TRUE(Contains(run.Warnings, "zero area")) << run.Warnings;
+  EXPECT_NEAR(SurfaceArea(run.Output), area, 1e-9 * area);
+  // The zero-area triangle is kept as it is; the one with a repeated id is the only cell gone.
+  vtkDataArray* origin = run.Output->GetCellData()->GetArray("vtkOriginalCellIds");
+  bool keptCollinear = false;
+  for (vtkIdType c = 0; c < run.Output->GetNumberOfCells(); ++c)
+  {
+    keptCollinear = keptCollinear || origin->GetTuple1(c) == n + 1;
+    EXPECT_NE(origin->GetTuple1(c), n);
+  }
+  EXPECT_TRUE(keptCollinear);
+}
+
+TEST(BadInput, TriangleSoupIsDetectedAndMergedOnRequest)
+{
+  vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(300, 4);
+  // Explode: every triangle gets its own three points, as a raw STL has.
+  std::vector<double> xyz;
+  std::vector<std::vector<vtkIdType>> cells;
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    vtkIdType npts;
+    const vtkIdType* pts;
+    mesh->GetCellPoints(c, npts, pts);
+    std::vector<vtkIdType> cell;
+    for (vtkIdType i = 0; i < 3; ++i)
+    {
+      double x[3];
+      mesh->GetPoint(pts[i], x);
+      cell.push_back(static_cast<vtkIdType>(xyz.size() / 3));
+      xyz.insert(xyz.end(), x, x + 3);
+    }
+    cells.push_back(cell);
+  }
+  vtkSmartPointer<vtkPolyData> soup = MakeMesh(xyz, cells);
+  const Observed raw = ConvertObserved(soup,
+    [](vtkTriangleToQuadFilter* f) { f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES); });
+  EXPECT_TRUE(Contains(raw.Warnings, "triangle soup")) << raw.Warnings;
+  EXPECT_EQ(CountCells(raw.Output).Quads, 0);
+  const Observed merged = ConvertObserved(soup,
+    [](vtkTriangleToQuadFilter* f)
+    {
+      f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES);
+      f->MergePointsOn();
+    });
+  EXPECT_FALSE(Contains(merged.Warnings, "triangle soup")) << merged.Warnings;
+  const CellCounts reference = CountCells(Convert(mesh,
+    [](vtkTriangleToQuadFilter* f)
+    { f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES); }));
+  EXPECT_EQ(CountCells(merged.Output).Quads, reference.Quads);
+  EXPECT_NEAR(SurfaceArea(merged.Output), UsableArea(soup), 1e-9);
+  // Conforming output of the merged soup is conforming.
+  const Observed conforming =
+    ConvertObserved(soup, [](vtkTriangleToQuadFilter* f) { f->MergePointsOn(); });
+  EXPECT_EQ(CountCells(conforming.Output).Triangles, 0);
+  EXPECT_EQ(HangingNodes(conforming.Output).size(), 0u);
+}
+
+TEST(BadInput, InconsistentOrientationAndMoebiusStripAreReported)
+{
+  // A Moebius strip: a band of 40 quads, each split in two, closed with a half twist.
+  std::vector<double> xyz;
+  const int segments = 40;
+  for (int i = 0; i < segments; ++i)
+  {
+    const double u = 2 * vtkMath::Pi() * i / segments;
+    for (double v : { -0.3, 0.3 })
+    {
+      xyz.insert(xyz.end(),
+        { (1 + v * std::cos(u / 2)) * std::cos(u), (1 + v * std::cos(u / 2)) * std::sin(u),
+          v * std::sin(u / 2) });
+    }
+  }
+  std::vector<std::vector<vtkIdType>> cells;
+  for (int i = 0; i < segments; ++i)
+  {
+    const vtkIdType a = 2 * i, b = 2 * i + 1;
+    // The last segment joins back with the two edge points swapped (the half twist).
+    const vtkIdType c = i + 1 < segments ? 2 * (i + 1) + 1 : 0;
+    const vtkIdType d = i + 1 < segments ? 2 * (i + 1) : 1;
+    cells.push_back({ a, d, c });
+    cells.push_back({ a, c, b });
+  }
+  vtkSmartPointer<vtkPolyData> strip = MakeMesh(xyz, cells);
+  const Observed run =
+    ConvertObserved(strip, [](vtkTriangleToQuadFilter* f) { f->SetFeatureAngle(60); });
+  EXPECT_TRUE(Contains(run.Warnings, "opposite orientation")) << run.Warnings;
+  EXPECT_TRUE(Contains(run.Warnings, "non-orientable")) << run.Warnings;
+  EXPECT_EQ(CountCells(run.Output).Triangles, 0);
+  EXPECT_GT(CountCells(run.Output).Quads, 0);
+  EXPECT_EQ(HangingNodes(run.Output).size(), 0u);
+}
+
+TEST(BadInput, NonFiniteCoordinatesAreReportedAndTheirTrianglesKept)
+{
+  vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(200, 12);
+  const double area = UsableArea(mesh);
+  const vtkIdType nan = mesh->GetPoints()->InsertNextPoint(
+    std::numeric_limits<double>::quiet_NaN(), 0.0, std::numeric_limits<double>::infinity());
+  const vtkIdType tri[3] = { 0, 1, nan };
+  mesh->GetPolys()->InsertNextCell(3, tri);
+  mesh->BuildCells();
+  const Observed run = ConvertObserved(mesh);
+  EXPECT_TRUE(Contains(run.Warnings, "non-finite")) << run.Warnings;
+  EXPECT_EQ(CountCells(run.Output).Triangles, 1);
+  EXPECT_NEAR(UsableArea(run.Output), area, 1e-9 * area);
+}
+
+TEST(BadInput, UnusedPointsAreReportedAndKept)
+{
+  vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(200, 13);
+  const vtkIdType unused = mesh->GetPoints()->InsertNextPoint(5.0, 5.0, 5.0);
+  const Observed run = ConvertObserved(mesh);
+  EXPECT_TRUE(Contains(run.Warnings, "used by no cell")) << run.Warnings;
+  double x[3];
+  run.Output->GetPoint(unused, x);
+  EXPECT_EQ(x[0], 5.0);
+  EXPECT_EQ(x[2], 5.0);
+  static_assert(sizeof(vtkIdType) == 8, "ids beyond 2^31 need a 64-bit vtkIdType");
+}
+
+TEST(Attributes, PointDataIsInterpolatedExactlyForLinearFieldsAndCellDataCopied)
+{
+  for (const char* name : { "hemisphere_scattered.vtp", "hemisphere_uniform.vtp" })
+  {
+    vtkSmartPointer<vtkPolyData> mesh = ReadData(name);
+    vtkNew<vtkDoubleArray> field, vectors;
+    field->SetName("Linear");
+    vectors->SetName("Position");
+    vectors->SetNumberOfComponents(3);
+    for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i)
+    {
+      double x[3];
+      mesh->GetPoint(i, x);
+      field->InsertNextValue(Linear(x));
+      vectors->InsertNextTuple(x);
+    }
+    mesh->GetPointData()->AddArray(field);
+    mesh->GetPointData()->SetVectors(vectors);
+    vtkNew<vtkIdTypeArray> ids;
+    ids->SetName("InputId");
+    for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+    {
+      ids->InsertNextValue(c);
+    }
+    mesh->GetCellData()->AddArray(ids);
+    for (int mode : { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::HANGING_NODES,
+           vtkTriangleToQuadFilter::SUBDIVIDE_ALL })
+    {
+      for (int interior : { vtkTriangleToQuadFilter::INCENTER, vtkTriangleToQuadFilter::CENTROID })
+      {
+        vtkSmartPointer<vtkPolyData> out = Convert(mesh,
+          [&](vtkTriangleToQuadFilter* f)
+          {
+            f->SetAllQuadMode(mode);
+            f->SetInteriorPoint(interior);
+          });
+        ASSERT_GT(out->GetNumberOfPoints(), mesh->GetNumberOfPoints());
+        vtkDataArray* linear = out->GetPointData()->GetArray("Linear");
+        vtkDataArray* position = out->GetPointData()->GetVectors();
+        ASSERT_NE(linear, nullptr);
+        ASSERT_NE(position, nullptr);
+        EXPECT_STREQ(position->GetName(), "Position");
+        for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+        {
+          double x[3], p[3];
+          out->GetPoint(i, x);
+          position->GetTuple(i, p);
+          ASSERT_NEAR(linear->GetTuple1(i), Linear(x), 1e-12) << name << " point " << i;
+          ASSERT_LT(std::sqrt(vtkMath::Distance2BetweenPoints(x, p)), 1e-12);
+        }
+        vtkDataArray* copied = out->GetCellData()->GetArray("InputId");
+        vtkDataArray* parent = out->GetCellData()->GetArray("vtkOriginalCellIds");
+        ASSERT_NE(copied, nullptr);
+        for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+        {
+          ASSERT_EQ(copied->GetTuple1(c), parent->GetTuple1(c));
+        }
+        // The summary counts what the output holds.
+        EXPECT_EQ(FieldValue(out, "OutputQuads"), CountCells(out).Quads);
+        EXPECT_EQ(
+          FieldValue(out, "AddedPoints"), out->GetNumberOfPoints() - mesh->GetNumberOfPoints());
+        EXPECT_EQ(FieldValue(out, "InputTriangles"), mesh->GetNumberOfCells());
+      }
+    }
+  }
+}
+
+TEST(Attributes, OutputPointPrecision)
+{
+  vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(100, 2);
+  vtkNew<vtkPoints> single;
+  single->SetDataTypeToFloat();
+  single->DeepCopy(mesh->GetPoints());
+  mesh->SetPoints(single);
+  EXPECT_EQ(Convert(mesh)->GetPoints()->GetDataType(), VTK_FLOAT);
+  EXPECT_EQ(Convert(mesh,
+              [](vtkTriangleToQuadFilter* f)
+              { f->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION); })
+              ->GetPoints()
+              ->GetDataType(),
+    VTK_DOUBLE);
+  EXPECT_EQ(ReadData("torus.vtp")->GetPoints()->GetDataType(), VTK_DOUBLE);
+  EXPECT_EQ(Convert(ReadData("torus.vtp"),
+              [](vtkTriangleToQuadFilter* f)
+              { f->SetOutputPointsPrecision(vtkAlgorithm::SINGLE_PRECISION); })
+              ->GetPoints()
+              ->GetDataType(),
+    VTK_FLOAT);
+}
+
+TEST(MixedCells, VertsLinesPolygonsPassThroughAndStripsAreConverted)
+{
+  // 0-3 a square split in two triangles, 4-7 a quad, 8-12 a pentagon, 13-18 a strip of 4.
+  std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0, 3, 0, 0, 3, 1, 0, 2, 1,
+    0, 4, 0, 0, 5, 0, 0, 5.5, 1, 0, 4.5, 1.8, 0, 3.8, 1, 0, 0, 2, 0, 1, 2, 0, 0, 3, 0, 1, 3, 0, 0,
+    4, 0, 1, 4, 0 };
+  vtkSmartPointer<vtkPolyData> mesh =
+    MakeMesh(xyz, { { 0, 1, 2 }, { 0, 2, 3 }, { 4, 5, 6, 7 }, { 8, 9, 10, 11, 12 } });
+  vtkNew<vtkCellArray> verts, lines, strips;
+  const vtkIdType v[1] = { 8 }, l[2] = { 4, 9 }, s[6] = { 13, 14, 15, 16, 17, 18 };
+  verts->InsertNextCell(1, v);
+  lines->InsertNextCell(2, l);
+  strips->InsertNextCell(6, s);
+  mesh->SetVerts(verts);
+  mesh->SetLines(lines);
+  mesh->SetStrips(strips);
+  const double area = UsableArea(mesh) + 2.0; // the strip's 4 triangles cover 1 x 2
+  const Observed run = ConvertObserved(mesh);
+  vtkPolyData* out = run.Output;
+  EXPECT_EQ(out->GetNumberOfVerts(), 1);
+  EXPECT_EQ(out->GetNumberOfLines(), 1);
+  EXPECT_EQ(out->GetNumberOfStrips(), 0);
+  // Polys: the square as one quad, the strip's 4 triangles as 2 quads, then the quad and the
+  // pentagon unchanged.
+  vtkDataArray* origin = out->GetCellData()->GetArray("TriToQuadOrigin");
+  vtkDataArray* parent = out->GetCellData()->GetArray("vtkOriginalCellIds");
+  ASSERT_EQ(out->GetNumberOfCells(), 7);
+  EXPECT_EQ(origin->GetTuple1(0), tritoquad::PassedThrough);
+  EXPECT_EQ(origin->GetTuple1(1), tritoquad::PassedThrough);
+  EXPECT_EQ(parent->GetTuple1(0), 0); // the vertex
+  EXPECT_EQ(parent->GetTuple1(1), 1); // the line
+  EXPECT_EQ(origin->GetTuple1(2), tritoquad::JoinedPair);
+  EXPECT_EQ(parent->GetTuple1(2), 2); // the square's first triangle (verts and lines come first)
+  EXPECT_EQ(parent->GetTuple1(3), 6); // the strip
+  EXPECT_EQ(parent->GetTuple1(4), 6);
+  EXPECT_EQ(origin->GetTuple1(5), tritoquad::PassedThrough);
+  EXPECT_EQ(out->GetCellType(5), VTK_QUAD);
+  EXPECT_EQ(out->GetCellType(6), VTK_POLYGON);
+  EXPECT_EQ(parent->GetTuple1(6), 5);
+  EXPECT_NEAR(SurfaceArea(out), area, 1e-12);
+  EXPECT_EQ(CheckEdges(out).SameDirection, 0);
+}
+
+TEST(RealData, STLFromOpenCascadeConverts)
+{
+  const std::string path = "/usr/share/opencascade/data/stl/propeller.stl";
+  if (!std::ifstream(path))
+  {
+    GTEST_SKIP() << path << " is missing (Debian package occt-misc)";
+  }
+  vtkNew<vtkSTLReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* mesh = reader->GetOutput();
+  ASSERT_GT(mesh->GetNumberOfCells(), 1000);
+  const Observed run =
+    ConvertObserved(mesh, [](vtkTriangleToQuadFilter* f) { f->MergePointsOn(); });
+  const CellCounts counts = CountCells(run.Output);
+  EXPECT_GT(counts.Quads, mesh->GetNumberOfCells() / 3);
+  EXPECT_EQ(counts.Triangles, 0);
+  EXPECT_EQ(CheckEdges(run.Output).OverUsed, CheckEdges(mesh).OverUsed);
+  std::cout << path << ": " << mesh->GetNumberOfCells() << " triangles -> " << counts.Quads
+            << " quads; messages: " << run.Warnings << "\n";
+}
+
+TEST(RealData, UnstructuredGridFromVTUConvertsAndSkipsVolumeCells)
+{
+  vtkSmartPointer<vtkPolyData> mesh = ReadData("hemisphere_uniform.vtp");
+  vtkNew<vtkAppendFilter> append;
+  append->AddInputData(mesh);
+  append->Update();
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->DeepCopy(append->GetOutput());
+  const vtkIdType tet[4] = { 0, 1, 2, 10 };
+  grid->InsertNextCell(VTK_TETRA, 4, tet);
+  const std::string path = ::testing::TempDir() + "tritoquad_grid.vtu";
+  vtkNew<vtkXMLUnstructuredGridWriter> writer;
+  writer->SetInputData(grid);
+  writer->SetFileName(path.c_str());
+  writer->SetDataModeToBinary();
+  ASSERT_EQ(writer->Write(), 1);
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  ASSERT_EQ(reader->GetOutput()->GetNumberOfCells(), mesh->GetNumberOfCells() + 1);
+  const Observed run = ConvertObserved(reader->GetOutput());
+  std::remove(path.c_str());
+  EXPECT_TRUE(Contains(run.Warnings, "1 cells of the unstructured grid")) << run.Warnings;
+  const CellCounts fromGrid = CountCells(run.Output);
+  const CellCounts fromPoly = CountCells(Convert(mesh));
+  EXPECT_EQ(fromGrid.Quads, fromPoly.Quads);
+  EXPECT_EQ(fromGrid.Triangles, 0);
+}
+
+TEST(RealData, MultiblockIsConvertedBlockByBlock)
+{
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  blocks->SetBlock(0, ReadData("torus.vtp"));
+  blocks->SetBlock(1, ReadData("hemisphere_uniform.vtp"));
+  vtkNew<vtkTriangleToQuadFilter> filter;
+  filter->SetInputData(blocks);
+  filter->Update();
+  auto* out = vtkMultiBlockDataSet::SafeDownCast(filter->GetOutputDataObject(0));
+  ASSERT_NE(out, nullptr);
+  ASSERT_EQ(out->GetNumberOfBlocks(), 2u);
+  for (unsigned int b = 0; b < 2; ++b)
+  {
+    auto* block = vtkPolyData::SafeDownCast(out->GetBlock(b));
+    ASSERT_NE(block, nullptr);
+    EXPECT_EQ(CountCells(block).Triangles, 0);
+    EXPECT_GT(CountCells(block).Quads, 1000);
+  }
+}
