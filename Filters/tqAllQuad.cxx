@@ -31,7 +31,7 @@ class AllQuadBuilder
 public:
   AllQuadBuilder(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,
     const MeshTopology& topology, const std::vector<vtkIdType>& mate, const AllQuadOptions& options,
-    AllQuadMesh& output)
+    AllQuadMesh& output, Monitor* monitor)
     : Points(points)
     , NumberOfPoints(numberOfPoints)
     , Tris(tris)
@@ -39,6 +39,7 @@ public:
     , Mate(mate)
     , Options(options)
     , Output(output)
+    , Progress(monitor)
   {
   }
 
@@ -53,15 +54,26 @@ public:
 
     this->MarkDividedTriangles();
     this->MarkForcedSplits();
-    if (this->Options.Mode == AllQuadMode::Conforming)
+    if (this->Options.Mode == AllQuadMode::Conforming && !this->ResolveHangingNodes())
     {
-      this->ResolveHangingNodes();
+      return;
     }
-    this->EmitCells();
-    this->MarkHangingNodes();
+    if (this->Report(0.5))
+    {
+      this->EmitCells();
+      this->MarkHangingNodes();
+    }
   }
 
 private:
+  // Progress of the whole step (resolution is the first half, the cells the second); false when
+  // the caller asked to stop.
+  bool Report(double fraction)
+  {
+    this->Stopped = this->Stopped || (this->Progress && !this->Progress->Continue(fraction));
+    return !this->Stopped;
+  }
+
   bool IsQuad(vtkIdType t) const { return this->Mate[t] >= 0; }
   bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
   vtkIdType FaceOf(vtkIdType t) const
@@ -310,7 +322,7 @@ private:
   // First the pairs cheaper than LocalCost are matched, cheapest first (the quads around one
   // divided triangle mostly pair with each other); the rest go to the cheapest unmatched quad or
   // the boundary.
-  void ResolveHangingNodes()
+  bool ResolveHangingNodes()
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
     std::vector<unsigned char> odd(n, 0);
@@ -339,8 +351,14 @@ private:
     std::vector<Candidate> candidates;
     std::vector<vtkIdType> boundaryCost(n, VTK_ID_MAX);
     std::vector<std::pair<vtkIdType, vtkIdType>> found;
-    for (vtkIdType s : oddQuads)
+    const vtkIdType numberOfOdd = static_cast<vtkIdType>(oddQuads.size());
+    for (vtkIdType k = 0; k < numberOfOdd; ++k)
     {
+      const vtkIdType s = oddQuads[k];
+      if ((k & 0x3FF) == 0 && !this->Report(0.25 * k / numberOfOdd))
+      {
+        return false;
+      }
       found.clear();
       this->Search(s, -1, LocalCost, odd, &found, &boundaryCost[s]);
       for (const auto& f : found)
@@ -373,8 +391,17 @@ private:
     }
 
     // The rest: the cheapest unmatched quad, or the boundary.
-    for (vtkIdType s : oddQuads)
+    if (!this->Report(0.25))
     {
+      return false;
+    }
+    for (vtkIdType k = 0; k < numberOfOdd; ++k)
+    {
+      const vtkIdType s = oddQuads[k];
+      if ((k & 0x3FF) == 0 && !this->Report(0.25 + 0.25 * k / numberOfOdd))
+      {
+        return false;
+      }
       if (!odd[s])
       {
         continue;
@@ -393,6 +420,7 @@ private:
         odd[end.Target] = 0;
       }
     }
+    return true;
   }
 
   vtkIdType AddPoint(int count, const vtkIdType* ids, const double* weights)
@@ -599,8 +627,13 @@ private:
   // Step 4: the output cells, face by face in the order of their lowest triangle id.
   void EmitCells()
   {
-    for (vtkIdType t = 0; t < this->Topology.NumberOfTriangles; ++t)
+    const vtkIdType n = this->Topology.NumberOfTriangles;
+    for (vtkIdType t = 0; t < n; ++t)
     {
+      if ((t & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * t / n))
+      {
+        return;
+      }
       if (this->FaceOf(t) != t)
       {
         continue;
@@ -649,6 +682,8 @@ private:
   const std::vector<vtkIdType>& Mate;
   const AllQuadOptions& Options;
   AllQuadMesh& Output;
+  Monitor* Progress;
+  bool Stopped = false;
 
   std::vector<unsigned char> Split;    // per edge: gets a midpoint
   std::vector<vtkIdType> Midpoint;     // per edge: its midpoint's id, or -1
@@ -663,9 +698,9 @@ private:
 //------------------------------------------------------------------------------
 void BuildAllQuadMesh(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,
   const MeshTopology& topology, const std::vector<vtkIdType>& mate, const AllQuadOptions& options,
-  AllQuadMesh& output)
+  AllQuadMesh& output, Monitor* monitor)
 {
-  AllQuadBuilder(points, numberOfPoints, tris, topology, mate, options, output).Run();
+  AllQuadBuilder(points, numberOfPoints, tris, topology, mate, options, output, monitor).Run();
 }
 
 } // namespace tritoquad

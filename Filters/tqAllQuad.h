@@ -103,7 +103,7 @@ struct AllQuadMesh
  */
 TRITOQUADFILTERS_EXPORT void BuildAllQuadMesh(const double* points, vtkIdType numberOfPoints,
   const vtkIdType* tris, const MeshTopology& topology, const std::vector<vtkIdType>& mate,
-  const AllQuadOptions& options, AllQuadMesh& output);
+  const AllQuadOptions& options, AllQuadMesh& output, Monitor* monitor = nullptr);
 
 } // namespace tritoquad
 

@@ -71,6 +71,24 @@ inline vtkIdType HalfEdgeEnd(const vtkIdType* tris, vtkIdType h)
 }
 
 /**
+ * Progress and abort for the long steps. A step calls Continue with the fraction of its work done
+ * (0..1) every so often; when it returns false the step stops early, leaving a valid partial
+ * result (for example fewer pairs), which the caller is expected to discard.
+ */
+class TRITOQUADFILTERS_EXPORT Monitor
+{
+public:
+  virtual ~Monitor() = default;
+  virtual bool Continue(double fraction) = 0;
+};
+
+/// Reports on every 16384th item i of n; false when the monitor asks to stop.
+inline bool KeepGoing(Monitor* monitor, vtkIdType i, vtkIdType n)
+{
+  return !monitor || (i & 0x3FFF) != 0 || monitor->Continue(n > 0 ? double(i) / double(n) : 1.0);
+}
+
+/**
  * Build the topology of numberOfTriangles triangles given as 3 point ids each. Triangles with a
  * repeated point id must be removed by the caller.
  */

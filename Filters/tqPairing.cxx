@@ -205,8 +205,8 @@ void Join(std::vector<vtkIdType>& mate, vtkIdType t, vtkIdType u)
 } // namespace
 
 //------------------------------------------------------------------------------
-void PairByAdvancingFront(
-  const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate)
+void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<vtkIdType>& mate, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
   mate.assign(n, -1);
@@ -229,8 +229,13 @@ void PairByAdvancingFront(
   }
 
   vtkIdType seedCursor = 0;
+  vtkIdType paired = 0;
   for (vtkIdType wave = 0;; ++wave)
   {
+    if (monitor && !monitor->Continue(n > 0 ? double(paired) / double(n) : 1.0))
+    {
+      return;
+    }
     // A closed component, or a region no front reaches: seed it deterministically.
     if (front.empty())
     {
@@ -275,6 +280,7 @@ void PairByAdvancingFront(
         Join(mate, t, u);
         joined.push_back(t);
         joined.push_back(u);
+        paired += 2;
       }
     }
 
@@ -301,8 +307,8 @@ void PairByAdvancingFront(
 }
 
 //------------------------------------------------------------------------------
-void PairGreedy(
-  const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate)
+void PairGreedy(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<vtkIdType>& mate, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
   mate.assign(n, -1);
@@ -317,8 +323,14 @@ void PairGreedy(
   vtkSMPTools::Sort(candidates.begin(), candidates.end(),
     [&](vtkIdType a, vtkIdType b)
     { return quality[a] > quality[b] || (quality[a] == quality[b] && a < b); });
-  for (vtkIdType h : candidates)
+  const vtkIdType count = static_cast<vtkIdType>(candidates.size());
+  for (vtkIdType i = 0; i < count; ++i)
   {
+    if (!KeepGoing(monitor, i, count))
+    {
+      return;
+    }
+    const vtkIdType h = candidates[i];
     const vtkIdType t = TriangleOf(h);
     const vtkIdType u = TriangleOf(topology.Twin[h]);
     if (mate[t] < 0 && mate[u] < 0)
@@ -507,12 +519,16 @@ private:
 
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<vtkIdType>& mate, vtkIdType searchLimit)
+  std::vector<vtkIdType>& mate, vtkIdType searchLimit, Monitor* monitor)
 {
   AugmentingPathSearch search(topology, quality, mate);
   vtkIdType paths = 0;
   for (vtkIdType s = 0; s < topology.NumberOfTriangles; ++s)
   {
+    if (!KeepGoing(monitor, s, topology.NumberOfTriangles))
+    {
+      break;
+    }
     if (mate[s] < 0 &&
       (quality[3 * s] >= 0.0f || quality[3 * s + 1] >= 0.0f || quality[3 * s + 2] >= 0.0f) &&
       search.Augment(s, searchLimit))

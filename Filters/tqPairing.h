@@ -75,12 +75,12 @@ TRITOQUADFILTERS_EXPORT void ScoreCandidatePairs(const double* points, const vtk
  * the fewest unpaired admissible neighbours first (ties by id) and pairs each with its best
  * neighbour (highest quality, ties by lowest id).
  */
-TRITOQUADFILTERS_EXPORT void PairByAdvancingFront(
-  const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate);
+TRITOQUADFILTERS_EXPORT void PairByAdvancingFront(const MeshTopology& topology,
+  const std::vector<float>& quality, std::vector<vtkIdType>& mate, Monitor* monitor = nullptr);
 
 /// Greedy by quality over the whole mesh: best admissible pair first (ties by half-edge id).
-TRITOQUADFILTERS_EXPORT void PairGreedy(
-  const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate);
+TRITOQUADFILTERS_EXPORT void PairGreedy(const MeshTopology& topology,
+  const std::vector<float>& quality, std::vector<vtkIdType>& mate, Monitor* monitor = nullptr);
 
 /**
  * Leftover repair: for every unpaired triangle, Edmonds' search (breadth-first over alternating
@@ -91,7 +91,8 @@ TRITOQUADFILTERS_EXPORT void PairGreedy(
  * Returns the number of paths.
  */
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
-  const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096);
+  const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
+  Monitor* monitor = nullptr);
 
 /// The half-edge of triangle t that borders its mate, or -1 when t is unpaired.
 TRITOQUADFILTERS_EXPORT vtkIdType PairHalfEdge(

@@ -234,6 +234,27 @@ std::vector<vtkIdType> MergeMapOf(vtkPolyData* input, double tol)
   return map;
 }
 
+// Maps a step's progress onto a range of the filter's progress, and its abort flag back.
+class StepMonitor : public tritoquad::Monitor
+{
+public:
+  StepMonitor(vtkAlgorithm* algorithm, double begin, double end)
+    : Algorithm(algorithm)
+    , Begin(begin)
+    , End(end)
+  {
+  }
+  bool Continue(double fraction) override
+  {
+    this->Algorithm->UpdateProgress(this->Begin + fraction * (this->End - this->Begin));
+    return !this->Algorithm->GetAbortExecute();
+  }
+
+private:
+  vtkAlgorithm* Algorithm;
+  double Begin, End;
+};
+
 template <typename T>
 void AddFieldValue(vtkFieldData* fd, const char* name, T value)
 {
@@ -405,18 +426,20 @@ int vtkTriangleToQuadFilter::RequestData(
 
   // Step 3: pairing, then repair of the isolated triangles.
   std::vector<vtkIdType> mate;
+  StepMonitor pairingProgress(this, 0.4, 0.55);
   if (this->PairingStrategy == GREEDY)
   {
-    tritoquad::PairGreedy(topology, quality, mate);
+    tritoquad::PairGreedy(topology, quality, mate, &pairingProgress);
   }
   else
   {
-    tritoquad::PairByAdvancingFront(topology, quality, mate);
+    tritoquad::PairByAdvancingFront(topology, quality, mate, &pairingProgress);
   }
   this->UpdateProgress(0.55);
-  if (this->RepairLeftovers)
+  if (this->RepairLeftovers && !this->GetAbortExecute())
   {
-    tritoquad::RepairLeftovers(topology, quality, mate);
+    StepMonitor repairProgress(this, 0.55, 0.65);
+    tritoquad::RepairLeftovers(topology, quality, mate, 4096, &repairProgress);
   }
   this->UpdateProgress(0.65);
   if (this->GetAbortExecute())
@@ -430,8 +453,9 @@ int vtkTriangleToQuadFilter::RequestData(
   allQuad.Interior = static_cast<tritoquad::InteriorPoint>(this->InteriorPoint);
   allQuad.Usable = usable.data();
   tritoquad::AllQuadMesh mesh;
-  tritoquad::BuildAllQuadMesh(
-    coords.data(), numberOfPoints, triangles.Tris.data(), topology, mate, allQuad, mesh);
+  StepMonitor allQuadProgress(this, 0.65, 0.8);
+  tritoquad::BuildAllQuadMesh(coords.data(), numberOfPoints, triangles.Tris.data(), topology, mate,
+    allQuad, mesh, &allQuadProgress);
   if (mesh.NumberOfUnresolvedQuads > 0)
   {
     vtkWarningMacro(<< mesh.NumberOfUnresolvedQuads

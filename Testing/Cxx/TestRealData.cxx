@@ -25,6 +25,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -167,16 +168,17 @@ TEST(BadInput, DegenerateTrianglesAreReported)
   const double area = UsableArea(mesh);
   // A repeated point id, and a zero-area (collinear) triangle on a new point.
   vtkIdType npts;
-  const vtkIdType* pts;
-  mesh->GetCellPoints(0, npts, pts);
-  const vtkIdType repeated[3] = { pts[0], pts[0], pts[1] };
+  const vtkIdType* cellPoints;
+  mesh->GetCellPoints(0, npts, cellPoints);
+  const vtkIdType p0 = cellPoints[0], p1 = cellPoints[1]; // copies: inserting may reallocate
+  const vtkIdType repeated[3] = { p0, p0, p1 };
   mesh->GetPolys()->InsertNextCell(3, repeated);
   double a[3], b[3];
-  mesh->GetPoint(pts[0], a);
-  mesh->GetPoint(pts[1], b);
+  mesh->GetPoint(p0, a);
+  mesh->GetPoint(p1, b);
   const vtkIdType middle =
     mesh->GetPoints()->InsertNextPoint(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.0);
-  const vtkIdType collinear[3] = { pts[0], middle, pts[1] };
+  const vtkIdType collinear[3] = { p0, middle, p1 };
   mesh->GetPolys()->InsertNextCell(3, collinear);
   mesh->BuildCells();
   const Observed run = ConvertObserved(mesh);
@@ -504,4 +506,46 @@ TEST(RealData, MultiblockIsConvertedBlockByBlock)
     EXPECT_EQ(CountCells(block).Triangles, 0);
     EXPECT_GT(CountCells(block).Quads, 1000);
   }
+}
+
+TEST(Progress, IncreasesThroughTheStagesAndAbortStopsTheFilter)
+{
+  vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(15000, 21);
+  struct Recorder : public vtkCommand
+  {
+    static Recorder* New() { return new Recorder; }
+    void Execute(vtkObject* caller, unsigned long, void* data) override
+    {
+      const double value = *static_cast<double*>(data);
+      this->Values.push_back(value);
+      if (this->AbortAt >= 0 && value >= this->AbortAt)
+      {
+        static_cast<vtkAlgorithm*>(caller)->AbortExecuteOn();
+      }
+    }
+    std::vector<double> Values;
+    double AbortAt = -1;
+  };
+  vtkNew<Recorder> progress;
+  vtkNew<vtkTriangleToQuadFilter> filter;
+  filter->AddObserver(vtkCommand::ProgressEvent, progress);
+  filter->SetInputData(mesh);
+  filter->Update();
+  ASSERT_GT(progress->Values.size(), 8u);
+  EXPECT_TRUE(std::is_sorted(progress->Values.begin(), progress->Values.end()));
+  EXPECT_EQ(progress->Values.back(), 1.0);
+  // Values inside the pairing and stage-2 steps, not only at their ends.
+  EXPECT_TRUE(std::any_of(progress->Values.begin(), progress->Values.end(),
+    [](double v) { return v > 0.4 && v < 0.55; }));
+  EXPECT_GT(filter->GetOutput()->GetNumberOfCells(), 0);
+
+  // Abort from inside the pairing: the filter stops there and leaves an empty output.
+  progress->Values.clear();
+  progress->AbortAt = 0.41;
+  filter->SetFeatureAngle(31.0); // a change, so that the filter runs again
+  filter->Update();
+  // (The pipeline itself reports 1.0 when the filter returns.)
+  EXPECT_FALSE(std::any_of(progress->Values.begin(), progress->Values.end(),
+    [](double v) { return v >= 0.55 && v < 1.0; }));
+  EXPECT_EQ(filter->GetOutput()->GetNumberOfCells(), 0);
 }
