@@ -246,8 +246,12 @@ public:
   }
   bool Continue(double fraction) override
   {
+    if (this->Algorithm->GetAbortExecute())
+    {
+      return false;
+    }
     this->Algorithm->UpdateProgress(this->Begin + fraction * (this->End - this->Begin));
-    return !this->Algorithm->GetAbortExecute();
+    return true;
   }
 
 private:
@@ -267,6 +271,17 @@ void AddFieldValue(vtkFieldData* fd, const char* name, T value)
 
 //------------------------------------------------------------------------------
 vtkTriangleToQuadFilter::vtkTriangleToQuadFilter() = default;
+
+//------------------------------------------------------------------------------
+bool vtkTriangleToQuadFilter::ReachedStage(double progress)
+{
+  if (this->GetAbortExecute())
+  {
+    return false;
+  }
+  this->UpdateProgress(progress);
+  return true;
+}
 
 //------------------------------------------------------------------------------
 int vtkTriangleToQuadFilter::FillInputPortInformation(int, vtkInformation* info)
@@ -345,7 +360,10 @@ int vtkTriangleToQuadFilter::RequestData(
                     << " triangles have zero area or non-finite coordinates: they are kept as "
                        "triangles and never joined nor divided.");
   }
-  this->UpdateProgress(0.1);
+  if (!this->ReachedStage(0.1))
+  {
+    return 1;
+  }
 
   // Step 1: edge topology.
   tritoquad::MeshTopology topology;
@@ -385,10 +403,9 @@ int vtkTriangleToQuadFilter::RequestData(
   {
     vtkWarningMacro(<< unusedPoints << " points are used by no cell: they are kept unchanged.");
   }
-  this->UpdateProgress(0.25);
-  if (this->GetAbortExecute())
+  if (!this->ReachedStage(0.25))
   {
-    return 1;
+    return 1; // aborted: the output stays empty
   }
 
   // Step 2: admissible pairs and their quality.
@@ -418,10 +435,9 @@ int vtkTriangleToQuadFilter::RequestData(
   }
   std::vector<float> quality;
   tritoquad::ScoreCandidatePairs(coords.data(), triangles.Tris.data(), topology, pairing, quality);
-  this->UpdateProgress(0.4);
-  if (this->GetAbortExecute())
+  if (!this->ReachedStage(0.4))
   {
-    return 1;
+    return 1; // aborted: the output stays empty
   }
 
   // Step 3: pairing, then repair of the isolated triangles.
@@ -435,16 +451,18 @@ int vtkTriangleToQuadFilter::RequestData(
   {
     tritoquad::PairByAdvancingFront(topology, quality, mate, &pairingProgress);
   }
-  this->UpdateProgress(0.55);
-  if (this->RepairLeftovers && !this->GetAbortExecute())
+  if (!this->ReachedStage(0.55))
+  {
+    return 1;
+  }
+  if (this->RepairLeftovers)
   {
     StepMonitor repairProgress(this, 0.55, 0.65);
     tritoquad::RepairLeftovers(topology, quality, mate, 4096, &repairProgress);
   }
-  this->UpdateProgress(0.65);
-  if (this->GetAbortExecute())
+  if (!this->ReachedStage(0.65))
   {
-    return 1;
+    return 1; // aborted: the output stays empty
   }
 
   // Step 4: stage 2 and the output cells.
@@ -462,10 +480,9 @@ int vtkTriangleToQuadFilter::RequestData(
                     << " quads could not be made conforming (no path to another split quad or "
                        "to the boundary): their hanging nodes are marked in HangingNode.");
   }
-  this->UpdateProgress(0.8);
-  if (this->GetAbortExecute())
+  if (!this->ReachedStage(0.8))
   {
-    return 1;
+    return 1; // aborted: the output stays empty
   }
 
   // Step 5: output points and point data; new points are weighted sums of input points.

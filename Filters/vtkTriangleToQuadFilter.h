@@ -183,6 +183,9 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
+  // Reports progress at the end of a step; false when the user asked to abort.
+  bool ReachedStage(double progress);
+
   int PairingStrategy = ADVANCING_FRONT;
   double FeatureAngle = 30.0;
   double MinimumQuality = 0.0;
