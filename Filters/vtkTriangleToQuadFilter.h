@@ -148,6 +148,21 @@ public:
 
   ///@{
   /**
+   * Add per-cell quality arrays to the output, for colouring and thresholding: QuadQuality (Gmsh's
+   * eta, the pairing's measure; NaN on non-quads), and vtkMeshQuality's ScaledJacobian,
+   * AspectRatio, MinimumAngle and MaximumAngle (quad measures on quads, triangle measures on
+   * triangles, NaN on other cells). The field data then also holds QuadQualityMinimum,
+   * QuadQualityMean, ScaledJacobianMinimum and AcceptableQuads (quads with a scaled Jacobian of
+   * at least 0.3 and every angle within 45..135 degrees, Verdict's acceptable ranges).
+   * Default off.
+   */
+  vtkSetMacro(ComputeQuality, bool);
+  vtkGetMacro(ComputeQuality, bool);
+  vtkBooleanMacro(ComputeQuality, bool);
+  ///@}
+
+  ///@{
+  /**
    * Merge coincident points (within MergeTolerance) before pairing, as a raw STL needs: its
    * triangles share no point ids, so every edge looks like a boundary. Default off; when off, an
    * input that looks like such a soup is reported. Merged duplicates stay in the output as unused
@@ -194,6 +209,7 @@ protected:
   int AllQuadMode = CONFORMING;
   int InteriorPoint = INCENTER;
   int OutputPointsPrecision = DEFAULT_PRECISION;
+  bool ComputeQuality = false;
   bool MergePoints = false;
   double MergeTolerance = 1e-6;
 

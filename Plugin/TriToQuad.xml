@@ -133,6 +133,18 @@ paper) or its centroid.
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="ComputeQuality" label="Compute Quality"
+        command="SetComputeQuality" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+Add per-cell quality arrays to colour by and threshold on: QuadQuality (the
+pairing's eta; NaN on triangles), and vtkMeshQuality's ScaledJacobian,
+AspectRatio, MinimumAngle and MaximumAngle. The field data then also holds
+QuadQualityMinimum, QuadQualityMean, ScaledJacobianMinimum and
+AcceptableQuads (scaled Jacobian at least 0.3, angles within 45..135 degrees).
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="MergePoints" label="Merge Points"
         command="SetMergePoints" number_of_elements="1" default_values="0"
         panel_visibility="advanced">

@@ -15,7 +15,6 @@
 #include "vtkDataSetSurfaceFilter.h"
 #include "vtkFieldData.h"
 #include "vtkGenericDataObjectReader.h"
-#include "vtkMeshQuality.h"
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
 #include "vtkPLYReader.h"
@@ -299,6 +298,7 @@ int main(int argc, char* argv[])
     filter->AddObserver(vtkCommand::ProgressEvent, progress);
   }
   filter->SetInputData(mesh);
+  filter->ComputeQualityOn();
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
   filter->Update();
@@ -314,7 +314,7 @@ int main(int argc, char* argv[])
     return 1;
   }
 
-  // Summary: counts, and the scaled Jacobian of the quads (vtkMeshQuality).
+  // Summary: cells by type, and the quality figures the filter computed.
   vtkIdType quads = 0, triangles = 0, others = 0;
   for (vtkIdType i = 0; i < result->GetNumberOfCells(); ++i)
   {
@@ -323,21 +323,13 @@ int main(int argc, char* argv[])
     triangles += type == VTK_TRIANGLE ? 1 : 0;
     others += (type != VTK_QUAD && type != VTK_TRIANGLE) ? 1 : 0;
   }
-  vtkNew<vtkMeshQuality> quality;
-  quality->SetInputData(result);
-  quality->SetQuadQualityMeasureToScaledJacobian();
-  quality->Update();
-  vtkDataArray* jacobian = quality->GetOutput()->GetCellData()->GetArray("Quality");
-  double minJ = 1.0, sumJ = 0.0;
-  for (vtkIdType i = 0; jacobian && i < result->GetNumberOfCells(); ++i)
+  auto fieldDouble = [&](const char* name)
   {
-    if (result->GetCellType(i) == VTK_QUAD)
-    {
-      minJ = std::min(minJ, jacobian->GetTuple1(i));
-      sumJ += jacobian->GetTuple1(i);
-    }
-  }
+    vtkDataArray* a = result->GetFieldData()->GetArray(name);
+    return a ? a->GetTuple1(0) : 0.0;
+  };
   const vtkIdType inputTriangles = FieldValue(result, "InputTriangles");
+  const vtkIdType acceptable = FieldValue(result, "AcceptableQuads");
   std::cout << "input:  " << input << "\n"
             << "output: " << output << "\n"
             << "input triangles:       " << inputTriangles << "\n"
@@ -350,8 +342,12 @@ int main(int argc, char* argv[])
             << "split quads:           " << FieldValue(result, "SplitQuads") << "\n"
             << "added points:          " << FieldValue(result, "AddedPoints") << "\n"
             << "hanging nodes:         " << FieldValue(result, "HangingNodes") << "\n"
-            << "scaled Jacobian:       min " << (quads ? minJ : 0.0) << ", mean "
-            << (quads ? sumJ / quads : 0.0) << "\n"
+            << "quad quality (eta):    min " << fieldDouble("QuadQualityMinimum") << ", mean "
+            << fieldDouble("QuadQualityMean") << "\n"
+            << "scaled Jacobian:       min " << fieldDouble("ScaledJacobianMinimum") << "\n"
+            << "acceptable quads:      " << acceptable << " ("
+            << (quads ? 100.0 * acceptable / quads : 0.0)
+            << "%: scaled Jacobian >= 0.3, angles in 45..135)\n"
             << "time:                  " << timer->GetElapsedTime() << " s\n";
   return 0;
 }
