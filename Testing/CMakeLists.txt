@@ -65,6 +65,24 @@ if (TRITOQUAD_USE_PARAVIEW)
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPlugin.py" "${tritoquad_plugin_file}"
       "${PROJECT_SOURCE_DIR}/Data")
   set_tests_properties(ParaViewPlugin PROPERTIES LABELS "paraview")
+
+  # The example scripts: convert a file (pvpython), and render the pictures (pvbatch, Xvfb).
+  add_test(NAME ExampleConvertFile
+    COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+      "${CMAKE_CURRENT_SOURCE_DIR}/Examples/convert_file.py" "${tritoquad_plugin_file}"
+      "${PROJECT_SOURCE_DIR}/Data/torus.vtp" "${CMAKE_CURRENT_BINARY_DIR}/torus_quads.vtp")
+  set_tests_properties(ExampleConvertFile PROPERTIES LABELS "paraview"
+    PASS_REGULAR_EXPRESSION "OutputQuads +1152")
+  find_program(PVBATCH_EXECUTABLE NAMES pvbatch)
+  find_program(XVFB_RUN_FOR_PICTURES NAMES xvfb-run)
+  if (PVBATCH_EXECUTABLE AND XVFB_RUN_FOR_PICTURES)
+    add_test(NAME ExamplePictures
+      COMMAND "${XVFB_RUN_FOR_PICTURES}" -a -s "-screen 0 1280x1024x24" "${PVBATCH_EXECUTABLE}"
+        "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPictures.py"
+        "${CMAKE_CURRENT_SOURCE_DIR}/Examples/render_pictures.py" "${tritoquad_plugin_file}"
+        "${PROJECT_SOURCE_DIR}/Data" "${CMAKE_CURRENT_BINARY_DIR}/Pictures")
+    set_tests_properties(ExamplePictures PROPERTIES LABELS "paraview;pictures" TIMEOUT 600)
+  endif ()
 endif ()
 
 # GUI: a recorded pqevents script applies the filter from the Filters menu, changes a property,
