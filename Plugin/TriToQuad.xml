@@ -79,7 +79,7 @@ better-shaped quads at the cost of more isolated triangles.
       </DoubleVectorProperty>
 
       <StringVectorProperty name="RegionArray" label="Region Array"
-        command="SetRegionArrayName" number_of_elements="1" default_values=""
+        command="SetRegionArrayName" number_of_elements="1" default_values="None"
         panel_visibility="advanced">
         <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array"
           none_string="None">

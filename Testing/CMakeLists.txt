@@ -74,6 +74,17 @@ if (TRITOQUAD_USE_PARAVIEW)
   set_tests_properties(ExampleConvertFile PROPERTIES LABELS "paraview"
     PASS_REGULAR_EXPRESSION "OutputQuads +1152")
   find_program(PVBATCH_EXECUTABLE NAMES pvbatch)
+  find_program(MPIRUN_EXECUTABLE NAMES mpirun)
+  if (PVBATCH_EXECUTABLE AND MPIRUN_EXECUTABLE)
+    # Two ranks, each converting its own piece (mpirun as root needs the OMPI_* switches).
+    add_test(NAME ParaViewMPI
+      COMMAND "${MPIRUN_EXECUTABLE}" -np 2 "${PVBATCH_EXECUTABLE}"
+        "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestMPI.py" "${tritoquad_plugin_file}"
+        "${PROJECT_SOURCE_DIR}/Data" "${CMAKE_CURRENT_BINARY_DIR}/MPI")
+    set_tests_properties(ParaViewMPI PROPERTIES LABELS "paraview;mpi" TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "ranks 2, input pieces"
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif ()
   find_program(XVFB_RUN_FOR_PICTURES NAMES xvfb-run)
   if (PVBATCH_EXECUTABLE AND XVFB_RUN_FOR_PICTURES)
     add_test(NAME ExamplePictures

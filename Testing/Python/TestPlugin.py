@@ -76,6 +76,17 @@ check("Feature Angle" in (doc.GetDescription() or ""), "documentation names the 
 check(f.GetProperty("FeatureAngle").SMProperty.GetDocumentation() is not None,
       "property documentation")
 
+# Python trace records the filter and its properties, as a GUI session's trace does.
+from paraview import smtrace  # noqa: E402
+
+smtrace.start_trace()
+traced = TrianglesToQuads(Input=reader, AllQuadMode="Hanging Nodes", FeatureAngle=45.0)  # noqa
+trace = smtrace.stop_trace()
+print(trace[trace.find("# create a new 'Triangles To Quads'"):].split("#=")[0])
+check("TrianglesToQuads(" in trace, "trace records the filter")
+check("AllQuadMode = 'Hanging Nodes'" in trace, "trace records AllQuadMode")
+check("FeatureAngle = 45.0" in trace, "trace records FeatureAngle")
+
 if failures:
     print("%d failure(s)" % len(failures))
     sys.exit(1)
