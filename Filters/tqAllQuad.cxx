@@ -18,6 +18,10 @@ namespace
 constexpr vtkIdType BoundaryPenalty = 2;
 // Pairs of odd quads joined by paths cheaper than this are matched cheapest first.
 constexpr vtkIdType LocalCost = 8;
+// Largest cost of one search step (a turn plus a 4-piece end, or a boundary end), and the number
+// of buckets the search's queue needs for it.
+constexpr vtkIdType MaxStep = 2 + 3 + BoundaryPenalty;
+constexpr vtkIdType NumberOfBuckets = MaxStep + 1;
 // A split quad's interior point is searched for only when a piece would be worse than this.
 constexpr double GoodPieceQuality = 0.3;
 
@@ -51,6 +55,12 @@ public:
     this->Midpoint.assign(this->Topology.GetNumberOfEdges(), -1);
     this->Divided.assign(n, 0);
     this->Consumed.assign(n, 0);
+    this->PairSlot.assign(n, 0);
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      const vtkIdType h = PairHalfEdge(this->Topology, this->Mate, t);
+      this->PairSlot[t] = static_cast<unsigned char>(h < 0 ? 0 : h - 3 * t);
+    }
 
     this->MarkDividedTriangles();
     this->MarkForcedSplits();
@@ -75,6 +85,8 @@ private:
   }
 
   bool IsQuad(vtkIdType t) const { return this->Mate[t] >= 0; }
+  // The half-edge of quad triangle t that borders its mate (the removed diagonal).
+  vtkIdType PairEdge(vtkIdType t) const { return 3 * t + this->PairSlot[t]; }
   bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
   vtkIdType FaceOf(vtkIdType t) const
   {
@@ -93,7 +105,7 @@ private:
       sides[2] = 3 * t + 2;
       return 3;
     }
-    const vtkIdType h = PairHalfEdge(this->Topology, this->Mate, t);
+    const vtkIdType h = this->PairEdge(t);
     const vtkIdType twin = this->Topology.Twin[h];
     sides[0] = NextHalfEdge(h);
     sides[1] = PrevHalfEdge(h);
@@ -183,6 +195,15 @@ private:
 
   static vtkIdType ThroughCost(int entry, int exit) { return exit == (entry + 2) % 4 ? 1 : 2; }
 
+  // A queued search entry: kind 0 a state (Item = 4 * quad + entry side), 1 the end at an odd
+  // quad (Item = the edge entering Target), 2 the end at a boundary edge (Item); Parent is the
+  // state it was reached from.
+  struct QueueEntry
+  {
+    int Kind;
+    vtkIdType Item, Target, Parent;
+  };
+
   struct PathEnd
   {
     vtkIdType Cost = VTK_ID_MAX;
@@ -198,9 +219,17 @@ private:
     const std::vector<unsigned char>& odd, std::vector<std::pair<vtkIdType, vtkIdType>>* collect,
     vtkIdType* boundaryCost = nullptr)
   {
-    using Entry = std::tuple<vtkIdType, int, vtkIdType, vtkIdType, vtkIdType>;
-    // (cost, kind 0: state / 1: odd quad end / 2: boundary end, state or edge, target, parent)
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    // Dial's bucket queue: every step costs at most MaxStep, so buckets cost..cost+MaxStep suffice.
+    for (auto& bucket : this->Buckets)
+    {
+      bucket.clear();
+    }
+    vtkIdType queued = 0;
+    auto push = [&](vtkIdType cost, int kind, vtkIdType item, vtkIdType target, vtkIdType parent)
+    {
+      this->Buckets[cost % NumberOfBuckets].push_back({ kind, item, target, parent });
+      ++queued;
+    };
     ++this->SearchStamp;
     PathEnd best;
     if (boundaryCost)
@@ -223,7 +252,7 @@ private:
         const vtkIdType uses = this->Topology.GetNumberOfUses(e);
         if (uses == 1)
         {
-          queue.emplace(cost + step + BoundaryPenalty, 2, e, -1, state);
+          push(cost + step + BoundaryPenalty, 2, e, -1, state);
           continue;
         }
         if (uses != 2)
@@ -245,25 +274,34 @@ private:
         }
         if (g == target || (target < 0 && odd[g]))
         {
-          queue.emplace(cost + step + EndCost(this->SplitMask(g), i), 1, e, g, state);
+          push(cost + step + EndCost(this->SplitMask(g), i), 1, e, g, state);
         }
         if (target < 0 || g != target)
         {
-          queue.emplace(cost + step, 0, 4 * g + i, -1, state);
+          push(cost + step, 0, 4 * g + i, -1, state);
         }
       }
     };
     expand(s, -1, 0, -1, startMask);
-    while (!queue.empty())
+    vtkIdType cost = 0;
+    size_t next = 0; // first unread entry of the current bucket (FIFO within a cost)
+    while (queued > 0)
     {
-      const Entry top = queue.top();
-      queue.pop();
-      const vtkIdType cost = std::get<0>(top);
+      std::vector<QueueEntry>& bucket = this->Buckets[cost % NumberOfBuckets];
+      if (next == bucket.size())
+      {
+        bucket.clear();
+        next = 0;
+        ++cost;
+        continue;
+      }
+      const QueueEntry top = bucket[next++];
+      --queued;
       if (cost > maxCost || cost >= best.Cost)
       {
         break;
       }
-      const int kind = std::get<1>(top);
+      const int kind = top.Kind;
       if (kind == 2)
       {
         if (boundaryCost && *boundaryCost == VTK_ID_MAX)
@@ -272,13 +310,13 @@ private:
         }
         if (!collect && target < 0)
         {
-          best = { cost, -1, std::get<2>(top), std::get<4>(top) };
+          best = { cost, -1, top.Item, top.Parent };
         }
         continue;
       }
       if (kind == 1)
       {
-        const vtkIdType g = std::get<3>(top);
+        const vtkIdType g = top.Target;
         if (collect)
         {
           if (this->EndStamp[g] != this->SearchStamp)
@@ -288,16 +326,16 @@ private:
           }
           continue;
         }
-        best = { cost, g, std::get<2>(top), std::get<4>(top) };
+        best = { cost, g, top.Item, top.Parent };
         break;
       }
-      const vtkIdType state = std::get<2>(top);
+      const vtkIdType state = top.Item;
       if (this->StateStamp[state] == this->SearchStamp)
       {
         continue;
       }
       this->StateStamp[state] = this->SearchStamp;
-      this->StateParent[state] = std::get<4>(top);
+      this->StateParent[state] = top.Parent;
       expand(state / 4, static_cast<int>(state % 4), cost, state, 0);
     }
     return best;
@@ -578,7 +616,7 @@ private:
   void EmitQuad(vtkIdType t)
   {
     const vtkIdType u = this->Mate[t];
-    const vtkIdType h = PairHalfEdge(this->Topology, this->Mate, t);
+    const vtkIdType h = this->PairEdge(t);
     vtkIdType corners[4], sides[4];
     QuadCorners(this->Tris, this->Topology, h, corners);
     this->Sides(t, sides);
@@ -689,8 +727,10 @@ private:
   std::vector<vtkIdType> Midpoint;     // per edge: its midpoint's id, or -1
   std::vector<unsigned char> Divided;  // per triangle: an isolated triangle being divided
   std::vector<unsigned char> Consumed; // per face: output with its split sides' midpoints
+  std::vector<unsigned char> PairSlot; // per triangle: which of its edges borders its mate
   // Path search state, reused by every search (stamped, never cleared).
   std::vector<vtkIdType> StateStamp, StateParent, EndStamp;
+  std::vector<QueueEntry> Buckets[NumberOfBuckets];
   vtkIdType SearchStamp = 0;
 };
 } // namespace

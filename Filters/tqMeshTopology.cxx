@@ -1,7 +1,6 @@
 #include "tqMeshTopology.h"
 
 #include "vtkSMPTools.h"
-#include "vtkStaticEdgeLocatorTemplate.h"
 
 #include <algorithm>
 
@@ -10,81 +9,103 @@ namespace tritoquad
 
 void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshTopology& topology)
 {
-  using EdgeTupleType = EdgeTuple<vtkIdType, vtkIdType>;
   const vtkIdType numberOfHalfEdges = 3 * numberOfTriangles;
   topology = MeshTopology();
   topology.NumberOfTriangles = numberOfTriangles;
-
-  // Every half-edge as an (ordered point pair, half-edge id) tuple; sorting groups the uses of
-  // each edge together.
-  std::vector<EdgeTupleType> tuples(numberOfHalfEdges);
-  vtkSMPTools::For(0, numberOfHalfEdges,
-    [&](vtkIdType begin, vtkIdType end)
-    {
-      for (vtkIdType h = begin; h < end; ++h)
-      {
-        tuples[h] = EdgeTupleType(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h), h);
-      }
-    });
-  vtkStaticEdgeLocatorTemplate<vtkIdType, vtkIdType> locator;
-  vtkIdType numberOfEdges = 0;
-  const vtkIdType* offsets = locator.MergeEdges(numberOfHalfEdges, tuples.data(), numberOfEdges);
-  if (numberOfEdges == 0)
+  if (numberOfTriangles == 0)
   {
     return;
   }
-  topology.EdgeOffsets.assign(offsets, offsets + numberOfEdges + 1);
-  topology.EdgeUses.resize(numberOfHalfEdges);
-  topology.EdgeOf.resize(numberOfHalfEdges);
-  topology.Twin.assign(numberOfHalfEdges, -1);
 
-  // Per edge: its uses in ascending order (the sort leaves duplicates in any order, and the
-  // result must not depend on it), the half-edge -> edge map and the manifold twins.
-  vtkSMPTools::For(0, numberOfEdges,
+  // Group the half-edges by the lower point id of their edge with a counting sort (linear time;
+  // a bucket holds the few half-edges around one point), then order each bucket by the other
+  // point and by half-edge id: the uses of one edge are then consecutive, in ascending order.
+  vtkIdType numberOfPoints = 0;
+  for (vtkIdType i = 0; i < numberOfHalfEdges; ++i)
+  {
+    numberOfPoints = std::max(numberOfPoints, tris[i] + 1);
+  }
+  auto low = [tris](vtkIdType h) { return std::min(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
+  auto high = [tris](vtkIdType h)
+  { return std::max(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
+  std::vector<vtkIdType> bucketStart(numberOfPoints + 1, 0);
+  for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
+  {
+    ++bucketStart[low(h) + 1];
+  }
+  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  {
+    bucketStart[p + 1] += bucketStart[p];
+  }
+  std::vector<vtkIdType>& uses = topology.EdgeUses;
+  uses.resize(numberOfHalfEdges);
+  {
+    std::vector<vtkIdType> fill(bucketStart.begin(), bucketStart.end() - 1);
+    for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
+    {
+      uses[fill[low(h)]++] = h;
+    }
+  }
+  vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)
     {
-      for (vtkIdType e = begin; e < end; ++e)
+      for (vtkIdType p = begin; p < end; ++p)
       {
-        const vtkIdType first = topology.EdgeOffsets[e];
-        const vtkIdType last = topology.EdgeOffsets[e + 1];
-        for (vtkIdType i = first; i < last; ++i)
+        // Insertion sort: buckets are small (about 3 half-edges per point on a surface).
+        for (vtkIdType i = bucketStart[p] + 1; i < bucketStart[p + 1]; ++i)
         {
-          topology.EdgeUses[i] = tuples[i].Data;
-        }
-        std::sort(topology.EdgeUses.begin() + first, topology.EdgeUses.begin() + last);
-        for (vtkIdType i = first; i < last; ++i)
-        {
-          topology.EdgeOf[topology.EdgeUses[i]] = e;
-        }
-        if (last - first == 2)
-        {
-          topology.Twin[topology.EdgeUses[first]] = topology.EdgeUses[first + 1];
-          topology.Twin[topology.EdgeUses[first + 1]] = topology.EdgeUses[first];
+          const vtkIdType h = uses[i];
+          const vtkIdType key = high(h);
+          vtkIdType j = i;
+          while (j > bucketStart[p] &&
+            (high(uses[j - 1]) > key || (high(uses[j - 1]) == key && uses[j - 1] > h)))
+          {
+            uses[j] = uses[j - 1];
+            --j;
+          }
+          uses[j] = h;
         }
       }
     });
 
-  // Counts for the filter's messages.
-  for (vtkIdType e = 0; e < numberOfEdges; ++e)
+  // Unique edges: runs of equal (low, high) in the sorted half-edges.
+  topology.EdgeOf.resize(numberOfHalfEdges);
+  topology.Twin.assign(numberOfHalfEdges, -1);
+  topology.EdgeOffsets.reserve(numberOfHalfEdges / 2 + numberOfPoints + 1);
+  for (vtkIdType i = 0; i < numberOfHalfEdges;)
   {
-    const vtkIdType uses = topology.GetNumberOfUses(e);
-    if (uses == 1)
+    const vtkIdType first = i;
+    const vtkIdType a = low(uses[i]), b = high(uses[i]);
+    while (i < numberOfHalfEdges && high(uses[i]) == b && low(uses[i]) == a)
+    {
+      ++i;
+    }
+    const vtkIdType e = static_cast<vtkIdType>(topology.EdgeOffsets.size());
+    topology.EdgeOffsets.push_back(first);
+    for (vtkIdType k = first; k < i; ++k)
+    {
+      topology.EdgeOf[uses[k]] = e;
+    }
+    const vtkIdType count = i - first;
+    if (count == 1)
     {
       ++topology.NumberOfBoundaryEdges;
     }
-    else if (uses > 2)
+    else if (count == 2)
     {
-      ++topology.NumberOfNonManifoldEdges;
+      const vtkIdType h0 = uses[first], h1 = uses[first + 1];
+      topology.Twin[h0] = h1;
+      topology.Twin[h1] = h0;
+      // Neighbours of consistent orientation run their common edge in opposite directions.
+      topology.NumberOfInconsistentEdges += HalfEdgeStart(tris, h0) == HalfEdgeStart(tris, h1);
     }
     else
     {
-      const vtkIdType h = topology.EdgeUses[topology.EdgeOffsets[e]];
-      if (HalfEdgeStart(tris, h) == HalfEdgeStart(tris, topology.Twin[h]))
-      {
-        ++topology.NumberOfInconsistentEdges;
-      }
+      ++topology.NumberOfNonManifoldEdges;
     }
   }
+  topology.EdgeOffsets.push_back(numberOfHalfEdges);
+  topology.EdgeOffsets.shrink_to_fit();
 }
 
 } // namespace tritoquad

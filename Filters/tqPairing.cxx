@@ -48,13 +48,15 @@ double QuadQuality(
   {
     return -1.0;
   }
-  double worstDeviation = 0.0;
+  // The corner farthest from 90 degrees is the one with the largest |cos|: one asin at the end
+  // instead of an acos per corner.
+  double largestCosine = 0.0;
   for (int i = 0; i < 4; ++i)
   {
     double toNext[3], toPrev[3], cross[3];
     Sub(p[(i + 1) % 4], p[i], toNext);
     Sub(p[(i + 3) % 4], p[i], toPrev);
-    const double lengths = vtkMath::Norm(toNext) * vtkMath::Norm(toPrev);
+    const double lengths = std::sqrt(vtkMath::Dot(toNext, toNext) * vtkMath::Dot(toPrev, toPrev));
     if (!(lengths > 0.0))
     {
       return -1.0;
@@ -66,10 +68,9 @@ double QuadQuality(
     {
       return -1.0;
     }
-    const double cosine = vtkMath::Dot(toNext, toPrev) / lengths;
-    const double angle = std::acos(std::max(-1.0, std::min(1.0, cosine)));
-    worstDeviation = std::max(worstDeviation, std::abs(angle - vtkMath::Pi() / 2));
+    largestCosine = std::max(largestCosine, std::abs(vtkMath::Dot(toNext, toPrev)) / lengths);
   }
+  const double worstDeviation = std::asin(std::min(1.0, largestCosine));
   return std::max(0.0, 1.0 - worstDeviation / (vtkMath::Pi() / 2));
 }
 

@@ -27,6 +27,7 @@
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkStaticPointLocator.h"
+#include "vtkTimerLog.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 
@@ -373,6 +374,9 @@ vtkTriangleToQuadFilter::vtkTriangleToQuadFilter() = default;
 //------------------------------------------------------------------------------
 bool vtkTriangleToQuadFilter::ReachedStage(double progress)
 {
+  const double now = vtkTimerLog::GetUniversalTime();
+  this->StageSeconds.push_back(now - this->StageStart);
+  this->StageStart = now;
   if (this->GetAbortExecute())
   {
     return false;
@@ -413,6 +417,8 @@ int vtkTriangleToQuadFilter::RequestData(
     vtkErrorMacro("The input must be vtkPolyData or vtkUnstructuredGrid.");
     return 0;
   }
+  this->StageSeconds.clear();
+  this->StageStart = vtkTimerLog::GetUniversalTime();
   const vtkIdType numberOfPoints = input->GetNumberOfPoints();
   if (input->GetNumberOfCells() == 0 || numberOfPoints == 0)
   {
@@ -635,6 +641,8 @@ int vtkTriangleToQuadFilter::RequestData(
   }
   outPD->AddArray(hanging);
 
+  this->ReachedStage(0.9);
+
   // Step 6: output cells: verts and lines unchanged, then the converted surface, then the other
   // polygons. Every cell copies the cell data of its parent input cell.
   output->SetVerts(input->GetVerts());
@@ -697,6 +705,8 @@ int vtkTriangleToQuadFilter::RequestData(
   outCD->AddArray(pairedIds);
   outCD->AddArray(origin);
 
+  this->ReachedStage(0.95);
+
   // Step 7: the summary.
   vtkIdType quads = 0, keptTriangles = 0;
   for (vtkIdType i = 0; i < numberOfConverted; ++i)
@@ -726,7 +736,19 @@ int vtkTriangleToQuadFilter::RequestData(
   {
     AddQualityArrays(output);
   }
-  this->UpdateProgress(1.0);
+  // Wall time of each step, for benchmarks and for users wondering where the time goes.
+  this->ReachedStage(1.0);
+  const char* stageNames[] = { "input", "topology", "candidates", "pairing", "repair", "stage2",
+    "points", "cells", "summary" };
+  vtkNew<vtkDoubleArray> seconds;
+  seconds->SetName("TriToQuadStageSeconds");
+  seconds->SetNumberOfComponents(static_cast<int>(this->StageSeconds.size()));
+  for (size_t k = 0; k < this->StageSeconds.size() && k < 9; ++k)
+  {
+    seconds->SetComponentName(static_cast<vtkIdType>(k), stageNames[k]);
+  }
+  seconds->InsertNextTuple(this->StageSeconds.data());
+  fd->AddArray(seconds);
   return 1;
 }
 

@@ -52,6 +52,7 @@
 #include "vtkPolyDataAlgorithm.h"
 
 #include <string> // for RegionArrayName
+#include <vector> // for StageSeconds
 
 class TRITOQUADFILTERS_EXPORT vtkTriangleToQuadFilter : public vtkPolyDataAlgorithm
 {
@@ -198,8 +199,11 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  // Reports progress at the end of a step; false when the user asked to abort.
+  // Reports progress at the end of a step and records the step's time; false when the user asked
+  // to abort.
   bool ReachedStage(double progress);
+  std::vector<double> StageSeconds; // wall time of each step of the last run
+  double StageStart = 0.0;
 
   int PairingStrategy = ADVANCING_FRONT;
   double FeatureAngle = 30.0;

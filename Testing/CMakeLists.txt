@@ -132,3 +132,6 @@ target_link_libraries(tritoquad_benchmark PRIVATE TriToQuad::Filters VTK::Common
 target_include_directories(tritoquad_benchmark PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 target_compile_definitions(tritoquad_benchmark PRIVATE
   "TRITOQUAD_DATA_DIR=\"${PROJECT_SOURCE_DIR}/Data\"")
+add_executable(tritoquad_speed Benchmarks/TriToQuadSpeed.cxx)
+target_link_libraries(tritoquad_speed PRIVATE TriToQuad::Filters VTK::CommonCore
+  VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore)

@@ -1,0 +1,210 @@
+// Speed and memory of vtkTriangleToQuadFilter against vtkPolyDataNormals on the same meshes.
+//
+//   tritoquad_speed [max triangles, default 4000000]
+//
+// Generates planar and curved triangle meshes (a jittered grid, each cell split along its
+// shorter diagonal: a Delaunay-like mesh; curved: the same lifted onto a smooth bump) of 10
+// thousand to 4 million triangles and prints, for the Sequential and the STDThread SMP backends:
+// the time of each stage of the filter, its total, the peak memory above what the process held
+// before the call (VmHWM after resetting it through /proc/self/clear_refs), and in the same run the
+// time of vtkPolyDataNormals (defaults, splitting off) with the ratio of the two. Not a test: it
+// only prints figures.
+#include "vtkTriangleToQuadFilter.h"
+
+#include "vtkCellArray.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkMinimalStandardRandomSequence.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkPolyDataNormals.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+#include "vtkTimerLog.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+vtkSmartPointer<vtkPolyData> JitteredGrid(vtkIdType triangles, bool curved)
+{
+  const vtkIdType m = static_cast<vtkIdType>(std::lround(std::sqrt(triangles / 2.0)));
+  vtkNew<vtkMinimalStandardRandomSequence> random;
+  random->SetSeed(7);
+  vtkNew<vtkFloatArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples((m + 1) * (m + 1));
+  const double h = 1.0 / m;
+  for (vtkIdType j = 0; j <= m; ++j)
+  {
+    for (vtkIdType i = 0; i <= m; ++i)
+    {
+      double x = i * h, y = j * h;
+      if (i > 0 && i < m && j > 0 && j < m)
+      {
+        x += 0.3 * h * (2.0 * random->GetNextValue() - 1.0);
+        y += 0.3 * h * (2.0 * random->GetNextValue() - 1.0);
+      }
+      const double z = curved ? 0.15 * std::sin(3.0 * x) * std::cos(2.0 * y) : 0.0;
+      xyz->SetTuple3(j * (m + 1) + i, x, y, z);
+    }
+  }
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(2 * m * m + 1);
+  connectivity->SetNumberOfValues(6 * m * m);
+  vtkIdType t = 0;
+  for (vtkIdType j = 0; j < m; ++j)
+  {
+    for (vtkIdType i = 0; i < m; ++i)
+    {
+      const vtkIdType a = j * (m + 1) + i, b = a + 1, c = a + m + 2, d = a + m + 1;
+      double pa[3], pb[3], pc[3], pd[3];
+      points->GetPoint(a, pa);
+      points->GetPoint(b, pb);
+      points->GetPoint(c, pc);
+      points->GetPoint(d, pd);
+      const double ac = std::hypot(pc[0] - pa[0], pc[1] - pa[1]);
+      const double bd = std::hypot(pd[0] - pb[0], pd[1] - pb[1]);
+      const vtkIdType tris[2][3] = { { a, b, c }, { a, c, d } };
+      const vtkIdType other[2][3] = { { a, b, d }, { b, c, d } };
+      for (int k = 0; k < 2; ++k)
+      {
+        for (int v = 0; v < 3; ++v)
+        {
+          connectivity->SetValue(3 * t + v, ac <= bd ? tris[k][v] : other[k][v]);
+        }
+        offsets->SetValue(t, 3 * t);
+        ++t;
+      }
+    }
+  }
+  offsets->SetValue(t, 3 * t);
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  auto mesh = vtkSmartPointer<vtkPolyData>::New();
+  mesh->SetPoints(points);
+  mesh->SetPolys(polys);
+  return mesh;
+}
+
+long StatusKB(const char* key)
+{
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+  {
+    if (line.rfind(key, 0) == 0)
+    {
+      return std::atol(line.c_str() + std::string(key).size() + 1);
+    }
+  }
+  return -1;
+}
+
+struct Measure
+{
+  double Seconds = 0.0;
+  double PeakMB = 0.0;
+  std::vector<double> Stages;
+  vtkIdType Quads = 0;
+};
+
+Measure RunFilter(vtkPolyData* mesh, int mode)
+{
+  Measure best;
+  for (int repeat = 0; repeat < 2; ++repeat)
+  {
+    std::ofstream("/proc/self/clear_refs") << "5"; // reset VmHWM to the current RSS
+    const long before = StatusKB("VmRSS:");
+    vtkNew<vtkTriangleToQuadFilter> filter;
+    filter->SetInputData(mesh);
+    filter->SetAllQuadMode(mode);
+    const double start = vtkTimerLog::GetUniversalTime();
+    filter->Update();
+    const double seconds = vtkTimerLog::GetUniversalTime() - start;
+    const long peak = StatusKB("VmHWM:");
+    if (repeat == 0 || seconds < best.Seconds)
+    {
+      best.Seconds = seconds;
+      best.PeakMB = (peak - before) / 1024.0;
+      vtkDataArray* stages = filter->GetOutput()->GetFieldData()->GetArray("TriToQuadStageSeconds");
+      best.Stages.assign(stages->GetNumberOfComponents(), 0.0);
+      for (int k = 0; k < stages->GetNumberOfComponents(); ++k)
+      {
+        best.Stages[k] = stages->GetComponent(0, k);
+      }
+      best.Quads = filter->GetOutput()->GetNumberOfCells();
+    }
+  }
+  return best;
+}
+
+double RunNormals(vtkPolyData* mesh)
+{
+  double best = 0.0;
+  for (int repeat = 0; repeat < 2; ++repeat)
+  {
+    vtkNew<vtkPolyDataNormals> normals;
+    normals->SetInputData(mesh);
+    normals->SplittingOff();
+    const double start = vtkTimerLog::GetUniversalTime();
+    normals->Update();
+    const double seconds = vtkTimerLog::GetUniversalTime() - start;
+    best = repeat == 0 ? seconds : std::min(best, seconds);
+  }
+  return best;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  const vtkIdType maximum = argc > 1 ? std::atoll(argv[1]) : 4000000;
+  std::printf("| backend | mesh | triangles | mode | input | topology | candidates | pairing | "
+              "repair | stage 2 | points | cells | total (s) | peak MB | bytes/triangle | "
+              "normals (s) | ratio |\n");
+  std::printf(
+    "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const char* backend : { "Sequential", "STDThread" })
+  {
+    vtkSMPTools::SetBackend(backend);
+    for (vtkIdType size : { 10000, 100000, 1000000, 4000000 })
+    {
+      if (size > maximum)
+      {
+        continue;
+      }
+      for (bool curved : { false, true })
+      {
+        vtkSmartPointer<vtkPolyData> mesh = JitteredGrid(size, curved);
+        const vtkIdType n = mesh->GetNumberOfCells();
+        const double normals = RunNormals(mesh);
+        for (int mode :
+          { vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::CONFORMING })
+        {
+          const Measure m = RunFilter(mesh, mode);
+          std::printf("| %s | %s | %lld | %s |", backend, curved ? "curved" : "planar",
+            static_cast<long long>(n),
+            mode == vtkTriangleToQuadFilter::CONFORMING ? "conforming" : "quad-dominant");
+          for (size_t k = 0; k < 8; ++k)
+          {
+            std::printf(" %.3f |", k < m.Stages.size() ? m.Stages[k] : 0.0);
+          }
+          std::printf(" %.3f | %.1f | %.0f | %.3f | %.2f |\n", m.Seconds, m.PeakMB,
+            m.PeakMB * 1024.0 * 1024.0 / n, normals, m.Seconds / normals);
+          std::fflush(stdout);
+        }
+      }
+    }
+  }
+  return 0;
+}
