@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <queue>
 #include <tuple>
 
@@ -335,7 +336,8 @@ private:
         continue;
       }
       this->StateStamp[state] = this->SearchStamp;
-      this->StateParent[state] = top.Parent;
+      // The parent state lies across this state's entry side: only its entry side is stored.
+      this->ParentSide[state] = static_cast<unsigned char>(top.Parent < 0 ? 4 : top.Parent % 4);
       expand(state / 4, static_cast<int>(state % 4), cost, state, 0);
     }
     return best;
@@ -345,11 +347,16 @@ private:
   void TogglePath(const PathEnd& end)
   {
     this->Split[end.LastEdge] ^= 1;
-    for (vtkIdType state = end.LastState; state >= 0; state = this->StateParent[state])
+    for (vtkIdType state = end.LastState; state >= 0;)
     {
       vtkIdType sides[4];
       this->Sides(state / 4, sides);
-      this->Split[this->Topology.EdgeOf[sides[state % 4]]] ^= 1;
+      const vtkIdType entry = sides[state % 4];
+      this->Split[this->Topology.EdgeOf[entry]] ^= 1;
+      const int parentSide = this->ParentSide[state];
+      state = parentSide == 4
+        ? -1
+        : 4 * this->FaceOf(TriangleOf(this->Topology.Twin[entry])) + parentSide;
     }
   }
 
@@ -374,7 +381,7 @@ private:
       }
     }
     this->StateStamp.assign(4 * n, 0);
-    this->StateParent.assign(4 * n, -1);
+    this->ParentSide.assign(4 * n, 4);
     this->EndStamp.assign(n, 0);
 
     // Local pairs, cheapest first.
@@ -729,9 +736,12 @@ private:
   std::vector<unsigned char> Consumed; // per face: output with its split sides' midpoints
   std::vector<unsigned char> PairSlot; // per triangle: which of its edges borders its mate
   // Path search state, reused by every search (stamped, never cleared).
-  std::vector<vtkIdType> StateStamp, StateParent, EndStamp;
+  // Per (quad, entry side) state: the last search that settled it, and its parent's entry side
+  // (4: reached from the start); per quad: the last search that ended there.
+  std::vector<std::uint32_t> StateStamp, EndStamp;
+  std::vector<unsigned char> ParentSide;
   std::vector<QueueEntry> Buckets[NumberOfBuckets];
-  vtkIdType SearchStamp = 0;
+  std::uint32_t SearchStamp = 0;
 };
 } // namespace
 

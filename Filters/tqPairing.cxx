@@ -361,8 +361,8 @@ public:
     this->Parent.resize(n);
     this->Base.resize(n);
     this->InQueue.resize(n);
-    this->InBlossom.resize(n);
-    this->OnRootPath.resize(n);
+    this->InBlossom.assign(n, 0);
+    this->OnRootPath.assign(n, 0);
   }
 
   /// Augment from the unpaired triangle root; true when a path was found and applied.
@@ -425,8 +425,6 @@ private:
       this->Parent[v] = -1;
       this->Base[v] = v;
       this->InQueue[v] = 0;
-      this->InBlossom[v] = 0;
-      this->OnRootPath[v] = 0;
       this->Touched.push_back(v);
     }
     return true;
@@ -434,14 +432,11 @@ private:
 
   vtkIdType LowestCommonAncestor(vtkIdType a, vtkIdType b)
   {
-    for (vtkIdType v : this->Touched)
-    {
-      this->OnRootPath[v] = 0;
-    }
+    ++this->Mark; // OnRootPath[v] == Mark: v is on a's path to the root in this call
     for (;;)
     {
       a = this->Base[a];
-      this->OnRootPath[a] = 1;
+      this->OnRootPath[a] = this->Mark;
       if (this->Mate[a] < 0)
       {
         break;
@@ -451,7 +446,7 @@ private:
     for (;;)
     {
       b = this->Base[b];
-      if (this->OnRootPath[b])
+      if (this->OnRootPath[b] == this->Mark)
       {
         return b;
       }
@@ -463,8 +458,8 @@ private:
   {
     while (this->Base[v] != base)
     {
-      this->InBlossom[this->Base[v]] = 1;
-      this->InBlossom[this->Base[this->Mate[v]]] = 1;
+      this->InBlossom[this->Base[v]] = this->Mark;
+      this->InBlossom[this->Base[this->Mate[v]]] = this->Mark;
       this->Parent[v] = child;
       child = this->Mate[v];
       v = this->Parent[this->Mate[v]];
@@ -474,17 +469,14 @@ private:
   void ContractBlossom(vtkIdType v, vtkIdType to)
   {
     const vtkIdType base = this->LowestCommonAncestor(v, to);
-    for (vtkIdType x : this->Touched)
-    {
-      this->InBlossom[x] = 0;
-    }
+    ++this->Mark; // InBlossom[v] == Mark: v is the base of a part of this blossom
     this->MarkPath(v, base, to);
     this->MarkPath(to, base, v);
     const size_t count = this->Touched.size();
     for (size_t i = 0; i < count; ++i)
     {
       const vtkIdType x = this->Touched[i];
-      if (this->InBlossom[this->Base[x]])
+      if (this->InBlossom[this->Base[x]] == this->Mark)
       {
         this->Base[x] = base;
         if (!this->InQueue[x])
@@ -513,8 +505,9 @@ private:
   const std::vector<float>& Quality;
   std::vector<vtkIdType>& Mate;
   vtkIdType Search = 0;
-  std::vector<vtkIdType> Stamp, Parent, Base, Queue, Touched;
-  std::vector<unsigned char> InQueue, InBlossom, OnRootPath;
+  vtkIdType Mark = 0;
+  std::vector<vtkIdType> Stamp, Parent, Base, Queue, Touched, InBlossom, OnRootPath;
+  std::vector<unsigned char> InQueue;
 };
 } // namespace
 

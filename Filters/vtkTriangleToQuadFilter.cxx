@@ -38,18 +38,29 @@ vtkStandardNewMacro(vtkTriangleToQuadFilter);
 
 namespace
 {
-// The triangles of the input, with the input cell each came from.
+// The triangles of the input, with the input cell each came from. A mesh of triangles only, with
+// 64-bit connectivity and nothing to merge or drop, is used in place (no copy).
 struct InputTriangles
 {
-  std::vector<vtkIdType> Tris;       // 3 point ids per triangle
-  std::vector<vtkIdType> CellOf;     // input cell id per triangle
+  std::vector<vtkIdType> Own; // 3 point ids per triangle, when not in place
+  const vtkIdType* InPlace = nullptr;
+  vtkIdType InPlaceCount = 0;
+  vtkIdType CellBase = 0;            // in place: triangle t is input cell CellBase + t
+  std::vector<vtkIdType> CellMap;    // otherwise: input cell id per triangle
   std::vector<vtkIdType> OtherPolys; // input cell ids of non-triangle polygons, passed through
   vtkIdType NumberOfDropped = 0;     // triangles with a repeated point id
   vtkIdType NumberOfStrips = 0;
-
   const vtkIdType* MergeMap = nullptr; // point -> the point it is merged with, or null
 
-  vtkIdType Size() const { return static_cast<vtkIdType>(this->CellOf.size()); }
+  const vtkIdType* Tris() const { return this->InPlace ? this->InPlace : this->Own.data(); }
+  vtkIdType Size() const
+  {
+    return this->InPlace ? this->InPlaceCount : static_cast<vtkIdType>(this->CellMap.size());
+  }
+  vtkIdType CellOf(vtkIdType t) const
+  {
+    return this->InPlace ? this->CellBase + t : this->CellMap[t];
+  }
   void Add(vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType cellId)
   {
     if (this->MergeMap)
@@ -63,8 +74,8 @@ struct InputTriangles
       ++this->NumberOfDropped;
       return;
     }
-    this->Tris.insert(this->Tris.end(), { a, b, c });
-    this->CellOf.push_back(cellId);
+    this->Own.insert(this->Own.end(), { a, b, c });
+    this->CellMap.push_back(cellId);
   }
 };
 
@@ -72,9 +83,31 @@ struct InputTriangles
 void CollectTriangles(vtkPolyData* input, InputTriangles& triangles)
 {
   const vtkIdType polyBase = input->GetNumberOfVerts() + input->GetNumberOfLines();
+  vtkCellArray* polyArray = input->GetPolys();
+  static_assert(sizeof(vtkTypeInt64) == sizeof(vtkIdType), "64-bit ids");
+  if (!triangles.MergeMap && input->GetNumberOfStrips() == 0 && polyArray->GetNumberOfCells() > 0 &&
+    polyArray->IsHomogeneous() == 3 && polyArray->IsStorage64Bit())
+  {
+    const vtkIdType count = polyArray->GetNumberOfCells();
+    const vtkIdType* conn =
+      reinterpret_cast<const vtkIdType*>(polyArray->GetConnectivityArray64()->GetPointer(0));
+    bool repeated = false;
+    for (vtkIdType t = 0; t < count && !repeated; ++t)
+    {
+      const vtkIdType* c = conn + 3 * t;
+      repeated = c[0] == c[1] || c[1] == c[2] || c[2] == c[0];
+    }
+    if (!repeated)
+    {
+      triangles.InPlace = conn;
+      triangles.InPlaceCount = count;
+      triangles.CellBase = polyBase;
+      return;
+    }
+  }
   vtkIdType npts;
   const vtkIdType* pts;
-  auto polys = vtk::TakeSmartPointer(input->GetPolys()->NewIterator());
+  auto polys = vtk::TakeSmartPointer(polyArray->NewIterator());
   for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell())
   {
     polys->GetCurrentCell(npts, pts);
@@ -111,10 +144,9 @@ void CollectTriangles(vtkPolyData* input, InputTriangles& triangles)
 }
 
 // Step 0b: a triangle is usable when its corners are finite and it has an area.
-vtkIdType MarkUsableTriangles(const std::vector<double>& coords, const std::vector<vtkIdType>& tris,
-  std::vector<unsigned char>& usable)
+vtkIdType MarkUsableTriangles(
+  const double* coords, const vtkIdType* tris, vtkIdType n, std::vector<unsigned char>& usable)
 {
-  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
   usable.assign(n, 1);
   vtkSMPTools::For(0, n,
     [&](vtkIdType begin, vtkIdType end)
@@ -447,17 +479,30 @@ int vtkTriangleToQuadFilter::RequestData(
   {
     vtkWarningMacro("The input has no triangles: its cells are passed through unchanged.");
   }
-  std::vector<double> coords(3 * numberOfPoints);
-  vtkSMPTools::For(0, numberOfPoints,
-    [&](vtkIdType begin, vtkIdType end)
-    {
-      for (vtkIdType i = begin; i < end; ++i)
+  // Coordinates in double precision: double points are used in place, others converted.
+  std::vector<double> converted;
+  const double* coords = nullptr;
+  auto* doublePoints = vtkDoubleArray::FastDownCast(input->GetPoints()->GetData());
+  if (doublePoints && doublePoints->GetNumberOfComponents() == 3)
+  {
+    coords = doublePoints->GetPointer(0);
+  }
+  else
+  {
+    converted.resize(3 * numberOfPoints);
+    vtkSMPTools::For(0, numberOfPoints,
+      [&](vtkIdType begin, vtkIdType end)
       {
-        input->GetPoints()->GetPoint(i, &coords[3 * i]);
-      }
-    });
+        for (vtkIdType i = begin; i < end; ++i)
+        {
+          input->GetPoints()->GetPoint(i, &converted[3 * i]);
+        }
+      });
+    coords = converted.data();
+  }
+  const vtkIdType* tris = triangles.Tris();
   std::vector<unsigned char> usable;
-  const vtkIdType unusable = MarkUsableTriangles(coords, triangles.Tris, usable);
+  const vtkIdType unusable = MarkUsableTriangles(coords, tris, n, usable);
   if (unusable > 0)
   {
     vtkWarningMacro(<< unusable
@@ -471,7 +516,7 @@ int vtkTriangleToQuadFilter::RequestData(
 
   // Step 1: edge topology.
   tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(triangles.Tris.data(), n, topology);
+  tritoquad::BuildMeshTopology(tris, n, topology);
   if (topology.NumberOfNonManifoldEdges > 0)
   {
     vtkWarningMacro(
@@ -532,13 +577,13 @@ int vtkTriangleToQuadFilter::RequestData(
       labels.resize(n);
       for (vtkIdType t = 0; t < n; ++t)
       {
-        labels[t] = regions->GetComponent(triangles.CellOf[t], 0);
+        labels[t] = regions->GetComponent(triangles.CellOf(t), 0);
       }
       pairing.RegionLabels = labels.data();
     }
   }
   std::vector<float> quality;
-  tritoquad::ScoreCandidatePairs(coords.data(), triangles.Tris.data(), topology, pairing, quality);
+  tritoquad::ScoreCandidatePairs(coords, tris, topology, pairing, quality);
   if (!this->ReachedStage(0.4))
   {
     return 1; // aborted: the output stays empty
@@ -576,8 +621,18 @@ int vtkTriangleToQuadFilter::RequestData(
   allQuad.Usable = usable.data();
   tritoquad::AllQuadMesh mesh;
   StepMonitor allQuadProgress(this, 0.65, 0.8);
-  tritoquad::BuildAllQuadMesh(coords.data(), numberOfPoints, triangles.Tris.data(), topology, mate,
-    allQuad, mesh, &allQuadProgress);
+  std::vector<float>().swap(quality); // not needed any more: release before stage 2
+  tritoquad::BuildAllQuadMesh(
+    coords, numberOfPoints, tris, topology, mate, allQuad, mesh, &allQuadProgress);
+  // The topology and the pairing are not needed any more: release them before the output.
+  vtkIdType pairs = 0;
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    pairs += mate[t] > t ? 1 : 0;
+  }
+  topology = tritoquad::MeshTopology();
+  std::vector<vtkIdType>().swap(mate);
+  std::vector<double>().swap(labels);
   if (mesh.NumberOfUnresolvedQuads > 0)
   {
     vtkWarningMacro(<< mesh.NumberOfUnresolvedQuads
@@ -693,8 +748,8 @@ int vtkTriangleToQuadFilter::RequestData(
   for (vtkIdType i = 0; i < numberOfConverted; ++i)
   {
     const vtkIdType partner = mesh.Partner[i];
-    setCell(numberOfVertsAndLines + i, triangles.CellOf[mesh.Parent[i]],
-      partner < 0 ? -1 : triangles.CellOf[partner], mesh.Origin[i]);
+    setCell(numberOfVertsAndLines + i, triangles.CellOf(mesh.Parent[i]),
+      partner < 0 ? -1 : triangles.CellOf(partner), mesh.Origin[i]);
   }
   for (vtkIdType i = 0; i < numberOfOther; ++i)
   {
@@ -714,11 +769,6 @@ int vtkTriangleToQuadFilter::RequestData(
     const vtkIdType size = mesh.Offsets[i + 1] - mesh.Offsets[i];
     quads += size == 4 ? 1 : 0;
     keptTriangles += size == 3 ? 1 : 0;
-  }
-  vtkIdType pairs = 0;
-  for (vtkIdType t = 0; t < n; ++t)
-  {
-    pairs += mate[t] > t ? 1 : 0;
   }
   vtkFieldData* fd = output->GetFieldData();
   fd->PassData(input->GetFieldData());
