@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <malloc.h> // malloc_trim: return freed heap pages before measuring
 #include <string>
 #include <vector>
 
@@ -124,6 +125,7 @@ Measure RunFilter(vtkPolyData* mesh, int mode)
   Measure best;
   for (int repeat = 0; repeat < 2; ++repeat)
   {
+    malloc_trim(0); // so that the peak counts pages this call touches, not reused free ones
     std::ofstream("/proc/self/clear_refs") << "5"; // reset VmHWM to the current RSS
     const long before = StatusKB("VmRSS:");
     vtkNew<vtkTriangleToQuadFilter> filter;
