@@ -9,6 +9,7 @@ project(TriToQuad
 option(TRITOQUAD_USE_PARAVIEW "Build the ParaView plugin and its tests (needs ParaView's CMake package)" ON)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(TRITOQUAD_WRAP_PYTHON "Wrap the VTK module for Python when the VTK build supports it" ON)
+option(TRITOQUAD_FUZZ "Build the module with ASan/UBSan and the libFuzzer target (clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -47,6 +48,12 @@ else ()
   endif ()
 endif ()
 message(STATUS "TriToQuad: VTK ${VTK_VERSION}, ParaView plugin: ${TRITOQUAD_USE_PARAVIEW}")
+
+if (TRITOQUAD_FUZZ)
+  # Sanitize the module too, so that the fuzzer sees its memory errors and undefined behaviour.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif ()
 
 # The filter module: TriToQuad::Filters.
 vtk_module_scan(

@@ -125,6 +125,10 @@ if (TRITOQUAD_USE_PARAVIEW AND XVFB_RUN_EXECUTABLE AND PARAVIEW_GUI_EXECUTABLE)
     WILL_FAIL TRUE)
 endif ()
 
+if (TRITOQUAD_FUZZ)
+  add_subdirectory(Fuzz)
+endif ()
+
 # Benchmark (prints figures; not a test).
 add_executable(tritoquad_benchmark Benchmarks/TriToQuadBenchmark.cxx)
 target_link_libraries(tritoquad_benchmark PRIVATE TriToQuad::Filters VTK::CommonCore
