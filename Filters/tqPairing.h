@@ -94,6 +94,20 @@ TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
   Monitor* monitor = nullptr);
 
+/**
+ * Optimal pairing: among the admissible pairs, a matching that pairs as many triangles as possible
+ * and, among those, has the largest summed quality. Each connected component of the admissible
+ * pair graph is solved exactly with LEMON's maximum-weight matching (Edmonds' blossom algorithm)
+ * on integer weights C + round(1e6 * eta), C larger than any component's summed quality, so that
+ * cardinality comes first. Returns false when LEMON was not available at build time (mate is then
+ * untouched) or the monitor asked to stop.
+ */
+TRITOQUADFILTERS_EXPORT bool PairOptimal(const MeshTopology& topology,
+  const std::vector<float>& quality, std::vector<vtkIdType>& mate, Monitor* monitor = nullptr);
+
+/// Whether PairOptimal is available (the build found LEMON).
+TRITOQUADFILTERS_EXPORT bool HaveOptimalPairing();
+
 /// The half-edge of triangle t that borders its mate, or -1 when t is unpaired.
 TRITOQUADFILTERS_EXPORT vtkIdType PairHalfEdge(
   const MeshTopology& topology, const std::vector<vtkIdType>& mate, vtkIdType t);

@@ -592,11 +592,25 @@ int vtkTriangleToQuadFilter::RequestData(
   // Step 3: pairing, then repair of the isolated triangles.
   std::vector<vtkIdType> mate;
   StepMonitor pairingProgress(this, 0.4, 0.55);
+  bool optimal = false;
+  if (this->PairingStrategy == OPTIMAL)
+  {
+    optimal = tritoquad::HaveOptimalPairing();
+    if (!optimal)
+    {
+      vtkWarningMacro("The Optimal strategy needs LEMON, which this build lacks: the advancing "
+                      "front is used instead.");
+    }
+    else if (!tritoquad::PairOptimal(topology, quality, mate, &pairingProgress))
+    {
+      return 1; // aborted
+    }
+  }
   if (this->PairingStrategy == GREEDY)
   {
     tritoquad::PairGreedy(topology, quality, mate, &pairingProgress);
   }
-  else
+  else if (!optimal)
   {
     tritoquad::PairByAdvancingFront(topology, quality, mate, &pairingProgress);
   }
@@ -604,7 +618,7 @@ int vtkTriangleToQuadFilter::RequestData(
   {
     return 1;
   }
-  if (this->RepairLeftovers)
+  if (this->RepairLeftovers && !optimal) // an optimal pairing has nothing to repair
   {
     StepMonitor repairProgress(this, 0.55, 0.65);
     tritoquad::RepairLeftovers(topology, quality, mate, 4096, &repairProgress);

@@ -64,7 +64,8 @@ public:
   enum PairingStrategies
   {
     ADVANCING_FRONT = 0, ///< the paper's advancing front from the boundary
-    GREEDY = 1           ///< best quality first over the whole mesh
+    GREEDY = 1,          ///< best quality first over the whole mesh
+    OPTIMAL = 2          ///< maximum matching, then maximum summed quality (LEMON)
   };
 
   enum AllQuadModes
@@ -83,12 +84,18 @@ public:
 
   ///@{
   /**
-   * How triangles are paired: ADVANCING_FRONT (the paper, default) or GREEDY.
+   * How triangles are paired: ADVANCING_FRONT (the paper, default), GREEDY, or OPTIMAL: among
+   * the admissible pairs, as many pairs as possible and then the largest summed quality, solved
+   * exactly per connected component with LEMON's maximum-weight matching. Measured on a 2-core
+   * machine: 0.04 s at 20 thousand triangles, 0.26 s at 100 thousand, 3 s at a million (five
+   * times the advancing front, with several hundred bytes per triangle); its worst case grows
+   * faster than linearly, so the advancing front stays the default.
    */
-  vtkSetClampMacro(PairingStrategy, int, ADVANCING_FRONT, GREEDY);
+  vtkSetClampMacro(PairingStrategy, int, ADVANCING_FRONT, OPTIMAL);
   vtkGetMacro(PairingStrategy, int);
   void SetPairingStrategyToAdvancingFront() { this->SetPairingStrategy(ADVANCING_FRONT); }
   void SetPairingStrategyToGreedy() { this->SetPairingStrategy(GREEDY); }
+  void SetPairingStrategyToOptimal() { this->SetPairingStrategy(OPTIMAL); }
   ///@}
 
   ///@{

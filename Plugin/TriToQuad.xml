@@ -50,10 +50,14 @@ data is converted block by block.
         <EnumerationDomain name="enum">
           <Entry value="0" text="Advancing Front"/>
           <Entry value="1" text="Greedy"/>
+          <Entry value="2" text="Optimal"/>
         </EnumerationDomain>
         <Documentation>
 How triangles are paired: *Advancing Front* (the paper: waves from the
-boundary inwards) or *Greedy* (best quality first over the whole mesh).
+boundary inwards), *Greedy* (best quality first over the whole mesh), or
+*Optimal*: as many pairs as possible and then the best summed quality,
+solved exactly with LEMON's maximum-weight matching (about 0.3 s at 100
+thousand triangles and 3 s at a million: five times the advancing front).
         </Documentation>
       </IntVectorProperty>
 

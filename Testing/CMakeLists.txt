@@ -8,7 +8,8 @@ add_executable(TriToQuadTests
   Cxx/TestStage1.cxx
   Cxx/TestStage2.cxx
   Cxx/TestRealData.cxx
-  Cxx/TestQuality.cxx)
+  Cxx/TestQuality.cxx
+  Cxx/TestOptimal.cxx)
 target_link_libraries(TriToQuadTests PRIVATE
   TriToQuad::Filters GTest::gtest_main Boost::headers
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore

@@ -60,7 +60,7 @@ void Usage()
        "(format by the output's extension: .vtp .vtk .stl .ply). Without an input it converts the\n"
        "bundled sample hemisphere_scattered.vtp.\n"
        "options (named as the ParaView properties):\n"
-       "  --PairingStrategy  'Advancing Front' (default) | Greedy\n"
+       "  --PairingStrategy  'Advancing Front' (default) | Greedy | Optimal\n"
        "  --FeatureAngle     degrees, default 30\n"
        "  --MinimumQuality   0..1, default 0\n"
        "  --RegionArray      cell array name; never join across different values\n"
@@ -173,9 +173,10 @@ int main(int argc, char* argv[])
   vtkNew<vtkTriangleToQuadFilter> filter;
   std::string input, output;
   bool quiet = false;
-  const std::map<std::string, int> strategies = { { "advancingfront",
-                                                    vtkTriangleToQuadFilter::ADVANCING_FRONT },
-    { "greedy", vtkTriangleToQuadFilter::GREEDY } };
+  const std::map<std::string, int> strategies = {
+    { "advancingfront", vtkTriangleToQuadFilter::ADVANCING_FRONT },
+    { "greedy", vtkTriangleToQuadFilter::GREEDY }, { "optimal", vtkTriangleToQuadFilter::OPTIMAL }
+  };
   const std::map<std::string, int> modes = { { "keeptriangles",
                                                vtkTriangleToQuadFilter::KEEP_TRIANGLES },
     { "conforming", vtkTriangleToQuadFilter::CONFORMING },

@@ -131,7 +131,8 @@ int main(int argc, char* argv[])
   const Strategy strategies[] = { { "front (paper)", vtkTriangleToQuadFilter::ADVANCING_FRONT,
                                     false },
     { "front+repair", vtkTriangleToQuadFilter::ADVANCING_FRONT, true },
-    { "greedy+repair", vtkTriangleToQuadFilter::GREEDY, true } };
+    { "greedy+repair", vtkTriangleToQuadFilter::GREEDY, true },
+    { "optimal (LEMON)", vtkTriangleToQuadFilter::OPTIMAL, false } };
   struct Mode
   {
     const char* Name;
