@@ -3,22 +3,30 @@ find_package(GTest REQUIRED)
 find_package(Boost REQUIRED) # Boost.Graph's Edmonds maximum matching, the tests' reference
 include(GoogleTest)
 
+# Meshes and checks shared by the tests and the benchmarks.
+add_library(tritoquad_test_helpers STATIC Cxx/TestHelpers.cxx)
+target_link_libraries(tritoquad_test_helpers PUBLIC
+  TriToQuad::Filters Boost::headers
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
+  VTK::FiltersVerdict VTK::IOXML)
+target_include_directories(tritoquad_test_helpers PUBLIC
+  "${PROJECT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+target_compile_definitions(tritoquad_test_helpers PUBLIC
+  "TRITOQUAD_DATA_DIR=\"${PROJECT_SOURCE_DIR}/Data\"")
+
 add_executable(TriToQuadTests
-  Cxx/TestHelpers.cxx
   Cxx/TestStage1.cxx
   Cxx/TestStage2.cxx
   Cxx/TestRealData.cxx
   Cxx/TestQuality.cxx
   Cxx/TestOptimal.cxx)
 target_link_libraries(TriToQuadTests PRIVATE
-  TriToQuad::Filters GTest::gtest_main Boost::headers
+  tritoquad_test_helpers GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
   VTK::FiltersGeneral VTK::FiltersModeling VTK::FiltersSources VTK::FiltersVerdict VTK::IOXML
-  VTK::IOGeometry VTK::FiltersCore)
-# The tests drive the algorithm's steps directly too (the tq*.h headers are not installed).
-target_include_directories(TriToQuadTests PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
-target_compile_definitions(TriToQuadTests PRIVATE
-  "TRITOQUAD_DATA_DIR=\"${PROJECT_SOURCE_DIR}/Data\"")
+  VTK::IOGeometry)
+# (The helpers library also gives the tests the algorithm's tq*.h headers, which are not
+# installed, so that they can drive its steps directly.)
 gtest_discover_tests(TriToQuadTests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "cxx")
 
 # Sources are formatted with the project's (VTK's) .clang-format.
@@ -132,11 +140,7 @@ endif ()
 
 # Benchmark (prints figures; not a test).
 add_executable(tritoquad_benchmark Benchmarks/TriToQuadBenchmark.cxx)
-target_link_libraries(tritoquad_benchmark PRIVATE TriToQuad::Filters VTK::CommonCore
-  VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore VTK::FiltersVerdict VTK::IOXML)
-target_include_directories(tritoquad_benchmark PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
-target_compile_definitions(tritoquad_benchmark PRIVATE
-  "TRITOQUAD_DATA_DIR=\"${PROJECT_SOURCE_DIR}/Data\"")
+target_link_libraries(tritoquad_benchmark PRIVATE tritoquad_test_helpers VTK::CommonSystem)
 add_executable(tritoquad_speed Benchmarks/TriToQuadSpeed.cxx)
 target_link_libraries(tritoquad_speed PRIVATE TriToQuad::Filters VTK::CommonCore
   VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore)

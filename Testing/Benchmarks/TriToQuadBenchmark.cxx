@@ -6,17 +6,11 @@
 //   tritoquad_benchmark [DATA_DIR]
 #include "vtkTriangleToQuadFilter.h"
 
-#include "tqPairing.h"
+#include "TestHelpers.h" // PlanarDelaunay
 
-#include "vtkCellArray.h"
-#include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
-#include "vtkDelaunay2D.h"
-#include "vtkMeshQuality.h"
-#include "vtkMinimalStandardRandomSequence.h"
 #include "vtkNew.h"
-#include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkTimerLog.h"
@@ -37,69 +31,28 @@ vtkSmartPointer<vtkPolyData> Read(const std::string& path)
   return reader->GetOutput();
 }
 
-vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints)
-{
-  vtkNew<vtkMinimalStandardRandomSequence> random;
-  random->SetSeed(42);
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  for (int i = 0; i < numberOfPoints; ++i)
-  {
-    const double x = random->GetNextValue();
-    const double y = random->GetNextValue();
-    points->InsertNextPoint(x, y, 0.0);
-  }
-  vtkNew<vtkPolyData> cloud;
-  cloud->SetPoints(points);
-  vtkNew<vtkDelaunay2D> delaunay;
-  delaunay->SetInputData(cloud);
-  delaunay->Update();
-  return delaunay->GetOutput();
-}
-
 struct Quality
 {
   double MinEta = 1.0, MeanEta = 0.0, MinJacobian = 1.0, MeanJacobian = 0.0;
 };
 
+// Quad quality from the filter's own quality arrays (QuadQuality is NaN on non-quads).
 Quality MeasureQuads(vtkPolyData* mesh)
 {
   Quality q;
-  vtkNew<vtkMeshQuality> quality;
-  quality->SetInputData(mesh);
-  quality->SetQuadQualityMeasureToScaledJacobian();
-  quality->Update();
-  vtkDataArray* jacobian = quality->GetOutput()->GetCellData()->GetArray("Quality");
+  vtkDataArray* eta = mesh->GetCellData()->GetArray("QuadQuality");
+  vtkDataArray* jacobian = mesh->GetCellData()->GetArray("ScaledJacobian");
   vtkIdType quads = 0;
   for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
   {
-    if (mesh->GetCellType(c) != VTK_QUAD)
+    if (mesh->GetCellType(c) == VTK_QUAD)
     {
-      continue;
+      q.MinEta = std::min(q.MinEta, eta->GetTuple1(c));
+      q.MeanEta += eta->GetTuple1(c);
+      q.MinJacobian = std::min(q.MinJacobian, jacobian->GetTuple1(c));
+      q.MeanJacobian += jacobian->GetTuple1(c);
+      ++quads;
     }
-    vtkIdType npts;
-    const vtkIdType* pts;
-    mesh->GetCellPoints(c, npts, pts);
-    double p[4][3], n[3] = { 0, 0, 0 };
-    for (int i = 0; i < 4; ++i)
-    {
-      mesh->GetPoint(pts[i], p[i]);
-    }
-    // Newell normal of the quad.
-    for (int i = 0; i < 4; ++i)
-    {
-      const double* a = p[i];
-      const double* b = p[(i + 1) % 4];
-      n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-      n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-      n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-    }
-    const double eta = std::max(0.0, tritoquad::QuadQuality(p[0], p[1], p[2], p[3], n));
-    q.MinEta = std::min(q.MinEta, eta);
-    q.MeanEta += eta;
-    q.MinJacobian = std::min(q.MinJacobian, jacobian->GetTuple1(c));
-    q.MeanJacobian += jacobian->GetTuple1(c);
-    ++quads;
   }
   if (quads)
   {
@@ -120,8 +73,8 @@ int main(int argc, char* argv[])
   };
   std::vector<Mesh> meshes = { { "hemisphere_uniform", Read(data + "/hemisphere_uniform.vtp") },
     { "hemisphere_scattered", Read(data + "/hemisphere_scattered.vtp") },
-    { "torus", Read(data + "/torus.vtp") }, { "delaunay_10k", PlanarDelaunay(5000) },
-    { "delaunay_100k", PlanarDelaunay(50000) } };
+    { "torus", Read(data + "/torus.vtp") }, { "delaunay_10k", tqtest::PlanarDelaunay(5000, 42) },
+    { "delaunay_100k", tqtest::PlanarDelaunay(50000, 42) } };
   struct Strategy
   {
     const char* Name;
@@ -166,6 +119,9 @@ int main(int argc, char* argv[])
         timer->StartTimer();
         filter->Update();
         timer->StopTimer();
+        // Quality from a second, untimed run with the quality arrays on.
+        filter->ComputeQualityOn();
+        filter->Update();
         vtkPolyData* out = filter->GetOutput();
         vtkIdType quads = 0, triangles = 0;
         for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
