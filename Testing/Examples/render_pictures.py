@@ -2,8 +2,8 @@
 
   xvfb-run -a pvbatch render_pictures.py PLUGIN_SO DATA_DIR OUTPUT_DIR [MESH_FILE ...]
 
-For each mesh (default: the paper's hemisphere and torus from DATA_DIR, and the scanned head of
-the OpenCASCADE samples when installed): NAME_triangles.png (the input with its edges) and
+For each mesh (default: the paper's hemispheres and torus from DATA_DIR, a marching-cubes
+isosurface standing in for a scanned model, and the OpenCASCADE sample head.stl when installed): NAME_triangles.png (the input with its edges) and
 NAME_quads.png (the conforming all-quad output, cells coloured by QuadQuality, with edges); and
 quality_histogram.png, the distribution of QuadQuality for each mesh (matplotlib). The OCC
 "head" is a machined part (Debian ships no scanned model), meshed by a CAD tessellator: long thin
@@ -12,17 +12,22 @@ triangles, which make poor quads.
 import os
 import sys
 
-from paraview.simple import (ColorBy, CreateView, Delete, GetColorTransferFunction, GetScalarBar, Hide,
-                             LoadPlugin, OpenDataFile, Render, SaveScreenshot, Show,
-                             servermanager)
+from paraview.simple import (ColorBy, Contour, CreateView, Delete, GetColorTransferFunction,
+                             GetScalarBar, Hide, LoadPlugin, OpenDataFile, Render,
+                             SaveScreenshot, Show, Wavelet, servermanager)
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 plugin, data, out = sys.argv[1:4]
 meshes = sys.argv[4:] or [os.path.join(data, "hemisphere_uniform.vtp"),
                           os.path.join(data, "hemisphere_scattered.vtp"),
                           os.path.join(data, "torus.vtp")]
-if len(sys.argv) == 4 and os.path.exists("/usr/share/opencascade/data/stl/head.stl"):
-    meshes.append("/usr/share/opencascade/data/stl/head.stl")
+if len(sys.argv) == 4:
+    # What scan users hold is mostly a marching-cubes surface of volume data (CT, MRI, fused
+    # depth scans); Debian ships no scanned mesh, so the isosurface of ParaView's Wavelet
+    # source stands in for one.
+    meshes.append("wavelet_isosurface")
+    if os.path.exists("/usr/share/opencascade/data/stl/head.stl"):
+        meshes.append("/usr/share/opencascade/data/stl/head.stl")
 LoadPlugin(plugin, ns=globals())
 os.makedirs(out, exist_ok=True)
 
@@ -37,7 +42,11 @@ except AttributeError:
 histogram = {}
 for path in meshes:
     name = os.path.splitext(os.path.basename(path))[0]
-    reader = OpenDataFile(path)
+    if path == "wavelet_isosurface":
+        reader = Contour(Input=Wavelet(WholeExtent=[-30, 30, -30, 30, -30, 30]),
+                         ContourBy=["POINTS", "RTData"], Isosurfaces=[160.0])
+    else:
+        reader = OpenDataFile(path)
     quads = TrianglesToQuads(Input=reader)  # noqa: F821 (defined by LoadPlugin)
     quads.ComputeQuality = 1
     quads.MergePoints = 1 if path.lower().endswith(".stl") else 0
