@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <queue>
 #include <tuple>
 
 namespace tritoquad

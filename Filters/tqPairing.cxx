@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <tuple>
 
 #ifdef TRITOQUAD_HAVE_LEMON
 #include <lemon/matching.h>
