@@ -150,18 +150,6 @@ private:
     }
   }
 
-  int CountSplitSides(vtkIdType t) const
-  {
-    vtkIdType sides[4];
-    const int count = this->Sides(t, sides);
-    int split = 0;
-    for (int i = 0; i < count; ++i)
-    {
-      split += this->Split[this->Topology.EdgeOf[sides[i]]];
-    }
-    return split;
-  }
-
   // --- Step 3 (conforming mode): paths between the quads that have an odd number of split sides.
   //
   // A path runs through quads, entering each by one side and leaving by another; every side it
@@ -171,6 +159,7 @@ private:
   // cross quads only: a divided triangle's sides are all split already, and non-manifold edges
   // are never split by a path.
 
+  // Bit i set: side i of quad f gets a midpoint.
   int SplitMask(vtkIdType f) const
   {
     vtkIdType sides[4];
@@ -181,6 +170,12 @@ private:
       mask |= this->Split[this->Topology.EdgeOf[sides[i]]] << i;
     }
     return mask;
+  }
+
+  // An odd number of split sides: the quad cannot be split into quads without a hanging node.
+  static bool IsOdd(int mask)
+  {
+    return ((mask & 1) ^ ((mask >> 1) & 1) ^ ((mask >> 2) & 1) ^ ((mask >> 3) & 1)) != 0;
   }
 
   // Cost of adding side j to an end quad whose split sides are mask (one or three of them).
@@ -373,7 +368,7 @@ private:
     std::vector<vtkIdType> oddQuads;
     for (vtkIdType t = 0; t < n; ++t)
     {
-      if (this->IsQuad(t) && this->FaceOf(t) == t && this->CountSplitSides(t) % 2 == 1)
+      if (this->IsQuad(t) && this->FaceOf(t) == t && IsOdd(this->SplitMask(t)))
       {
         odd[t] = 1;
         oddQuads.push_back(t);
@@ -626,13 +621,8 @@ private:
     vtkIdType corners[4], sides[4];
     QuadCorners(this->Tris, this->Topology, h, corners);
     this->Sides(t, sides);
-    int mask = 0;
-    for (int i = 0; i < 4; ++i)
-    {
-      mask |= this->Split[this->Topology.EdgeOf[sides[i]]] << i;
-    }
-    const int splitCount = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1);
-    if (mask == 0 || splitCount % 2 == 1 || this->Options.Mode == AllQuadMode::HangingNodes)
+    const int mask = this->SplitMask(t);
+    if (mask == 0 || IsOdd(mask) || this->Options.Mode == AllQuadMode::HangingNodes)
     {
       this->AddCell(4, corners, t, u, JoinedPair);
       return;
