@@ -244,7 +244,7 @@ private:
         }
         const vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
         const vtkIdType e = this->Topology.EdgeOf[sides[j]];
-        const vtkIdType uses = this->Topology.GetNumberOfUses(e);
+        const int uses = this->Topology.GetNumberOfUses(e);
         if (uses == 1)
         {
           push(cost + step + BoundaryPenalty, 2, e, -1, state);
@@ -691,20 +691,15 @@ private:
   void MarkHangingNodes()
   {
     this->Output.Hanging.assign(this->Output.NewPoints.size(), 0);
-    for (vtkIdType e = 0; e < this->Topology.GetNumberOfEdges(); ++e)
+    const vtkIdType numberOfHalfEdges = 3 * this->Topology.NumberOfTriangles;
+    for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
     {
-      if (this->Midpoint[e] < 0)
+      const vtkIdType midpoint = this->Midpoint[this->Topology.EdgeOf[h]];
+      if (midpoint >= 0 && !this->Consumed[this->FaceOf(TriangleOf(h))])
       {
-        continue;
-      }
-      for (vtkIdType i = this->Topology.EdgeOffsets[e]; i < this->Topology.EdgeOffsets[e + 1]; ++i)
-      {
-        if (!this->Consumed[this->FaceOf(TriangleOf(this->Topology.EdgeUses[i]))])
-        {
-          unsigned char& hanging = this->Output.Hanging[this->Midpoint[e] - this->NumberOfPoints];
-          this->Output.NumberOfHangingNodes += hanging ? 0 : 1;
-          hanging = 1;
-        }
+        unsigned char& hanging = this->Output.Hanging[midpoint - this->NumberOfPoints];
+        this->Output.NumberOfHangingNodes += hanging ? 0 : 1;
+        hanging = 1;
       }
     }
   }

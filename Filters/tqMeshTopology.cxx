@@ -3,6 +3,7 @@
 #include "vtkSMPTools.h"
 
 #include <algorithm>
+#include <atomic>
 
 namespace tritoquad
 {
@@ -18,8 +19,7 @@ void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshT
   }
 
   // Group the half-edges by the lower point id of their edge with a counting sort (linear time;
-  // a bucket holds the few half-edges around one point), then order each bucket by the other
-  // point and by half-edge id: the uses of one edge are then consecutive, in ascending order.
+  // a bucket holds the half-edges of the few edges whose lower point is that point).
   vtkIdType numberOfPoints = 0;
   for (vtkIdType i = 0; i < numberOfHalfEdges; ++i)
   {
@@ -37,75 +37,104 @@ void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshT
   {
     bucketStart[p + 1] += bucketStart[p];
   }
-  std::vector<vtkIdType>& uses = topology.EdgeUses;
-  uses.resize(numberOfHalfEdges);
+  std::vector<vtkIdType> uses(numberOfHalfEdges); // half-edges, bucket by bucket
+  std::vector<vtkIdType> perBucket(bucketStart.begin(), bucketStart.end() - 1);
+  for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
   {
-    std::vector<vtkIdType> fill(bucketStart.begin(), bucketStart.end() - 1);
-    for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
-    {
-      uses[fill[low(h)]++] = h;
-    }
+    uses[perBucket[low(h)]++] = h; // ascending h within each bucket
   }
+
+  // Within each bucket, order by the higher point (stable: ties stay in ascending half-edge
+  // order), so that the uses of one edge are consecutive. Record for each half-edge the rank of
+  // its edge within the bucket and its twin, and for each bucket its number of edges.
+  topology.EdgeOf.resize(numberOfHalfEdges);
+  topology.Twin.assign(numberOfHalfEdges, -1);
+  std::atomic<vtkIdType> inconsistent(0);
   vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)
     {
+      constexpr int Small = 32;
+      vtkIdType keys[Small];
+      vtkIdType localInconsistent = 0;
       for (vtkIdType p = begin; p < end; ++p)
       {
-        // Insertion sort: buckets are small (about 3 half-edges per point on a surface).
-        for (vtkIdType i = bucketStart[p] + 1; i < bucketStart[p + 1]; ++i)
+        vtkIdType* bucket = uses.data() + bucketStart[p];
+        const vtkIdType size = bucketStart[p + 1] - bucketStart[p];
+        if (size <= Small)
         {
-          const vtkIdType h = uses[i];
-          const vtkIdType key = high(h);
-          vtkIdType j = i;
-          while (j > bucketStart[p] &&
-            (high(uses[j - 1]) > key || (high(uses[j - 1]) == key && uses[j - 1] > h)))
+          // Insertion sort on cached keys: most buckets hold about 6 half-edges.
+          for (vtkIdType i = 0; i < size; ++i)
           {
-            uses[j] = uses[j - 1];
-            --j;
+            const vtkIdType h = bucket[i];
+            const vtkIdType key = high(h);
+            vtkIdType j = i;
+            for (; j > 0 && keys[j - 1] > key; --j)
+            {
+              keys[j] = keys[j - 1];
+              bucket[j] = bucket[j - 1];
+            }
+            keys[j] = key;
+            bucket[j] = h;
           }
-          uses[j] = h;
         }
+        else
+        {
+          // A point of high valence (the centre of a large fan).
+          std::stable_sort(
+            bucket, bucket + size, [&](vtkIdType a, vtkIdType b) { return high(a) < high(b); });
+        }
+        auto key = [&](vtkIdType i) { return size <= Small ? keys[i] : high(bucket[i]); };
+        vtkIdType rank = -1;
+        for (vtkIdType i = 0; i < size;)
+        {
+          const vtkIdType first = i;
+          const vtkIdType b = key(i);
+          ++rank;
+          for (; i < size && key(i) == b; ++i)
+          {
+            topology.EdgeOf[bucket[i]] = rank;
+          }
+          if (i - first == 2)
+          {
+            const vtkIdType h0 = bucket[first], h1 = bucket[first + 1];
+            topology.Twin[h0] = h1;
+            topology.Twin[h1] = h0;
+            // Neighbours of consistent orientation run their common edge in opposite directions.
+            localInconsistent += HalfEdgeStart(tris, h0) == HalfEdgeStart(tris, h1);
+          }
+        }
+        perBucket[p] = rank + 1;
+      }
+      inconsistent += localInconsistent;
+    });
+  topology.NumberOfInconsistentEdges = inconsistent;
+
+  // Edge ids: the bucket's first edge id plus the rank; then the number of uses of each edge.
+  vtkIdType numberOfEdges = 0;
+  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  {
+    const vtkIdType count = perBucket[p];
+    perBucket[p] = numberOfEdges;
+    numberOfEdges += count;
+  }
+  topology.NumberOfEdges = numberOfEdges;
+  topology.UseCount.assign(numberOfEdges, 0);
+  vtkSMPTools::For(0, numberOfPoints,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType i = bucketStart[begin]; i < bucketStart[end]; ++i)
+      {
+        const vtkIdType h = uses[i];
+        const vtkIdType e = (topology.EdgeOf[h] += perBucket[low(h)]);
+        unsigned char& count = topology.UseCount[e];
+        count = count == 255 ? count : count + 1;
       }
     });
-
-  // Unique edges: runs of equal (low, high) in the sorted half-edges.
-  topology.EdgeOf.resize(numberOfHalfEdges);
-  topology.Twin.assign(numberOfHalfEdges, -1);
-  topology.EdgeOffsets.reserve(numberOfHalfEdges / 2 + numberOfPoints + 1);
-  for (vtkIdType i = 0; i < numberOfHalfEdges;)
+  for (vtkIdType e = 0; e < numberOfEdges; ++e)
   {
-    const vtkIdType first = i;
-    const vtkIdType a = low(uses[i]), b = high(uses[i]);
-    while (i < numberOfHalfEdges && high(uses[i]) == b && low(uses[i]) == a)
-    {
-      ++i;
-    }
-    const vtkIdType e = static_cast<vtkIdType>(topology.EdgeOffsets.size());
-    topology.EdgeOffsets.push_back(first);
-    for (vtkIdType k = first; k < i; ++k)
-    {
-      topology.EdgeOf[uses[k]] = e;
-    }
-    const vtkIdType count = i - first;
-    if (count == 1)
-    {
-      ++topology.NumberOfBoundaryEdges;
-    }
-    else if (count == 2)
-    {
-      const vtkIdType h0 = uses[first], h1 = uses[first + 1];
-      topology.Twin[h0] = h1;
-      topology.Twin[h1] = h0;
-      // Neighbours of consistent orientation run their common edge in opposite directions.
-      topology.NumberOfInconsistentEdges += HalfEdgeStart(tris, h0) == HalfEdgeStart(tris, h1);
-    }
-    else
-    {
-      ++topology.NumberOfNonManifoldEdges;
-    }
+    topology.NumberOfBoundaryEdges += topology.UseCount[e] == 1;
+    topology.NumberOfNonManifoldEdges += topology.UseCount[e] > 2;
   }
-  topology.EdgeOffsets.push_back(numberOfHalfEdges);
-  topology.EdgeOffsets.shrink_to_fit();
 }
 
 } // namespace tritoquad

@@ -25,27 +25,23 @@ namespace tritoquad
 struct TRITOQUADFILTERS_EXPORT MeshTopology
 {
   vtkIdType NumberOfTriangles = 0;
-  /// Half-edge -> unique edge id.
+  vtkIdType NumberOfEdges = 0;
+  /// Half-edge -> unique edge id. Edges are numbered in the order of (lower, higher) point id.
   std::vector<vtkIdType> EdgeOf;
-  /// Unique edge e uses the half-edges EdgeUses[EdgeOffsets[e] .. EdgeOffsets[e+1]), ascending.
-  std::vector<vtkIdType> EdgeOffsets;
-  std::vector<vtkIdType> EdgeUses;
   /// Half-edge -> the other half-edge of its edge when the edge is manifold, else -1.
   std::vector<vtkIdType> Twin;
+  /// Unique edge -> how many half-edges use it (saturated at 255: non-manifold is 3 or more).
+  /// Only counts are kept, not the list of uses: a manifold edge's uses are h and Twin[h], and
+  /// the rest of the method never walks a non-manifold edge's uses.
+  std::vector<unsigned char> UseCount;
 
   vtkIdType NumberOfBoundaryEdges = 0;
   vtkIdType NumberOfNonManifoldEdges = 0;
   /// Manifold edges whose two half-edges run the same way (neighbours with opposite orientation).
   vtkIdType NumberOfInconsistentEdges = 0;
 
-  vtkIdType GetNumberOfEdges() const
-  {
-    return static_cast<vtkIdType>(this->EdgeOffsets.empty() ? 0 : this->EdgeOffsets.size() - 1);
-  }
-  vtkIdType GetNumberOfUses(vtkIdType edge) const
-  {
-    return this->EdgeOffsets[edge + 1] - this->EdgeOffsets[edge];
-  }
+  vtkIdType GetNumberOfEdges() const { return this->NumberOfEdges; }
+  int GetNumberOfUses(vtkIdType edge) const { return this->UseCount[edge]; }
   bool IsBoundaryHalfEdge(vtkIdType h) const { return this->GetNumberOfUses(this->EdgeOf[h]) == 1; }
 };
 

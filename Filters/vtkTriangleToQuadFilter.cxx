@@ -247,10 +247,23 @@ vtkIdType CountUnusedPoints(vtkPolyData* input)
   for (vtkCellArray* cells :
     { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
   {
-    vtkDataArray* connectivity = cells->GetConnectivityArray();
-    for (vtkIdType i = 0; i < connectivity->GetNumberOfValues(); ++i)
+    // The connectivity is stored as 64-bit or 32-bit ids: read it through a plain pointer.
+    auto mark = [&used](const auto* ids, vtkIdType count)
     {
-      used[static_cast<vtkIdType>(connectivity->GetTuple1(i))] = 1;
+      for (vtkIdType i = 0; i < count; ++i)
+      {
+        used[static_cast<vtkIdType>(ids[i])] = 1;
+      }
+    };
+    if (cells->IsStorage64Bit())
+    {
+      vtkCellArray::ArrayType64* ids = cells->GetConnectivityArray64();
+      mark(ids->GetPointer(0), ids->GetNumberOfValues());
+    }
+    else
+    {
+      vtkCellArray::ArrayType32* ids = cells->GetConnectivityArray32();
+      mark(ids->GetPointer(0), ids->GetNumberOfValues());
     }
   }
   return static_cast<vtkIdType>(std::count(used.begin(), used.end(), 0));

@@ -1,7 +1,8 @@
 // Speed and memory of vtkTriangleToQuadFilter against vtkPolyDataNormals on the same meshes.
 //
-//   tritoquad_speed [max triangles, default 4000000]
+//   tritoquad_speed [max triangles, default 4000000] [min triangles, default 0] [backend ...]
 //
+// (backends default to Sequential and STDThread)
 // Generates planar and curved triangle meshes (a jittered grid, each cell split along its
 // shorter diagonal: a Delaunay-like mesh; curved: the same lifted onto a smooth bump) of 10
 // thousand to 4 million triangles and prints, for the Sequential and the STDThread SMP backends:
@@ -171,17 +172,32 @@ double RunNormals(vtkPolyData* mesh)
 int main(int argc, char* argv[])
 {
   const vtkIdType maximum = argc > 1 ? std::atoll(argv[1]) : 4000000;
+  const vtkIdType minimum = argc > 2 ? std::atoll(argv[2]) : 0;
+  std::vector<std::string> backends;
+  for (int i = 3; i < argc; ++i)
+  {
+    backends.emplace_back(argv[i]);
+  }
+  if (backends.empty())
+  {
+    backends = { "Sequential", "STDThread" };
+  }
   std::printf("| backend | mesh | triangles | mode | input | topology | candidates | pairing | "
               "repair | stage 2 | points | cells | total (s) | peak MB | bytes/triangle | "
               "normals (s) | ratio |\n");
   std::printf(
     "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const char* backend : { "Sequential", "STDThread" })
+  for (const std::string& name : backends)
   {
-    vtkSMPTools::SetBackend(backend);
+    const char* backend = name.c_str();
+    if (!vtkSMPTools::SetBackend(backend))
+    {
+      std::fprintf(stderr, "Unknown SMP backend %s\n", backend);
+      return 1;
+    }
     for (vtkIdType size : { 10000, 100000, 1000000, 4000000 })
     {
-      if (size > maximum)
+      if (size > maximum || size < minimum)
       {
         continue;
       }
