@@ -18,6 +18,8 @@ namespace
 constexpr vtkIdType BoundaryPenalty = 2;
 // Pairs of odd quads joined by paths cheaper than this are matched cheapest first.
 constexpr vtkIdType LocalCost = 8;
+// The odd quads left are joined by a search within this cost first, then along quad strips.
+constexpr vtkIdType NearCost = 32;
 // Largest cost of one search step (a turn plus a 4-piece end, or a boundary end), and the number
 // of buckets the search's queue needs for it.
 constexpr vtkIdType MaxStep = 2 + 3 + BoundaryPenalty;
@@ -155,9 +157,9 @@ private:
   // A path runs through quads, entering each by one side and leaving by another; every side it
   // crosses gets split. What a quad costs is the number of quads it adds: 1 when the path goes
   // straight through (opposite sides: cut in 2), 2 when it turns (3 pieces about an interior
-  // point). The search is Dijkstra's over (quad, entry side) states with these costs. Paths
-  // cross quads only: a divided triangle's sides are all split already, and non-manifold edges
-  // are never split by a path.
+  // point). The search is Dijkstra's over states (quad, entry side), numbered 4 * quad + side,
+  // with these costs. Paths cross quads only: a divided triangle's sides are all split already,
+  // and non-manifold edges are never split by a path.
 
   // Bit i set: side i of quad f gets a midpoint.
   int SplitMask(vtkIdType f) const
@@ -190,14 +192,111 @@ private:
 
   static vtkIdType ThroughCost(int entry, int exit) { return exit == (entry + 2) % 4 ? 1 : 2; }
 
-  // A queued search entry: kind 0 a state (Item = 4 * quad + entry side), 1 the end at an odd
-  // quad (Item = the edge entering Target), 2 the end at a boundary edge (Item); Parent is the
-  // state it was reached from.
+  // Which side of quad g the half-edge h (of one of g's two triangles) is.
+  int SideIndex(vtkIdType g, vtkIdType h) const
+  {
+    const vtkIdType pair = this->PairEdge(g);
+    if (TriangleOf(h) == g)
+    {
+      return h == NextHalfEdge(pair) ? 0 : 1;
+    }
+    return h == NextHalfEdge(this->Topology.Twin[pair]) ? 2 : 3;
+  }
+
+  // The steps out of quad f entered by side `entry` (-1: f is where the path starts, and mask its
+  // split sides, which are not crossed again): visit(step cost, side half-edge, neighbour quad or
+  // -1 for a boundary edge, the side of the neighbour it enters).
+  template <typename Visit>
+  void ForEachStep(vtkIdType f, int entry, int mask, Visit&& visit) const
+  {
+    vtkIdType sides[4];
+    this->Sides(f, sides);
+    for (int j = 0; j < 4; ++j)
+    {
+      if (j == entry || (mask & (1 << j)))
+      {
+        continue;
+      }
+      const vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
+      const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[sides[j]]);
+      if (uses == 1)
+      {
+        visit(step, sides[j], vtkIdType(-1), -1);
+        continue;
+      }
+      if (uses != 2)
+      {
+        continue;
+      }
+      const vtkIdType other = this->Topology.Twin[sides[j]];
+      const vtkIdType g = this->FaceOf(TriangleOf(other));
+      if (this->IsQuad(g))
+      {
+        visit(step, sides[j], g, this->SideIndex(g, other));
+      }
+    }
+  }
+
+  // Per state: the entry side of the state it was reached from, FromStart, or Unsettled.
+  static constexpr unsigned char Unsettled = 0xFF;
+  static constexpr unsigned char FromStart = 4;
+
+  // Forget the states settled by the last search (each search resets only what it touched).
+  void ResetSearch()
+  {
+    for (vtkIdType state : this->Settled)
+    {
+      this->ParentSide[state] = Unsettled;
+    }
+    this->Settled.clear();
+    for (auto& bucket : this->Buckets)
+    {
+      bucket.clear();
+    }
+  }
+
+  // Settle a state reached from state `parent` (-1: from the start quad); false when it was
+  // settled already.
+  bool Settle(vtkIdType state, vtkIdType parent)
+  {
+    if (this->ParentSide[state] != Unsettled)
+    {
+      return false;
+    }
+    // The parent state lies across this state's entry side: only its entry side is stored.
+    this->ParentSide[state] = static_cast<unsigned char>(parent < 0 ? FromStart : parent % 4);
+    this->Settled.push_back(state);
+    return true;
+  }
+
+  // A queued search entry. State: Item is a state. OddEnd: Item is the half-edge through which
+  // the path enters an odd quad. BoundaryEnd: Item is a boundary half-edge. Parent is the state
+  // the step was taken from (-1: the start quad), Owner the start (for the joint search).
+  enum EntryKind : unsigned char
+  {
+    State = 0,
+    OddEnd = 1,
+    BoundaryEnd = 2
+  };
   struct QueueEntry
   {
-    int Kind;
-    vtkIdType Item, Target, Parent;
+    vtkIdType Item;
+    vtkIdType Parent;
+    std::int32_t Owner;
+    EntryKind Kind;
   };
+
+  // Dial's bucket queue: every step costs at most MaxStep, so buckets cost..cost+MaxStep suffice.
+  void Push(vtkIdType cost, EntryKind kind, vtkIdType item, vtkIdType parent, std::int32_t owner)
+  {
+    this->Buckets[cost % NumberOfBuckets].push_back({ item, parent, owner, kind });
+  }
+
+  // The quad a path enters through half-edge h.
+  vtkIdType QuadAcross(vtkIdType h) const
+  {
+    return this->FaceOf(TriangleOf(this->Topology.Twin[h]));
+  }
 
   struct PathEnd
   {
@@ -214,143 +313,224 @@ private:
     const std::vector<unsigned char>& odd, std::vector<std::pair<vtkIdType, vtkIdType>>* collect,
     vtkIdType* boundaryCost = nullptr)
   {
-    // Dial's bucket queue: every step costs at most MaxStep, so buckets cost..cost+MaxStep suffice.
-    for (auto& bucket : this->Buckets)
-    {
-      bucket.clear();
-    }
-    vtkIdType queued = 0;
-    auto push = [&](vtkIdType cost, int kind, vtkIdType item, vtkIdType target, vtkIdType parent)
-    {
-      this->Buckets[cost % NumberOfBuckets].push_back({ kind, item, target, parent });
-      ++queued;
-    };
-    ++this->SearchStamp;
+    this->ResetSearch();
     PathEnd best;
     if (boundaryCost)
     {
       *boundaryCost = VTK_ID_MAX;
     }
-    const int startMask = this->SplitMask(s);
     auto expand = [&](vtkIdType f, int entry, vtkIdType cost, vtkIdType state, int mask)
     {
-      vtkIdType sides[4];
-      this->Sides(f, sides);
-      for (int j = 0; j < 4; ++j)
-      {
-        if (j == entry || (mask & (1 << j)))
+      this->ForEachStep(f, entry, mask,
+        [&](vtkIdType step, vtkIdType side, vtkIdType g, int i)
         {
-          continue;
-        }
-        const vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
-        const vtkIdType e = this->Topology.EdgeOf[sides[j]];
-        const int uses = this->Topology.GetNumberOfUses(e);
-        if (uses == 1)
-        {
-          push(cost + step + BoundaryPenalty, 2, e, -1, state);
-          continue;
-        }
-        if (uses != 2)
-        {
-          continue;
-        }
-        const vtkIdType other = this->Topology.Twin[sides[j]];
-        const vtkIdType g = this->FaceOf(TriangleOf(other));
-        if (!this->IsQuad(g) || g == s)
-        {
-          continue;
-        }
-        vtkIdType gSides[4];
-        this->Sides(g, gSides);
-        int i = 0;
-        while (gSides[i] != other)
-        {
-          ++i;
-        }
-        if (g == target || (target < 0 && odd[g]))
-        {
-          push(cost + step + EndCost(this->SplitMask(g), i), 1, e, g, state);
-        }
-        if (target < 0 || g != target)
-        {
-          push(cost + step, 0, 4 * g + i, -1, state);
-        }
-      }
+          if (g < 0)
+          {
+            this->Push(cost + step + BoundaryPenalty, BoundaryEnd, side, state, 0);
+            return;
+          }
+          if (g == s)
+          {
+            return;
+          }
+          if (g == target || (target < 0 && odd[g]))
+          {
+            this->Push(cost + step + EndCost(this->SplitMask(g), i), OddEnd, side, state, 0);
+          }
+          if (target < 0 || g != target)
+          {
+            this->Push(cost + step, State, 4 * g + i, state, 0);
+          }
+        });
     };
-    expand(s, -1, 0, -1, startMask);
-    vtkIdType cost = 0;
-    size_t next = 0; // first unread entry of the current bucket (FIFO within a cost)
-    while (queued > 0)
+    expand(s, -1, 0, -1, this->SplitMask(s));
+    const size_t numberOfFound = collect ? collect->size() : 0;
+    for (vtkIdType cost = 0, idle = 0; idle < NumberOfBuckets; ++cost)
     {
       std::vector<QueueEntry>& bucket = this->Buckets[cost % NumberOfBuckets];
-      if (next == bucket.size())
-      {
-        bucket.clear();
-        next = 0;
-        ++cost;
-        continue;
-      }
-      const QueueEntry top = bucket[next++];
-      --queued;
+      idle = bucket.empty() ? idle + 1 : 0;
       if (cost > maxCost || cost >= best.Cost)
       {
         break;
       }
-      const int kind = top.Kind;
-      if (kind == 2)
+      // Entries of this cost may be appended while it is read (steps cost at least 1, so they
+      // go to later buckets; the loop still reads by index).
+      for (size_t next = 0; next < bucket.size() && cost < best.Cost; ++next)
       {
-        if (boundaryCost && *boundaryCost == VTK_ID_MAX)
+        const QueueEntry top = bucket[next];
+        if (top.Kind == BoundaryEnd)
         {
-          *boundaryCost = cost;
-        }
-        if (!collect && target < 0)
-        {
-          best = { cost, -1, top.Item, top.Parent };
-        }
-        continue;
-      }
-      if (kind == 1)
-      {
-        const vtkIdType g = top.Target;
-        if (collect)
-        {
-          if (this->EndStamp[g] != this->SearchStamp)
+          if (boundaryCost && *boundaryCost == VTK_ID_MAX)
           {
-            this->EndStamp[g] = this->SearchStamp;
+            *boundaryCost = cost;
+          }
+          if (!collect && target < 0)
+          {
+            best = { cost, -1, this->Topology.EdgeOf[top.Item], top.Parent };
+          }
+        }
+        else if (top.Kind == OddEnd)
+        {
+          const vtkIdType g = this->QuadAcross(top.Item);
+          if (collect)
+          {
             collect->emplace_back(cost, g);
           }
-          continue;
+          else
+          {
+            best = { cost, g, this->Topology.EdgeOf[top.Item], top.Parent };
+          }
         }
-        best = { cost, g, top.Item, top.Parent };
-        break;
+        else if (this->Settle(top.Item, top.Parent))
+        {
+          expand(top.Item / 4, static_cast<int>(top.Item % 4), cost, top.Item, 0);
+        }
       }
-      const vtkIdType state = top.Item;
-      if (this->StateStamp[state] == this->SearchStamp)
-      {
-        continue;
-      }
-      this->StateStamp[state] = this->SearchStamp;
-      // The parent state lies across this state's entry side: only its entry side is stored.
-      this->ParentSide[state] = static_cast<unsigned char>(top.Parent < 0 ? 4 : top.Parent % 4);
-      expand(state / 4, static_cast<int>(state % 4), cost, state, 0);
+      bucket.clear();
+    }
+    if (collect)
+    {
+      // Keep the cheapest end at each odd quad (ends are found in order of cost).
+      std::stable_sort(collect->begin() + numberOfFound, collect->end(),
+        [](const std::pair<vtkIdType, vtkIdType>& a, const std::pair<vtkIdType, vtkIdType>& b)
+        { return a.second < b.second; });
+      collect->erase(
+        std::unique(collect->begin() + numberOfFound, collect->end(),
+          [](const std::pair<vtkIdType, vtkIdType>& a, const std::pair<vtkIdType, vtkIdType>& b)
+          { return a.second == b.second; }),
+        collect->end());
     }
     return best;
   }
 
-  // Split the edges of a path found by the last search.
-  void TogglePath(const PathEnd& end)
+  // Split the edges a path crossed to reach `state` from its start (walking the parent sides).
+  void TogglePathTo(vtkIdType state)
   {
-    this->Split[end.LastEdge] ^= 1;
-    for (vtkIdType state = end.LastState; state >= 0;)
+    while (state >= 0)
     {
       vtkIdType sides[4];
       this->Sides(state / 4, sides);
       const vtkIdType entry = sides[state % 4];
       this->Split[this->Topology.EdgeOf[entry]] ^= 1;
       const int parentSide = this->ParentSide[state];
-      state = parentSide == 4
-        ? -1
-        : 4 * this->FaceOf(TriangleOf(this->Topology.Twin[entry])) + parentSide;
+      state = parentSide == FromStart ? -1 : 4 * this->QuadAcross(entry) + parentSide;
+    }
+  }
+
+  // Split the edges of a path found by the last search.
+  void TogglePath(const PathEnd& end)
+  {
+    this->Split[end.LastEdge] ^= 1;
+    this->TogglePathTo(end.LastState);
+  }
+
+  // Step 3b: the odd quads the local pairs left are mostly far apart, and a search for the
+  // nearest partner would cover an area growing with the square of that distance. Instead each
+  // walks straight ahead through quads (in by one side, out by the opposite one: the quad strip
+  // or "chord" of that side) from each of its free sides, until the boundary or another odd quad
+  // (cost: its length, the cheapest a path of that many quads can be). Such walks cost their
+  // length only. Their ends are matched cheapest first, and the walks are repeated while that
+  // pairs some (a quad made even no longer stops a walk). Walks that hit a triangle or a
+  // non-manifold edge, or close on themselves, find nothing; the odd quads left after that are
+  // the next step's.
+  void JoinAlongChords(std::vector<unsigned char>& odd, const std::vector<vtkIdType>& oddQuads)
+  {
+    struct Chord
+    {
+      vtkIdType Cost, Start;
+      int Side;
+      vtkIdType Steps;  // quads crossed after the start
+      vtkIdType Target; // the odd quad reached, or -1 for the boundary
+      bool operator<(const Chord& o) const
+      {
+        return std::tie(this->Cost, this->Start, this->Side) < std::tie(o.Cost, o.Start, o.Side);
+      }
+    };
+    // All walks together visit at most a few times the number of states.
+    vtkIdType budget = 4 * this->Topology.NumberOfTriangles;
+    std::vector<Chord> chords;
+    for (bool progress = true; progress && budget > 0;)
+    {
+      chords.clear();
+      for (vtkIdType s : oddQuads)
+      {
+        if (!odd[s])
+        {
+          continue;
+        }
+        const int mask = this->SplitMask(s);
+        vtkIdType sides[4];
+        this->Sides(s, sides);
+        for (int j = 0; j < 4 && budget > 0; ++j)
+        {
+          if (mask & (1 << j))
+          {
+            continue;
+          }
+          this->ResetSearch(); // the states of one walk, to see it close on itself
+          vtkIdType cost = EndCost(mask, j);
+          vtkIdType side = sides[j];
+          for (vtkIdType steps = 0; budget > 0; ++steps, --budget)
+          {
+            const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[side]);
+            if (uses == 1)
+            {
+              chords.push_back({ cost + BoundaryPenalty, s, j, steps, -1 });
+              break;
+            }
+            const vtkIdType g = uses == 2 ? this->QuadAcross(side) : -1;
+            if (g < 0 || !this->IsQuad(g) || g == s)
+            {
+              break; // a triangle or a non-manifold edge ahead, or back at the start
+            }
+            const int i = this->SideIndex(g, this->Topology.Twin[side]);
+            if (odd[g])
+            {
+              chords.push_back({ cost + EndCost(this->SplitMask(g), i), s, j, steps, g });
+              break;
+            }
+            if (!this->Settle(4 * g + i, -1))
+            {
+              break; // the strip closes on itself
+            }
+            cost += 1;
+            vtkIdType gSides[4];
+            this->Sides(g, gSides);
+            side = gSides[(i + 2) % 4];
+          }
+        }
+      }
+      std::sort(chords.begin(), chords.end());
+      progress = false;
+      for (const Chord& c : chords)
+      {
+        if (!odd[c.Start] || (c.Target >= 0 && !odd[c.Target]))
+        {
+          continue;
+        }
+        // Split the strip: every side the walk crossed.
+        vtkIdType sides[4];
+        this->Sides(c.Start, sides);
+        vtkIdType side = sides[c.Side];
+        for (vtkIdType steps = 0;; ++steps)
+        {
+          this->Split[this->Topology.EdgeOf[side]] ^= 1;
+          if (steps == c.Steps)
+          {
+            break;
+          }
+          const vtkIdType g = this->QuadAcross(side);
+          const int i = this->SideIndex(g, this->Topology.Twin[side]);
+          this->Sides(g, sides);
+          side = sides[(i + 2) % 4];
+        }
+        odd[c.Start] = 0;
+        if (c.Target >= 0)
+        {
+          odd[c.Target] = 0;
+        }
+        progress = true;
+      }
     }
   }
 
@@ -359,8 +539,8 @@ private:
   // pairs by cheapest paths, or to the boundary; splitting every edge a path crosses fixes the
   // parity of its two ends and leaves the quads in between even (a T-join of the dual graph).
   // First the pairs cheaper than LocalCost are matched, cheapest first (the quads around one
-  // divided triangle mostly pair with each other); the rest go to the cheapest unmatched quad or
-  // the boundary.
+  // divided triangle mostly pair with each other); the rest along quad strips (step 3b);
+  // any left after that search for the cheapest unmatched quad or the boundary one by one.
   bool ResolveHangingNodes()
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
@@ -374,9 +554,7 @@ private:
         oddQuads.push_back(t);
       }
     }
-    this->StateStamp.assign(4 * n, 0);
-    this->ParentSide.assign(4 * n, 4);
-    this->EndStamp.assign(n, 0);
+    this->ParentSide.assign(4 * n, Unsettled);
 
     // Local pairs, cheapest first.
     struct Candidate
@@ -388,9 +566,9 @@ private:
       }
     };
     std::vector<Candidate> candidates;
-    std::vector<vtkIdType> boundaryCost(n, VTK_ID_MAX);
-    std::vector<std::pair<vtkIdType, vtkIdType>> found;
     const vtkIdType numberOfOdd = static_cast<vtkIdType>(oddQuads.size());
+    std::vector<vtkIdType> boundaryCost(numberOfOdd, VTK_ID_MAX); // per odd quad, by index
+    std::vector<std::pair<vtkIdType, vtkIdType>> found;
     for (vtkIdType k = 0; k < numberOfOdd; ++k)
     {
       const vtkIdType s = oddQuads[k];
@@ -399,45 +577,71 @@ private:
         return false;
       }
       found.clear();
-      this->Search(s, -1, LocalCost, odd, &found, &boundaryCost[s]);
+      this->Search(s, -1, LocalCost, odd, &found, &boundaryCost[k]);
       for (const auto& f : found)
       {
         if (f.second > s)
         {
-          candidates.push_back({ f.first, s, f.second });
+          candidates.push_back({ f.first, k, f.second });
         }
       }
+    }
+    auto indexOf = [&oddQuads](vtkIdType q)
+    { return std::lower_bound(oddQuads.begin(), oddQuads.end(), q) - oddQuads.begin(); };
+    for (Candidate& c : candidates)
+    {
+      c.B = indexOf(c.B); // odd quads are in ascending order: pairs by index
     }
     std::sort(candidates.begin(), candidates.end());
     for (const Candidate& c : candidates)
     {
-      if (!odd[c.A] || !odd[c.B])
+      const vtkIdType a = oddQuads[c.A], b = oddQuads[c.B];
+      if (!odd[a] || !odd[b])
       {
         continue;
       }
-      // Two boundary paths would be cheaper: leave both to the second pass.
+      // Two boundary paths would be cheaper: leave both to the next step.
       if (boundaryCost[c.A] != VTK_ID_MAX && boundaryCost[c.B] != VTK_ID_MAX &&
         c.Cost > boundaryCost[c.A] + boundaryCost[c.B])
       {
         continue;
       }
-      const PathEnd end = this->Search(c.A, c.B, VTK_ID_MAX, odd, nullptr);
-      if (end.Target == c.B)
+      const PathEnd end = this->Search(a, b, VTK_ID_MAX, odd, nullptr);
+      if (end.Target == b)
       {
         this->TogglePath(end);
-        odd[c.A] = odd[c.B] = 0;
+        odd[a] = odd[b] = 0;
       }
     }
 
-    // The rest: the cheapest unmatched quad, or the boundary.
+    // The rest: the cheapest unmatched quad or the boundary, first within NearCost (a search
+    // costs the square of its reach), then along quad strips, then at any cost.
     if (!this->Report(0.25))
     {
       return false;
     }
+    if (!this->JoinNearest(odd, oddQuads, NearCost, 0.25, 0.35))
+    {
+      return false;
+    }
+    this->JoinAlongChords(odd, oddQuads);
+    const bool done = this->JoinNearest(odd, oddQuads, VTK_ID_MAX, 0.35, 0.5);
+    std::vector<unsigned char>().swap(this->ParentSide); // not needed for the cells
+    std::vector<vtkIdType>().swap(this->Settled);
+    return done;
+  }
+
+  // Each odd quad left, in turn, joined to the cheapest odd quad or boundary edge within maxCost;
+  // those without one stay odd (with no limit: counted as unresolved).
+  bool JoinNearest(std::vector<unsigned char>& odd, const std::vector<vtkIdType>& oddQuads,
+    vtkIdType maxCost, double fromProgress, double toProgress)
+  {
+    const vtkIdType numberOfOdd = static_cast<vtkIdType>(oddQuads.size());
     for (vtkIdType k = 0; k < numberOfOdd; ++k)
     {
       const vtkIdType s = oddQuads[k];
-      if ((k & 0x3FF) == 0 && !this->Report(0.25 + 0.25 * k / numberOfOdd))
+      if ((k & 0x3FF) == 0 &&
+        !this->Report(fromProgress + (toProgress - fromProgress) * k / numberOfOdd))
       {
         return false;
       }
@@ -446,11 +650,11 @@ private:
         continue;
       }
       odd[s] = 0; // not a target of its own search
-      const PathEnd end = this->Search(s, -1, VTK_ID_MAX, odd, nullptr);
+      const PathEnd end = this->Search(s, -1, maxCost, odd, nullptr);
       if (end.Cost == VTK_ID_MAX)
       {
         odd[s] = 1;
-        ++this->Output.NumberOfUnresolvedQuads;
+        this->Output.NumberOfUnresolvedQuads += maxCost == VTK_ID_MAX ? 1 : 0;
         continue;
       }
       this->TogglePath(end);
@@ -719,13 +923,11 @@ private:
   std::vector<unsigned char> Divided;  // per triangle: an isolated triangle being divided
   std::vector<unsigned char> Consumed; // per face: output with its split sides' midpoints
   std::vector<unsigned char> PairSlot; // per triangle: which of its edges borders its mate
-  // Path search state, reused by every search (stamped, never cleared).
-  // Per (quad, entry side) state: the last search that settled it, and its parent's entry side
-  // (4: reached from the start); per quad: the last search that ended there.
-  std::vector<std::uint32_t> StateStamp, EndStamp;
+  // Path search state, reused by every search: per state the entry side of its parent state
+  // (Unsettled when no search since the last reset reached it), the states to reset, the queue.
   std::vector<unsigned char> ParentSide;
+  std::vector<vtkIdType> Settled;
   std::vector<QueueEntry> Buckets[NumberOfBuckets];
-  std::uint32_t SearchStamp = 0;
 };
 } // namespace
 

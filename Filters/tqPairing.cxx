@@ -349,9 +349,11 @@ void PairGreedy(const MeshTopology& topology, const std::vector<float>& quality,
 namespace
 {
 // Edmonds' search for an augmenting path from one unpaired triangle, over the admissible pairs,
-// contracting odd cycles (blossoms) so that every augmenting path within reach is found. The
-// per-triangle state is initialised lazily, when the search first touches a triangle, so one
-// search costs only what it visits; it gives up after `limit` triangles.
+// contracting odd cycles (blossoms) so that every augmenting path within reach is found.
+// Blossoms are contracted through a union-find over their bases, so a contraction costs the
+// length of its cycle, not the size of the search. The per-triangle state is initialised
+// lazily, when the search first touches a triangle, so one search costs only what it visits; it
+// gives up after `limit` triangles.
 class AugmentingPathSearch
 {
 public:
@@ -365,19 +367,22 @@ public:
     this->Stamp.assign(n, 0);
     this->Parent.resize(n);
     this->Base.resize(n);
-    this->InQueue.resize(n);
-    this->InBlossom.assign(n, 0);
+    this->Label.resize(n);
     this->OnRootPath.assign(n, 0);
   }
 
   /// Augment from the unpaired triangle root; true when a path was found and applied.
   bool Augment(vtkIdType root, vtkIdType limit)
   {
-    ++this->Search;
-    this->Touched.clear();
+    if (++this->Search == 0) // the stamps wrapped around: start afresh
+    {
+      std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
+      this->Search = 1;
+    }
+    this->Touched = 0;
     this->Queue.clear();
     this->Touch(root);
-    this->InQueue[root] = 1;
+    this->Label[root] = Outer;
     this->Queue.push_back(root);
     for (size_t head = 0; head < this->Queue.size(); ++head)
     {
@@ -390,29 +395,32 @@ public:
         }
         const vtkIdType to = TriangleOf(this->Topology.Twin[h]);
         this->Touch(to);
-        if (this->Base[v] == this->Base[to] || this->Mate[v] == to)
+        if (this->Label[to] == Inner || this->Find(v) == this->Find(to))
         {
+          continue; // an odd cycle's even side, or inside one blossom: nothing new
+        }
+        if (this->Label[to] == Outer)
+        {
+          // Two outer triangles joined: an odd cycle, contracted into its base.
+          const vtkIdType base = this->LowestCommonAncestor(this->Find(v), this->Find(to));
+          this->ContractBlossom(v, to, base);
+          this->ContractBlossom(to, v, base);
           continue;
         }
-        if (to == root ||
-          (this->Mate[to] >= 0 && this->Touch(this->Mate[to]) && this->Parent[this->Mate[to]] >= 0))
+        this->Parent[to] = v;
+        if (this->Mate[to] < 0)
         {
-          this->ContractBlossom(v, to);
+          this->Flip(to);
+          return true;
         }
-        else if (this->Parent[to] < 0)
-        {
-          this->Parent[to] = v;
-          if (this->Mate[to] < 0)
-          {
-            this->Flip(to);
-            return true;
-          }
-          const vtkIdType next = this->Mate[to];
-          this->InQueue[next] = 1;
-          this->Queue.push_back(next);
-        }
+        // Grow the tree by the pair of `to`: `to` is inner, its mate outer.
+        this->Label[to] = Inner;
+        const vtkIdType next = this->Mate[to];
+        this->Touch(next);
+        this->Label[next] = Outer;
+        this->Queue.push_back(next);
       }
-      if (static_cast<vtkIdType>(this->Touched.size()) > limit)
+      if (this->Touched > limit)
       {
         return false;
       }
@@ -421,75 +429,82 @@ public:
   }
 
 private:
-  // Initialise a triangle's state for this search; always true (for use inside conditions).
-  bool Touch(vtkIdType v)
+  enum : unsigned char
+  {
+    Unlabeled = 0,
+    Outer = 1, // even distance from the root along the tree
+    Inner = 2  // odd distance
+  };
+
+  // Initialise a triangle's state for this search.
+  void Touch(vtkIdType v)
   {
     if (this->Stamp[v] != this->Search)
     {
       this->Stamp[v] = this->Search;
       this->Parent[v] = -1;
       this->Base[v] = v;
-      this->InQueue[v] = 0;
-      this->Touched.push_back(v);
+      this->Label[v] = Unlabeled;
+      ++this->Touched;
     }
-    return true;
   }
 
+  // The base of the blossom holding v (union-find with path halving).
+  vtkIdType Find(vtkIdType v)
+  {
+    while (this->Base[v] != v)
+    {
+      this->Base[v] = this->Base[this->Base[v]];
+      v = this->Base[v];
+    }
+    return v;
+  }
+
+  // The first base common to the tree paths from the bases a and b to the root.
   vtkIdType LowestCommonAncestor(vtkIdType a, vtkIdType b)
   {
-    ++this->Mark; // OnRootPath[v] == Mark: v is on a's path to the root in this call
-    for (;;)
+    if (++this->Mark == 0)
     {
-      a = this->Base[a];
+      std::fill(this->OnRootPath.begin(), this->OnRootPath.end(), 0);
+      this->Mark = 1;
+    }
+    for (;; std::swap(a, b))
+    {
+      if (a < 0)
+      {
+        continue; // this side reached the root: walk the other one
+      }
+      if (this->OnRootPath[a] == this->Mark)
+      {
+        return a;
+      }
       this->OnRootPath[a] = this->Mark;
-      if (this->Mate[a] < 0)
-      {
-        break;
-      }
-      a = this->Parent[this->Mate[a]];
-    }
-    for (;;)
-    {
-      b = this->Base[b];
-      if (this->OnRootPath[b] == this->Mark)
-      {
-        return b;
-      }
-      b = this->Parent[this->Mate[b]];
+      a = this->Mate[a] < 0 ? -1 : this->Find(this->Parent[this->Mate[a]]);
     }
   }
 
-  void MarkPath(vtkIdType v, vtkIdType base, vtkIdType child)
+  // Contract the cycle side from v down to base, entered from `from`: its inner triangles become
+  // outer (and are searched from), and every part joins the base's set.
+  void ContractBlossom(vtkIdType v, vtkIdType from, vtkIdType base)
   {
-    while (this->Base[v] != base)
+    while (this->Find(v) != base)
     {
-      this->InBlossom[this->Base[v]] = this->Mark;
-      this->InBlossom[this->Base[this->Mate[v]]] = this->Mark;
-      this->Parent[v] = child;
-      child = this->Mate[v];
-      v = this->Parent[this->Mate[v]];
-    }
-  }
-
-  void ContractBlossom(vtkIdType v, vtkIdType to)
-  {
-    const vtkIdType base = this->LowestCommonAncestor(v, to);
-    ++this->Mark; // InBlossom[v] == Mark: v is the base of a part of this blossom
-    this->MarkPath(v, base, to);
-    this->MarkPath(to, base, v);
-    const size_t count = this->Touched.size();
-    for (size_t i = 0; i < count; ++i)
-    {
-      const vtkIdType x = this->Touched[i];
-      if (this->InBlossom[this->Base[x]] == this->Mark)
+      this->Parent[v] = from;
+      from = this->Mate[v];
+      if (this->Label[from] == Inner)
       {
-        this->Base[x] = base;
-        if (!this->InQueue[x])
-        {
-          this->InQueue[x] = 1;
-          this->Queue.push_back(x);
-        }
+        this->Label[from] = Outer;
+        this->Queue.push_back(from);
       }
+      if (this->Find(v) == v)
+      {
+        this->Base[v] = base;
+      }
+      if (this->Find(from) == from)
+      {
+        this->Base[from] = base;
+      }
+      v = this->Parent[from];
     }
   }
 
@@ -509,10 +524,16 @@ private:
   const MeshTopology& Topology;
   const std::vector<float>& Quality;
   std::vector<vtkIdType>& Mate;
-  vtkIdType Search = 0;
-  vtkIdType Mark = 0;
-  std::vector<vtkIdType> Stamp, Parent, Base, Queue, Touched, InBlossom, OnRootPath;
-  std::vector<unsigned char> InQueue;
+  std::uint32_t Search = 0;
+  std::uint32_t Mark = 0;
+  vtkIdType Touched = 0;
+  // Per triangle: the last search that touched it, its tree parent, its blossom set, its label,
+  // and the last common-ancestor walk that passed it.
+  std::vector<std::uint32_t> Stamp;
+  std::vector<vtkIdType> Parent, Base;
+  std::vector<unsigned char> Label;
+  std::vector<std::uint32_t> OnRootPath;
+  std::vector<vtkIdType> Queue;
 };
 } // namespace
 
