@@ -53,8 +53,11 @@ public:
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
     this->Output = AllQuadMesh();
-    this->Split.assign(this->Topology.GetNumberOfEdges(), 0);
-    this->Midpoint.assign(this->Topology.GetNumberOfEdges(), -1);
+    if (this->Options.Mode != AllQuadMode::KeepTriangles) // otherwise no edge gets a midpoint
+    {
+      this->Split.assign(this->Topology.GetNumberOfEdges(), 0);
+      this->Midpoint.assign(this->Topology.GetNumberOfEdges(), -1);
+    }
     this->Divided.assign(n, 0);
     this->Consumed.assign(n, 0);
     this->PairSlot.assign(n, 0);
@@ -825,7 +828,7 @@ private:
     vtkIdType corners[4], sides[4];
     QuadCorners(this->Tris, this->Topology, h, corners);
     this->Sides(t, sides);
-    const int mask = this->SplitMask(t);
+    const int mask = this->Split.empty() ? 0 : this->SplitMask(t);
     if (mask == 0 || IsOdd(mask) || this->Options.Mode == AllQuadMode::HangingNodes)
     {
       this->AddCell(4, corners, t, u, JoinedPair);
@@ -862,10 +865,37 @@ private:
     ++this->Output.NumberOfSplitQuads;
   }
 
+  // The number of quads quad t becomes.
+  vtkIdType PiecesOf(vtkIdType t) const
+  {
+    const int mask = this->Split.empty() ? 0 : this->SplitMask(t);
+    if (mask == 0 || IsOdd(mask) || this->Options.Mode == AllQuadMode::HangingNodes)
+    {
+      return 1;
+    }
+    return mask == 15 ? 4 : (mask == 5 || mask == 10 ? 2 : 3);
+  }
+
   // Step 4: the output cells, face by face in the order of their lowest triangle id.
   void EmitCells()
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
+    // Count first, so that the output arrays are allocated once, at their size.
+    vtkIdType cells = 0, corners = 0;
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (this->FaceOf(t) == t)
+      {
+        const vtkIdType pieces = this->IsQuad(t) ? this->PiecesOf(t) : (this->Divided[t] ? 3 : 1);
+        cells += pieces;
+        corners += this->IsQuad(t) || this->Divided[t] ? 4 * pieces : 3;
+      }
+    }
+    this->Output.Offsets.reserve(cells + 1);
+    this->Output.Connectivity.reserve(corners);
+    this->Output.Parent.reserve(cells);
+    this->Output.Partner.reserve(cells);
+    this->Output.Origin.reserve(cells);
     for (vtkIdType t = 0; t < n; ++t)
     {
       if ((t & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * t / n))
@@ -895,6 +925,10 @@ private:
   void MarkHangingNodes()
   {
     this->Output.Hanging.assign(this->Output.NewPoints.size(), 0);
+    if (this->Output.NewPoints.empty())
+    {
+      return;
+    }
     const vtkIdType numberOfHalfEdges = 3 * this->Topology.NumberOfTriangles;
     for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
     {

@@ -53,27 +53,34 @@ double QuadQuality(
   {
     return -1.0;
   }
+  // Sides once: side i runs from corner i to corner i+1.
+  double side[4][3], length2[4];
+  for (int i = 0; i < 4; ++i)
+  {
+    Sub(p[(i + 1) % 4], p[i], side[i]);
+    length2[i] = vtkMath::Dot(side[i], side[i]);
+  }
   // The corner farthest from 90 degrees is the one with the largest |cos|: one asin at the end
   // instead of an acos per corner.
   double largestCosine = 0.0;
   for (int i = 0; i < 4; ++i)
   {
-    double toNext[3], toPrev[3], cross[3];
-    Sub(p[(i + 1) % 4], p[i], toNext);
-    Sub(p[(i + 3) % 4], p[i], toPrev);
-    const double lengths = std::sqrt(vtkMath::Dot(toNext, toNext) * vtkMath::Dot(toPrev, toPrev));
+    const int previous = (i + 3) % 4;
+    const double lengths = std::sqrt(length2[i] * length2[previous]);
     if (!(lengths > 0.0))
     {
       return -1.0;
     }
     // The corner turns the right way, and by more than one degree, about the normal.
-    vtkMath::Cross(toNext, toPrev, cross);
+    double cross[3];
+    vtkMath::Cross(side[previous], side[i], cross);
     const double sine = vtkMath::Dot(cross, normal) / (lengths * normalLength);
     if (!(sine > MinimumCornerSine))
     {
       return -1.0;
     }
-    largestCosine = std::max(largestCosine, std::abs(vtkMath::Dot(toNext, toPrev)) / lengths);
+    largestCosine =
+      std::max(largestCosine, std::abs(vtkMath::Dot(side[i], side[previous])) / lengths);
   }
   const double worstDeviation = std::asin(std::min(1.0, largestCosine));
   return std::max(0.0, 1.0 - worstDeviation / (vtkMath::Pi() / 2));

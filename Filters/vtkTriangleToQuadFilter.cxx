@@ -4,10 +4,12 @@
 #include "tqMeshTopology.h"
 #include "tqPairing.h"
 
+#include "vtkArrayDispatch.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
+#include "vtkDataArrayRange.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkGenericCell.h"
@@ -138,6 +140,57 @@ void CollectTriangles(vtkPolyData* input, InputTriangles& triangles)
         triangles.Add(pts[i + 1], pts[i], pts[i + 2], cellId);
       }
     }
+  }
+}
+
+// Point coordinates between a VTK array (of any real type) and a flat array of doubles, through
+// the typed values (no virtual call per point).
+struct PointCopier
+{
+  template <typename ArrayT>
+  void operator()(ArrayT* array, double* out) const
+  {
+    const auto values = vtk::DataArrayValueRange<3>(array);
+    vtkSMPTools::For(0, static_cast<vtkIdType>(values.size()),
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        for (vtkIdType i = begin; i < end; ++i)
+        {
+          out[i] = static_cast<double>(values[i]);
+        }
+      });
+  }
+  template <typename ArrayT>
+  void operator()(ArrayT* array, const double* in, vtkIdType count) const
+  {
+    auto values = vtk::DataArrayValueRange<3>(array);
+    using ValueT = vtk::GetAPIType<ArrayT>;
+    vtkSMPTools::For(0, 3 * count,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        for (vtkIdType i = begin; i < end; ++i)
+        {
+          values[i] = static_cast<ValueT>(in[i]);
+        }
+      });
+  }
+};
+
+void CopyPoints(vtkDataArray* from, double* to)
+{
+  using Dispatcher = vtkArrayDispatch::DispatchByValueType<vtkArrayDispatch::Reals>;
+  if (!Dispatcher::Execute(from, PointCopier(), to))
+  {
+    PointCopier()(from, to); // other value types, through the generic API
+  }
+}
+
+void CopyPoints(const double* from, vtkIdType count, vtkDataArray* to)
+{
+  using Dispatcher = vtkArrayDispatch::DispatchByValueType<vtkArrayDispatch::Reals>;
+  if (!Dispatcher::Execute(to, PointCopier(), from, count))
+  {
+    PointCopier()(to, from, count);
   }
 }
 
@@ -501,14 +554,7 @@ int vtkTriangleToQuadFilter::RequestData(
   else
   {
     converted.resize(3 * numberOfPoints);
-    vtkSMPTools::For(0, numberOfPoints,
-      [&](vtkIdType begin, vtkIdType end)
-      {
-        for (vtkIdType i = begin; i < end; ++i)
-        {
-          input->GetPoints()->GetPoint(i, &converted[3 * i]);
-        }
-      });
+    CopyPoints(input->GetPoints()->GetData(), converted.data());
     coords = converted.data();
   }
   const vtkIdType* tris = triangles.Tris();
@@ -683,10 +729,7 @@ int vtkTriangleToQuadFilter::RequestData(
       this->OutputPointsPrecision == vtkAlgorithm::SINGLE_PRECISION ? VTK_FLOAT : VTK_DOUBLE);
   }
   points->SetNumberOfPoints(totalPoints);
-  for (vtkIdType i = 0; i < numberOfPoints; ++i)
-  {
-    points->SetPoint(i, &coords[3 * i]);
-  }
+  CopyPoints(coords, numberOfPoints, points->GetData());
   vtkPointData* inPD = input->GetPointData();
   vtkPointData* outPD = output->GetPointData();
   outPD->InterpolateAllocate(inPD, totalPoints);
