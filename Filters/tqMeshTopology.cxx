@@ -8,7 +8,8 @@
 namespace tritoquad
 {
 
-void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshTopology& topology)
+void BuildMeshTopology(
+  const vtkIdType* tris, vtkIdType numberOfTriangles, MeshTopology& topology, bool withEdgeIds)
 {
   const vtkIdType numberOfHalfEdges = 3 * numberOfTriangles;
   topology = MeshTopology();
@@ -47,15 +48,18 @@ void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshT
   // Within each bucket, order by the higher point (stable: ties stay in ascending half-edge
   // order), so that the uses of one edge are consecutive. Record for each half-edge the rank of
   // its edge within the bucket and its twin, and for each bucket its number of edges.
-  topology.EdgeOf.resize(numberOfHalfEdges);
+  if (withEdgeIds)
+  {
+    topology.EdgeOf.resize(numberOfHalfEdges);
+  }
   topology.Twin.assign(numberOfHalfEdges, -1);
-  std::atomic<vtkIdType> inconsistent(0);
+  std::atomic<vtkIdType> inconsistent(0), boundary(0), nonManifold(0);
   vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)
     {
       constexpr int Small = 32;
       vtkIdType keys[Small];
-      vtkIdType localInconsistent = 0;
+      vtkIdType localInconsistent = 0, localBoundary = 0, localNonManifold = 0;
       for (vtkIdType p = begin; p < end; ++p)
       {
         vtkIdType* bucket = uses.data() + bucketStart[p];
@@ -92,8 +96,13 @@ void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshT
           ++rank;
           for (; i < size && key(i) == b; ++i)
           {
-            topology.EdgeOf[bucket[i]] = rank;
+            if (withEdgeIds)
+            {
+              topology.EdgeOf[bucket[i]] = rank;
+            }
           }
+          localBoundary += i - first == 1;
+          localNonManifold += i - first > 2;
           if (i - first == 2)
           {
             const vtkIdType h0 = bucket[first], h1 = bucket[first + 1];
@@ -106,8 +115,12 @@ void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshT
         perBucket[p] = rank + 1;
       }
       inconsistent += localInconsistent;
+      boundary += localBoundary;
+      nonManifold += localNonManifold;
     });
   topology.NumberOfInconsistentEdges = inconsistent;
+  topology.NumberOfBoundaryEdges = boundary;
+  topology.NumberOfNonManifoldEdges = nonManifold;
 
   // Edge ids: the bucket's first edge id plus the rank; then the number of uses of each edge.
   vtkIdType numberOfEdges = 0;
@@ -118,23 +131,24 @@ void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles, MeshT
     numberOfEdges += count;
   }
   topology.NumberOfEdges = numberOfEdges;
+  if (!withEdgeIds)
+  {
+    return;
+  }
   topology.UseCount.assign(numberOfEdges, 0);
   vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)
     {
-      for (vtkIdType i = bucketStart[begin]; i < bucketStart[end]; ++i)
+      for (vtkIdType p = begin; p < end; ++p)
       {
-        const vtkIdType h = uses[i];
-        const vtkIdType e = (topology.EdgeOf[h] += perBucket[low(h)]);
-        unsigned char& count = topology.UseCount[e];
-        count = count == 255 ? count : count + 1;
+        for (vtkIdType i = bucketStart[p]; i < bucketStart[p + 1]; ++i)
+        {
+          const vtkIdType e = (topology.EdgeOf[uses[i]] += perBucket[p]);
+          unsigned char& count = topology.UseCount[e];
+          count = count == 255 ? count : count + 1;
+        }
       }
     });
-  for (vtkIdType e = 0; e < numberOfEdges; ++e)
-  {
-    topology.NumberOfBoundaryEdges += topology.UseCount[e] == 1;
-    topology.NumberOfNonManifoldEdges += topology.UseCount[e] > 2;
-  }
 }
 
 } // namespace tritoquad

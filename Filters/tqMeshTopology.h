@@ -27,6 +27,7 @@ struct TRITOQUADFILTERS_EXPORT MeshTopology
   vtkIdType NumberOfTriangles = 0;
   vtkIdType NumberOfEdges = 0;
   /// Half-edge -> unique edge id. Edges are numbered in the order of (lower, higher) point id.
+  /// Empty when built without edge ids.
   std::vector<vtkIdType> EdgeOf;
   /// Half-edge -> the other half-edge of its edge when the edge is manifold, else -1.
   std::vector<vtkIdType> Twin;
@@ -88,10 +89,11 @@ inline bool KeepGoing(Monitor* monitor, vtkIdType i, vtkIdType n)
 
 /**
  * Build the topology of numberOfTriangles triangles given as 3 point ids each. Triangles with a
- * repeated point id must be removed by the caller.
+ * repeated point id must be removed by the caller. Without edge ids (withEdgeIds false) only the
+ * twins and the counts are built: all that stage 1 needs (EdgeOf and UseCount stay empty).
  */
-TRITOQUADFILTERS_EXPORT void BuildMeshTopology(
-  const vtkIdType* tris, vtkIdType numberOfTriangles, MeshTopology& topology);
+TRITOQUADFILTERS_EXPORT void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles,
+  MeshTopology& topology, bool withEdgeIds = true);
 
 } // namespace tritoquad
 

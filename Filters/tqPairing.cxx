@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #ifdef TRITOQUAD_HAVE_LEMON
 #include <lemon/matching.h>
@@ -225,7 +226,7 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
   mate.assign(n, -1);
   std::vector<vtkIdType> front;
   std::vector<vtkIdType> joined;
-  std::vector<std::pair<int, vtkIdType>> order;
+  std::vector<vtkIdType> order;          // degree * n + t: sorts by degree, then by id
   std::vector<vtkIdType> inFront(n, -1); // wave in which a triangle was last put on the front
 
   // Initial front: the triangles on the boundary (and on non-manifold edges).
@@ -272,16 +273,16 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
       const int degree = mate[t] < 0 ? FreeDegree(topology, quality, mate, t) : 0;
       if (degree > 0)
       {
-        order.emplace_back(degree, t);
+        order.push_back(degree * n + t);
       }
     }
     std::sort(order.begin(), order.end());
 
     // Pair each front triangle with its best unpaired neighbour: the common edge is deleted.
     joined.clear();
-    for (const auto& entry : order)
+    for (const vtkIdType key : order)
     {
-      const vtkIdType t = entry.second;
+      const vtkIdType t = key % n;
       if (mate[t] >= 0)
       {
         continue;
@@ -370,12 +371,14 @@ public:
     , Quality(quality)
     , Mate(mate)
   {
+    // Only the stamps need a value: the rest is set when a search first touches a triangle
+    // (left uninitialised, the pages no search reaches are never even mapped).
     const vtkIdType n = topology.NumberOfTriangles;
     this->Stamp.assign(n, 0);
-    this->Parent.resize(n);
-    this->Base.resize(n);
-    this->Label.resize(n);
-    this->OnRootPath.assign(n, 0);
+    this->Parent.reset(new vtkIdType[n]);
+    this->Base.reset(new vtkIdType[n]);
+    this->Label.reset(new unsigned char[n]);
+    this->OnRootPath.reset(new std::uint32_t[n]);
   }
 
   /// Augment from the unpaired triangle root; true when a path was found and applied.
@@ -452,6 +455,7 @@ private:
       this->Parent[v] = -1;
       this->Base[v] = v;
       this->Label[v] = Unlabeled;
+      this->OnRootPath[v] = 0;
       ++this->Touched;
     }
   }
@@ -470,9 +474,12 @@ private:
   // The first base common to the tree paths from the bases a and b to the root.
   vtkIdType LowestCommonAncestor(vtkIdType a, vtkIdType b)
   {
-    if (++this->Mark == 0)
+    if (++this->Mark == 0) // wrapped around: clear the marks of this search's triangles
     {
-      std::fill(this->OnRootPath.begin(), this->OnRootPath.end(), 0);
+      for (vtkIdType v : this->Queue)
+      {
+        this->OnRootPath[v] = 0;
+      }
       this->Mark = 1;
     }
     for (;; std::swap(a, b))
@@ -537,9 +544,9 @@ private:
   // Per triangle: the last search that touched it, its tree parent, its blossom set, its label,
   // and the last common-ancestor walk that passed it.
   std::vector<std::uint32_t> Stamp;
-  std::vector<vtkIdType> Parent, Base;
-  std::vector<unsigned char> Label;
-  std::vector<std::uint32_t> OnRootPath;
+  std::unique_ptr<vtkIdType[]> Parent, Base;
+  std::unique_ptr<unsigned char[]> Label;
+  std::unique_ptr<std::uint32_t[]> OnRootPath;
   std::vector<vtkIdType> Queue;
 };
 } // namespace

@@ -573,7 +573,8 @@ int vtkTriangleToQuadFilter::RequestData(
 
   // Step 1: edge topology.
   tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(tris, n, topology);
+  // Edge ids are for stage 2's midpoints: a quad-dominant output needs the twins only.
+  tritoquad::BuildMeshTopology(tris, n, topology, this->AllQuadMode != KEEP_TRIANGLES);
   if (topology.NumberOfNonManifoldEdges > 0)
   {
     vtkWarningMacro(
