@@ -532,6 +532,7 @@ private:
         {
           odd[c.Target] = 0;
         }
+        ++this->Output.NumberOfStripPaths;
         progress = true;
       }
     }

@@ -91,6 +91,7 @@ struct AllQuadMesh
   vtkIdType NumberOfHangingNodes = 0;
   vtkIdType NumberOfBoundaryPoints = 0;  ///< new points put on boundary edges
   vtkIdType NumberOfUnresolvedQuads = 0; ///< conforming mode: quads left with a hanging node
+  vtkIdType NumberOfStripPaths = 0;      ///< conforming mode: paths laid along quad strips
 
   vtkIdType GetNumberOfCells() const { return static_cast<vtkIdType>(this->Parent.size()); }
 };

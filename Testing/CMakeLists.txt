@@ -142,5 +142,5 @@ endif ()
 add_executable(tritoquad_benchmark Benchmarks/TriToQuadBenchmark.cxx)
 target_link_libraries(tritoquad_benchmark PRIVATE tritoquad_test_helpers VTK::CommonSystem)
 add_executable(tritoquad_speed Benchmarks/TriToQuadSpeed.cxx)
-target_link_libraries(tritoquad_speed PRIVATE TriToQuad::Filters VTK::CommonCore
+target_link_libraries(tritoquad_speed PRIVATE tritoquad_test_helpers TriToQuad::Filters VTK::CommonCore
   VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore)

@@ -10,23 +10,18 @@
 // before the call (VmHWM after resetting it through /proc/self/clear_refs), and in the same run the
 // time of vtkPolyDataNormals (defaults, splitting off) with the ratio of the two. Not a test: it
 // only prints figures.
+#include "TestHelpers.h" // the generated meshes
 #include "vtkTriangleToQuadFilter.h"
 
-#include "vtkCellArray.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
-#include "vtkFloatArray.h"
-#include "vtkIdTypeArray.h"
-#include "vtkMinimalStandardRandomSequence.h"
 #include "vtkNew.h"
-#include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataNormals.h"
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkTimerLog.h"
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -36,69 +31,6 @@
 
 namespace
 {
-vtkSmartPointer<vtkPolyData> JitteredGrid(vtkIdType triangles, bool curved)
-{
-  const vtkIdType m = static_cast<vtkIdType>(std::lround(std::sqrt(triangles / 2.0)));
-  vtkNew<vtkMinimalStandardRandomSequence> random;
-  random->SetSeed(7);
-  vtkNew<vtkFloatArray> xyz;
-  xyz->SetNumberOfComponents(3);
-  xyz->SetNumberOfTuples((m + 1) * (m + 1));
-  const double h = 1.0 / m;
-  for (vtkIdType j = 0; j <= m; ++j)
-  {
-    for (vtkIdType i = 0; i <= m; ++i)
-    {
-      double x = i * h, y = j * h;
-      if (i > 0 && i < m && j > 0 && j < m)
-      {
-        x += 0.3 * h * (2.0 * random->GetNextValue() - 1.0);
-        y += 0.3 * h * (2.0 * random->GetNextValue() - 1.0);
-      }
-      const double z = curved ? 0.15 * std::sin(3.0 * x) * std::cos(2.0 * y) : 0.0;
-      xyz->SetTuple3(j * (m + 1) + i, x, y, z);
-    }
-  }
-  vtkNew<vtkPoints> points;
-  points->SetData(xyz);
-  vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetNumberOfValues(2 * m * m + 1);
-  connectivity->SetNumberOfValues(6 * m * m);
-  vtkIdType t = 0;
-  for (vtkIdType j = 0; j < m; ++j)
-  {
-    for (vtkIdType i = 0; i < m; ++i)
-    {
-      const vtkIdType a = j * (m + 1) + i, b = a + 1, c = a + m + 2, d = a + m + 1;
-      double pa[3], pb[3], pc[3], pd[3];
-      points->GetPoint(a, pa);
-      points->GetPoint(b, pb);
-      points->GetPoint(c, pc);
-      points->GetPoint(d, pd);
-      const double ac = std::hypot(pc[0] - pa[0], pc[1] - pa[1]);
-      const double bd = std::hypot(pd[0] - pb[0], pd[1] - pb[1]);
-      const vtkIdType tris[2][3] = { { a, b, c }, { a, c, d } };
-      const vtkIdType other[2][3] = { { a, b, d }, { b, c, d } };
-      for (int k = 0; k < 2; ++k)
-      {
-        for (int v = 0; v < 3; ++v)
-        {
-          connectivity->SetValue(3 * t + v, ac <= bd ? tris[k][v] : other[k][v]);
-        }
-        offsets->SetValue(t, 3 * t);
-        ++t;
-      }
-    }
-  }
-  offsets->SetValue(t, 3 * t);
-  vtkNew<vtkCellArray> polys;
-  polys->SetData(offsets, connectivity);
-  auto mesh = vtkSmartPointer<vtkPolyData>::New();
-  mesh->SetPoints(points);
-  mesh->SetPolys(polys);
-  return mesh;
-}
-
 long StatusKB(const char* key)
 {
   std::ifstream status("/proc/self/status");
@@ -203,7 +135,7 @@ int main(int argc, char* argv[])
       }
       for (bool curved : { false, true })
       {
-        vtkSmartPointer<vtkPolyData> mesh = JitteredGrid(size, curved);
+        vtkSmartPointer<vtkPolyData> mesh = tqtest::JitteredGrid(size, curved);
         const vtkIdType n = mesh->GetNumberOfCells();
         const double normals = RunNormals(mesh);
         for (int mode :

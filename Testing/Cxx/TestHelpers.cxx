@@ -9,8 +9,10 @@
 #include "vtkDataArray.h"
 #include "vtkDelaunay2D.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkGenericCell.h"
 #include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
 #include "vtkMath.h"
 #include "vtkMeshQuality.h"
 #include "vtkMinimalStandardRandomSequence.h"
@@ -119,6 +121,69 @@ vtkSmartPointer<vtkPolyData> ReadData(const std::string& name)
   {
     throw std::runtime_error("cannot read sample " + name);
   }
+  return mesh;
+}
+
+vtkSmartPointer<vtkPolyData> JitteredGrid(vtkIdType triangles, bool curved)
+{
+  const vtkIdType m = static_cast<vtkIdType>(std::lround(std::sqrt(triangles / 2.0)));
+  vtkNew<vtkMinimalStandardRandomSequence> random;
+  random->SetSeed(7);
+  vtkNew<vtkFloatArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples((m + 1) * (m + 1));
+  const double h = 1.0 / m;
+  for (vtkIdType j = 0; j <= m; ++j)
+  {
+    for (vtkIdType i = 0; i <= m; ++i)
+    {
+      double x = i * h, y = j * h;
+      if (i > 0 && i < m && j > 0 && j < m)
+      {
+        x += 0.3 * h * (2.0 * random->GetNextValue() - 1.0);
+        y += 0.3 * h * (2.0 * random->GetNextValue() - 1.0);
+      }
+      const double z = curved ? 0.15 * std::sin(3.0 * x) * std::cos(2.0 * y) : 0.0;
+      xyz->SetTuple3(j * (m + 1) + i, x, y, z);
+    }
+  }
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(2 * m * m + 1);
+  connectivity->SetNumberOfValues(6 * m * m);
+  vtkIdType t = 0;
+  for (vtkIdType j = 0; j < m; ++j)
+  {
+    for (vtkIdType i = 0; i < m; ++i)
+    {
+      const vtkIdType a = j * (m + 1) + i, b = a + 1, c = a + m + 2, d = a + m + 1;
+      double pa[3], pb[3], pc[3], pd[3];
+      points->GetPoint(a, pa);
+      points->GetPoint(b, pb);
+      points->GetPoint(c, pc);
+      points->GetPoint(d, pd);
+      const double ac = std::hypot(pc[0] - pa[0], pc[1] - pa[1]);
+      const double bd = std::hypot(pd[0] - pb[0], pd[1] - pb[1]);
+      const vtkIdType tris[2][3] = { { a, b, c }, { a, c, d } };
+      const vtkIdType other[2][3] = { { a, b, d }, { b, c, d } };
+      for (int k = 0; k < 2; ++k)
+      {
+        for (int v = 0; v < 3; ++v)
+        {
+          connectivity->SetValue(3 * t + v, ac <= bd ? tris[k][v] : other[k][v]);
+        }
+        offsets->SetValue(t, 3 * t);
+        ++t;
+      }
+    }
+  }
+  offsets->SetValue(t, 3 * t);
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  auto mesh = vtkSmartPointer<vtkPolyData>::New();
+  mesh->SetPoints(points);
+  mesh->SetPolys(polys);
   return mesh;
 }
 
@@ -540,23 +605,32 @@ vtkIdType CountDegenerateQuads(vtkPolyData* mesh)
   return bad;
 }
 
-vtkIdType MaximumMatchingSize(vtkPolyData* triangles, double featureAngle, double minimumQuality)
+CoreMesh ToCore(vtkPolyData* triangles)
 {
-  std::vector<vtkIdType> tris;
+  CoreMesh core;
   for (const auto& f : Faces(triangles))
   {
     if (f.size() != 3)
     {
-      throw std::runtime_error("MaximumMatchingSize needs a pure triangle mesh");
+      throw std::runtime_error("ToCore needs a pure triangle mesh");
     }
-    tris.insert(tris.end(), f.begin(), f.end());
+    core.Tris.insert(core.Tris.end(), f.begin(), f.end());
   }
-  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
-  std::vector<double> coords(3 * triangles->GetNumberOfPoints());
+  core.NumberOfTriangles = static_cast<vtkIdType>(core.Tris.size() / 3);
+  core.Coords.resize(3 * triangles->GetNumberOfPoints());
   for (vtkIdType i = 0; i < triangles->GetNumberOfPoints(); ++i)
   {
-    triangles->GetPoint(i, &coords[3 * i]);
+    triangles->GetPoint(i, &core.Coords[3 * i]);
   }
+  return core;
+}
+
+vtkIdType MaximumMatchingSize(vtkPolyData* triangles, double featureAngle, double minimumQuality)
+{
+  const CoreMesh core = ToCore(triangles);
+  const std::vector<vtkIdType>& tris = core.Tris;
+  const std::vector<double>& coords = core.Coords;
+  const vtkIdType n = core.NumberOfTriangles;
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(tris.data(), n, topology);
   tritoquad::PairingOptions options;

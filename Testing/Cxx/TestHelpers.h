@@ -18,6 +18,10 @@ namespace tqtest
 vtkSmartPointer<vtkPolyData> ReadData(const std::string& name);
 /// Delaunay triangulation of numberOfPoints random points in the unit square (fixed seed).
 vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints, int seed);
+/// About `triangles` triangles on a jittered (m+1) x (m+1) grid of the unit square, each cell
+/// split along its shorter diagonal (a Delaunay-like mesh, points and cells in row order; fixed
+/// seed); curved: lifted onto a smooth bump (z = 0.15 sin 3x cos 2y).
+vtkSmartPointer<vtkPolyData> JitteredGrid(vtkIdType triangles, bool curved);
 /// A mesh from explicit points (x, y, z triples) and triangles.
 vtkSmartPointer<vtkPolyData> MakeMesh(
   const std::vector<double>& xyz, const std::vector<std::vector<vtkIdType>>& cells);
@@ -64,6 +68,14 @@ vtkIdType CountDegenerateQuads(vtkPolyData* mesh);
 /// Size of a maximum-cardinality matching (Boost.Graph, Edmonds) of the admissible pairs that
 /// tritoquad::ScoreCandidatePairs finds on a pure triangle mesh with the given options.
 vtkIdType MaximumMatchingSize(vtkPolyData* triangles, double featureAngle, double minimumQuality);
+/// A pure triangle mesh as the core steps take it: 3 point ids per triangle, 3 doubles per point.
+struct CoreMesh
+{
+  std::vector<vtkIdType> Tris;
+  std::vector<double> Coords;
+  vtkIdType NumberOfTriangles = 0;
+};
+CoreMesh ToCore(vtkPolyData* triangles);
 vtkIdType FieldValue(vtkPolyData* mesh, const char* name);
 }
 

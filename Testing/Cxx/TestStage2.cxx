@@ -1,10 +1,13 @@
 // Stage 2: all-quad output (conforming, hanging nodes, subdivide everything).
 #include "TestHelpers.h"
+#include "tqAllQuad.h"
+#include "tqPairing.h"
 
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkMath.h"
 #include "vtkPointData.h"
+#include "vtkPoints.h"
 
 #include <gtest/gtest.h>
 
@@ -202,4 +205,98 @@ TEST(AllQuadCounts, FewQuadsPerTriangle)
     std::cout << limit.first << ": " << ratio << " quads per input triangle\n";
     EXPECT_LE(ratio, limit.second) << limit.first;
   }
+}
+
+// Far from the boundary and from any other, an odd quad is joined to the boundary along its quad
+// strip (step 3b of stage 2). A 100 x 100 grid, every cell split along the same diagonal and
+// paired back into its cell, except that in row 50 the pairs of cells 0..50 are shifted across
+// the vertical edges: the triangle of cell 0 on the boundary and the triangle of cell 50 in the
+// middle are isolated. Around the middle one, three quads get one split side: two pair locally,
+// the third is 50 quads from the boundary, beyond the bounded search.
+TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
+{
+  const int m = 100, row = 50, shifted = 50;
+  std::vector<double> xyz;
+  for (int j = 0; j <= m; ++j)
+  {
+    for (int i = 0; i <= m; ++i)
+    {
+      xyz.insert(xyz.end(), { double(i), double(j), 0.0 });
+    }
+  }
+  // Cell (i, j): lower-right triangle 2c = (a, b, c), upper-left 2c + 1 = (a, c, d).
+  std::vector<std::vector<vtkIdType>> cells;
+  for (int j = 0; j < m; ++j)
+  {
+    for (int i = 0; i < m; ++i)
+    {
+      const vtkIdType a = j * (m + 1) + i, b = a + 1, c = a + m + 2, d = a + m + 1;
+      cells.push_back({ a, b, c });
+      cells.push_back({ a, c, d });
+    }
+  }
+  vtkSmartPointer<vtkPolyData> input = MakeMesh(xyz, cells);
+  const CoreMesh core = ToCore(input);
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
+  std::vector<vtkIdType> mate(core.NumberOfTriangles);
+  for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
+  {
+    mate[t] = t ^ 1;
+  }
+  const vtkIdType first = 2 * row * m;
+  mate[first + 1] = -1;           // upper-left of cell 0: on the boundary
+  mate[first + 2 * shifted] = -1; // lower-right of cell 50: in the middle
+  for (int i = 1; i <= shifted; ++i)
+  {
+    const vtkIdType lowerRightOfLeft = first + 2 * (i - 1), upperLeft = first + 2 * i + 1;
+    mate[lowerRightOfLeft] = upperLeft;
+    mate[upperLeft] = lowerRightOfLeft;
+  }
+  tritoquad::AllQuadMesh mesh;
+  tritoquad::BuildAllQuadMesh(
+    core.Coords.data(), input->GetNumberOfPoints(), core.Tris.data(), topology, mate, {}, mesh);
+  EXPECT_EQ(mesh.NumberOfDividedTriangles, 2);
+  EXPECT_GE(mesh.NumberOfStripPaths, 1);
+  EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
+
+  // The cells as a mesh: only quads, conforming, the same area.
+  vtkNew<vtkPoints> points;
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    points->InsertNextPoint(&core.Coords[3 * i]);
+  }
+  for (const tritoquad::NewPoint& p : mesh.NewPoints)
+  {
+    double x[3] = { 0, 0, 0 };
+    for (int k = 0; k < p.NumberOfIds; ++k)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        x[c] += p.Weights[k] * core.Coords[3 * p.Ids[k] + c];
+      }
+    }
+    points->InsertNextPoint(x);
+  }
+  std::vector<std::vector<vtkIdType>> faces;
+  for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
+  {
+    faces.emplace_back(
+      mesh.Connectivity.begin() + mesh.Offsets[c], mesh.Connectivity.begin() + mesh.Offsets[c + 1]);
+  }
+  std::vector<double> outXYZ(3 * points->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+  {
+    points->GetPoint(i, &outXYZ[3 * i]);
+  }
+  vtkSmartPointer<vtkPolyData> output = MakeMesh(outXYZ, faces);
+  const CellCounts counts = CountCells(output);
+  EXPECT_EQ(counts.Triangles, 0);
+  EXPECT_EQ(counts.Other, 0);
+  const EdgeReport edges = CheckEdges(output);
+  EXPECT_EQ(edges.OverUsed, 0);
+  EXPECT_EQ(edges.SameDirection, 0);
+  EXPECT_EQ(HangingNodes(output).size(), 0u);
+  EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-9 * SurfaceArea(input));
+  EXPECT_LE(MaxBoundaryDistance(output, input), 1e-9 * Diagonal(input));
 }
