@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <tuple>
 
 namespace tritoquad
@@ -702,7 +704,7 @@ private:
   void AddCell(
     int count, const vtkIdType* ids, vtkIdType parent, vtkIdType partner, CellOrigin origin)
   {
-    this->Output.Connectivity.insert(this->Output.Connectivity.end(), ids, ids + count);
+    this->Output.Connectivity.append(ids, count);
     this->Output.Offsets.push_back(static_cast<vtkIdType>(this->Output.Connectivity.size()));
     this->Output.Parent.push_back(parent);
     this->Output.Partner.push_back(partner);
@@ -965,6 +967,58 @@ private:
   std::vector<QueueEntry> Buckets[NumberOfBuckets];
 };
 } // namespace
+
+//------------------------------------------------------------------------------
+IdBuffer::IdBuffer(IdBuffer&& other) noexcept
+  : Data(other.Data)
+  , Size(other.Size)
+  , Capacity(other.Capacity)
+{
+  other.Data = nullptr;
+  other.Size = other.Capacity = 0;
+}
+
+IdBuffer& IdBuffer::operator=(IdBuffer&& other) noexcept
+{
+  if (this != &other)
+  {
+    std::free(this->Data);
+    this->Data = other.Data;
+    this->Size = other.Size;
+    this->Capacity = other.Capacity;
+    other.Data = nullptr;
+    other.Size = other.Capacity = 0;
+  }
+  return *this;
+}
+
+IdBuffer::~IdBuffer()
+{
+  std::free(this->Data);
+}
+
+void IdBuffer::reserve(size_t capacity)
+{
+  if (capacity <= this->Capacity)
+  {
+    return;
+  }
+  void* grown = std::realloc(this->Data, capacity * sizeof(vtkIdType));
+  if (!grown)
+  {
+    throw std::bad_alloc();
+  }
+  this->Data = static_cast<vtkIdType*>(grown);
+  this->Capacity = capacity;
+}
+
+vtkIdType* IdBuffer::release()
+{
+  vtkIdType* data = this->Data;
+  this->Data = nullptr;
+  this->Size = this->Capacity = 0;
+  return data;
+}
 
 //------------------------------------------------------------------------------
 void BuildAllQuadMesh(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,

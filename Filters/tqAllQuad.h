@@ -9,10 +9,13 @@
  * - KeepTriangles: stage 2 off, the isolated triangles are output as triangles (quad-dominant).
  * - Conforming (default): the paper's division, and every hanging node resolved. The set of split
  *   edges is completed so that every quad has an even number of split sides, which is the
- *   condition for splitting it into quads without new hanging nodes: a quad with an odd number of
- *   split sides is joined, by the shortest path of quads (breadth-first over the quad adjacency),
- *   to the nearest other such quad, or to the boundary when that is clearly nearer (a boundary
- *   edge then gets its midpoint, on the edge itself: the boundary's geometry is unchanged); the
+ *   condition for splitting it into quads without new hanging nodes: the quads with an odd number
+ *   of split sides are joined in pairs, or to the boundary (a boundary edge then gets its
+ *   midpoint, on the edge itself: the boundary's geometry is unchanged), by cheapest paths of
+ *   quads (Dijkstra's over (quad, entry side), a turn costing more than going straight): nearby
+ *   pairs first, cheapest first; then each one left to the cheapest partner within a bounded
+ *   cost; the far ones left after that along their quad strips (straight through opposite sides,
+ *   a walk that costs only its length); and any still left at any cost. The
  *   edges crossed by the path are split too (a T-join in the dual graph). A quad with two opposite
  *   split sides becomes 2 quads, with two adjacent split sides 3 quads around a point on its
  *   removed diagonal, with four split sides 4 quads. Every new point is on the input surface.
@@ -26,6 +29,7 @@
 #include "TriToQuadFiltersModule.h" // for the export macro
 #include "tqMeshTopology.h"         // for MeshTopology
 
+#include <algorithm>
 #include <vector>
 
 namespace tritoquad
@@ -71,15 +75,65 @@ struct AllQuadOptions
   const unsigned char* Usable = nullptr;
 };
 
+/**
+ * A growable array of ids in memory from malloc, so that the filter can hand it over to a VTK
+ * array without a copy (vtkAOSDataArrayTemplate::SetArray with VTK_DATA_ARRAY_FREE): on a
+ * million-cell output that copy, and the fresh pages it needs, cost as much as building it.
+ */
+class TRITOQUADFILTERS_EXPORT IdBuffer
+{
+public:
+  IdBuffer() = default;
+  IdBuffer(const IdBuffer&) = delete;
+  IdBuffer& operator=(const IdBuffer&) = delete;
+  IdBuffer(IdBuffer&& other) noexcept;
+  IdBuffer& operator=(IdBuffer&& other) noexcept;
+  ~IdBuffer();
+
+  void reserve(size_t capacity);
+  void push_back(vtkIdType id)
+  {
+    if (this->Size == this->Capacity)
+    {
+      this->reserve(this->Capacity < 16 ? 16 : 2 * this->Capacity);
+    }
+    this->Data[this->Size++] = id;
+  }
+  void append(const vtkIdType* ids, size_t count)
+  {
+    if (this->Size + count > this->Capacity)
+    {
+      this->reserve(std::max(this->Size + count, 2 * this->Capacity));
+    }
+    std::copy(ids, ids + count, this->Data + this->Size);
+    this->Size += count;
+  }
+  size_t size() const { return this->Size; }
+  bool empty() const { return this->Size == 0; }
+  vtkIdType& operator[](size_t i) { return this->Data[i]; }
+  vtkIdType operator[](size_t i) const { return this->Data[i]; }
+  const vtkIdType* begin() const { return this->Data; }
+  const vtkIdType* end() const { return this->Data + this->Size; }
+  /// Gives the memory up (the caller frees it with free()); the buffer is empty afterwards.
+  vtkIdType* release();
+
+private:
+  vtkIdType* Data = nullptr;
+  size_t Size = 0;
+  size_t Capacity = 0;
+};
+
 struct AllQuadMesh
 {
+  AllQuadMesh() { this->Offsets.push_back(0); }
+
   /// New points, numbered after the input points in this order.
   std::vector<NewPoint> NewPoints;
   /// Per new point: 1 when it is a hanging node of some output face.
   std::vector<unsigned char> Hanging;
   /// Output cells (3 or 4 point ids each) as offsets and connectivity.
-  std::vector<vtkIdType> Offsets{ 0 };
-  std::vector<vtkIdType> Connectivity;
+  IdBuffer Offsets;
+  IdBuffer Connectivity;
   /// Per output cell: its parent triangle (the lower id of a pair), the other triangle of its
   /// pair or -1, and what it is.
   std::vector<vtkIdType> Parent;

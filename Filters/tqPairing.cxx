@@ -226,8 +226,8 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
   mate.assign(n, -1);
   std::vector<vtkIdType> front;
   std::vector<vtkIdType> joined;
-  std::vector<vtkIdType> order;          // degree * n + t: sorts by degree, then by id
-  std::vector<vtkIdType> inFront(n, -1); // wave in which a triangle was last put on the front
+  std::vector<vtkIdType> byDegree[3]; // front triangles with 1, 2, 3 free neighbours
+  std::vector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
 
   // Initial front: the triangles on the boundary (and on non-manifold edges).
   for (vtkIdType t = 0; t < n; ++t)
@@ -266,35 +266,39 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
     }
 
     // Triangles with the fewest remaining options are paired first: they are the ones a
-    // neighbour's choice would isolate.
-    order.clear();
+    // neighbour's choice would isolate. Ties go in front order (a counting sort: linear).
+    for (auto& bucket : byDegree)
+    {
+      bucket.clear();
+    }
     for (vtkIdType t : front)
     {
       const int degree = mate[t] < 0 ? FreeDegree(topology, quality, mate, t) : 0;
       if (degree > 0)
       {
-        order.push_back(degree * n + t);
+        byDegree[degree - 1].push_back(t);
       }
     }
-    std::sort(order.begin(), order.end());
 
     // Pair each front triangle with its best unpaired neighbour: the common edge is deleted.
     joined.clear();
-    for (const vtkIdType key : order)
+    for (const auto& bucket : byDegree)
     {
-      const vtkIdType t = key % n;
-      if (mate[t] >= 0)
+      for (const vtkIdType t : bucket)
       {
-        continue;
-      }
-      const vtkIdType h = BestFreeNeighbour(topology, quality, mate, t);
-      if (h >= 0)
-      {
-        const vtkIdType u = TriangleOf(topology.Twin[h]);
-        Join(mate, t, u);
-        joined.push_back(t);
-        joined.push_back(u);
-        paired += 2;
+        if (mate[t] >= 0)
+        {
+          continue;
+        }
+        const vtkIdType h = BestFreeNeighbour(topology, quality, mate, t);
+        if (h >= 0)
+        {
+          const vtkIdType u = TriangleOf(topology.Twin[h]);
+          Join(mate, t, u);
+          joined.push_back(t);
+          joined.push_back(u);
+          paired += 2;
+        }
       }
     }
 
@@ -310,12 +314,16 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
           continue;
         }
         const vtkIdType v = TriangleOf(twin);
-        if (mate[v] < 0 && inFront[v] != wave)
+        if (mate[v] < 0 && !inFront[v])
         {
-          inFront[v] = wave;
+          inFront[v] = 1;
           front.push_back(v);
         }
       }
+    }
+    for (vtkIdType v : front)
+    {
+      inFront[v] = 0;
     }
   }
 }

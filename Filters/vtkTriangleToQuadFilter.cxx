@@ -776,11 +776,25 @@ int vtkTriangleToQuadFilter::RequestData(
   const vtkIdType numberOfOther = static_cast<vtkIdType>(triangles.OtherPolys.size());
   const vtkIdType numberOfCells = numberOfVertsAndLines + numberOfConverted + numberOfOther;
 
+  // The cells' arrays are handed over as they are (malloc'd memory, freed by VTK).
   vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetNumberOfValues(numberOfConverted + 1);
-  std::copy(mesh.Offsets.begin(), mesh.Offsets.end(), offsets->GetPointer(0));
-  connectivity->SetNumberOfValues(static_cast<vtkIdType>(mesh.Connectivity.size()));
-  std::copy(mesh.Connectivity.begin(), mesh.Connectivity.end(), connectivity->GetPointer(0));
+  offsets->SetArray(mesh.Offsets.release(), numberOfConverted + 1, 0,
+    vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  const vtkIdType numberOfCorners = static_cast<vtkIdType>(mesh.Connectivity.size());
+  if (numberOfCorners > 0)
+  {
+    connectivity->SetArray(
+      mesh.Connectivity.release(), numberOfCorners, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  }
+  // Counted now: passing other polygons through below may reallocate the arrays.
+  vtkIdType quads = 0, keptTriangles = 0;
+  const vtkIdType* cellOffsets = offsets->GetPointer(0);
+  for (vtkIdType i = 0; i < numberOfConverted; ++i)
+  {
+    const vtkIdType size = cellOffsets[i + 1] - cellOffsets[i];
+    quads += size == 4 ? 1 : 0;
+    keptTriangles += size == 3 ? 1 : 0;
+  }
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, connectivity);
   vtkIdType npts;
@@ -832,13 +846,6 @@ int vtkTriangleToQuadFilter::RequestData(
   this->ReachedStage(0.95);
 
   // Step 7: the summary.
-  vtkIdType quads = 0, keptTriangles = 0;
-  for (vtkIdType i = 0; i < numberOfConverted; ++i)
-  {
-    const vtkIdType size = mesh.Offsets[i + 1] - mesh.Offsets[i];
-    quads += size == 4 ? 1 : 0;
-    keptTriangles += size == 3 ? 1 : 0;
-  }
   vtkFieldData* fd = output->GetFieldData();
   fd->PassData(input->GetFieldData());
   AddFieldValue(fd, "InputTriangles", n);

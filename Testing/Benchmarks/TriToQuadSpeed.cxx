@@ -31,6 +31,9 @@
 
 namespace
 {
+// Each figure is the best of this many runs (the machine's timings vary by 10% from run to run).
+constexpr int Repeats = 5;
+
 long StatusKB(const char* key)
 {
   std::ifstream status("/proc/self/status");
@@ -56,7 +59,7 @@ struct Measure
 Measure RunFilter(vtkPolyData* mesh, int mode)
 {
   Measure best;
-  for (int repeat = 0; repeat < 2; ++repeat)
+  for (int repeat = 0; repeat < Repeats; ++repeat)
   {
     malloc_trim(0); // so that the peak counts pages this call touches, not reused free ones
     std::ofstream("/proc/self/clear_refs") << "5"; // reset VmHWM to the current RSS
@@ -87,7 +90,7 @@ Measure RunFilter(vtkPolyData* mesh, int mode)
 double RunNormals(vtkPolyData* mesh)
 {
   double best = 0.0;
-  for (int repeat = 0; repeat < 2; ++repeat)
+  for (int repeat = 0; repeat < Repeats; ++repeat)
   {
     vtkNew<vtkPolyDataNormals> normals;
     normals->SetInputData(mesh);
