@@ -57,12 +57,12 @@ public:
     this->Output = AllQuadMesh();
     if (this->Options.Mode != AllQuadMode::KeepTriangles) // otherwise no edge gets a midpoint
     {
-      this->Split.assign(this->Topology.GetNumberOfEdges(), 0);
-      this->Midpoint.assign(this->Topology.GetNumberOfEdges(), -1);
+      AssignLarge<unsigned char>(this->Split, this->Topology.GetNumberOfEdges(), 0);
+      AssignLarge<vtkIdType>(this->Midpoint, this->Topology.GetNumberOfEdges(), -1);
     }
-    this->Divided.assign(n, 0);
-    this->Consumed.assign(n, 0);
-    this->PairSlot.assign(n, 0);
+    AssignLarge<unsigned char>(this->Divided, n, 0);
+    AssignLarge<unsigned char>(this->Consumed, n, 0);
+    AssignLarge<unsigned char>(this->PairSlot, n, 0);
     for (vtkIdType t = 0; t < n; ++t)
     {
       const vtkIdType h = PairHalfEdge(this->Topology, this->Mate, t);
@@ -560,7 +560,7 @@ private:
         oddQuads.push_back(t);
       }
     }
-    this->ParentSide.assign(4 * n, Unsettled);
+    AssignLarge<unsigned char>(this->ParentSide, 4 * n, Unsettled);
 
     // Local pairs, cheapest first.
     struct Candidate
@@ -896,9 +896,9 @@ private:
     }
     this->Output.Offsets.reserve(cells + 1);
     this->Output.Connectivity.reserve(corners);
-    this->Output.Parent.reserve(cells);
-    this->Output.Partner.reserve(cells);
-    this->Output.Origin.reserve(cells);
+    ReserveLarge(this->Output.Parent, cells);
+    ReserveLarge(this->Output.Partner, cells);
+    ReserveLarge(this->Output.Origin, cells);
     for (vtkIdType t = 0; t < n; ++t)
     {
       if ((t & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * t / n))
@@ -1009,6 +1009,7 @@ void IdBuffer::reserve(size_t capacity)
     throw std::bad_alloc();
   }
   this->Data = static_cast<vtkIdType*>(grown);
+  AdviseHugePages(this->Data + this->Size, (capacity - this->Size) * sizeof(vtkIdType));
   this->Capacity = capacity;
 }
 

@@ -4,9 +4,36 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
+
+#ifdef __linux__
+#include <sys/mman.h> // madvise
+#endif
 
 namespace tritoquad
 {
+
+void AdviseHugePages(void* data, std::size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t HugePage = std::uintptr_t(1) << 21;
+  if (!data || bytes < 2 * HugePage)
+  {
+    return;
+  }
+  // The whole huge pages inside the range (madvise wants a page-aligned start).
+  const std::uintptr_t begin =
+    (reinterpret_cast<std::uintptr_t>(data) + HugePage - 1) & ~(HugePage - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(HugePage - 1);
+  if (end > begin)
+  {
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only: may fail
+  }
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
 
 void BuildMeshTopology(
   const vtkIdType* tris, vtkIdType numberOfTriangles, MeshTopology& topology, bool withEdgeIds)
@@ -29,7 +56,8 @@ void BuildMeshTopology(
   auto low = [tris](vtkIdType h) { return std::min(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
   auto high = [tris](vtkIdType h)
   { return std::max(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
-  std::vector<vtkIdType> bucketStart(numberOfPoints + 1, 0);
+  std::vector<vtkIdType> bucketStart;
+  AssignLarge<vtkIdType>(bucketStart, numberOfPoints + 1, 0);
   for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
   {
     ++bucketStart[low(h) + 1];
@@ -38,8 +66,11 @@ void BuildMeshTopology(
   {
     bucketStart[p + 1] += bucketStart[p];
   }
-  std::vector<vtkIdType> uses(numberOfHalfEdges); // half-edges, bucket by bucket
-  std::vector<vtkIdType> perBucket(bucketStart.begin(), bucketStart.end() - 1);
+  std::vector<vtkIdType> uses; // half-edges, bucket by bucket
+  AssignLarge<vtkIdType>(uses, numberOfHalfEdges, 0);
+  std::vector<vtkIdType> perBucket;
+  ReserveLarge(perBucket, numberOfPoints);
+  perBucket.assign(bucketStart.begin(), bucketStart.end() - 1);
   for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
   {
     uses[perBucket[low(h)]++] = h; // ascending h within each bucket
@@ -50,9 +81,9 @@ void BuildMeshTopology(
   // its edge within the bucket and its twin, and for each bucket its number of edges.
   if (withEdgeIds)
   {
-    topology.EdgeOf.resize(numberOfHalfEdges);
+    AssignLarge<vtkIdType>(topology.EdgeOf, numberOfHalfEdges, 0);
   }
-  topology.Twin.assign(numberOfHalfEdges, -1);
+  AssignLarge<vtkIdType>(topology.Twin, numberOfHalfEdges, -1);
   std::atomic<vtkIdType> inconsistent(0), boundary(0), nonManifold(0);
   vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)

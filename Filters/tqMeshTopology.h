@@ -17,6 +17,7 @@
 #include "TriToQuadFiltersModule.h" // for the export macro
 #include "vtkType.h"                // for vtkIdType
 
+#include <cstddef>
 #include <vector>
 
 namespace tritoquad
@@ -85,6 +86,38 @@ public:
 inline bool KeepGoing(Monitor* monitor, vtkIdType i, vtkIdType n)
 {
   return !monitor || (i & 0x3FFF) != 0 || monitor->Continue(n > 0 ? double(i) / double(n) : 1.0);
+}
+
+/**
+ * Large arrays: a million-triangle mesh touches hundreds of megabytes of fresh memory, and with
+ * 4 KiB pages the page faults alone cost as much as some of the steps. AdviseHugePages asks the
+ * kernel to back the range with transparent huge pages (Linux madvise; elsewhere, and below a few
+ * megabytes, it does nothing); ReserveLarge and AssignLarge size a vector that way before it is
+ * written.
+ */
+TRITOQUADFILTERS_EXPORT void AdviseHugePages(void* data, std::size_t bytes);
+template <typename T>
+void ReserveLarge(std::vector<T>& v, std::size_t n)
+{
+  if (v.capacity() < n)
+  {
+    std::vector<T> fresh;
+    fresh.reserve(n);
+    AdviseHugePages(fresh.data(), n * sizeof(T));
+    fresh.insert(fresh.end(), v.begin(), v.end());
+    v.swap(fresh);
+  }
+}
+template <typename T>
+void AssignLarge(std::vector<T>& v, std::size_t n, const T& value)
+{
+  if (v.capacity() < n)
+  {
+    std::vector<T>().swap(v);
+    v.reserve(n);
+    AdviseHugePages(v.data(), n * sizeof(T));
+  }
+  v.assign(n, value);
 }
 
 /**

@@ -103,7 +103,7 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
   const PairingOptions& options, std::vector<float>& quality)
 {
   const vtkIdType numberOfHalfEdges = 3 * topology.NumberOfTriangles;
-  quality.assign(numberOfHalfEdges, -1.0f);
+  AssignLarge(quality, numberOfHalfEdges, -1.0f);
   const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(options.FeatureAngle));
 
   // Each manifold edge is scored once, from its lower half-edge, and written to both.
@@ -223,10 +223,10 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
   std::vector<vtkIdType>& mate, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
-  mate.assign(n, -1);
+  AssignLarge<vtkIdType>(mate, n, -1);
   std::vector<vtkIdType> front;
   std::vector<vtkIdType> joined;
-  std::vector<vtkIdType> byDegree[3]; // front triangles with 1, 2, 3 free neighbours
+  std::vector<vtkIdType> byDegree[3];       // front triangles with 1, 2, 3 free neighbours
   std::vector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
 
   // Initial front: the triangles on the boundary (and on non-manifold edges).
@@ -333,7 +333,7 @@ void PairGreedy(const MeshTopology& topology, const std::vector<float>& quality,
   std::vector<vtkIdType>& mate, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
-  mate.assign(n, -1);
+  AssignLarge<vtkIdType>(mate, n, -1);
   std::vector<vtkIdType> candidates;
   for (vtkIdType h = 0; h < 3 * n; ++h)
   {
@@ -382,11 +382,14 @@ public:
     // Only the stamps need a value: the rest is set when a search first touches a triangle
     // (left uninitialised, the pages no search reaches are never even mapped).
     const vtkIdType n = topology.NumberOfTriangles;
-    this->Stamp.assign(n, 0);
+    AssignLarge<std::uint32_t>(this->Stamp, n, 0);
     this->Parent.reset(new vtkIdType[n]);
     this->Base.reset(new vtkIdType[n]);
     this->Label.reset(new unsigned char[n]);
     this->OnRootPath.reset(new std::uint32_t[n]);
+    AdviseHugePages(this->Parent.get(), n * sizeof(vtkIdType));
+    AdviseHugePages(this->Base.get(), n * sizeof(vtkIdType));
+    AdviseHugePages(this->OnRootPath.get(), n * sizeof(std::uint32_t));
   }
 
   /// Augment from the unpaired triangle root; true when a path was found and applied.
@@ -597,7 +600,7 @@ bool PairOptimal(const MeshTopology& topology, const std::vector<float>& quality
 {
 #ifdef TRITOQUAD_HAVE_LEMON
   const vtkIdType n = topology.NumberOfTriangles;
-  mate.assign(n, -1);
+  AssignLarge<vtkIdType>(mate, n, -1);
   std::vector<vtkIdType> local(n, -1); // triangle -> node of its component's graph
   std::vector<vtkIdType> members;
   vtkIdType done = 0;

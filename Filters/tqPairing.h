@@ -72,8 +72,8 @@ TRITOQUADFILTERS_EXPORT void ScoreCandidatePairs(const double* points, const vtk
  * front is the triangles on boundary (and non-manifold) edges; a component without such a front
  * (a closed surface), or a part fenced off by non-admissible edges, is seeded with its unpaired
  * triangle of lowest id that has an admissible neighbour. Each wave takes the front triangles with
- * the fewest unpaired admissible neighbours first (ties in front order) and pairs each with its best
- * neighbour (highest quality, ties by lowest id).
+ * the fewest unpaired admissible neighbours first (ties in front order) and pairs each with its
+ * best neighbour (highest quality, ties by lowest id).
  */
 TRITOQUADFILTERS_EXPORT void PairByAdvancingFront(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<vtkIdType>& mate, Monitor* monitor = nullptr);

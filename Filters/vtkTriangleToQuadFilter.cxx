@@ -553,7 +553,7 @@ int vtkTriangleToQuadFilter::RequestData(
   }
   else
   {
-    converted.resize(3 * numberOfPoints);
+    tritoquad::AssignLarge(converted, 3 * numberOfPoints, 0.0);
     CopyPoints(input->GetPoints()->GetData(), converted.data());
     coords = converted.data();
   }
@@ -730,6 +730,8 @@ int vtkTriangleToQuadFilter::RequestData(
       this->OutputPointsPrecision == vtkAlgorithm::SINGLE_PRECISION ? VTK_FLOAT : VTK_DOUBLE);
   }
   points->SetNumberOfPoints(totalPoints);
+  tritoquad::AdviseHugePages(
+    points->GetData()->GetVoidPointer(0), totalPoints * 3 * points->GetData()->GetDataTypeSize());
   CopyPoints(coords, numberOfPoints, points->GetData());
   vtkPointData* inPD = input->GetPointData();
   vtkPointData* outPD = output->GetPointData();
@@ -778,8 +780,8 @@ int vtkTriangleToQuadFilter::RequestData(
 
   // The cells' arrays are handed over as they are (malloc'd memory, freed by VTK).
   vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetArray(mesh.Offsets.release(), numberOfConverted + 1, 0,
-    vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  offsets->SetArray(
+    mesh.Offsets.release(), numberOfConverted + 1, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
   const vtkIdType numberOfCorners = static_cast<vtkIdType>(mesh.Connectivity.size());
   if (numberOfCorners > 0)
   {
