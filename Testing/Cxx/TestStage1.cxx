@@ -305,25 +305,42 @@ TEST(Pairing, InconsistentlyOrientedNeighboursAreNotJoined)
 
 TEST(Pairing, SameOutputOnEveryRunAndEveryBackend)
 {
-  vtkSmartPointer<vtkPolyData> input = ReadData("hemisphere_scattered.vtp");
-  auto connectivity = [&](const char* backend)
+  // A sample and a mesh large enough for every parallel loop to be split between threads; both
+  // stage-2 settings. Cells, points and parent ids must be identical.
+  const vtkSmartPointer<vtkPolyData> inputs[] = { ReadData("hemisphere_scattered.vtp"),
+    JitteredGrid(200000, true) };
+  for (vtkPolyData* input : inputs)
   {
-    vtkSMPTools::SetBackend(backend);
-    vtkSmartPointer<vtkPolyData> out = Convert(input);
-    std::vector<vtkIdType> ids;
-    for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+    for (int mode : { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::KEEP_TRIANGLES })
     {
-      vtkIdType npts;
-      const vtkIdType* pts;
-      out->GetCellPoints(c, npts, pts);
-      ids.insert(ids.end(), pts, pts + npts);
-      ids.push_back(-1);
+      auto run = [&](const char* backend)
+      {
+        EXPECT_TRUE(vtkSMPTools::SetBackend(backend));
+        vtkSmartPointer<vtkPolyData> out =
+          Convert(input, [mode](vtkTriangleToQuadFilter* f) { f->SetAllQuadMode(mode); });
+        std::vector<double> values;
+        for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+        {
+          vtkIdType npts;
+          const vtkIdType* pts;
+          out->GetCellPoints(c, npts, pts);
+          values.insert(values.end(), pts, pts + npts);
+          values.push_back(-1);
+          values.push_back(out->GetCellData()->GetArray("vtkOriginalCellIds")->GetTuple1(c));
+        }
+        for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+        {
+          const double* x = out->GetPoint(i);
+          values.insert(values.end(), x, x + 3);
+        }
+        return values;
+      };
+      const auto sequential = run("Sequential");
+      EXPECT_GT(sequential.size(), 0u);
+      EXPECT_EQ(sequential, run("Sequential"));
+      EXPECT_EQ(sequential, run("STDThread"));
     }
-    return ids;
-  };
-  const auto sequential = connectivity("Sequential");
-  EXPECT_EQ(sequential, connectivity("Sequential"));
-  EXPECT_EQ(sequential, connectivity("STDThread"));
+  }
   vtkSMPTools::SetBackend("Sequential");
 }
 
