@@ -179,82 +179,100 @@ vtkIdType PairHalfEdge(
 
 namespace
 {
-// The admissible half-edge of t leading to an unpaired triangle with the best quality (ties: the
-// lower neighbour id), or -1.
-vtkIdType BestFreeNeighbour(const MeshTopology& topology, const std::vector<float>& quality,
-  const std::vector<vtkIdType>& mate, vtkIdType t)
+// The neighbours in the compact form the pairing steps walk: per half-edge the triangle across it
+// when joining the two is admissible, -2 - that triangle when it is a manifold neighbour that may
+// not be joined, -1 on the boundary. Id is 32-bit below 2^31 triangles: the steps that follow
+// jump around the mesh, and half the bytes of the topology's 64-bit twins is half the cache
+// misses.
+template <typename Id>
+void CompactNeighbours(
+  const MeshTopology& topology, const std::vector<float>& quality, std::vector<Id>& across)
 {
-  vtkIdType best = -1;
-  for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
-  {
-    if (quality[h] < 0.0f || mate[TriangleOf(topology.Twin[h])] >= 0)
+  const vtkIdType numberOfHalfEdges = 3 * topology.NumberOfTriangles;
+  ReserveLarge(across, numberOfHalfEdges);
+  across.resize(numberOfHalfEdges);
+  vtkSMPTools::For(0, numberOfHalfEdges,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      continue;
-    }
-    if (best < 0 || quality[h] > quality[best] ||
-      (quality[h] == quality[best] && topology.Twin[h] < topology.Twin[best]))
-    {
-      best = h;
-    }
-  }
-  return best;
+      for (vtkIdType h = begin; h < end; ++h)
+      {
+        const vtkIdType twin = topology.Twin[h];
+        across[h] = static_cast<Id>(
+          twin < 0 ? -1 : (quality[h] >= 0.0f ? TriangleOf(twin) : -2 - TriangleOf(twin)));
+      }
+    });
 }
 
-int FreeDegree(const MeshTopology& topology, const std::vector<float>& quality,
-  const std::vector<vtkIdType>& mate, vtkIdType t)
+template <typename Id>
+void CompactMates(const std::vector<vtkIdType>& mate, std::vector<Id>& compact)
 {
-  int degree = 0;
-  for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
-  {
-    degree += (quality[h] >= 0.0f && mate[TriangleOf(topology.Twin[h])] < 0) ? 1 : 0;
-  }
-  return degree;
+  ReserveLarge(compact, mate.size());
+  compact.assign(mate.begin(), mate.end());
 }
 
-void Join(std::vector<vtkIdType>& mate, vtkIdType t, vtkIdType u)
-{
-  mate[t] = u;
-  mate[u] = t;
-}
-} // namespace
-
-//------------------------------------------------------------------------------
-void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<vtkIdType>& mate, Monitor* monitor)
+// The paper's advancing front on compact ids (see PairByAdvancingFront).
+template <typename Id>
+void AdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<vtkIdType>& mateOut, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
-  AssignLarge<vtkIdType>(mate, n, -1);
-  std::vector<vtkIdType> front;
-  std::vector<vtkIdType> joined;
-  std::vector<vtkIdType> byDegree[3];       // front triangles with 1, 2, 3 free neighbours
+  std::vector<Id> across, mate;
+  CompactNeighbours(topology, quality, across);
+  AssignLarge<Id>(mate, n, -1);
+  std::vector<Id> front, joined;
+  std::vector<Id> byDegree[3];              // front triangles with 1, 2, 3 free neighbours
   std::vector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
+
+  // Unpaired admissible neighbours of t.
+  auto freeDegree = [&](Id t)
+  {
+    int degree = 0;
+    for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
+    {
+      degree += across[h] >= 0 && mate[across[h]] < 0 ? 1 : 0;
+    }
+    return degree;
+  };
+  // The unpaired admissible neighbour of t with the best quality (ties: the lower id), or -1.
+  auto bestFreeNeighbour = [&](Id t)
+  {
+    vtkIdType best = -1;
+    for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
+    {
+      if (across[h] < 0 || mate[across[h]] >= 0)
+      {
+        continue;
+      }
+      if (best < 0 || quality[h] > quality[best] ||
+        (quality[h] == quality[best] && across[h] < across[best]))
+      {
+        best = h;
+      }
+    }
+    return best < 0 ? Id(-1) : across[best];
+  };
 
   // Initial front: the triangles on the boundary (and on non-manifold edges).
   for (vtkIdType t = 0; t < n; ++t)
   {
-    for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+    if (across[3 * t] == -1 || across[3 * t + 1] == -1 || across[3 * t + 2] == -1)
     {
-      if (topology.Twin[h] < 0)
-      {
-        front.push_back(t);
-        break;
-      }
+      front.push_back(static_cast<Id>(t));
     }
   }
 
   vtkIdType seedCursor = 0;
   vtkIdType paired = 0;
-  for (vtkIdType wave = 0;; ++wave)
+  for (;;)
   {
     if (monitor && !monitor->Continue(n > 0 ? double(paired) / double(n) : 1.0))
     {
-      return;
+      break; // asked to stop: the pairs so far
     }
     // A closed component, or a region no front reaches: seed it deterministically.
     if (front.empty())
     {
-      while (seedCursor < n &&
-        (mate[seedCursor] >= 0 || FreeDegree(topology, quality, mate, seedCursor) == 0))
+      while (seedCursor < n && (mate[seedCursor] >= 0 || freeDegree(Id(seedCursor)) == 0))
       {
         ++seedCursor;
       }
@@ -262,7 +280,7 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
       {
         break;
       }
-      front.push_back(seedCursor);
+      front.push_back(static_cast<Id>(seedCursor));
     }
 
     // Triangles with the fewest remaining options are paired first: they are the ones a
@@ -271,9 +289,9 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
     {
       bucket.clear();
     }
-    for (vtkIdType t : front)
+    for (const Id t : front)
     {
-      const int degree = mate[t] < 0 ? FreeDegree(topology, quality, mate, t) : 0;
+      const int degree = mate[t] < 0 ? freeDegree(t) : 0;
       if (degree > 0)
       {
         byDegree[degree - 1].push_back(t);
@@ -284,17 +302,17 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
     joined.clear();
     for (const auto& bucket : byDegree)
     {
-      for (const vtkIdType t : bucket)
+      for (const Id t : bucket)
       {
         if (mate[t] >= 0)
         {
           continue;
         }
-        const vtkIdType h = BestFreeNeighbour(topology, quality, mate, t);
-        if (h >= 0)
+        const Id u = bestFreeNeighbour(t);
+        if (u >= 0)
         {
-          const vtkIdType u = TriangleOf(topology.Twin[h]);
-          Join(mate, t, u);
+          mate[t] = u;
+          mate[u] = t;
           joined.push_back(t);
           joined.push_back(u);
           paired += 2;
@@ -304,16 +322,16 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
 
     // The next front: unpaired triangles across the outer edges of the new quads.
     front.clear();
-    for (vtkIdType q : joined)
+    for (const Id q : joined)
     {
-      for (vtkIdType h = 3 * q; h < 3 * q + 3; ++h)
+      for (vtkIdType h = 3 * vtkIdType(q); h < 3 * vtkIdType(q) + 3; ++h)
       {
-        const vtkIdType twin = topology.Twin[h];
-        if (twin < 0)
+        const Id a = across[h];
+        if (a == -1)
         {
           continue;
         }
-        const vtkIdType v = TriangleOf(twin);
+        const Id v = a >= 0 ? a : Id(-2 - a);
         if (mate[v] < 0 && !inFront[v])
         {
           inFront[v] = 1;
@@ -321,12 +339,44 @@ void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>
         }
       }
     }
-    for (vtkIdType v : front)
+    for (const Id v : front)
     {
       inFront[v] = 0;
     }
   }
+  AssignLarge<vtkIdType>(mateOut, n, -1);
+  std::copy(mate.begin(), mate.end(), mateOut.begin());
 }
+
+// Whether the mesh's triangle ids fit the compact 32-bit form.
+bool FitsInt32(const MeshTopology& topology)
+{
+  return topology.NumberOfTriangles < VTK_INT_MAX - 2;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<vtkIdType>& mate, Monitor* monitor)
+{
+  if (FitsInt32(topology))
+  {
+    AdvancingFront<std::int32_t>(topology, quality, mate, monitor);
+  }
+  else
+  {
+    AdvancingFront<vtkIdType>(topology, quality, mate, monitor);
+  }
+}
+
+namespace
+{
+void Join(std::vector<vtkIdType>& mate, vtkIdType t, vtkIdType u)
+{
+  mate[t] = u;
+  mate[u] = t;
+}
+} // namespace
 
 //------------------------------------------------------------------------------
 void PairGreedy(const MeshTopology& topology, const std::vector<float>& quality,
@@ -370,30 +420,31 @@ namespace
 // length of its cycle, not the size of the search. The per-triangle state is initialised
 // lazily, when the search first touches a triangle, so one search costs only what it visits; it
 // gives up after `limit` triangles.
+template <typename Id>
 class AugmentingPathSearch
 {
 public:
+  /// across: CompactNeighbours; mate: compact ids, updated in place.
   AugmentingPathSearch(
-    const MeshTopology& topology, const std::vector<float>& quality, std::vector<vtkIdType>& mate)
-    : Topology(topology)
-    , Quality(quality)
+    const MeshTopology& topology, const std::vector<Id>& across, std::vector<Id>& mate)
+    : Across(across)
     , Mate(mate)
   {
     // Only the stamps need a value: the rest is set when a search first touches a triangle
     // (left uninitialised, the pages no search reaches are never even mapped).
     const vtkIdType n = topology.NumberOfTriangles;
     AssignLarge<std::uint32_t>(this->Stamp, n, 0);
-    this->Parent.reset(new vtkIdType[n]);
-    this->Base.reset(new vtkIdType[n]);
+    this->Parent.reset(new Id[n]);
+    this->Base.reset(new Id[n]);
     this->Label.reset(new unsigned char[n]);
     this->OnRootPath.reset(new std::uint32_t[n]);
-    AdviseHugePages(this->Parent.get(), n * sizeof(vtkIdType));
-    AdviseHugePages(this->Base.get(), n * sizeof(vtkIdType));
+    AdviseHugePages(this->Parent.get(), n * sizeof(Id));
+    AdviseHugePages(this->Base.get(), n * sizeof(Id));
     AdviseHugePages(this->OnRootPath.get(), n * sizeof(std::uint32_t));
   }
 
   /// Augment from the unpaired triangle root; true when a path was found and applied.
-  bool Augment(vtkIdType root, vtkIdType limit)
+  bool Augment(Id root, vtkIdType limit)
   {
     if (++this->Search == 0) // the stamps wrapped around: start afresh
     {
@@ -407,14 +458,14 @@ public:
     this->Queue.push_back(root);
     for (size_t head = 0; head < this->Queue.size(); ++head)
     {
-      const vtkIdType v = this->Queue[head];
-      for (vtkIdType h = 3 * v; h < 3 * v + 3; ++h)
+      const Id v = this->Queue[head];
+      for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
-        if (this->Quality[h] < 0.0f)
+        const Id to = this->Across[h];
+        if (to < 0)
         {
-          continue;
+          continue; // not admissible
         }
-        const vtkIdType to = TriangleOf(this->Topology.Twin[h]);
         this->Touch(to);
         if (this->Label[to] == Inner || this->Find(v) == this->Find(to))
         {
@@ -423,7 +474,7 @@ public:
         if (this->Label[to] == Outer)
         {
           // Two outer triangles joined: an odd cycle, contracted into its base.
-          const vtkIdType base = this->LowestCommonAncestor(this->Find(v), this->Find(to));
+          const Id base = this->LowestCommonAncestor(this->Find(v), this->Find(to));
           this->ContractBlossom(v, to, base);
           this->ContractBlossom(to, v, base);
           continue;
@@ -436,7 +487,7 @@ public:
         }
         // Grow the tree by the pair of `to`: `to` is inner, its mate outer.
         this->Label[to] = Inner;
-        const vtkIdType next = this->Mate[to];
+        const Id next = this->Mate[to];
         this->Touch(next);
         this->Label[next] = Outer;
         this->Queue.push_back(next);
@@ -458,7 +509,7 @@ private:
   };
 
   // Initialise a triangle's state for this search.
-  void Touch(vtkIdType v)
+  void Touch(Id v)
   {
     if (this->Stamp[v] != this->Search)
     {
@@ -472,7 +523,7 @@ private:
   }
 
   // The base of the blossom holding v (union-find with path halving).
-  vtkIdType Find(vtkIdType v)
+  Id Find(Id v)
   {
     while (this->Base[v] != v)
     {
@@ -483,11 +534,11 @@ private:
   }
 
   // The first base common to the tree paths from the bases a and b to the root.
-  vtkIdType LowestCommonAncestor(vtkIdType a, vtkIdType b)
+  Id LowestCommonAncestor(Id a, Id b)
   {
     if (++this->Mark == 0) // wrapped around: clear the marks of this search's triangles
     {
-      for (vtkIdType v : this->Queue)
+      for (const Id v : this->Queue)
       {
         this->OnRootPath[v] = 0;
       }
@@ -510,7 +561,7 @@ private:
 
   // Contract the cycle side from v down to base, entered from `from`: its inner triangles become
   // outer (and are searched from), and every part joins the base's set.
-  void ContractBlossom(vtkIdType v, vtkIdType from, vtkIdType base)
+  void ContractBlossom(Id v, Id from, Id base)
   {
     while (this->Find(v) != base)
     {
@@ -534,54 +585,66 @@ private:
   }
 
   // Swap the pairs along the path that ends at the unpaired triangle v.
-  void Flip(vtkIdType v)
+  void Flip(Id v)
   {
     while (v >= 0)
     {
-      const vtkIdType pv = this->Parent[v];
-      const vtkIdType next = this->Mate[pv];
+      const Id pv = this->Parent[v];
+      const Id next = this->Mate[pv];
       this->Mate[v] = pv;
       this->Mate[pv] = v;
       v = next;
     }
   }
 
-  const MeshTopology& Topology;
-  const std::vector<float>& Quality;
-  std::vector<vtkIdType>& Mate;
+  const std::vector<Id>& Across;
+  std::vector<Id>& Mate;
   std::uint32_t Search = 0;
   std::uint32_t Mark = 0;
   vtkIdType Touched = 0;
   // Per triangle: the last search that touched it, its tree parent, its blossom set, its label,
   // and the last common-ancestor walk that passed it.
   std::vector<std::uint32_t> Stamp;
-  std::unique_ptr<vtkIdType[]> Parent, Base;
+  std::unique_ptr<Id[]> Parent, Base;
   std::unique_ptr<unsigned char[]> Label;
   std::unique_ptr<std::uint32_t[]> OnRootPath;
-  std::vector<vtkIdType> Queue;
+  std::vector<Id> Queue;
 };
+
+//------------------------------------------------------------------------------
+template <typename Id>
+vtkIdType Repair(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<vtkIdType>& mateOut, vtkIdType searchLimit, Monitor* monitor)
+{
+  std::vector<Id> across, mate;
+  CompactNeighbours(topology, quality, across);
+  CompactMates(mateOut, mate);
+  AugmentingPathSearch<Id> search(topology, across, mate);
+  vtkIdType paths = 0;
+  const vtkIdType n = topology.NumberOfTriangles;
+  for (vtkIdType s = 0; s < n; ++s)
+  {
+    if (!KeepGoing(monitor, s, n))
+    {
+      break;
+    }
+    if (mate[s] < 0 && (across[3 * s] >= 0 || across[3 * s + 1] >= 0 || across[3 * s + 2] >= 0) &&
+      search.Augment(static_cast<Id>(s), searchLimit))
+    {
+      ++paths;
+    }
+  }
+  std::copy(mate.begin(), mate.end(), mateOut.begin());
+  return paths;
+}
 } // namespace
 
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
   std::vector<vtkIdType>& mate, vtkIdType searchLimit, Monitor* monitor)
 {
-  AugmentingPathSearch search(topology, quality, mate);
-  vtkIdType paths = 0;
-  for (vtkIdType s = 0; s < topology.NumberOfTriangles; ++s)
-  {
-    if (!KeepGoing(monitor, s, topology.NumberOfTriangles))
-    {
-      break;
-    }
-    if (mate[s] < 0 &&
-      (quality[3 * s] >= 0.0f || quality[3 * s + 1] >= 0.0f || quality[3 * s + 2] >= 0.0f) &&
-      search.Augment(s, searchLimit))
-    {
-      ++paths;
-    }
-  }
-  return paths;
+  return FitsInt32(topology) ? Repair<std::int32_t>(topology, quality, mate, searchLimit, monitor)
+                             : Repair<vtkIdType>(topology, quality, mate, searchLimit, monitor);
 }
 
 //------------------------------------------------------------------------------
