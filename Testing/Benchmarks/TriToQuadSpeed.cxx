@@ -31,8 +31,9 @@
 
 namespace
 {
-// Each figure is the best of this many runs (the machine's timings vary by 10% from run to run).
-constexpr int Repeats = 5;
+// Each figure is the best of this many runs: on the 2-core VM the figures were measured on, one
+// run of the same conversion takes up to 15% longer than another.
+constexpr int Repeats = 7;
 
 long StatusKB(const char* key)
 {
