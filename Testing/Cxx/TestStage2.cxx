@@ -88,9 +88,9 @@ vtkSmartPointer<vtkPolyData> ConvertMode(vtkPolyData* input, int mode, int inter
     });
 }
 
-void CheckConformingAllQuad(const Case& c, vtkPolyData* input, vtkPolyData* output)
+// Only quads, every edge used at most twice and in opposite directions, no hanging node.
+void ExpectConformingQuads(vtkPolyData* output)
 {
-  SCOPED_TRACE(c.Name);
   const CellCounts counts = CountCells(output);
   EXPECT_EQ(counts.Triangles, 0);
   EXPECT_EQ(counts.Other, 0);
@@ -99,6 +99,12 @@ void CheckConformingAllQuad(const Case& c, vtkPolyData* input, vtkPolyData* outp
   EXPECT_EQ(edges.OverUsed, 0);
   EXPECT_EQ(edges.SameDirection, 0);
   EXPECT_EQ(HangingNodes(output).size(), 0u);
+}
+
+void CheckConformingAllQuad(const Case& c, vtkPolyData* input, vtkPolyData* output)
+{
+  SCOPED_TRACE(c.Name);
+  ExpectConformingQuads(output);
   EXPECT_EQ(FieldValue(output, "HangingNodes"), 0);
   // Every input point kept, with its id and position.
   ASSERT_GE(output->GetNumberOfPoints(), input->GetNumberOfPoints());
@@ -260,7 +266,7 @@ TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
   EXPECT_GE(mesh.NumberOfStripPaths, 1);
   EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
 
-  // The cells as a mesh: only quads, conforming, the same area.
+  // The cells as a mesh: only quads, conforming, the same area and boundary.
   vtkNew<vtkPoints> points;
   for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
   {
@@ -290,13 +296,7 @@ TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
     points->GetPoint(i, &outXYZ[3 * i]);
   }
   vtkSmartPointer<vtkPolyData> output = MakeMesh(outXYZ, faces);
-  const CellCounts counts = CountCells(output);
-  EXPECT_EQ(counts.Triangles, 0);
-  EXPECT_EQ(counts.Other, 0);
-  const EdgeReport edges = CheckEdges(output);
-  EXPECT_EQ(edges.OverUsed, 0);
-  EXPECT_EQ(edges.SameDirection, 0);
-  EXPECT_EQ(HangingNodes(output).size(), 0u);
+  ExpectConformingQuads(output);
   EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-9 * SurfaceArea(input));
   EXPECT_LE(MaxBoundaryDistance(output, input), 1e-9 * Diagonal(input));
 }
