@@ -311,7 +311,8 @@ TEST(Pairing, SameOutputOnEveryRunAndEveryBackend)
     JitteredGrid(200000, true) };
   for (vtkPolyData* input : inputs)
   {
-    for (int mode : { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::KEEP_TRIANGLES })
+    for (int mode :
+      { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::KEEP_TRIANGLES })
     {
       auto run = [&](const char* backend)
       {
