@@ -242,6 +242,14 @@ private:
     }
   }
 
+  // The side half-edge through which a straight path leaves quad g entered by its side i.
+  vtkIdType OppositeSide(vtkIdType g, int i) const
+  {
+    vtkIdType sides[4];
+    this->Sides(g, sides);
+    return sides[(i + 2) % 4];
+  }
+
   // Per state: the entry side of the state it was reached from, FromStart, or Unsettled.
   static constexpr unsigned char Unsettled = 0xFF;
   static constexpr unsigned char FromStart = 4;
@@ -499,9 +507,7 @@ private:
               break; // the strip closes on itself
             }
             cost += 1;
-            vtkIdType gSides[4];
-            this->Sides(g, gSides);
-            side = gSides[(i + 2) % 4];
+            side = this->OppositeSide(g, i);
           }
         }
       }
@@ -525,9 +531,7 @@ private:
             break;
           }
           const vtkIdType g = this->QuadAcross(side);
-          const int i = this->SideIndex(g, this->Topology.Twin[side]);
-          this->Sides(g, sides);
-          side = sides[(i + 2) % 4];
+          side = this->OppositeSide(g, this->SideIndex(g, this->Topology.Twin[side]));
         }
         odd[c.Start] = 0;
         if (c.Target >= 0)
@@ -831,8 +835,8 @@ private:
     vtkIdType corners[4], sides[4];
     QuadCorners(this->Tris, this->Topology, h, corners);
     this->Sides(t, sides);
-    const int mask = this->Split.empty() ? 0 : this->SplitMask(t);
-    if (mask == 0 || IsOdd(mask) || this->Options.Mode == AllQuadMode::HangingNodes)
+    const int mask = this->CutSides(t);
+    if (mask == 0)
     {
       this->AddCell(4, corners, t, u, JoinedPair);
       return;
@@ -868,15 +872,19 @@ private:
     ++this->Output.NumberOfSplitQuads;
   }
 
-  // The number of quads quad t becomes.
-  vtkIdType PiecesOf(vtkIdType t) const
+  // The split sides quad t is cut along, or 0 when it is output whole: no split side, stage 2
+  // off, hanging nodes kept (that mode), or an odd number that could not be resolved.
+  int CutSides(vtkIdType t) const
   {
     const int mask = this->Split.empty() ? 0 : this->SplitMask(t);
-    if (mask == 0 || IsOdd(mask) || this->Options.Mode == AllQuadMode::HangingNodes)
-    {
-      return 1;
-    }
-    return mask == 15 ? 4 : (mask == 5 || mask == 10 ? 2 : 3);
+    return IsOdd(mask) || this->Options.Mode == AllQuadMode::HangingNodes ? 0 : mask;
+  }
+
+  // The number of quads quad t becomes (the sizes of QuadTemplate's templates).
+  vtkIdType PiecesOf(vtkIdType t) const
+  {
+    const int mask = this->CutSides(t);
+    return mask == 0 ? 1 : (mask == 15 ? 4 : (mask == 5 || mask == 10 ? 2 : 3));
   }
 
   // Step 4: the output cells, face by face in the order of their lowest triangle id.
