@@ -203,11 +203,13 @@ void CompactNeighbours(
     });
 }
 
-template <typename Id>
-void CompactMates(const std::vector<vtkIdType>& mate, std::vector<Id>& compact)
+// Mates between the 64-bit form the steps exchange and the compact one they work on.
+template <typename To, typename From>
+void CopyMates(const std::vector<From>& from, std::vector<To>& to)
 {
-  ReserveLarge(compact, mate.size());
-  compact.assign(mate.begin(), mate.end());
+  to.clear();
+  ReserveLarge(to, from.size());
+  to.assign(from.begin(), from.end());
 }
 
 // The paper's advancing front on compact ids (see PairByAdvancingFront).
@@ -344,8 +346,7 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
       inFront[v] = 0;
     }
   }
-  AssignLarge<vtkIdType>(mateOut, n, -1);
-  std::copy(mate.begin(), mate.end(), mateOut.begin());
+  CopyMates(mate, mateOut);
 }
 
 // Whether the mesh's triangle ids fit the compact 32-bit form.
@@ -618,7 +619,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<float>& quality
 {
   std::vector<Id> across, mate;
   CompactNeighbours(topology, quality, across);
-  CompactMates(mateOut, mate);
+  CopyMates(mateOut, mate);
   AugmentingPathSearch<Id> search(topology, across, mate);
   vtkIdType paths = 0;
   const vtkIdType n = topology.NumberOfTriangles;
@@ -634,7 +635,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<float>& quality
       ++paths;
     }
   }
-  std::copy(mate.begin(), mate.end(), mateOut.begin());
+  CopyMates(mate, mateOut);
   return paths;
 }
 } // namespace
