@@ -1017,7 +1017,7 @@ void IdBuffer::reserve(size_t capacity)
     throw std::bad_alloc();
   }
   this->Data = static_cast<vtkIdType*>(grown);
-  AdviseHugePages(this->Data + this->Size, (capacity - this->Size) * sizeof(vtkIdType));
+  PrepareForWriting(this->Data + this->Size, (capacity - this->Size) * sizeof(vtkIdType));
   this->Capacity = capacity;
 }
 

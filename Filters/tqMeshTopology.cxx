@@ -8,6 +8,7 @@
 
 #ifdef __linux__
 #include <sys/mman.h> // madvise
+#include <unistd.h>   // sysconf
 #endif
 
 namespace tritoquad
@@ -32,6 +33,26 @@ void AdviseHugePages(void* data, std::size_t bytes)
 #else
   (void)data;
   (void)bytes;
+#endif
+}
+
+void PrepareForWriting(void* data, std::size_t bytes)
+{
+  AdviseHugePages(data, bytes);
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  // Map the whole pages of the range now, in one call: without huge pages a 4-million-triangle
+  // run took a page fault per 4 KiB of fresh memory, each a trap to the hypervisor on a VM.
+  static const std::uintptr_t Page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  if (!data || bytes < (std::uintptr_t(1) << 21))
+  {
+    return;
+  }
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + Page - 1) & ~(Page - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(Page - 1);
+  if (end > begin)
+  {
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE); // may fail: fine
+  }
 #endif
 }
 

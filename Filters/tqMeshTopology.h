@@ -92,10 +92,14 @@ inline bool KeepGoing(Monitor* monitor, vtkIdType i, vtkIdType n)
  * Large arrays: a million-triangle mesh touches hundreds of megabytes of fresh memory, and with
  * 4 KiB pages the page faults alone cost as much as some of the steps. AdviseHugePages asks the
  * kernel to back the range with transparent huge pages (Linux madvise; elsewhere, and below a few
- * megabytes, it does nothing); ReserveLarge and AssignLarge size a vector that way before it is
- * written.
+ * megabytes, it does nothing). PrepareForWriting also maps the whole range at once
+ * (MADV_POPULATE_WRITE, Linux 5.14 and later; ignored elsewhere): one system call instead of a
+ * fault per page, which matters in virtual machines and where huge pages are off. Only for ranges
+ * that are about to be written in full (it commits the memory). ReserveLarge and AssignLarge size
+ * a vector that way before it is written.
  */
 TRITOQUADFILTERS_EXPORT void AdviseHugePages(void* data, std::size_t bytes);
+TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
 template <typename T>
 void ReserveLarge(std::vector<T>& v, std::size_t n)
 {
@@ -103,7 +107,7 @@ void ReserveLarge(std::vector<T>& v, std::size_t n)
   {
     std::vector<T> fresh;
     fresh.reserve(n);
-    AdviseHugePages(fresh.data(), n * sizeof(T));
+    PrepareForWriting(fresh.data(), n * sizeof(T));
     fresh.insert(fresh.end(), v.begin(), v.end());
     v.swap(fresh);
   }
@@ -115,7 +119,7 @@ void AssignLarge(std::vector<T>& v, std::size_t n, const T& value)
   {
     std::vector<T>().swap(v);
     v.reserve(n);
-    AdviseHugePages(v.data(), n * sizeof(T));
+    PrepareForWriting(v.data(), n * sizeof(T));
   }
   v.assign(n, value);
 }

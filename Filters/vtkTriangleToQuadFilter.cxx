@@ -730,7 +730,7 @@ int vtkTriangleToQuadFilter::RequestData(
       this->OutputPointsPrecision == vtkAlgorithm::SINGLE_PRECISION ? VTK_FLOAT : VTK_DOUBLE);
   }
   points->SetNumberOfPoints(totalPoints);
-  tritoquad::AdviseHugePages(
+  tritoquad::PrepareForWriting(
     points->GetData()->GetVoidPointer(0), totalPoints * 3 * points->GetData()->GetDataTypeSize());
   CopyPoints(coords, numberOfPoints, points->GetData());
   vtkPointData* inPD = input->GetPointData();
