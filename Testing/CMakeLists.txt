@@ -101,7 +101,10 @@ if (TRITOQUAD_USE_PARAVIEW)
         "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPictures.py"
         "${CMAKE_CURRENT_SOURCE_DIR}/Examples/render_pictures.py" "${tritoquad_plugin_file}"
         "${PROJECT_SOURCE_DIR}/Data" "${CMAKE_CURRENT_BINARY_DIR}/Pictures")
-    set_tests_properties(ExamplePictures PROPERTIES LABELS "paraview;pictures" TIMEOUT 600)
+    # One X server at a time: two `xvfb-run -a` started together can pick the same display, and
+    # the second then fails with "bad X server connection".
+    set_tests_properties(ExamplePictures PROPERTIES LABELS "paraview;pictures" TIMEOUT 600
+      RESOURCE_LOCK xvfb)
   endif ()
 endif ()
 
@@ -125,7 +128,7 @@ if (TRITOQUAD_USE_PARAVIEW AND XVFB_RUN_EXECUTABLE AND PARAVIEW_GUI_EXECUTABLE)
         --plugins=TriToQuadPlugin "--test-script=${script}" "--test-directory=${workdir}"
         "--test-baseline=${CMAKE_CURRENT_SOURCE_DIR}/GUI/Baseline/${baseline}"
         --test-threshold=1 --exit)
-    set_tests_properties(${name} PROPERTIES LABELS "gui" TIMEOUT 300 ${ARGN})
+    set_tests_properties(${name} PROPERTIES LABELS "gui" TIMEOUT 300 RESOURCE_LOCK xvfb ${ARGN})
   endfunction ()
   tritoquad_gui_test(GUIFiltersMenu TrianglesToQuads TrianglesToQuads.png)
   tritoquad_gui_test(GUIFiltersMenuWrongName TrianglesToQuadsMisspelt TrianglesToQuads.png
