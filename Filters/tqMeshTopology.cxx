@@ -14,21 +14,31 @@
 namespace tritoquad
 {
 
+#ifdef __linux__
+namespace
+{
+constexpr std::uintptr_t HugePage = std::uintptr_t(1) << 21;
+
+// madvise over the whole pages (of `page` bytes, a power of two) inside [data, data + bytes):
+// it wants a page-aligned start. The advice may be refused; nothing depends on it.
+void AdviseWholePages(void* data, std::size_t bytes, std::uintptr_t page, int advice)
+{
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
+  if (end > begin)
+  {
+    madvise(reinterpret_cast<void*>(begin), end - begin, advice);
+  }
+}
+} // namespace
+#endif
+
 void AdviseHugePages(void* data, std::size_t bytes)
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t HugePage = std::uintptr_t(1) << 21;
-  if (!data || bytes < 2 * HugePage)
+  if (data && bytes >= 2 * HugePage)
   {
-    return;
-  }
-  // The whole huge pages inside the range (madvise wants a page-aligned start).
-  const std::uintptr_t begin =
-    (reinterpret_cast<std::uintptr_t>(data) + HugePage - 1) & ~(HugePage - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(HugePage - 1);
-  if (end > begin)
-  {
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only: may fail
+    AdviseWholePages(data, bytes, HugePage, MADV_HUGEPAGE);
   }
 #else
   (void)data;
@@ -43,15 +53,9 @@ void PrepareForWriting(void* data, std::size_t bytes)
   // Map the whole pages of the range now, in one call: without huge pages a 4-million-triangle
   // run took a page fault per 4 KiB of fresh memory, each a trap to the hypervisor on a VM.
   static const std::uintptr_t Page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  if (!data || bytes < (std::uintptr_t(1) << 21))
+  if (data && bytes >= HugePage)
   {
-    return;
-  }
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + Page - 1) & ~(Page - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(Page - 1);
-  if (end > begin)
-  {
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE); // may fail: fine
+    AdviseWholePages(data, bytes, Page, MADV_POPULATE_WRITE);
   }
 #endif
 }
