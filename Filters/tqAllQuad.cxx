@@ -1005,7 +1005,7 @@ IdBuffer::~IdBuffer()
   std::free(this->Data);
 }
 
-void IdBuffer::reserve(size_t capacity)
+void IdBuffer::Grow(size_t capacity, bool filling)
 {
   if (capacity <= this->Capacity)
   {
@@ -1017,7 +1017,17 @@ void IdBuffer::reserve(size_t capacity)
     throw std::bad_alloc();
   }
   this->Data = static_cast<vtkIdType*>(grown);
-  PrepareForWriting(this->Data + this->Size, (capacity - this->Size) * sizeof(vtkIdType));
+  // Only room that will be written is mapped now: a doubling's spare half may never be.
+  vtkIdType* room = this->Data + this->Size;
+  const size_t bytes = (capacity - this->Size) * sizeof(vtkIdType);
+  if (filling)
+  {
+    PrepareForWriting(room, bytes);
+  }
+  else
+  {
+    AdviseHugePages(room, bytes);
+  }
   this->Capacity = capacity;
 }
 

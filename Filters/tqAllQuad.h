@@ -90,12 +90,14 @@ public:
   IdBuffer& operator=(IdBuffer&& other) noexcept;
   ~IdBuffer();
 
-  void reserve(size_t capacity);
+  /// Room for capacity ids, mapped at once (PrepareForWriting): for a buffer about to be filled
+  /// to that size. Growing by push_back or append only advises the new room for huge pages.
+  void reserve(size_t capacity) { this->Grow(capacity, true); }
   void push_back(vtkIdType id)
   {
     if (this->Size == this->Capacity)
     {
-      this->reserve(this->Capacity < 16 ? 16 : 2 * this->Capacity);
+      this->Grow(this->Capacity < 16 ? 16 : 2 * this->Capacity, false);
     }
     this->Data[this->Size++] = id;
   }
@@ -103,7 +105,7 @@ public:
   {
     if (this->Size + count > this->Capacity)
     {
-      this->reserve(std::max(this->Size + count, 2 * this->Capacity));
+      this->Grow(std::max(this->Size + count, 2 * this->Capacity), false);
     }
     std::copy(ids, ids + count, this->Data + this->Size);
     this->Size += count;
@@ -118,6 +120,9 @@ public:
   vtkIdType* release();
 
 private:
+  // Reallocate for capacity ids; filling: the new room is about to be written in full.
+  void Grow(size_t capacity, bool filling);
+
   vtkIdType* Data = nullptr;
   size_t Size = 0;
   size_t Capacity = 0;
