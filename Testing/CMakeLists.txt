@@ -64,7 +64,10 @@ if (tritoquad_python_destination AND TRITOQUAD_SYSTEM_PYTHON)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/${tritoquad_python_destination}")
 endif ()
 
-# ParaView: the plugin in pvpython, and in the GUI under Xvfb.
+# ParaView: the plugin in pvpython, and in the GUI under Xvfb. The tests that start an X server
+# hold the lock xvfb, one at a time: two `xvfb-run -a` started together can pick the same display,
+# and the second then fails with "bad X server connection".
+find_program(XVFB_RUN_EXECUTABLE NAMES xvfb-run)
 if (TRITOQUAD_USE_PARAVIEW)
   find_program(PVPYTHON_EXECUTABLE NAMES pvpython REQUIRED)
   set(tritoquad_plugin_file
@@ -94,15 +97,12 @@ if (TRITOQUAD_USE_PARAVIEW)
       PASS_REGULAR_EXPRESSION "ranks 2, input pieces"
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif ()
-  find_program(XVFB_RUN_FOR_PICTURES NAMES xvfb-run)
-  if (PVBATCH_EXECUTABLE AND XVFB_RUN_FOR_PICTURES)
+  if (PVBATCH_EXECUTABLE AND XVFB_RUN_EXECUTABLE)
     add_test(NAME ExamplePictures
-      COMMAND "${XVFB_RUN_FOR_PICTURES}" -a -s "-screen 0 1280x1024x24" "${PVBATCH_EXECUTABLE}"
+      COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24" "${PVBATCH_EXECUTABLE}"
         "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPictures.py"
         "${CMAKE_CURRENT_SOURCE_DIR}/Examples/render_pictures.py" "${tritoquad_plugin_file}"
         "${PROJECT_SOURCE_DIR}/Data" "${CMAKE_CURRENT_BINARY_DIR}/Pictures")
-    # One X server at a time: two `xvfb-run -a` started together can pick the same display, and
-    # the second then fails with "bad X server connection".
     set_tests_properties(ExamplePictures PROPERTIES LABELS "paraview;pictures" TIMEOUT 600
       RESOURCE_LOCK xvfb)
   endif ()
@@ -111,7 +111,6 @@ endif ()
 # GUI: a recorded pqevents script applies the filter from the Filters menu, changes a property,
 # applies again; ParaView compares the view with the baseline. Two negative twins check that the
 # test can fail: a wrong filter name, and a different baseline image.
-find_program(XVFB_RUN_EXECUTABLE NAMES xvfb-run)
 find_program(PARAVIEW_GUI_EXECUTABLE NAMES paraview)
 if (TRITOQUAD_USE_PARAVIEW AND XVFB_RUN_EXECUTABLE AND PARAVIEW_GUI_EXECUTABLE)
   function (tritoquad_gui_test name filter baseline)
