@@ -143,6 +143,9 @@ endif ()
 # Benchmark (prints figures; not a test).
 add_executable(tritoquad_benchmark Benchmarks/TriToQuadBenchmark.cxx)
 target_link_libraries(tritoquad_benchmark PRIVATE tritoquad_test_helpers VTK::CommonSystem)
+# The outputs' digests, for identity_check.sh (the same outputs before and after a change).
+add_executable(tritoquad_identity Benchmarks/TriToQuadIdentity.cxx)
+target_link_libraries(tritoquad_identity PRIVATE tritoquad_test_helpers)
 add_executable(tritoquad_speed Benchmarks/TriToQuadSpeed.cxx)
 target_link_libraries(tritoquad_speed PRIVATE tritoquad_test_helpers TriToQuad::Filters VTK::CommonCore
   VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore)
