@@ -1,17 +1,50 @@
-# The VTK class is the public face; the algorithm lives in plain C++ (namespace tritoquad) in the
-# tq*.h/.cxx files, one step of the method each, so that tests can drive it directly.
+# The VTK class is the public face; the method lives in plain C++ (namespace tritoquad) in the
+# tq*.h/.cxx files, one step a file, so that tests can drive it directly:
+#   tqConvert           the driver: the steps in order, the pairing policy
+#   tqOptions           the options and the enumerations
+#   tqMemory, tqMonitor large arrays; progress and abort
+#   tqGeometry          normals, the quad quality eta, usable triangles, new points
+#   tqMeshTopology      step 1: the edge topology
+#   tqCandidatePairs    step 2: admissible pairs and their quality
+#   tqPairGraph         the pairing (mates) and its compact form
+#   tqAdvancingFront, tqGreedyPairing, tqOptimalPairing   step 3: stage 1, the pairing
+#   tqLeftoverRepair    step 4: stage 1, the repair of isolated triangles
+#   tqAllQuad           step 5: stage 2, from the pairing to the output cells, with
+#   tqQuadFaces         the faces (quads and triangles) of the pairing
+#   tqTJoinPaths        which edges are split so that no hanging node is left
+#   tqQuadTemplates     how a quad with split sides is cut into quads
+#   tqPointPlacement    where the new points go
+#   tqVTKInput, tqVTKOutput, tqQualityArrays   the VTK face's input and output
 set(classes
   vtkTriangleToQuadFilter)
 
-set(sources
-  tqMeshTopology.cxx
-  tqPairing.cxx
-  tqAllQuad.cxx)
-
+set(core
+  tqAdvancingFront
+  tqAllQuad
+  tqCandidatePairs
+  tqConvert
+  tqGeometry
+  tqGreedyPairing
+  tqLeftoverRepair
+  tqMemory
+  tqMeshTopology
+  tqOptimalPairing
+  tqPointPlacement
+  tqQualityArrays
+  tqQuadFaces
+  tqQuadTemplates
+  tqTJoinPaths
+  tqVTKInput
+  tqVTKOutput)
+set(sources)
 set(private_headers
-  tqMeshTopology.h
-  tqPairing.h
-  tqAllQuad.h)
+  tqMonitor.h
+  tqOptions.h
+  tqPairGraph.h)
+foreach (name IN LISTS core)
+  list(APPEND sources "${name}.cxx")
+  list(APPEND private_headers "${name}.h")
+endforeach ()
 
 vtk_module_add_module(TriToQuad::Filters
   CLASSES         ${classes}
@@ -19,11 +52,12 @@ vtk_module_add_module(TriToQuad::Filters
   PRIVATE_HEADERS ${private_headers})
 
 # LEMON (Debian liblemon-dev, Boost licence) for the Optimal strategy; its maximum-weight
-# matching is header-only templates.
+# matching is header-only templates, used by tqOptimalPairing.cxx only.
 find_path(TRITOQUAD_LEMON_INCLUDE_DIR lemon/matching.h)
 if (TRITOQUAD_LEMON_INCLUDE_DIR)
   vtk_module_include(TriToQuad::Filters PRIVATE "${TRITOQUAD_LEMON_INCLUDE_DIR}")
-  vtk_module_definitions(TriToQuad::Filters PRIVATE TRITOQUAD_HAVE_LEMON)
+  set_source_files_properties(tqOptimalPairing.cxx PROPERTIES
+    COMPILE_DEFINITIONS TRITOQUAD_HAVE_LEMON)
   message(STATUS "TriToQuad: Optimal pairing with LEMON from ${TRITOQUAD_LEMON_INCLUDE_DIR}")
 else ()
   message(WARNING "TriToQuad: LEMON not found (liblemon-dev): the Optimal strategy is disabled")

@@ -1,65 +1,28 @@
 #include "tqMeshTopology.h"
 
+#include "tqMemory.h" // AssignLarge, ReserveLarge
+
 #include "vtkSMPTools.h"
 
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
 
-#ifdef __linux__
-#include <sys/mman.h> // madvise
-#include <unistd.h>   // sysconf
-#endif
-
 namespace tritoquad
 {
 
-#ifdef __linux__
-namespace
+//------------------------------------------------------------------------------
+void QuadCorners(
+  const vtkIdType* tris, const MeshTopology& topology, vtkIdType h, vtkIdType corners[4])
 {
-constexpr std::uintptr_t HugePage = std::uintptr_t(1) << 21;
-
-// madvise over the whole pages (of `page` bytes, a power of two) inside [data, data + bytes):
-// it wants a page-aligned start. The advice may be refused; nothing depends on it.
-void AdviseWholePages(void* data, std::size_t bytes, std::uintptr_t page, int advice)
-{
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
-  if (end > begin)
-  {
-    madvise(reinterpret_cast<void*>(begin), end - begin, advice);
-  }
-}
-} // namespace
-#endif
-
-void AdviseHugePages(void* data, std::size_t bytes)
-{
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (data && bytes >= 2 * HugePage)
-  {
-    AdviseWholePages(data, bytes, HugePage, MADV_HUGEPAGE);
-  }
-#else
-  (void)data;
-  (void)bytes;
-#endif
+  const vtkIdType twin = topology.Twin[h];
+  corners[0] = HalfEdgeEnd(tris, h);                    // B
+  corners[1] = HalfEdgeStart(tris, PrevHalfEdge(h));    // C
+  corners[2] = HalfEdgeStart(tris, h);                  // A
+  corners[3] = HalfEdgeStart(tris, PrevHalfEdge(twin)); // W
 }
 
-void PrepareForWriting(void* data, std::size_t bytes)
-{
-  AdviseHugePages(data, bytes);
-#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
-  // Map the whole pages of the range now, in one call: without huge pages a 4-million-triangle
-  // run took a page fault per 4 KiB of fresh memory, each a trap to the hypervisor on a VM.
-  static const std::uintptr_t Page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  if (data && bytes >= HugePage)
-  {
-    AdviseWholePages(data, bytes, Page, MADV_POPULATE_WRITE);
-  }
-#endif
-}
-
+//------------------------------------------------------------------------------
 void BuildMeshTopology(
   const vtkIdType* tris, vtkIdType numberOfTriangles, MeshTopology& topology, bool withEdgeIds)
 {

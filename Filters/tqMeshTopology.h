@@ -1,6 +1,6 @@
 /**
  * @file tqMeshTopology.h
- * @brief Step 0 of the method: the edge topology of a triangle list.
+ * @brief Step 1 of the method (before stage 1): the edge topology of a triangle list.
  *
  * Edge k of triangle t runs from its corner k to corner (k+1)%3 and is addressed as the half-edge
  * h = 3*t + k. Half-edges that join the same two points form one (unique) edge. An edge with one
@@ -17,8 +17,7 @@
 #include "TriToQuadFiltersModule.h" // for the export macro
 #include "vtkType.h"                // for vtkIdType
 
-#include <cstddef>
-#include <vector>
+#include <vector> // for the per-half-edge and per-edge arrays
 
 namespace tritoquad
 {
@@ -43,8 +42,8 @@ struct TRITOQUADFILTERS_EXPORT MeshTopology
   vtkIdType NumberOfInconsistentEdges = 0;
 
   vtkIdType GetNumberOfEdges() const { return this->NumberOfEdges; }
+  /// Needs the edge ids (UseCount is empty without them).
   int GetNumberOfUses(vtkIdType edge) const { return this->UseCount[edge]; }
-  bool IsBoundaryHalfEdge(vtkIdType h) const { return this->GetNumberOfUses(this->EdgeOf[h]) == 1; }
 };
 
 /// Half-edge helpers.
@@ -71,63 +70,19 @@ inline vtkIdType HalfEdgeEnd(const vtkIdType* tris, vtkIdType h)
 }
 
 /**
- * Progress and abort for the long steps. A step calls Continue with the fraction of its work done
- * (0..1) every so often; when it returns false the step stops early, leaving a valid partial
- * result (for example fewer pairs), which the caller is expected to discard.
+ * The four corners of the quad made by joining triangle TriangleOf(h) with the triangle across
+ * half-edge h (a manifold edge), in the orientation of the first triangle. For triangle (A,B,C)
+ * with h = A->B and neighbour (B,A,W) the quad is (B,C,A,W): sides 0,1 are the first triangle's
+ * edges after h, sides 2,3 the neighbour's edges after its half-edge, and corners 0-2 are the
+ * removed diagonal.
  */
-class TRITOQUADFILTERS_EXPORT Monitor
-{
-public:
-  virtual ~Monitor() = default;
-  virtual bool Continue(double fraction) = 0;
-};
-
-/// Reports on every 16384th item i of n; false when the monitor asks to stop.
-inline bool KeepGoing(Monitor* monitor, vtkIdType i, vtkIdType n)
-{
-  return !monitor || (i & 0x3FFF) != 0 || monitor->Continue(n > 0 ? double(i) / double(n) : 1.0);
-}
+TRITOQUADFILTERS_EXPORT void QuadCorners(
+  const vtkIdType* tris, const MeshTopology& topology, vtkIdType h, vtkIdType corners[4]);
 
 /**
- * Large arrays: a million-triangle mesh touches hundreds of megabytes of fresh memory, and with
- * 4 KiB pages the page faults alone cost as much as some of the steps. AdviseHugePages asks the
- * kernel to back the range with transparent huge pages (Linux madvise; elsewhere, and below a few
- * megabytes, it does nothing). PrepareForWriting also maps the whole range at once
- * (MADV_POPULATE_WRITE, Linux 5.14 and later; ignored elsewhere): one system call instead of a
- * fault per page, which matters in virtual machines and where huge pages are off. Only for ranges
- * that are about to be written in full (it commits the memory). ReserveLarge and AssignLarge size
- * a vector that way before it is written.
- */
-TRITOQUADFILTERS_EXPORT void AdviseHugePages(void* data, std::size_t bytes);
-TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
-template <typename T>
-void ReserveLarge(std::vector<T>& v, std::size_t n)
-{
-  if (v.capacity() < n)
-  {
-    std::vector<T> fresh;
-    fresh.reserve(n);
-    PrepareForWriting(fresh.data(), n * sizeof(T));
-    fresh.insert(fresh.end(), v.begin(), v.end());
-    v.swap(fresh);
-  }
-}
-template <typename T>
-void AssignLarge(std::vector<T>& v, std::size_t n, const T& value)
-{
-  if (v.capacity() < n)
-  {
-    std::vector<T>().swap(v);
-    v.reserve(n);
-    PrepareForWriting(v.data(), n * sizeof(T));
-  }
-  v.assign(n, value);
-}
-
-/**
- * Build the topology of numberOfTriangles triangles given as 3 point ids each. Triangles with a
- * repeated point id must be removed by the caller. Without edge ids (withEdgeIds false) only the
- * twins and the counts are built: all that stage 1 needs (EdgeOf and UseCount stay empty).
+ * Build the topology of numberOfTriangles triangles given as 3 point ids each (precondition: no
+ * triangle repeats a point id; the VTK face drops those). Without edge ids (withEdgeIds false) only
+ * the twins and the counts are built: all that stage 1 needs (EdgeOf and UseCount stay empty).
  */
 TRITOQUADFILTERS_EXPORT void BuildMeshTopology(const vtkIdType* tris, vtkIdType numberOfTriangles,
   MeshTopology& topology, bool withEdgeIds = true);

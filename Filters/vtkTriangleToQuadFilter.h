@@ -31,7 +31,11 @@
  * pair, or -1) and TriToQuadOrigin (see tritoquad::CellOrigin: 0 passed through, 1 kept triangle,
  * 2 joined pair, 3 piece of a divided triangle, 4 piece of a split quad). The point array
  * HangingNode marks the points that lie inside an edge of some output face. Field data holds a
- * summary (TriToQuadSummary and one array per figure).
+ * summary, one single-value array per figure (InputTriangles, JoinedPairs, OutputQuads,
+ * KeptTriangles, DividedTriangles, SplitQuads, AddedPoints, HangingNodes, BoundaryPointsAdded,
+ * PassedThroughCells), and TriToQuadStageSeconds: one tuple with the wall time in seconds of each
+ * step of the last run, one named component per step (input, topology, candidates, pairing,
+ * repair, stage2, points, cells, summary).
  *
  * Input: vtkPolyData, or vtkUnstructuredGrid whose surface cells (vertices, lines, triangles,
  * quads, pixels, polygons, strips) are converted as above; its 3D and non-linear cells are
@@ -53,6 +57,14 @@
 
 #include <string> // for RegionArrayName
 #include <vector> // for StageSeconds
+
+class vtkDataArray;
+namespace tritoquad
+{
+struct InputTriangles;
+struct Options;
+struct QuadMesh;
+}
 
 class TRITOQUADFILTERS_EXPORT vtkTriangleToQuadFilter : public vtkPolyDataAlgorithm
 {
@@ -206,8 +218,8 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  // Reports progress at the end of a step and records the step's time; false when the user asked
-  // to abort.
+  // Reports progress at the end of an output step and records the step's time; false when the
+  // user asked to abort.
   bool ReachedStage(double progress);
   std::vector<double> StageSeconds; // wall time of each step of the last run
   double StageStart = 0.0;
@@ -225,6 +237,15 @@ protected:
   double MergeTolerance = 1e-6;
 
 private:
+  // The properties as the core's options (tqOptions.h).
+  tritoquad::Options GetConversionOptions() const;
+  // The region cell array of the input, or null (with a warning when it is named but missing).
+  vtkDataArray* GetRegionArray(vtkPolyData* input);
+  // Warnings about what the conversion found in the input (bad cells, non-manifold or
+  // inconsistent edges, a triangle soup, unused points, unresolved quads, a missing LEMON).
+  void ReportInputProblems(vtkPolyData* input, const tritoquad::InputTriangles& triangles,
+    const tritoquad::QuadMesh& mesh);
+
   vtkTriangleToQuadFilter(const vtkTriangleToQuadFilter&) = delete;
   void operator=(const vtkTriangleToQuadFilter&) = delete;
 };

@@ -15,6 +15,7 @@ target_compile_definitions(tritoquad_test_helpers PUBLIC
   "TRITOQUAD_DATA_DIR=\"${PROJECT_SOURCE_DIR}/Data\"")
 
 add_executable(TriToQuadTests
+  Cxx/TestCore.cxx
   Cxx/TestStage1.cxx
   Cxx/TestStage2.cxx
   Cxx/TestRealData.cxx

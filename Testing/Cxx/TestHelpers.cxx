@@ -1,7 +1,6 @@
 #include "TestHelpers.h"
 
-#include "tqMeshTopology.h"
-#include "tqPairing.h"
+#include "tqGeometry.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
@@ -625,30 +624,107 @@ CoreMesh ToCore(vtkPolyData* triangles)
   return core;
 }
 
-vtkIdType MaximumMatchingSize(vtkPolyData* triangles, double featureAngle, double minimumQuality)
+std::vector<std::pair<vtkIdType, vtkIdType>> AdmissiblePairs(
+  vtkPolyData* triangles, double featureAngle, double minimumQuality)
 {
+  // From first principles, sharing no code with tritoquad::ScoreCandidatePairs: the edges of a
+  // map of point pairs, the corners' angles by acos.
   const CoreMesh core = ToCore(triangles);
-  const std::vector<vtkIdType>& tris = core.Tris;
-  const std::vector<double>& coords = core.Coords;
   const vtkIdType n = core.NumberOfTriangles;
-  tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(tris.data(), n, topology);
-  tritoquad::PairingOptions options;
-  options.FeatureAngle = featureAngle;
-  options.MinimumQuality = minimumQuality;
-  std::vector<float> quality;
-  tritoquad::ScoreCandidatePairs(coords.data(), tris.data(), topology, options, quality);
-
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
-  Graph graph(n);
-  for (vtkIdType h = 0; h < 3 * n; ++h)
+  auto point = [&core](vtkIdType id) { return &core.Coords[3 * id]; };
+  auto unitNormal = [&](vtkIdType t, double normal[3])
   {
-    if (quality[h] >= 0.0f && h < topology.Twin[h])
+    const vtkIdType* c = &core.Tris[3 * t];
+    double ab[3], ac[3];
+    vtkMath::Subtract(point(c[1]), point(c[0]), ab);
+    vtkMath::Subtract(point(c[2]), point(c[0]), ac);
+    vtkMath::Cross(ab, ac, normal);
+    vtkMath::Normalize(normal);
+  };
+  // Edge (lower, higher point) -> its uses (triangle, whether it runs lower -> higher).
+  std::map<std::pair<vtkIdType, vtkIdType>, std::vector<std::pair<vtkIdType, bool>>> uses;
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    for (int k = 0; k < 3; ++k)
     {
-      boost::add_edge(h / 3, topology.Twin[h] / 3, graph);
+      const vtkIdType a = core.Tris[3 * t + k], b = core.Tris[3 * t + (k + 1) % 3];
+      uses[{ std::min(a, b), std::max(a, b) }].push_back({ t, a < b });
     }
   }
-  std::vector<boost::graph_traits<Graph>::vertex_descriptor> mate(n);
+  std::vector<std::pair<vtkIdType, vtkIdType>> pairs;
+  for (const auto& edge : uses)
+  {
+    const auto& u = edge.second;
+    // A manifold edge, run in opposite directions by its two triangles.
+    if (u.size() != 2 || u[0].second == u[1].second)
+    {
+      continue;
+    }
+    const vtkIdType t = u[0].first, v = u[1].first;
+    double nt[3], nv[3];
+    unitNormal(t, nt);
+    unitNormal(v, nv);
+    const double dihedral =
+      vtkMath::DegreesFromRadians(std::acos(std::max(-1.0, std::min(1.0, vtkMath::Dot(nt, nv)))));
+    if (dihedral > featureAngle)
+    {
+      continue;
+    }
+    // The quad: t's corners from the edge's end around to its start, then v's opposite corner.
+    const vtkIdType lower = edge.first.first, higher = edge.first.second;
+    const vtkIdType from = u[0].second ? lower : higher, to = u[0].second ? higher : lower;
+    auto opposite = [&](vtkIdType tri)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        const vtkIdType p = core.Tris[3 * tri + k];
+        if (p != lower && p != higher)
+        {
+          return p;
+        }
+      }
+      return vtkIdType(-1);
+    };
+    const vtkIdType quad[4] = { to, opposite(t), from, opposite(v) };
+    const double mean[3] = { nt[0] + nv[0], nt[1] + nv[1], nt[2] + nv[2] };
+    const double meanLength = vtkMath::Norm(mean);
+    bool convex = meanLength > 0.0;
+    double worst = 0.0; // largest deviation from 90 degrees
+    for (int i = 0; i < 4 && convex; ++i)
+    {
+      double in[3], out[3], turn[3];
+      vtkMath::Subtract(point(quad[i]), point(quad[(i + 3) % 4]), in);
+      vtkMath::Subtract(point(quad[(i + 1) % 4]), point(quad[i]), out);
+      const double lengths = vtkMath::Norm(in) * vtkMath::Norm(out);
+      vtkMath::Cross(in, out, turn);
+      // Strictly convex: each corner turns the same way about the mean normal, by more than 1
+      // degree (and less than 179).
+      convex = lengths > 0.0 &&
+        vtkMath::Dot(turn, mean) / (lengths * meanLength) >
+          std::sin(vtkMath::RadiansFromDegrees(1.0));
+      double back[3] = { -in[0], -in[1], -in[2] };
+      const double corner = vtkMath::DegreesFromRadians(
+        std::acos(std::max(-1.0, std::min(1.0, vtkMath::Dot(back, out) / lengths))));
+      worst = std::max(worst, std::abs(90.0 - corner));
+    }
+    if (convex && std::max(0.0, 1.0 - worst / 90.0) >= minimumQuality)
+    {
+      pairs.emplace_back(std::min(t, v), std::max(t, v));
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+vtkIdType MaximumMatchingSize(vtkPolyData* triangles, double featureAngle, double minimumQuality)
+{
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
+  Graph graph(triangles->GetNumberOfCells());
+  for (const auto& pair : AdmissiblePairs(triangles, featureAngle, minimumQuality))
+  {
+    boost::add_edge(pair.first, pair.second, graph);
+  }
+  std::vector<boost::graph_traits<Graph>::vertex_descriptor> mate(triangles->GetNumberOfCells());
   boost::edmonds_maximum_cardinality_matching(graph, &mate[0]);
   return static_cast<vtkIdType>(boost::matching_size(graph, &mate[0]));
 }

@@ -65,8 +65,13 @@ void QuadEta(vtkPolyData* mesh, double& minimum, double& mean);
 /// Quads with a corner of 180 degrees or more, or three collinear corners (a corner whose turn
 /// about the quad's Newell normal has a sine at or below 1e-9), or a repeated point.
 vtkIdType CountDegenerateQuads(vtkPolyData* mesh);
-/// Size of a maximum-cardinality matching (Boost.Graph, Edmonds) of the admissible pairs that
-/// tritoquad::ScoreCandidatePairs finds on a pure triangle mesh with the given options.
+/// The admissible pairs of a pure triangle mesh (as (lower, higher) cell ids, sorted), computed
+/// from the definition without the filter's code: a manifold edge run both ways, normals within
+/// featureAngle, every corner of the quad turning the same way about the pair's mean normal by
+/// more than 1 degree, and eta (by acos of each corner) at least minimumQuality.
+std::vector<std::pair<vtkIdType, vtkIdType>> AdmissiblePairs(
+  vtkPolyData* triangles, double featureAngle, double minimumQuality);
+/// Size of a maximum-cardinality matching (Boost.Graph, Edmonds) of AdmissiblePairs.
 vtkIdType MaximumMatchingSize(vtkPolyData* triangles, double featureAngle, double minimumQuality);
 /// A pure triangle mesh as the core steps take it: 3 point ids per triangle, 3 doubles per point.
 struct CoreMesh

@@ -2,8 +2,10 @@
 // quality, checked against Boost's maximum matching and against exhaustive enumeration.
 #include "TestHelpers.h"
 
+#include "tqCandidatePairs.h"
+#include "tqGeometry.h"
 #include "tqMeshTopology.h"
-#include "tqPairing.h"
+#include "tqOptimalPairing.h"
 
 #include "vtkCellData.h"
 #include "vtkDataArray.h"

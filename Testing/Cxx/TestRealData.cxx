@@ -2,8 +2,8 @@
 // bad input (each with its message, a well-defined output, and the usable area accounted for).
 #include "TestHelpers.h"
 
-#include "tqAllQuad.h"
-#include "tqPairing.h"
+#include "tqGeometry.h"
+#include "tqOptions.h"
 
 #include "vtkAppendFilter.h"
 #include "vtkCellArray.h"

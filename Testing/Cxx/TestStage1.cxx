@@ -1,7 +1,7 @@
 // Stage 1: pairing by the advancing front (and greedy), with leftover repair.
 #include "TestHelpers.h"
 
-#include "tqPairing.h"
+#include "tqGeometry.h"
 
 #include "vtkCellData.h"
 #include "vtkDataArray.h"

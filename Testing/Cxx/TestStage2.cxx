@@ -1,7 +1,8 @@
 // Stage 2: all-quad output (conforming, hanging nodes, subdivide everything).
 #include "TestHelpers.h"
 #include "tqAllQuad.h"
-#include "tqPairing.h"
+#include "tqGeometry.h"
+#include "tqMeshTopology.h"
 
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
@@ -274,14 +275,8 @@ TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
   }
   for (const tritoquad::NewPoint& p : mesh.NewPoints)
   {
-    double x[3] = { 0, 0, 0 };
-    for (int k = 0; k < p.NumberOfIds; ++k)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        x[c] += p.Weights[k] * core.Coords[3 * p.Ids[k] + c];
-      }
-    }
+    double x[3];
+    tritoquad::EvaluatePoint(p, core.Coords.data(), x);
     points->InsertNextPoint(x);
   }
   std::vector<std::vector<vtkIdType>> faces;

@@ -6,14 +6,15 @@
 // - no crash, no sanitizer report;
 // - the signed area of the output cells equals that of the input triangles (a linear invariant:
 //   it holds for any subdivision, convex or not), so every input triangle's area is accounted for;
+// - every triangle ends in exactly one output face (a pair's two triangles in the same one);
 // - conforming mode: no hanging node. A new point that is the midpoint of an input edge (a, b)
 //   must have replaced that edge: no output cell may still run from a to b. (Checked only when no
 //   triangle is kept unchanged next to a split edge, and no quad was left unresolved; the filter
 //   reports both.)
-// The VTK filter runs on the same mesh too, for crashes in the attribute and output code.
-#include "tqAllQuad.h"
-#include "tqMeshTopology.h"
-#include "tqPairing.h"
+// The core runs through the driver (tqConvert.h), as the filter runs it; the VTK filter runs on
+// the same mesh too, for crashes in the attribute and output code.
+#include "tqConvert.h"
+#include "tqGeometry.h"
 
 #include "vtkCellArray.h"
 #include "vtkNew.h"
@@ -58,7 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   {
     return 0;
   }
-  const uint8_t options = data[0];
+  const uint8_t flags = data[0];
   const vtkIdType numberOfPoints = 3 + data[1] % 62;
   size_t at = 2;
   std::vector<double> xyz;
@@ -80,70 +81,69 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
 
   // The method's steps, as the filter runs them.
-  const auto mode = static_cast<tritoquad::AllQuadMode>(options & 3);
-  std::vector<unsigned char> usable(n, 1);
+  tritoquad::Options options;
+  options.Mode = static_cast<tritoquad::AllQuadMode>(flags & 3);
+  options.Strategy =
+    (flags & 4) ? tritoquad::PairingStrategy::Greedy : tritoquad::PairingStrategy::AdvancingFront;
+  options.RepairLeftovers = (flags & 8) != 0;
+  options.RepairSearchLimit = 64;
+  options.Interior =
+    (flags & 16) ? tritoquad::InteriorPoint::Centroid : tritoquad::InteriorPoint::Incenter;
+  options.FeatureAngle = 180.0;
+  tritoquad::TriangleMesh triangles;
+  triangles.Points = xyz.data();
+  triangles.NumberOfPoints = numberOfPoints;
+  triangles.Triangles = tris.data();
+  triangles.NumberOfTriangles = n;
+  const tritoquad::QuadMesh mesh = tritoquad::Convert(triangles, options);
   double inputArea = 0.0;
   for (vtkIdType t = 0; t < n; ++t)
   {
-    const double area = SignedArea(xyz, &tris[3 * t], 3);
-    usable[t] = std::abs(area) > 1e-12 ? 1 : 0;
-    inputArea += area;
+    inputArea += SignedArea(xyz, &tris[3 * t], 3);
   }
-  tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(tris.data(), n, topology);
-  tritoquad::PairingOptions pairing;
-  pairing.FeatureAngle = 180.0;
-  pairing.Usable = usable.data();
-  std::vector<float> quality;
-  tritoquad::ScoreCandidatePairs(xyz.data(), tris.data(), topology, pairing, quality);
-  std::vector<vtkIdType> mate;
-  if (options & 4)
+
+  // Every triangle in exactly one face: the cells of a face share their (parent, partner).
+  std::vector<std::pair<vtkIdType, vtkIdType>> faceOf(n, { -2, -2 });
+  for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
   {
-    tritoquad::PairGreedy(topology, quality, mate);
-  }
-  else
-  {
-    tritoquad::PairByAdvancingFront(topology, quality, mate);
-  }
-  if (options & 8)
-  {
-    tritoquad::RepairLeftovers(topology, quality, mate, 64);
+    const std::pair<vtkIdType, vtkIdType> face(mesh.Parent[c], mesh.Partner[c]);
+    if (face.second >= 0 && face.second <= face.first)
+    {
+      Fail("a pair's parent is not its lower triangle");
+    }
+    for (const vtkIdType t : { face.first, face.second })
+    {
+      if (t >= 0 && faceOf[t].first != -2 && faceOf[t] != face)
+      {
+        Fail("a triangle is in two faces");
+      }
+      if (t >= 0)
+      {
+        faceOf[t] = face;
+      }
+    }
   }
   for (vtkIdType t = 0; t < n; ++t)
   {
-    if (mate[t] >= 0 && mate[mate[t]] != t)
+    if (faceOf[t].first == -2)
     {
-      Fail("pairing is not symmetric");
+      Fail("a triangle is in no output cell");
     }
   }
-  tritoquad::AllQuadOptions allQuad;
-  allQuad.Mode = mode;
-  allQuad.Interior =
-    (options & 16) ? tritoquad::InteriorPoint::Centroid : tritoquad::InteriorPoint::Incenter;
-  allQuad.Usable = usable.data();
-  tritoquad::AllQuadMesh mesh;
-  tritoquad::BuildAllQuadMesh(
-    xyz.data(), numberOfPoints, tris.data(), topology, mate, allQuad, mesh);
 
   // New points, then the output's signed area.
   std::vector<double> all = xyz;
   for (const tritoquad::NewPoint& p : mesh.NewPoints)
   {
-    double x[3] = { 0, 0, 0 };
-    for (int j = 0; j < p.NumberOfIds; ++j)
-    {
-      for (int k = 0; k < 3; ++k)
-      {
-        x[k] += p.Weights[j] * xyz[3 * p.Ids[j] + k];
-      }
-    }
+    double x[3];
+    tritoquad::EvaluatePoint(p, xyz.data(), x);
     all.insert(all.end(), x, x + 3);
   }
   double outputArea = 0.0;
   std::set<std::pair<vtkIdType, vtkIdType>> outputEdges;
   for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
   {
-    const vtkIdType* ids = &mesh.Connectivity[mesh.Offsets[c]];
+    const vtkIdType* ids = mesh.Connectivity.begin() + mesh.Offsets[c];
     const int count = static_cast<int>(mesh.Offsets[c + 1] - mesh.Offsets[c]);
     for (int i = 0; i < count; ++i)
     {
@@ -156,13 +156,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   {
     Fail("the output's area differs from the input's");
   }
-  if (mode == tritoquad::AllQuadMode::Conforming && mesh.NumberOfUnresolvedQuads == 0)
+  if (options.Mode == tritoquad::AllQuadMode::Conforming && mesh.NumberOfUnresolvedQuads == 0)
   {
-    bool keptTriangles = false;
-    for (vtkIdType t = 0; t < n; ++t)
-    {
-      keptTriangles = keptTriangles || !usable[t];
-    }
+    const bool keptTriangles = mesh.NumberOfUnusableTriangles > 0;
     for (size_t k = 0; k < mesh.NewPoints.size() && !keptTriangles; ++k)
     {
       const tritoquad::NewPoint& p = mesh.NewPoints[k];
@@ -170,17 +166,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
       {
         continue;
       }
+      // A midpoint of a face's side (a removed diagonal never gets one, and is no output edge).
       const vtkIdType a = std::min(p.Ids[0], p.Ids[1]), b = std::max(p.Ids[0], p.Ids[1]);
-      // A midpoint on an input edge (not a point on a quad's removed diagonal).
-      bool inputEdge = false;
-      for (vtkIdType h = 0; h < 3 * n && !inputEdge; ++h)
-      {
-        const vtkIdType u = tritoquad::HalfEdgeStart(tris.data(), h);
-        const vtkIdType v = tritoquad::HalfEdgeEnd(tris.data(), h);
-        inputEdge = std::min(u, v) == a && std::max(u, v) == b &&
-          (mate[h / 3] < 0 || tritoquad::PairHalfEdge(topology, mate, h / 3) != h);
-      }
-      if (inputEdge && outputEdges.count({ a, b }))
+      if (outputEdges.count({ a, b }))
       {
         Fail("a hanging node: an output cell still uses an edge that got a midpoint");
       }
@@ -208,10 +196,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   input->SetPolys(cells);
   vtkNew<vtkTriangleToQuadFilter> filter;
   filter->SetInputData(input);
-  filter->SetAllQuadMode(options & 3);
+  filter->SetAllQuadMode(flags & 3);
   filter->SetFeatureAngle(180.0);
-  filter->SetMergePoints((options & 32) != 0);
-  filter->SetComputeQuality((options & 64) != 0);
+  filter->SetMergePoints((flags & 32) != 0);
+  filter->SetComputeQuality((flags & 64) != 0);
   filter->Update();
   return 0;
 }

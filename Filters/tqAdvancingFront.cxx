@@ -1,0 +1,165 @@
+#include "tqAdvancingFront.h"
+
+#include "tqMemory.h"    // AssignLarge
+#include "tqPairGraph.h" // CompactNeighbours, CopyMates
+
+#include <cstdint>
+
+namespace tritoquad
+{
+namespace
+{
+// The paper's advancing front on compact ids (see PairByAdvancingFront).
+template <typename Id>
+void AdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<vtkIdType>& mateOut, Monitor* monitor)
+{
+  const vtkIdType n = topology.NumberOfTriangles;
+  std::vector<Id> across, mate;
+  CompactNeighbours(topology, quality, across);
+  AssignLarge<Id>(mate, n, -1);
+  std::vector<Id> front, joined;
+  std::vector<Id> byDegree[3];              // front triangles with 1, 2, 3 free neighbours
+  std::vector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
+
+  // Unpaired admissible neighbours of t.
+  auto freeDegree = [&](Id t)
+  {
+    int degree = 0;
+    for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
+    {
+      degree += across[h] >= 0 && mate[across[h]] < 0 ? 1 : 0;
+    }
+    return degree;
+  };
+  // The unpaired admissible neighbour of t with the best quality (ties: the lower id), or -1.
+  auto bestFreeNeighbour = [&](Id t)
+  {
+    vtkIdType best = -1;
+    for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
+    {
+      if (across[h] < 0 || mate[across[h]] >= 0)
+      {
+        continue;
+      }
+      if (best < 0 || quality[h] > quality[best] ||
+        (quality[h] == quality[best] && across[h] < across[best]))
+      {
+        best = h;
+      }
+    }
+    return best < 0 ? Id(-1) : across[best];
+  };
+
+  // Initial front: the triangles on the boundary (and on non-manifold edges).
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    if (across[3 * t] == -1 || across[3 * t + 1] == -1 || across[3 * t + 2] == -1)
+    {
+      front.push_back(static_cast<Id>(t));
+    }
+  }
+
+  vtkIdType seedCursor = 0;
+  vtkIdType paired = 0;
+  for (;;)
+  {
+    if (monitor && !monitor->Continue(n > 0 ? double(paired) / double(n) : 1.0))
+    {
+      break; // asked to stop: the pairs so far
+    }
+    // A closed component, or a region no front reaches: seed it deterministically.
+    if (front.empty())
+    {
+      while (seedCursor < n && (mate[seedCursor] >= 0 || freeDegree(Id(seedCursor)) == 0))
+      {
+        ++seedCursor;
+      }
+      if (seedCursor == n)
+      {
+        break;
+      }
+      front.push_back(static_cast<Id>(seedCursor));
+    }
+
+    // Triangles with the fewest remaining options are paired first: they are the ones a
+    // neighbour's choice would isolate. Ties go in front order (a counting sort: linear).
+    for (auto& bucket : byDegree)
+    {
+      bucket.clear();
+    }
+    for (const Id t : front)
+    {
+      const int degree = mate[t] < 0 ? freeDegree(t) : 0;
+      if (degree > 0)
+      {
+        byDegree[degree - 1].push_back(t);
+      }
+    }
+
+    // Pair each front triangle with its best unpaired neighbour: the common edge is deleted.
+    joined.clear();
+    for (const auto& bucket : byDegree)
+    {
+      for (const Id t : bucket)
+      {
+        if (mate[t] >= 0)
+        {
+          continue;
+        }
+        const Id u = bestFreeNeighbour(t);
+        if (u >= 0)
+        {
+          mate[t] = u;
+          mate[u] = t;
+          joined.push_back(t);
+          joined.push_back(u);
+          paired += 2;
+        }
+      }
+    }
+
+    // The next front: unpaired triangles across the outer edges of the new quads.
+    front.clear();
+    for (const Id q : joined)
+    {
+      for (vtkIdType h = 3 * vtkIdType(q); h < 3 * vtkIdType(q) + 3; ++h)
+      {
+        const Id a = across[h];
+        if (a == -1)
+        {
+          continue;
+        }
+        const Id v = a >= 0 ? a : Id(-2 - a);
+        if (mate[v] < 0 && !inFront[v])
+        {
+          inFront[v] = 1;
+          front.push_back(v);
+        }
+      }
+    }
+    for (const Id v : front)
+    {
+      inFront[v] = 0;
+    }
+  }
+  CopyMates(mate, mateOut);
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
+void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<vtkIdType>& mate, Monitor* monitor)
+{
+  if (FitsInt32(topology))
+  {
+    AdvancingFront<std::int32_t>(topology, quality, mate, monitor);
+  }
+  else
+  {
+    AdvancingFront<vtkIdType>(topology, quality, mate, monitor);
+  }
+}
+
+} // namespace tritoquad

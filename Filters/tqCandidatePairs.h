@@ -1,0 +1,46 @@
+/**
+ * @file tqCandidatePairs.h
+ * @brief Step 2 of the method (before stage 1): which neighbouring triangles may be joined into a
+ * quad, and how good that quad would be.
+ *
+ * Admissible pair: two usable triangles sharing a manifold edge traversed in opposite directions
+ * (consistent orientation), whose normals differ by at most the feature angle (creases are never
+ * crossed), whose union is a strictly convex quad (every corner turns the same way about the
+ * pair's mean normal and lies between 1 and 179 degrees, see tqGeometry.h), whose quality eta is
+ * at least the minimum quality, and whose region labels (when given) are equal.
+ */
+#ifndef tqCandidatePairs_h
+#define tqCandidatePairs_h
+
+#include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqMeshTopology.h"         // for MeshTopology
+
+#include <vector> // for the per-half-edge qualities
+
+namespace tritoquad
+{
+
+struct PairingOptions
+{
+  /// Largest angle between the two triangles' normals, in degrees (0..180).
+  double FeatureAngle = 30.0;
+  /// Smallest admissible quad quality eta (0..1).
+  double MinimumQuality = 0.0;
+  /// Optional per-triangle labels (region, material): pairs only join equal labels.
+  const double* RegionLabels = nullptr;
+  /// Optional per-triangle flags: only triangles with a non-zero flag are paired.
+  const unsigned char* Usable = nullptr;
+};
+
+/**
+ * Score every candidate pair: quality[h] is the pair's eta when joining the triangles across
+ * half-edge h is admissible, else -1 (both half-edges of an edge carry the same value).
+ * points: 3 doubles per point; tris: 3 point ids per triangle. Runs in parallel with vtkSMPTools;
+ * the result does not depend on the thread count.
+ */
+TRITOQUADFILTERS_EXPORT void ScoreCandidatePairs(const double* points, const vtkIdType* tris,
+  const MeshTopology& topology, const PairingOptions& options, std::vector<float>& quality);
+
+} // namespace tritoquad
+
+#endif

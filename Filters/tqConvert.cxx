@@ -1,0 +1,161 @@
+#include "tqConvert.h"
+
+#include "tqAdvancingFront.h" // PairByAdvancingFront
+#include "tqCandidatePairs.h" // ScoreCandidatePairs
+#include "tqGeometry.h"       // MarkUsableTriangles
+#include "tqGreedyPairing.h"  // PairGreedy
+#include "tqLeftoverRepair.h" // RepairLeftovers
+#include "tqMeshTopology.h"   // BuildMeshTopology
+#include "tqOptimalPairing.h" // PairOptimal
+
+#include <chrono>
+
+namespace tritoquad
+{
+namespace
+{
+// Where each step ends in the conversion's progress (roughly the steps' shares of the time).
+constexpr double StepEnd[] = { 0.125, 0.3125, 0.5, 0.6875, 0.8125, 1.0 };
+
+// The progress and the wall time of the steps, and whether to go on.
+class Steps
+{
+public:
+  Steps(Monitor* monitor, std::vector<double>& seconds)
+    : Progress(monitor)
+    , Seconds(seconds)
+    , Start(std::chrono::steady_clock::now())
+  {
+    this->Seconds.clear();
+  }
+  /// A monitor for the progress inside the next step.
+  StepRange Inside() const
+  {
+    const size_t k = this->Seconds.size();
+    return StepRange(this->Progress, k == 0 ? 0.0 : StepEnd[k - 1], StepEnd[k]);
+  }
+  /// The next step is done: its time, its progress; false when asked to stop.
+  bool Done()
+  {
+    const auto now = std::chrono::steady_clock::now();
+    this->Seconds.push_back(std::chrono::duration<double>(now - this->Start).count());
+    this->Start = now;
+    return !this->Progress || this->Progress->Continue(StepEnd[this->Seconds.size() - 1]);
+  }
+
+private:
+  Monitor* Progress;
+  std::vector<double>& Seconds;
+  std::chrono::steady_clock::time_point Start;
+};
+} // namespace
+
+//------------------------------------------------------------------------------
+QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* monitor)
+{
+  QuadMesh result;
+  Steps steps(monitor, result.StepSeconds);
+  const vtkIdType n = mesh.NumberOfTriangles;
+  const double* points = mesh.Points;
+  const vtkIdType* tris = mesh.Triangles;
+
+  // Step 0: which triangles may be joined or divided at all.
+  std::vector<unsigned char> usable;
+  result.NumberOfUnusableTriangles = MarkUsableTriangles(points, tris, n, usable);
+  if (!steps.Done())
+  {
+    result.Aborted = true;
+    return result;
+  }
+
+  // Step 1: edge topology. Edge ids are for stage 2's midpoints: a quad-dominant output needs
+  // the twins only.
+  MeshTopology topology;
+  BuildMeshTopology(tris, n, topology, options.Mode != AllQuadMode::KeepTriangles);
+  result.NumberOfEdges = topology.GetNumberOfEdges();
+  result.NumberOfBoundaryEdges = topology.NumberOfBoundaryEdges;
+  result.NumberOfNonManifoldEdges = topology.NumberOfNonManifoldEdges;
+  result.NumberOfInconsistentEdges = topology.NumberOfInconsistentEdges;
+  if (!steps.Done())
+  {
+    result.Aborted = true;
+    return result;
+  }
+
+  // Step 2: the admissible pairs and their quality.
+  PairingOptions candidates;
+  candidates.FeatureAngle = options.FeatureAngle;
+  candidates.MinimumQuality = options.MinimumQuality;
+  candidates.RegionLabels = mesh.RegionLabels;
+  candidates.Usable = usable.data();
+  std::vector<float> quality;
+  ScoreCandidatePairs(points, tris, topology, candidates, quality);
+  if (!steps.Done())
+  {
+    result.Aborted = true;
+    return result;
+  }
+
+  // Step 3: stage 1, the pairing. Optimal needs LEMON; without it, the paper's front.
+  std::vector<vtkIdType> mate;
+  bool optimal = false;
+  {
+    StepRange progress = steps.Inside();
+    if (options.Strategy == PairingStrategy::Optimal)
+    {
+      optimal = HaveOptimalPairing();
+      result.OptimalUnavailable = !optimal;
+      if (optimal && !PairOptimal(topology, quality, mate, progress.Get()))
+      {
+        result.Aborted = true;
+        return result;
+      }
+    }
+    if (options.Strategy == PairingStrategy::Greedy)
+    {
+      PairGreedy(topology, quality, mate, progress.Get());
+    }
+    else if (!optimal)
+    {
+      PairByAdvancingFront(topology, quality, mate, progress.Get());
+    }
+  }
+  if (!steps.Done())
+  {
+    result.Aborted = true;
+    return result;
+  }
+
+  // Step 4: stage 1, the repair of the isolated triangles (an optimal pairing has none to
+  // repair).
+  if (options.RepairLeftovers && !optimal)
+  {
+    StepRange progress = steps.Inside();
+    RepairLeftovers(topology, quality, mate, options.RepairSearchLimit, progress.Get());
+  }
+  if (!steps.Done())
+  {
+    result.Aborted = true;
+    return result;
+  }
+  std::vector<float>().swap(quality); // not needed any more: release before stage 2
+
+  // Step 5: stage 2, the output cells and new points.
+  {
+    AllQuadOptions allQuad;
+    allQuad.Mode = options.Mode;
+    allQuad.Interior = options.Interior;
+    allQuad.Usable = usable.data();
+    StepRange progress = steps.Inside();
+    BuildAllQuadMesh(
+      points, mesh.NumberOfPoints, tris, topology, mate, allQuad, result, progress.Get());
+  }
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    result.NumberOfPairs += mate[t] > t ? 1 : 0;
+  }
+  result.Aborted = !steps.Done();
+  return result;
+}
+
+} // namespace tritoquad

@@ -1,0 +1,89 @@
+/**
+ * @file tqConvert.h
+ * @brief The method, step by step: a triangle mesh in, the quads and new points out.
+ *
+ * Implements "Automatic Generation of Quadrilateral Mesh From Triangular Mesh" on plain arrays
+ * (the VTK face, vtkTriangleToQuadFilter, converts its input to a TriangleMesh and the result to
+ * vtkPolyData). The steps, each in its own file:
+ *   0. usable triangles (finite, with an area)             tqGeometry.h
+ *   1. edge topology                                        tqMeshTopology.h
+ *   2. admissible pairs and their quality                   tqCandidatePairs.h
+ *   3. stage 1, pairing: the advancing front (the paper),   tqAdvancingFront.h
+ *      greedy, or optimal                                   tqGreedyPairing.h, tqOptimalPairing.h
+ *   4. stage 1, repair of the isolated triangles            tqLeftoverRepair.h
+ *   5. stage 2, all quads: the isolated triangles divided,  tqAllQuad.h
+ *      hanging nodes resolved, faces cut into quads         tqTJoinPaths.h, tqQuadTemplates.h,
+ *                                                           tqPointPlacement.h
+ * The pairing policy lives here: Optimal without LEMON falls back to the advancing front; an
+ * optimal pairing has nothing to repair; a quad-dominant run builds no edge ids. The triangle
+ * candidates' qualities are released before stage 2 and the topology before returning, so that
+ * the caller can build its output in the memory they held.
+ */
+#ifndef tqConvert_h
+#define tqConvert_h
+
+#include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqAllQuad.h"              // for AllQuadMesh
+#include "tqMonitor.h"              // for Monitor
+#include "tqOptions.h"              // for Options
+
+#include <vector> // for the step timings
+
+namespace tritoquad
+{
+
+/// The input: points (3 doubles each) and triangles (3 point ids each, none repeated within a
+/// triangle), with optional per-triangle region labels (pairs only join equal labels).
+struct TriangleMesh
+{
+  const double* Points = nullptr;
+  vtkIdType NumberOfPoints = 0;
+  const vtkIdType* Triangles = nullptr;
+  vtkIdType NumberOfTriangles = 0;
+  const double* RegionLabels = nullptr;
+};
+
+/// The steps whose wall time QuadMesh::StepSeconds holds, in this order.
+enum class Step
+{
+  Input = 0,  ///< 0: usable triangles
+  Topology,   ///< 1
+  Candidates, ///< 2
+  Pairing,    ///< 3
+  Repair,     ///< 4
+  AllQuads,   ///< 5: stage 2
+  NumberOfSteps
+};
+
+/// The output: the cells and new points (AllQuadMesh; cells refer to triangles by their index in
+/// the TriangleMesh), and what the steps found on the way.
+struct QuadMesh : AllQuadMesh
+{
+  /// The monitor asked to stop: the result is incomplete, to be discarded.
+  bool Aborted = false;
+  /// Optimal was asked for, but the build has no LEMON: the advancing front was used.
+  bool OptimalUnavailable = false;
+  /// Triangles with zero area or non-finite corners: kept as they are, never joined nor divided.
+  vtkIdType NumberOfUnusableTriangles = 0;
+  /// Pairs of triangles joined by stage 1 (and its repair).
+  vtkIdType NumberOfPairs = 0;
+  /// The topology (step 1).
+  vtkIdType NumberOfEdges = 0;
+  vtkIdType NumberOfBoundaryEdges = 0;
+  vtkIdType NumberOfNonManifoldEdges = 0;
+  vtkIdType NumberOfInconsistentEdges = 0;
+  /// Wall time of each step in seconds (indexed by Step).
+  std::vector<double> StepSeconds;
+};
+
+/**
+ * Convert mesh with options. monitor (optional) gets the progress of the whole conversion (0..1)
+ * and may stop it (QuadMesh::Aborted). The result does not depend on the SMP backend or the
+ * number of threads.
+ */
+TRITOQUADFILTERS_EXPORT QuadMesh Convert(
+  const TriangleMesh& mesh, const Options& options, Monitor* monitor = nullptr);
+
+} // namespace tritoquad
+
+#endif

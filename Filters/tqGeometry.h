@@ -1,0 +1,74 @@
+/**
+ * @file tqGeometry.h
+ * @brief The geometry the method's steps share: triangle normals, the quad quality eta, which
+ * triangles are usable, and the new points as weighted sums of input points.
+ *
+ * Quad quality is Gmsh's eta (Remacle et al., "Blossom-Quad: a non-uniform quadrilateral mesh
+ * generator using a minimum cost perfect matching algorithm", IJNME 2012):
+ *   eta = max(0, 1 - max_i |90deg - angle_i| / 90deg)
+ * over the four corner angles; 1 for a rectangle, 0 when a corner reaches 0 or 180 degrees. A quad
+ * counts as strictly convex when every corner turns the same way about a given normal by more
+ * than 1 degree (the sine of its turn above sin 1deg), so every corner lies between 1 and 179
+ * degrees.
+ */
+#ifndef tqGeometry_h
+#define tqGeometry_h
+
+#include "TriToQuadFiltersModule.h" // for the export macro
+#include "vtkType.h"                // for vtkIdType
+
+#include <vector> // for MarkUsableTriangles
+
+namespace tritoquad
+{
+
+/// sin(1 degree): a quad corner must turn by more than this to count as strictly convex.
+constexpr double MinimumCornerSine = 0.0174524064372835;
+
+/// Unit normal of triangle a b c; returns twice its area.
+TRITOQUADFILTERS_EXPORT double TriangleNormal(
+  const double* a, const double* b, const double* c, double normal[3]);
+
+/// Gmsh's eta quality of the quad p0 p1 p2 p3 (each 3 doubles), or -1 when the quad is not
+/// strictly convex with respect to the direction normal (any length but 0).
+TRITOQUADFILTERS_EXPORT double QuadQuality(
+  const double* p0, const double* p1, const double* p2, const double* p3, const double* normal);
+
+/**
+ * Step 0 of the method: a triangle is usable (may be joined or divided) when its corners are
+ * finite and its area is not negligible: twice its area above 1e-12 times its longest side
+ * squared. usable gets one flag per triangle; returns the number of unusable ones. Parallel with
+ * vtkSMPTools.
+ */
+TRITOQUADFILTERS_EXPORT vtkIdType MarkUsableTriangles(const double* points, const vtkIdType* tris,
+  vtkIdType numberOfTriangles, std::vector<unsigned char>& usable);
+
+/// A new point as a weighted sum of 1 to 3 input points (the weights sum to 1).
+struct NewPoint
+{
+  vtkIdType Ids[3];
+  double Weights[3];
+  int NumberOfIds;
+};
+
+/// The coordinates of a new point, from the input points (3 doubles each).
+inline void EvaluatePoint(const NewPoint& p, const double* points, double x[3])
+{
+  x[0] = x[1] = x[2] = 0.0;
+  for (int j = 0; j < p.NumberOfIds; ++j)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      x[c] += p.Weights[j] * points[3 * p.Ids[j] + c];
+    }
+  }
+}
+
+/// Barycentric weights of the incentre of triangle a b c: each corner weighs the length of the
+/// side opposite it.
+TRITOQUADFILTERS_EXPORT void IncenterWeights(
+  const double* a, const double* b, const double* c, double weights[3]);
+
+} // namespace tritoquad
+
+#endif

@@ -1,0 +1,112 @@
+/**
+ * @file tqMemory.h
+ * @brief Memory helpers for the large arrays of the method's steps.
+ *
+ * A million-triangle mesh touches hundreds of megabytes of fresh memory, and with 4 KiB pages the
+ * page faults alone cost as much as some of the steps. AdviseHugePages asks the kernel to back a
+ * range with transparent huge pages (Linux madvise; elsewhere, and below a few megabytes, it does
+ * nothing). PrepareForWriting also maps the whole range at once (MADV_POPULATE_WRITE, Linux 5.14
+ * and later; ignored elsewhere): one system call instead of a fault per page, which matters in
+ * virtual machines and where huge pages are off. Only for ranges that are about to be written in
+ * full (it commits the memory). ReserveLarge and AssignLarge size a vector that way before it is
+ * written; IdBuffer is a growable id array that the VTK face hands to VTK without a copy.
+ */
+#ifndef tqMemory_h
+#define tqMemory_h
+
+#include "TriToQuadFiltersModule.h" // for the export macro
+#include "vtkType.h"                // for vtkIdType
+
+#include <algorithm> // for std::copy, std::max
+#include <cstddef>   // for std::size_t
+#include <vector>    // for ReserveLarge, AssignLarge
+
+namespace tritoquad
+{
+
+TRITOQUADFILTERS_EXPORT void AdviseHugePages(void* data, std::size_t bytes);
+TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
+
+/// Room for n values in v, mapped at once; the values v holds are kept.
+template <typename T>
+void ReserveLarge(std::vector<T>& v, std::size_t n)
+{
+  if (v.capacity() < n)
+  {
+    std::vector<T> fresh;
+    fresh.reserve(n);
+    PrepareForWriting(fresh.data(), n * sizeof(T));
+    fresh.insert(fresh.end(), v.begin(), v.end());
+    v.swap(fresh);
+  }
+}
+
+/// v becomes n copies of value, its room mapped at once when it has to grow.
+template <typename T>
+void AssignLarge(std::vector<T>& v, std::size_t n, const T& value)
+{
+  if (v.capacity() < n)
+  {
+    std::vector<T>().swap(v);
+    v.reserve(n);
+    PrepareForWriting(v.data(), n * sizeof(T));
+  }
+  v.assign(n, value);
+}
+
+/**
+ * A growable array of ids in memory from malloc, so that the VTK face can hand it over to a VTK
+ * array without a copy (vtkAOSDataArrayTemplate::SetArray with VTK_DATA_ARRAY_FREE): on a
+ * million-cell output that copy, and the fresh pages it needs, cost as much as building it.
+ */
+class TRITOQUADFILTERS_EXPORT IdBuffer
+{
+public:
+  IdBuffer() = default;
+  IdBuffer(const IdBuffer&) = delete;
+  IdBuffer& operator=(const IdBuffer&) = delete;
+  IdBuffer(IdBuffer&& other) noexcept;
+  IdBuffer& operator=(IdBuffer&& other) noexcept;
+  ~IdBuffer();
+
+  /// Room for capacity ids, mapped at once (PrepareForWriting): for a buffer about to be filled
+  /// to that size. Growing by push_back or append only advises the new room for huge pages.
+  void reserve(size_t capacity) { this->Grow(capacity, true); }
+  void push_back(vtkIdType id)
+  {
+    if (this->Size == this->Capacity)
+    {
+      this->Grow(this->Capacity < 16 ? 16 : 2 * this->Capacity, false);
+    }
+    this->Data[this->Size++] = id;
+  }
+  void append(const vtkIdType* ids, size_t count)
+  {
+    if (this->Size + count > this->Capacity)
+    {
+      this->Grow(std::max(this->Size + count, 2 * this->Capacity), false);
+    }
+    std::copy(ids, ids + count, this->Data + this->Size);
+    this->Size += count;
+  }
+  size_t size() const { return this->Size; }
+  bool empty() const { return this->Size == 0; }
+  vtkIdType& operator[](size_t i) { return this->Data[i]; }
+  vtkIdType operator[](size_t i) const { return this->Data[i]; }
+  const vtkIdType* begin() const { return this->Data; }
+  const vtkIdType* end() const { return this->Data + this->Size; }
+  /// Gives the memory up (the caller frees it with free()); the buffer is empty afterwards.
+  vtkIdType* release();
+
+private:
+  // Reallocate for capacity ids; filling: the new room is about to be written in full.
+  void Grow(size_t capacity, bool filling);
+
+  vtkIdType* Data = nullptr;
+  size_t Size = 0;
+  size_t Capacity = 0;
+};
+
+} // namespace tritoquad
+
+#endif

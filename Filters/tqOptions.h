@@ -1,0 +1,70 @@
+/**
+ * @file tqOptions.h
+ * @brief The options of the conversion, and what its output cells are.
+ *
+ * One place for the choices a user makes (the VTK face maps its properties onto these, with
+ * static_asserts on the values): how triangles are paired, whether the leftovers are repaired and
+ * how far, and what stage 2 does with the isolated triangles. tqConvert.h runs the steps with them.
+ */
+#ifndef tqOptions_h
+#define tqOptions_h
+
+#include "vtkType.h" // for vtkIdType
+
+namespace tritoquad
+{
+
+/// Stage 1: how triangles are paired.
+enum class PairingStrategy
+{
+  AdvancingFront = 0, ///< the paper's front from the boundary (tqAdvancingFront.h)
+  Greedy = 1,         ///< best quality first over the whole mesh (tqGreedyPairing.h)
+  Optimal = 2         ///< maximum matching, then maximum summed quality (tqOptimalPairing.h)
+};
+
+/// Stage 2: what becomes of the isolated triangles.
+enum class AllQuadMode
+{
+  KeepTriangles = 0, ///< stage 2 off: a quad-dominant output
+  Conforming = 1,    ///< each divided into 3 quads, hanging nodes resolved (tqTJoinPaths.h)
+  HangingNodes = 2,  ///< the paper's division exactly, neighbours untouched
+  SubdivideAll = 3   ///< every quad into 4, every isolated triangle into 3 (always conforming)
+};
+
+/// Stage 2: the point a divided triangle's three quads meet at.
+enum class InteriorPoint
+{
+  Incenter = 0, ///< the paper's choice
+  Centroid = 1
+};
+
+/// What an output cell is, stored in the filter's TriToQuadOrigin cell array.
+enum CellOrigin : unsigned char
+{
+  PassedThrough = 0,   ///< a non-triangle input cell, unchanged
+  KeptTriangle = 1,    ///< an input triangle output as it is
+  JoinedPair = 2,      ///< two input triangles joined across their common edge
+  DividedTriangle = 3, ///< one of the 3 quads of a divided isolated triangle
+  SplitQuad = 4        ///< a piece of a joined pair split to resolve hanging nodes (or subdivided)
+};
+
+struct Options
+{
+  /// Stage 1.
+  PairingStrategy Strategy = PairingStrategy::AdvancingFront;
+  /// Largest angle in degrees between the normals of two triangles that may be joined (0..180).
+  double FeatureAngle = 30.0;
+  /// Smallest quality eta of a joined quad (0..1).
+  double MinimumQuality = 0.0;
+  /// Re-pair isolated triangles along alternating paths after a front or greedy pairing.
+  bool RepairLeftovers = true;
+  /// How many triangles one repair search may touch before it gives up.
+  vtkIdType RepairSearchLimit = 4096;
+  /// Stage 2.
+  AllQuadMode Mode = AllQuadMode::Conforming;
+  InteriorPoint Interior = InteriorPoint::Incenter;
+};
+
+} // namespace tritoquad
+
+#endif

@@ -1,0 +1,42 @@
+/**
+ * @file tqPointPlacement.h
+ * @brief Step 5 (stage 2): where the new points inside a face go.
+ *
+ * Edge midpoints are the middle of their edge. The point a divided triangle's quads meet at is its
+ * incentre (the paper) or its centroid. The interior point of a quad cut into 3 or 4 pieces
+ * (tqQuadTemplates.h) lies in one of the pair's two triangles, so on the input surface: the
+ * middle of the removed diagonal first, and when a piece would be poor (eta below 0.3) the point
+ * of a barycentric grid of both triangles whose worst piece is best. Every new point is a weighted
+ * sum of the corners of one input triangle (tqGeometry.h's NewPoint).
+ */
+#ifndef tqPointPlacement_h
+#define tqPointPlacement_h
+
+#include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqOptions.h"              // for InteriorPoint
+#include "tqQuadTemplates.h"        // for LocalQuad
+
+#include "vtkType.h" // for vtkIdType
+
+#include <vector> // for the pieces
+
+namespace tritoquad
+{
+
+/// The weights of triangle tri's corners (3 point ids into points, 3 doubles each) for the point
+/// its three quads meet at.
+TRITOQUADFILTERS_EXPORT void DividedTriangleWeights(
+  const double* points, const vtkIdType* tri, InteriorPoint kind, double weights[3]);
+
+/**
+ * The interior point of a quad cut into pieces. pos holds the local points' coordinates (corners
+ * 0-3 and the split sides' midpoints 4-7; tqQuadTemplates.h), normal the pair's mean normal (any
+ * length). Returns 0 when the point lies in the first triangle (weights of corners 0, 1, 2) or 1
+ * in the second (corners 2, 3, 0); pos[InteriorCorner] is left at an undefined candidate.
+ */
+TRITOQUADFILTERS_EXPORT int PlaceQuadInterior(const std::vector<LocalQuad>& pieces,
+  const double normal[3], double pos[9][3], double weights[3]);
+
+} // namespace tritoquad
+
+#endif

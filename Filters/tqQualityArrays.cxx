@@ -1,0 +1,118 @@
+#include "tqQualityArrays.h"
+
+#include "tqGeometry.h" // QuadQuality
+
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkGenericCell.h"
+#include "vtkIdTypeArray.h"
+#include "vtkMath.h"
+#include "vtkMeshQuality.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSMPThreadLocalObject.h"
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tritoquad
+{
+
+//------------------------------------------------------------------------------
+void AddQualityArrays(vtkPolyData* output)
+{
+  const vtkIdType n = output->GetNumberOfCells();
+  const char* names[5] = { "QuadQuality", "ScaledJacobian", "AspectRatio", "MinimumAngle",
+    "MaximumAngle" };
+  vtkNew<vtkDoubleArray> arrays[5];
+  for (int k = 0; k < 5; ++k)
+  {
+    arrays[k]->SetName(names[k]);
+    arrays[k]->SetNumberOfValues(n);
+  }
+  output->BuildCells();
+  vtkSMPThreadLocalObject<vtkGenericCell> cells;
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      vtkGenericCell* cell = cells.Local();
+      const double nan = vtkMath::Nan();
+      for (vtkIdType c = begin; c < end; ++c)
+      {
+        output->GetCell(c, cell);
+        double values[5] = { nan, nan, nan, nan, nan };
+        if (cell->GetCellType() == VTK_QUAD)
+        {
+          double p[4][3], normal[3] = { 0, 0, 0 };
+          for (int i = 0; i < 4; ++i)
+          {
+            cell->GetPoints()->GetPoint(i, p[i]);
+          }
+          for (int i = 0; i < 4; ++i) // Newell normal
+          {
+            const double* a = p[i];
+            const double* b = p[(i + 1) % 4];
+            normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
+            normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
+            normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
+          }
+          values[0] = std::max(0.0, QuadQuality(p[0], p[1], p[2], p[3], normal));
+          values[1] = vtkMeshQuality::QuadScaledJacobian(cell);
+          values[2] = vtkMeshQuality::QuadAspectRatio(cell);
+          values[3] = vtkMeshQuality::QuadMinAngle(cell);
+          values[4] = vtkMeshQuality::QuadMaxAngle(cell);
+        }
+        else if (cell->GetCellType() == VTK_TRIANGLE)
+        {
+          values[1] = vtkMeshQuality::TriangleScaledJacobian(cell);
+          values[2] = vtkMeshQuality::TriangleAspectRatio(cell);
+          values[3] = vtkMeshQuality::TriangleMinAngle(cell);
+          values[4] = vtkMeshQuality::TriangleMaxAngle(cell);
+        }
+        for (int k = 0; k < 5; ++k)
+        {
+          arrays[k]->SetValue(c, values[k]);
+        }
+      }
+    });
+  double etaMin = VTK_DOUBLE_MAX, etaSum = 0.0, jacobianMin = VTK_DOUBLE_MAX;
+  vtkIdType quads = 0, acceptable = 0;
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    const double eta = arrays[0]->GetValue(c);
+    if (std::isnan(eta))
+    {
+      continue;
+    }
+    ++quads;
+    etaMin = std::min(etaMin, eta);
+    etaSum += eta;
+    jacobianMin = std::min(jacobianMin, arrays[1]->GetValue(c));
+    acceptable += (arrays[1]->GetValue(c) >= 0.3 && arrays[3]->GetValue(c) >= 45.0 &&
+                    arrays[4]->GetValue(c) <= 135.0)
+      ? 1
+      : 0;
+  }
+  for (auto& array : arrays)
+  {
+    output->GetCellData()->AddArray(array);
+  }
+  auto addDouble = [&](const char* name, double value)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->InsertNextValue(value);
+    output->GetFieldData()->AddArray(a);
+  };
+  addDouble("QuadQualityMinimum", quads ? etaMin : vtkMath::Nan());
+  addDouble("QuadQualityMean", quads ? etaSum / quads : vtkMath::Nan());
+  addDouble("ScaledJacobianMinimum", quads ? jacobianMin : vtkMath::Nan());
+  vtkNew<vtkIdTypeArray> a;
+  a->SetName("AcceptableQuads");
+  a->InsertNextValue(acceptable);
+  output->GetFieldData()->AddArray(a);
+}
+
+} // namespace tritoquad

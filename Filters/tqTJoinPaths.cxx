@@ -1,0 +1,547 @@
+#include "tqTJoinPaths.h"
+
+#include "tqMemory.h"        // AssignLarge
+#include "tqQuadTemplates.h" // HasOddSplitSides
+
+#include <algorithm>
+#include <cstdint>
+#include <tuple>
+
+namespace tritoquad
+{
+namespace
+{
+// A path that ends on the boundary costs this much more (in added quads): a boundary midpoint
+// changes the boundary's discretisation.
+constexpr vtkIdType BoundaryPenalty = 2;
+// Pairs of odd quads joined by paths cheaper than this are matched cheapest first.
+constexpr vtkIdType LocalCost = 8;
+// The odd quads left are joined by a search within this cost first, then along quad strips.
+constexpr vtkIdType NearCost = 32;
+// Largest cost of one search step (a turn plus a 4-piece end, or a boundary end), and the number
+// of buckets the search's queue needs for it.
+constexpr vtkIdType MaxStep = 2 + 3 + BoundaryPenalty;
+constexpr vtkIdType NumberOfBuckets = MaxStep + 1;
+
+class TJoinPathSearch
+{
+public:
+  TJoinPathSearch(const QuadFaces& faces, std::vector<unsigned char>& split, TJoinResult& result,
+    Monitor* monitor)
+    : Faces(faces)
+    , Topology(faces.GetTopology())
+    , Split(split)
+    , Result(result)
+    , Progress(monitor)
+  {
+  }
+
+  // Give every quad an even number of split sides, the condition for
+  // splitting it into quads without hanging nodes. The quads with an odd number are joined in
+  // pairs by cheapest paths, or to the boundary; splitting every edge a path crosses fixes the
+  // parity of its two ends and leaves the quads in between even (a T-join of the dual graph).
+  // First the pairs cheaper than LocalCost are matched, cheapest first (the quads around one
+  // divided triangle mostly pair with each other); the rest along quad strips (JoinAlongChords);
+  // any left after that search for the cheapest unmatched quad or the boundary one by one.
+  bool Run()
+  {
+    const vtkIdType n = this->Topology.NumberOfTriangles;
+    std::vector<unsigned char> odd(n, 0);
+    std::vector<vtkIdType> oddQuads;
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (this->Faces.IsQuad(t) && this->Faces.FaceOf(t) == t &&
+        HasOddSplitSides(this->Faces.SplitMask(t, this->Split)))
+      {
+        odd[t] = 1;
+        oddQuads.push_back(t);
+      }
+    }
+    AssignLarge<unsigned char>(this->ParentSide, 4 * n, Unsettled);
+
+    // Local pairs, cheapest first.
+    struct Candidate
+    {
+      vtkIdType Cost, A, B;
+      bool operator<(const Candidate& o) const
+      {
+        return std::tie(this->Cost, this->A, this->B) < std::tie(o.Cost, o.A, o.B);
+      }
+    };
+    std::vector<Candidate> candidates;
+    const vtkIdType numberOfOdd = static_cast<vtkIdType>(oddQuads.size());
+    std::vector<vtkIdType> boundaryCost(numberOfOdd, VTK_ID_MAX); // per odd quad, by index
+    std::vector<std::pair<vtkIdType, vtkIdType>> found;
+    for (vtkIdType k = 0; k < numberOfOdd; ++k)
+    {
+      const vtkIdType s = oddQuads[k];
+      if ((k & 0x3FF) == 0 && !this->Report(0.5 * k / numberOfOdd))
+      {
+        return false;
+      }
+      found.clear();
+      this->Search(s, -1, LocalCost, odd, &found, &boundaryCost[k]);
+      for (const auto& f : found)
+      {
+        if (f.second > s)
+        {
+          candidates.push_back({ f.first, k, f.second });
+        }
+      }
+    }
+    auto indexOf = [&oddQuads](vtkIdType q)
+    { return std::lower_bound(oddQuads.begin(), oddQuads.end(), q) - oddQuads.begin(); };
+    for (Candidate& c : candidates)
+    {
+      c.B = indexOf(c.B); // odd quads are in ascending order: pairs by index
+    }
+    std::sort(candidates.begin(), candidates.end());
+    for (const Candidate& c : candidates)
+    {
+      const vtkIdType a = oddQuads[c.A], b = oddQuads[c.B];
+      if (!odd[a] || !odd[b])
+      {
+        continue;
+      }
+      // Two boundary paths would be cheaper: leave both to the next step.
+      if (boundaryCost[c.A] != VTK_ID_MAX && boundaryCost[c.B] != VTK_ID_MAX &&
+        c.Cost > boundaryCost[c.A] + boundaryCost[c.B])
+      {
+        continue;
+      }
+      const PathEnd end = this->Search(a, b, VTK_ID_MAX, odd, nullptr);
+      if (end.Target == b)
+      {
+        this->TogglePath(end);
+        odd[a] = odd[b] = 0;
+      }
+    }
+
+    // The rest: the cheapest unmatched quad or the boundary, first within NearCost (a search
+    // costs the square of its reach), then along quad strips, then at any cost.
+    if (!this->Report(0.5))
+    {
+      return false;
+    }
+    if (!this->JoinNearest(odd, oddQuads, NearCost, 0.5, 0.7))
+    {
+      return false;
+    }
+    this->JoinAlongChords(odd, oddQuads);
+    const bool done = this->JoinNearest(odd, oddQuads, VTK_ID_MAX, 0.7, 1.0);
+    std::vector<unsigned char>().swap(this->ParentSide); // not needed for the cells
+    std::vector<vtkIdType>().swap(this->Settled);
+    return done;
+  }
+
+private:
+  // Progress of the step; false when the caller asked to stop.
+  bool Report(double fraction)
+  {
+    this->Stopped = this->Stopped || (this->Progress && !this->Progress->Continue(fraction));
+    return !this->Stopped;
+  }
+
+  // Paths between the quads that have an odd number of split sides.
+  //
+  // A path runs through quads, entering each by one side and leaving by another; every side it
+  // crosses gets split. What a quad costs is the number of quads it adds: 1 when the path goes
+  // straight through (opposite sides: cut in 2), 2 when it turns (3 pieces about an interior
+  // point). The search is Dijkstra's over states (quad, entry side), numbered 4 * quad + side,
+  // with these costs. Paths cross quads only: a divided triangle's sides are all split already,
+  // and non-manifold edges are never split by a path.
+
+  // Cost of adding side j to an end quad whose split sides are mask (one or three of them).
+  static vtkIdType EndCost(int mask, int j)
+  {
+    if (mask == 1 << ((j + 2) % 4))
+    {
+      return 1; // opposite its single split side: cut in 2
+    }
+    return (mask & (mask - 1)) == 0 ? 2 : 3; // adjacent: 3 pieces; a fourth side: 4 pieces
+  }
+
+  static vtkIdType ThroughCost(int entry, int exit) { return exit == (entry + 2) % 4 ? 1 : 2; }
+
+  // The steps out of quad f entered by side `entry` (-1: f is where the path starts, and mask its
+  // split sides, which are not crossed again): visit(step cost, side half-edge, neighbour quad or
+  // -1 for a boundary edge, the side of the neighbour it enters).
+  template <typename Visit>
+  void ForEachStep(vtkIdType f, int entry, int mask, Visit&& visit) const
+  {
+    vtkIdType sides[4];
+    this->Faces.Sides(f, sides);
+    for (int j = 0; j < 4; ++j)
+    {
+      if (j == entry || (mask & (1 << j)))
+      {
+        continue;
+      }
+      const vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
+      const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[sides[j]]);
+      if (uses == 1)
+      {
+        visit(step, sides[j], vtkIdType(-1), -1);
+        continue;
+      }
+      if (uses != 2)
+      {
+        continue;
+      }
+      const vtkIdType other = this->Topology.Twin[sides[j]];
+      const vtkIdType g = this->Faces.FaceOf(TriangleOf(other));
+      if (this->Faces.IsQuad(g))
+      {
+        visit(step, sides[j], g, this->Faces.SideIndex(g, other));
+      }
+    }
+  }
+
+  // Per state: the entry side of the state it was reached from, FromStart, or Unsettled.
+  static constexpr unsigned char Unsettled = 0xFF;
+  static constexpr unsigned char FromStart = 4;
+
+  // Forget the states settled by the last search (each search resets only what it touched).
+  void ResetSearch()
+  {
+    for (vtkIdType state : this->Settled)
+    {
+      this->ParentSide[state] = Unsettled;
+    }
+    this->Settled.clear();
+    for (auto& bucket : this->Buckets)
+    {
+      bucket.clear();
+    }
+  }
+
+  // Settle a state reached from state `parent` (-1: from the start quad); false when it was
+  // settled already.
+  bool Settle(vtkIdType state, vtkIdType parent)
+  {
+    if (this->ParentSide[state] != Unsettled)
+    {
+      return false;
+    }
+    // The parent state lies across this state's entry side: only its entry side is stored.
+    this->ParentSide[state] = static_cast<unsigned char>(parent < 0 ? FromStart : parent % 4);
+    this->Settled.push_back(state);
+    return true;
+  }
+
+  // A queued search entry. State: Item is a state. OddEnd: Item is the half-edge through which
+  // the path enters an odd quad. BoundaryEnd: Item is a boundary half-edge. Parent is the state
+  // the step was taken from (-1: the start quad), Owner the start (for the joint search).
+  enum EntryKind : unsigned char
+  {
+    State = 0,
+    OddEnd = 1,
+    BoundaryEnd = 2
+  };
+  struct QueueEntry
+  {
+    vtkIdType Item;
+    vtkIdType Parent;
+    std::int32_t Owner;
+    EntryKind Kind;
+  };
+
+  // Dial's bucket queue: every step costs at most MaxStep, so buckets cost..cost+MaxStep suffice.
+  void Push(vtkIdType cost, EntryKind kind, vtkIdType item, vtkIdType parent, std::int32_t owner)
+  {
+    this->Buckets[cost % NumberOfBuckets].push_back({ item, parent, owner, kind });
+  }
+
+  struct PathEnd
+  {
+    vtkIdType Cost = VTK_ID_MAX;
+    vtkIdType Target = -1;    // the odd quad reached, or -1 for the boundary
+    vtkIdType LastEdge = -1;  // the edge entering Target, or the boundary edge
+    vtkIdType LastState = -1; // the state the last edge was crossed from (-1: from s itself)
+  };
+
+  // Search from odd quad s. Ends: the quad `target` (when >= 0), else any quad with odd[] set,
+  // or a boundary edge (at BoundaryPenalty extra). With maxCost, stops beyond that cost; with
+  // collect, records the cheapest end at every odd quad instead of stopping.
+  PathEnd Search(vtkIdType s, vtkIdType target, vtkIdType maxCost,
+    const std::vector<unsigned char>& odd, std::vector<std::pair<vtkIdType, vtkIdType>>* collect,
+    vtkIdType* boundaryCost = nullptr)
+  {
+    this->ResetSearch();
+    PathEnd best;
+    if (boundaryCost)
+    {
+      *boundaryCost = VTK_ID_MAX;
+    }
+    auto expand = [&](vtkIdType f, int entry, vtkIdType cost, vtkIdType state, int mask)
+    {
+      this->ForEachStep(f, entry, mask,
+        [&](vtkIdType step, vtkIdType side, vtkIdType g, int i)
+        {
+          if (g < 0)
+          {
+            this->Push(cost + step + BoundaryPenalty, BoundaryEnd, side, state, 0);
+            return;
+          }
+          if (g == s)
+          {
+            return;
+          }
+          if (g == target || (target < 0 && odd[g]))
+          {
+            this->Push(cost + step + EndCost(this->Faces.SplitMask(g, this->Split), i), OddEnd,
+              side, state, 0);
+          }
+          if (target < 0 || g != target)
+          {
+            this->Push(cost + step, State, 4 * g + i, state, 0);
+          }
+        });
+    };
+    expand(s, -1, 0, -1, this->Faces.SplitMask(s, this->Split));
+    const size_t numberOfFound = collect ? collect->size() : 0;
+    for (vtkIdType cost = 0, idle = 0; idle < NumberOfBuckets; ++cost)
+    {
+      std::vector<QueueEntry>& bucket = this->Buckets[cost % NumberOfBuckets];
+      idle = bucket.empty() ? idle + 1 : 0;
+      if (cost > maxCost || cost >= best.Cost)
+      {
+        break;
+      }
+      // Entries of this cost may be appended while it is read (steps cost at least 1, so they
+      // go to later buckets; the loop still reads by index).
+      for (size_t next = 0; next < bucket.size() && cost < best.Cost; ++next)
+      {
+        const QueueEntry top = bucket[next];
+        if (top.Kind == BoundaryEnd)
+        {
+          if (boundaryCost && *boundaryCost == VTK_ID_MAX)
+          {
+            *boundaryCost = cost;
+          }
+          if (!collect && target < 0)
+          {
+            best = { cost, -1, this->Topology.EdgeOf[top.Item], top.Parent };
+          }
+        }
+        else if (top.Kind == OddEnd)
+        {
+          const vtkIdType g = this->Faces.QuadAcross(top.Item);
+          if (collect)
+          {
+            collect->emplace_back(cost, g);
+          }
+          else
+          {
+            best = { cost, g, this->Topology.EdgeOf[top.Item], top.Parent };
+          }
+        }
+        else if (this->Settle(top.Item, top.Parent))
+        {
+          expand(top.Item / 4, static_cast<int>(top.Item % 4), cost, top.Item, 0);
+        }
+      }
+      bucket.clear();
+    }
+    if (collect)
+    {
+      // Keep the cheapest end at each odd quad (ends are found in order of cost).
+      std::stable_sort(collect->begin() + numberOfFound, collect->end(),
+        [](const std::pair<vtkIdType, vtkIdType>& a, const std::pair<vtkIdType, vtkIdType>& b)
+        { return a.second < b.second; });
+      collect->erase(
+        std::unique(collect->begin() + numberOfFound, collect->end(),
+          [](const std::pair<vtkIdType, vtkIdType>& a, const std::pair<vtkIdType, vtkIdType>& b)
+          { return a.second == b.second; }),
+        collect->end());
+    }
+    return best;
+  }
+
+  // Split the edges a path crossed to reach `state` from its start (walking the parent sides).
+  void TogglePathTo(vtkIdType state)
+  {
+    while (state >= 0)
+    {
+      vtkIdType sides[4];
+      this->Faces.Sides(state / 4, sides);
+      const vtkIdType entry = sides[state % 4];
+      this->Split[this->Topology.EdgeOf[entry]] ^= 1;
+      const int parentSide = this->ParentSide[state];
+      state = parentSide == FromStart ? -1 : 4 * this->Faces.QuadAcross(entry) + parentSide;
+    }
+  }
+
+  // Split the edges of a path found by the last search.
+  void TogglePath(const PathEnd& end)
+  {
+    this->Split[end.LastEdge] ^= 1;
+    this->TogglePathTo(end.LastState);
+  }
+
+  // The strip walks: the odd quads the local pairs left are mostly far apart, and a search for the
+  // nearest partner would cover an area growing with the square of that distance. Instead each
+  // walks straight ahead through quads (in by one side, out by the opposite one: the quad strip
+  // or "chord" of that side) from each of its free sides, until the boundary or another odd quad
+  // (cost: its length, the cheapest a path of that many quads can be). Such walks cost their
+  // length only. Their ends are matched cheapest first, and the walks are repeated while that
+  // pairs some (a quad made even no longer stops a walk). Walks that hit a triangle or a
+  // non-manifold edge, or close on themselves, find nothing; the odd quads left after that are
+  // the next step's.
+  void JoinAlongChords(std::vector<unsigned char>& odd, const std::vector<vtkIdType>& oddQuads)
+  {
+    struct Chord
+    {
+      vtkIdType Cost, Start;
+      int Side;
+      vtkIdType Steps;  // quads crossed after the start
+      vtkIdType Target; // the odd quad reached, or -1 for the boundary
+      bool operator<(const Chord& o) const
+      {
+        return std::tie(this->Cost, this->Start, this->Side) < std::tie(o.Cost, o.Start, o.Side);
+      }
+    };
+    // All walks together visit at most a few times the number of states.
+    vtkIdType budget = 4 * this->Topology.NumberOfTriangles;
+    std::vector<Chord> chords;
+    for (bool progress = true; progress && budget > 0;)
+    {
+      chords.clear();
+      for (vtkIdType s : oddQuads)
+      {
+        if (!odd[s])
+        {
+          continue;
+        }
+        const int mask = this->Faces.SplitMask(s, this->Split);
+        vtkIdType sides[4];
+        this->Faces.Sides(s, sides);
+        for (int j = 0; j < 4 && budget > 0; ++j)
+        {
+          if (mask & (1 << j))
+          {
+            continue;
+          }
+          this->ResetSearch(); // the states of one walk, to see it close on itself
+          vtkIdType cost = EndCost(mask, j);
+          vtkIdType side = sides[j];
+          for (vtkIdType steps = 0; budget > 0; ++steps, --budget)
+          {
+            const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[side]);
+            if (uses == 1)
+            {
+              chords.push_back({ cost + BoundaryPenalty, s, j, steps, -1 });
+              break;
+            }
+            const vtkIdType g = uses == 2 ? this->Faces.QuadAcross(side) : -1;
+            if (g < 0 || !this->Faces.IsQuad(g) || g == s)
+            {
+              break; // a triangle or a non-manifold edge ahead, or back at the start
+            }
+            const int i = this->Faces.SideIndex(g, this->Topology.Twin[side]);
+            if (odd[g])
+            {
+              chords.push_back(
+                { cost + EndCost(this->Faces.SplitMask(g, this->Split), i), s, j, steps, g });
+              break;
+            }
+            if (!this->Settle(4 * g + i, -1))
+            {
+              break; // the strip closes on itself
+            }
+            cost += 1;
+            side = this->Faces.OppositeSide(g, i);
+          }
+        }
+      }
+      std::sort(chords.begin(), chords.end());
+      progress = false;
+      for (const Chord& c : chords)
+      {
+        if (!odd[c.Start] || (c.Target >= 0 && !odd[c.Target]))
+        {
+          continue;
+        }
+        // Split the strip: every side the walk crossed.
+        vtkIdType sides[4];
+        this->Faces.Sides(c.Start, sides);
+        vtkIdType side = sides[c.Side];
+        for (vtkIdType steps = 0;; ++steps)
+        {
+          this->Split[this->Topology.EdgeOf[side]] ^= 1;
+          if (steps == c.Steps)
+          {
+            break;
+          }
+          const vtkIdType g = this->Faces.QuadAcross(side);
+          side = this->Faces.OppositeSide(g, this->Faces.SideIndex(g, this->Topology.Twin[side]));
+        }
+        odd[c.Start] = 0;
+        if (c.Target >= 0)
+        {
+          odd[c.Target] = 0;
+        }
+        ++this->Result.NumberOfStripPaths;
+        progress = true;
+      }
+    }
+  }
+
+  // Each odd quad left, in turn, joined to the cheapest odd quad or boundary edge within maxCost;
+  // those without one stay odd (with no limit: counted as unresolved).
+  bool JoinNearest(std::vector<unsigned char>& odd, const std::vector<vtkIdType>& oddQuads,
+    vtkIdType maxCost, double fromProgress, double toProgress)
+  {
+    const vtkIdType numberOfOdd = static_cast<vtkIdType>(oddQuads.size());
+    for (vtkIdType k = 0; k < numberOfOdd; ++k)
+    {
+      const vtkIdType s = oddQuads[k];
+      if ((k & 0x3FF) == 0 &&
+        !this->Report(fromProgress + (toProgress - fromProgress) * k / numberOfOdd))
+      {
+        return false;
+      }
+      if (!odd[s])
+      {
+        continue;
+      }
+      odd[s] = 0; // not a target of its own search
+      const PathEnd end = this->Search(s, -1, maxCost, odd, nullptr);
+      if (end.Cost == VTK_ID_MAX)
+      {
+        odd[s] = 1;
+        this->Result.NumberOfUnresolvedQuads += maxCost == VTK_ID_MAX ? 1 : 0;
+        continue;
+      }
+      this->TogglePath(end);
+      if (end.Target >= 0)
+      {
+        odd[end.Target] = 0;
+      }
+    }
+    return true;
+  }
+
+  const QuadFaces& Faces;
+  const MeshTopology& Topology;
+  std::vector<unsigned char>& Split; // per edge: gets a midpoint
+  TJoinResult& Result;
+  Monitor* Progress;
+  bool Stopped = false;
+  // Search state, reused by every search: per state the entry side of its parent state
+  // (Unsettled when no search since the last reset reached it), the states to reset, the queue.
+  std::vector<unsigned char> ParentSide;
+  std::vector<vtkIdType> Settled;
+  std::vector<QueueEntry> Buckets[NumberOfBuckets];
+};
+} // namespace
+
+//------------------------------------------------------------------------------
+bool MakeSplitSidesEven(
+  const QuadFaces& faces, std::vector<unsigned char>& split, TJoinResult& result, Monitor* monitor)
+{
+  result = TJoinResult();
+  return TJoinPathSearch(faces, split, result, monitor).Run();
+}
+
+} // namespace tritoquad

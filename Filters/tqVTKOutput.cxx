@@ -1,0 +1,201 @@
+#include "tqVTKOutput.h"
+
+#include "tqGeometry.h" // EvaluatePoint
+#include "tqMemory.h"   // PrepareForWriting
+
+#include "vtkAlgorithm.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkUnsignedCharArray.h"
+
+namespace tritoquad
+{
+namespace
+{
+template <typename T>
+void AddFieldValue(vtkFieldData* fd, const char* name, T value)
+{
+  vtkNew<vtkIdTypeArray> array;
+  array->SetName(name);
+  array->InsertNextValue(static_cast<vtkIdType>(value));
+  fd->AddArray(array);
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& mesh, int precision,
+  vtkPolyData* output)
+{
+  // New points are weighted sums of input points, and so is their point data.
+  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
+  const vtkIdType numberOfNewPoints = static_cast<vtkIdType>(mesh.NewPoints.size());
+  const vtkIdType totalPoints = numberOfPoints + numberOfNewPoints;
+  vtkNew<vtkPoints> points;
+  if (precision == vtkAlgorithm::DEFAULT_PRECISION)
+  {
+    points->SetDataType(input->GetPoints()->GetDataType());
+  }
+  else
+  {
+    points->SetDataType(precision == vtkAlgorithm::SINGLE_PRECISION ? VTK_FLOAT : VTK_DOUBLE);
+  }
+  points->SetNumberOfPoints(totalPoints);
+  PrepareForWriting(
+    points->GetData()->GetVoidPointer(0), totalPoints * 3 * points->GetData()->GetDataTypeSize());
+  CopyPoints(coords, numberOfPoints, points->GetData());
+  vtkPointData* inPD = input->GetPointData();
+  vtkPointData* outPD = output->GetPointData();
+  outPD->InterpolateAllocate(inPD, totalPoints);
+  for (vtkIdType i = 0; i < numberOfPoints; ++i)
+  {
+    outPD->CopyData(inPD, i, i);
+  }
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType k = 0; k < numberOfNewPoints; ++k)
+  {
+    const NewPoint& np = mesh.NewPoints[k];
+    double x[3];
+    EvaluatePoint(np, coords, x);
+    ids->SetNumberOfIds(np.NumberOfIds);
+    for (int j = 0; j < np.NumberOfIds; ++j)
+    {
+      ids->SetId(j, np.Ids[j]);
+    }
+    points->SetPoint(numberOfPoints + k, x);
+    outPD->InterpolatePoint(inPD, numberOfPoints + k, ids, const_cast<double*>(np.Weights));
+  }
+  output->SetPoints(points);
+  vtkNew<vtkUnsignedCharArray> hanging;
+  hanging->SetName("HangingNode");
+  hanging->SetNumberOfValues(totalPoints);
+  for (vtkIdType i = 0; i < totalPoints; ++i)
+  {
+    hanging->SetValue(i, i < numberOfPoints ? 0 : mesh.Hanging[i - numberOfPoints]);
+  }
+  outPD->AddArray(hanging);
+}
+
+//------------------------------------------------------------------------------
+OutputCellCounts AddOutputCells(
+  vtkPolyData* input, const InputTriangles& triangles, QuadMesh& mesh, vtkPolyData* output)
+{
+  output->SetVerts(input->GetVerts());
+  output->SetLines(input->GetLines());
+  const vtkIdType numberOfVertsAndLines = input->GetNumberOfVerts() + input->GetNumberOfLines();
+  const vtkIdType numberOfConverted = mesh.GetNumberOfCells();
+  const vtkIdType numberOfOther = static_cast<vtkIdType>(triangles.OtherPolys.size());
+  const vtkIdType numberOfCells = numberOfVertsAndLines + numberOfConverted + numberOfOther;
+
+  // The cells' arrays are handed over as they are (malloc'd memory, freed by VTK).
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetArray(
+    mesh.Offsets.release(), numberOfConverted + 1, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  const vtkIdType numberOfCorners = static_cast<vtkIdType>(mesh.Connectivity.size());
+  if (numberOfCorners > 0)
+  {
+    connectivity->SetArray(
+      mesh.Connectivity.release(), numberOfCorners, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  }
+  // Counted now: passing other polygons through below may reallocate the arrays.
+  OutputCellCounts counts;
+  counts.PassedThrough = numberOfVertsAndLines + numberOfOther;
+  const vtkIdType* cellOffsets = offsets->GetPointer(0);
+  for (vtkIdType i = 0; i < numberOfConverted; ++i)
+  {
+    const vtkIdType size = cellOffsets[i + 1] - cellOffsets[i];
+    counts.Quads += size == 4 ? 1 : 0;
+    counts.KeptTriangles += size == 3 ? 1 : 0;
+  }
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  vtkIdType npts;
+  const vtkIdType* pts;
+  for (vtkIdType cellId : triangles.OtherPolys)
+  {
+    input->GetCellPoints(cellId, npts, pts);
+    polys->InsertNextCell(npts, pts);
+  }
+  output->SetPolys(polys);
+
+  vtkCellData* inCD = input->GetCellData();
+  vtkCellData* outCD = output->GetCellData();
+  outCD->CopyAllocate(inCD, numberOfCells);
+  vtkNew<vtkIdTypeArray> originalIds, pairedIds;
+  originalIds->SetName("vtkOriginalCellIds");
+  originalIds->SetNumberOfValues(numberOfCells);
+  pairedIds->SetName("vtkPairedCellIds");
+  pairedIds->SetNumberOfValues(numberOfCells);
+  vtkNew<vtkUnsignedCharArray> origin;
+  origin->SetName("TriToQuadOrigin");
+  origin->SetNumberOfValues(numberOfCells);
+  auto setCell = [&](vtkIdType outId, vtkIdType parent, vtkIdType partner, unsigned char what)
+  {
+    outCD->CopyData(inCD, parent, outId);
+    originalIds->SetValue(outId, parent);
+    pairedIds->SetValue(outId, partner);
+    origin->SetValue(outId, what);
+  };
+  for (vtkIdType i = 0; i < numberOfVertsAndLines; ++i)
+  {
+    setCell(i, i, -1, PassedThrough);
+  }
+  for (vtkIdType i = 0; i < numberOfConverted; ++i)
+  {
+    const vtkIdType partner = mesh.Partner[i];
+    setCell(numberOfVertsAndLines + i, triangles.CellOf(mesh.Parent[i]),
+      partner < 0 ? -1 : triangles.CellOf(partner), mesh.Origin[i]);
+  }
+  for (vtkIdType i = 0; i < numberOfOther; ++i)
+  {
+    setCell(
+      numberOfVertsAndLines + numberOfConverted + i, triangles.OtherPolys[i], -1, PassedThrough);
+  }
+  outCD->AddArray(originalIds);
+  outCD->AddArray(pairedIds);
+  outCD->AddArray(origin);
+  return counts;
+}
+
+//------------------------------------------------------------------------------
+void AddSummary(vtkPolyData* input, vtkIdType numberOfTriangles, const QuadMesh& mesh,
+  const OutputCellCounts& counts, vtkPolyData* output)
+{
+  vtkFieldData* fd = output->GetFieldData();
+  fd->PassData(input->GetFieldData());
+  AddFieldValue(fd, "InputTriangles", numberOfTriangles);
+  AddFieldValue(fd, "JoinedPairs", mesh.NumberOfPairs);
+  AddFieldValue(fd, "OutputQuads", counts.Quads);
+  AddFieldValue(fd, "KeptTriangles", counts.KeptTriangles);
+  AddFieldValue(fd, "DividedTriangles", mesh.NumberOfDividedTriangles);
+  AddFieldValue(fd, "SplitQuads", mesh.NumberOfSplitQuads);
+  AddFieldValue(fd, "AddedPoints", static_cast<vtkIdType>(mesh.NewPoints.size()));
+  AddFieldValue(fd, "HangingNodes", mesh.NumberOfHangingNodes);
+  AddFieldValue(fd, "BoundaryPointsAdded", mesh.NumberOfBoundaryPoints);
+  AddFieldValue(fd, "PassedThroughCells", counts.PassedThrough);
+}
+
+//------------------------------------------------------------------------------
+void AddStageSeconds(const std::vector<double>& seconds, vtkPolyData* output)
+{
+  const char* names[] = { "input", "topology", "candidates", "pairing", "repair", "stage2",
+    "points", "cells", "summary" };
+  vtkNew<vtkDoubleArray> array;
+  array->SetName("TriToQuadStageSeconds");
+  array->SetNumberOfComponents(static_cast<int>(seconds.size()));
+  for (size_t k = 0; k < seconds.size() && k < 9; ++k)
+  {
+    array->SetComponentName(static_cast<vtkIdType>(k), names[k]);
+  }
+  array->InsertNextTuple(seconds.data());
+  output->GetFieldData()->AddArray(array);
+}
+
+} // namespace tritoquad

@@ -1,0 +1,392 @@
+// Core-level tests of the method's steps, driven directly on plain arrays: the edge topology,
+// the quality thresholds, the admissible pairs against an independent definition, each quad
+// template, the repair's search limit, and the driver against the filter.
+#include "TestHelpers.h"
+#include "tqCandidatePairs.h"
+#include "tqConvert.h"
+#include "tqGeometry.h"
+#include "tqLeftoverRepair.h"
+#include "tqMeshTopology.h"
+#include "tqQuadTemplates.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkMath.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
+using namespace tqtest;
+
+namespace
+{
+// The edge (lower, higher point) of half-edge h.
+std::pair<vtkIdType, vtkIdType> EdgeOfHalfEdge(const std::vector<vtkIdType>& tris, vtkIdType h)
+{
+  const vtkIdType a = tritoquad::HalfEdgeStart(tris.data(), h);
+  const vtkIdType b = tritoquad::HalfEdgeEnd(tris.data(), h);
+  return { std::min(a, b), std::max(a, b) };
+}
+} // namespace
+
+TEST(Topology, BoundaryManifoldAndSharedEdges)
+{
+  // Two triangles sharing edge 0-2, consistently oriented: 5 edges, 4 on the boundary.
+  const std::vector<vtkIdType> tris = { 0, 1, 2, 0, 2, 3 };
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(tris.data(), 2, topology);
+  EXPECT_EQ(topology.GetNumberOfEdges(), 5);
+  EXPECT_EQ(topology.NumberOfBoundaryEdges, 4);
+  EXPECT_EQ(topology.NumberOfNonManifoldEdges, 0);
+  EXPECT_EQ(topology.NumberOfInconsistentEdges, 0);
+  // Half-edge 2 (2 -> 0) and half-edge 3 (0 -> 2) are twins and one edge, used twice.
+  EXPECT_EQ(topology.Twin[2], 3);
+  EXPECT_EQ(topology.Twin[3], 2);
+  EXPECT_EQ(topology.EdgeOf[2], topology.EdgeOf[3]);
+  EXPECT_EQ(topology.GetNumberOfUses(topology.EdgeOf[2]), 2);
+  // Every other half-edge is a boundary edge of its own: no twin, one use, distinct ids.
+  std::set<vtkIdType> edges;
+  for (vtkIdType h : { 0, 1, 4, 5 })
+  {
+    EXPECT_EQ(topology.Twin[h], -1) << h;
+    EXPECT_EQ(topology.GetNumberOfUses(topology.EdgeOf[h]), 1) << h;
+    edges.insert(topology.EdgeOf[h]);
+  }
+  EXPECT_EQ(edges.size(), 4u);
+  // Edge ids follow the order of (lower, higher) point ids.
+  std::map<std::pair<vtkIdType, vtkIdType>, vtkIdType> byPoints;
+  for (vtkIdType h = 0; h < 6; ++h)
+  {
+    byPoints[EdgeOfHalfEdge(tris, h)] = topology.EdgeOf[h];
+  }
+  vtkIdType expected = 0;
+  for (const auto& e : byPoints)
+  {
+    EXPECT_EQ(e.second, expected++);
+  }
+  // The quad of the pair across half-edge 2 (2 -> 0): its end, triangle 0's third corner, its
+  // start, triangle 1's third corner.
+  vtkIdType corners[4];
+  tritoquad::QuadCorners(tris.data(), topology, 2, corners);
+  EXPECT_EQ(corners[0], 0);
+  EXPECT_EQ(corners[1], 1);
+  EXPECT_EQ(corners[2], 2);
+  EXPECT_EQ(corners[3], 3);
+}
+
+TEST(Topology, NonManifoldAndInconsistentEdges)
+{
+  // Three triangles on edge 0-1: non-manifold, no twins there, three uses.
+  const std::vector<vtkIdType> fan = { 0, 1, 2, 1, 0, 3, 0, 1, 4 };
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(fan.data(), 3, topology);
+  EXPECT_EQ(topology.NumberOfNonManifoldEdges, 1);
+  EXPECT_EQ(topology.NumberOfBoundaryEdges, 6);
+  EXPECT_EQ(topology.GetNumberOfEdges(), 7);
+  for (vtkIdType h : { 0, 3, 6 })
+  {
+    EXPECT_EQ(topology.Twin[h], -1) << h;
+    EXPECT_EQ(topology.GetNumberOfUses(topology.EdgeOf[h]), 3) << h;
+  }
+
+  // Two triangles running edge 0-1 the same way: manifold (twins) but inconsistent, so the pair
+  // is never admissible.
+  const std::vector<vtkIdType> flipped = { 0, 1, 2, 0, 1, 3 };
+  const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0 };
+  tritoquad::BuildMeshTopology(flipped.data(), 2, topology);
+  EXPECT_EQ(topology.NumberOfInconsistentEdges, 1);
+  EXPECT_EQ(topology.Twin[0], 3);
+  std::vector<float> quality;
+  tritoquad::ScoreCandidatePairs(xyz.data(), flipped.data(), topology, {}, quality);
+  for (float q : quality)
+  {
+    EXPECT_LT(q, 0.0f);
+  }
+  // The same pair consistently oriented is admissible (a kite).
+  const std::vector<vtkIdType> consistent = { 0, 1, 2, 1, 0, 3 };
+  tritoquad::BuildMeshTopology(consistent.data(), 2, topology);
+  EXPECT_EQ(topology.NumberOfInconsistentEdges, 0);
+  tritoquad::ScoreCandidatePairs(xyz.data(), consistent.data(), topology, {}, quality);
+  EXPECT_GT(quality[0], 0.0f);
+  EXPECT_EQ(quality[0], quality[3]);
+
+  // Without edge ids: the same twins and counts, no edge arrays.
+  tritoquad::MeshTopology twinsOnly;
+  tritoquad::BuildMeshTopology(fan.data(), 3, twinsOnly, false);
+  tritoquad::BuildMeshTopology(fan.data(), 3, topology, true);
+  EXPECT_TRUE(twinsOnly.EdgeOf.empty());
+  EXPECT_TRUE(twinsOnly.UseCount.empty());
+  EXPECT_EQ(twinsOnly.Twin, topology.Twin);
+  EXPECT_EQ(twinsOnly.GetNumberOfEdges(), topology.GetNumberOfEdges());
+  EXPECT_EQ(twinsOnly.NumberOfNonManifoldEdges, 1);
+}
+
+namespace
+{
+// A planar quad with a corner of the given angle (degrees) at the tip (0,0), between two sides of
+// length 1, closed by an end cap whose three corners are 120 - angle/2, 120 and 120 - angle/2
+// degrees: for a tip below 60 or above 150 degrees, the tip is the corner farthest from 90.
+double TipQuality(double degrees)
+{
+  const double a = vtkMath::RadiansFromDegrees(degrees);
+  const double tip[3] = { 0, 0, 0 }, p0[3] = { 1, 0, 0 };
+  const double p2[3] = { std::cos(a), std::sin(a), 0 };
+  // The cap's apex on the bisector, beyond the chord p0-p2 by tan(30 deg) of its half-length.
+  const double halfChord = std::sin(a / 2), height = halfChord * std::tan(vtkMath::Pi() / 6);
+  const double along = std::cos(a / 2) + height;
+  const double p3[3] = { along * std::cos(a / 2), along * std::sin(a / 2), 0 };
+  const double normal[3] = { 0, 0, 1 };
+  return tritoquad::QuadQuality(tip, p0, p3, p2, normal);
+}
+} // namespace
+
+TEST(Quality, EtaAndTheOneAnd179DegreeThresholds)
+{
+  const double normal[3] = { 0, 0, 1 }, down[3] = { 0, 0, -1 };
+  const double square[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 } };
+  EXPECT_NEAR(
+    tritoquad::QuadQuality(square[0], square[1], square[2], square[3], normal), 1.0, 1e-12);
+  // Seen from below the square turns the wrong way: not strictly convex.
+  EXPECT_EQ(tritoquad::QuadQuality(square[0], square[1], square[2], square[3], down), -1.0);
+  // A rhombus with 60 and 120 degree corners: eta = 1 - 30/90.
+  const double s = std::sqrt(3.0) / 2;
+  const double rhombus[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1.5, s, 0 }, { 0.5, s, 0 } };
+  EXPECT_NEAR(tritoquad::QuadQuality(rhombus[0], rhombus[1], rhombus[2], rhombus[3], normal),
+    2.0 / 3.0, 1e-12);
+  // A corner of 0.5 or 179.5 degrees is not strictly convex; 1.5 and 178.5 are, with the eta of
+  // their deviation from 90 degrees (the other corners deviate less).
+  EXPECT_EQ(TipQuality(0.5), -1.0);
+  EXPECT_EQ(TipQuality(179.5), -1.0);
+  EXPECT_NEAR(TipQuality(1.5), 1.5 / 90.0, 1e-9);
+  EXPECT_NEAR(TipQuality(178.5), 1.5 / 90.0, 1e-9);
+  EXPECT_NEAR(TipQuality(30.0), 30.0 / 90.0, 1e-9);
+  // A repeated corner (a zero side) and a zero normal are rejected.
+  EXPECT_EQ(tritoquad::QuadQuality(square[0], square[0], square[2], square[3], normal), -1.0);
+  const double zero[3] = { 0, 0, 0 };
+  EXPECT_EQ(tritoquad::QuadQuality(square[0], square[1], square[2], square[3], zero), -1.0);
+}
+
+TEST(CandidatePairs, AgreeWithAnIndependentAdmissibilityCheck)
+{
+  struct Case
+  {
+    const char* Name;
+    vtkSmartPointer<vtkPolyData> Mesh;
+  };
+  const Case cases[] = { { "hemisphere_scattered", ReadData("hemisphere_scattered.vtp") },
+    { "torus", ReadData("torus.vtp") }, { "delaunay", PlanarDelaunay(3000, 5) },
+    { "cube", TriangulatedCube(6) }, { "cylinder", TriangulatedCylinder(24) },
+    { "curved grid", JitteredGrid(20000, true) } };
+  for (const Case& c : cases)
+  {
+    const CoreMesh core = ToCore(c.Mesh);
+    tritoquad::MeshTopology topology;
+    tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
+    for (double featureAngle : { 30.0, 89.0, 180.0 })
+    {
+      for (double minimumQuality : { 0.0, 0.4 })
+      {
+        tritoquad::PairingOptions options;
+        options.FeatureAngle = featureAngle;
+        options.MinimumQuality = minimumQuality;
+        std::vector<float> quality;
+        tritoquad::ScoreCandidatePairs(
+          core.Coords.data(), core.Tris.data(), topology, options, quality);
+        std::vector<std::pair<vtkIdType, vtkIdType>> scored;
+        for (vtkIdType h = 0; h < 3 * core.NumberOfTriangles; ++h)
+        {
+          if (quality[h] >= 0.0f && h < topology.Twin[h])
+          {
+            const vtkIdType t = h / 3, u = topology.Twin[h] / 3;
+            scored.emplace_back(std::min(t, u), std::max(t, u));
+          }
+        }
+        std::sort(scored.begin(), scored.end());
+        const auto reference = AdmissiblePairs(c.Mesh, featureAngle, minimumQuality);
+        EXPECT_GT(reference.size(), 0u) << c.Name;
+        EXPECT_EQ(scored, reference)
+          << c.Name << ", feature angle " << featureAngle << ", minimum quality " << minimumQuality;
+      }
+    }
+  }
+}
+
+TEST(QuadTemplates, EachTemplateTilesTheQuadConformingly)
+{
+  // Local points of the unit square: corners 0-3, side midpoints 4-7, interior 8 (any point
+  // inside serves: the template's topology is what is checked).
+  const double local[9][2] = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 }, { 0.5, 0 }, { 1, 0.5 },
+    { 0.5, 1 }, { 0, 0.5 }, { 0.45, 0.55 } };
+  for (int mask = 0; mask < 16; ++mask)
+  {
+    const int sides = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1);
+    EXPECT_EQ(tritoquad::HasOddSplitSides(mask), sides % 2 == 1) << mask;
+    if (mask == 0 || sides % 2 == 1)
+    {
+      continue;
+    }
+    const std::vector<tritoquad::LocalQuad> pieces = tritoquad::QuadTemplate(mask);
+    EXPECT_EQ(static_cast<int>(pieces.size()), tritoquad::NumberOfPieces(mask)) << mask;
+    EXPECT_EQ(pieces.size(), sides == 4 ? 4u : (mask == 5 || mask == 10 ? 2u : 3u)) << mask;
+    double area = 0.0;
+    std::map<std::pair<int, int>, int> edgeUses;
+    std::set<int> used;
+    for (const tritoquad::LocalQuad& q : pieces)
+    {
+      // Each piece a strictly convex, counter-clockwise quad.
+      double pieceArea = 0.0;
+      for (int i = 0; i < 4; ++i)
+      {
+        const double* a = local[q[i]];
+        const double* b = local[q[(i + 1) % 4]];
+        const double* c = local[q[(i + 2) % 4]];
+        pieceArea += a[0] * b[1] - a[1] * b[0];
+        const double turn = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
+        EXPECT_GT(turn, 1e-9) << "mask " << mask << ": a corner is not strictly convex";
+        edgeUses[{ std::min(q[i], q[(i + 1) % 4]), std::max(q[i], q[(i + 1) % 4]) }] += 1;
+        used.insert(q[i]);
+      }
+      area += 0.5 * pieceArea;
+    }
+    EXPECT_NEAR(area, 1.0, 1e-12) << mask; // the pieces tile the square
+    // The split sides' midpoints are used and the others are not; the interior point only by
+    // the 3- and 4-piece templates.
+    for (int i = 0; i < 4; ++i)
+    {
+      EXPECT_EQ(used.count(4 + i), (mask >> i) & 1 ? 1u : 0u) << "mask " << mask << " side " << i;
+    }
+    EXPECT_EQ(used.count(tritoquad::InteriorCorner), pieces.size() > 2 ? 1u : 0u) << mask;
+    // Conforming: an edge between pieces is used twice; an edge on the square's boundary once
+    // (no piece has an unsplit side where its neighbour piece has a midpoint).
+    for (const auto& e : edgeUses)
+    {
+      const double* a = local[e.first.first];
+      const double* b = local[e.first.second];
+      const bool onBoundary =
+        (a[0] == b[0] && (a[0] == 0 || a[0] == 1)) || (a[1] == b[1] && (a[1] == 0 || a[1] == 1));
+      EXPECT_EQ(e.second, onBoundary ? 1 : 2)
+        << "mask " << mask << " edge " << e.first.first << "-" << e.first.second;
+    }
+  }
+}
+
+namespace
+{
+// A strip of 2m triangles over a 1 x m row of unit squares, each split along the same diagonal,
+// numbered along the strip: triangle k shares an edge with k - 1 and k + 1 only.
+tritoquad::MeshTopology Strip(int m, std::vector<vtkIdType>& tris, std::vector<double>& xyz)
+{
+  xyz.clear();
+  tris.clear();
+  for (int i = 0; i <= m; ++i)
+  {
+    xyz.insert(xyz.end(), { double(i), 0.0, 0.0, double(i), 1.0, 0.0 });
+  }
+  for (int i = 0; i < m; ++i)
+  {
+    const vtkIdType a = 2 * i, b = 2 * i + 2, c = 2 * i + 3, d = 2 * i + 1;
+    tris.insert(tris.end(), { a, c, d, a, b, c }); // upper-left, then lower-right
+  }
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(tris.data(), 2 * m, topology);
+  return topology;
+}
+} // namespace
+
+TEST(Repair, SearchLimitBoundsTheAugmentingPaths)
+{
+  // Paired (1,2), (3,4), ...: triangles 0 and 2m-1 are left, joined only by the alternating path
+  // through all 2m triangles.
+  const int m = 60;
+  std::vector<vtkIdType> tris;
+  std::vector<double> xyz;
+  const tritoquad::MeshTopology topology = Strip(m, tris, xyz);
+  std::vector<float> quality;
+  tritoquad::PairingOptions options;
+  options.FeatureAngle = 180.0;
+  tritoquad::ScoreCandidatePairs(xyz.data(), tris.data(), topology, options, quality);
+  const vtkIdType n = 2 * m;
+  std::vector<vtkIdType> shifted(n, -1);
+  for (vtkIdType t = 1; t + 1 < n; t += 2)
+  {
+    shifted[t] = t + 1;
+    shifted[t + 1] = t;
+  }
+  // A search that may touch fewer triangles than the path has does not find it.
+  std::vector<vtkIdType> mate = shifted;
+  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, n / 2), 0);
+  EXPECT_EQ(mate, shifted);
+  // One that may touch them all does: every triangle paired, with a neighbour, symmetrically.
+  mate = shifted;
+  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, 2 * n), 1);
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    ASSERT_GE(mate[t], 0) << t;
+    EXPECT_EQ(mate[mate[t]], t);
+    EXPECT_EQ(std::abs(mate[t] - t), 1);
+  }
+}
+
+TEST(Driver, GivesTheFiltersCellsAndPoints)
+{
+  // The driver on plain arrays and the filter on the same mesh: the same cells, parents and
+  // new points, in every mode.
+  vtkSmartPointer<vtkPolyData> input = ReadData("hemisphere_scattered.vtp");
+  const CoreMesh core = ToCore(input);
+  tritoquad::TriangleMesh mesh;
+  mesh.Points = core.Coords.data();
+  mesh.NumberOfPoints = input->GetNumberOfPoints();
+  mesh.Triangles = core.Tris.data();
+  mesh.NumberOfTriangles = core.NumberOfTriangles;
+  for (int mode = 0; mode < 4; ++mode)
+  {
+    tritoquad::Options options;
+    options.Mode = static_cast<tritoquad::AllQuadMode>(mode);
+    const tritoquad::QuadMesh quads = tritoquad::Convert(mesh, options);
+    ASSERT_FALSE(quads.Aborted);
+    EXPECT_EQ(quads.StepSeconds.size(), static_cast<size_t>(tritoquad::Step::NumberOfSteps));
+    vtkSmartPointer<vtkPolyData> output = Convert(input,
+      [mode](vtkTriangleToQuadFilter* f)
+      {
+        f->SetAllQuadMode(mode);
+        f->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+      });
+    ASSERT_EQ(quads.GetNumberOfCells(), output->GetNumberOfCells()) << mode;
+    ASSERT_EQ(mesh.NumberOfPoints + static_cast<vtkIdType>(quads.NewPoints.size()),
+      output->GetNumberOfPoints());
+    EXPECT_EQ(quads.NumberOfPairs, FieldValue(output, "JoinedPairs"));
+    auto* parents =
+      vtkIdTypeArray::SafeDownCast(output->GetCellData()->GetArray("vtkOriginalCellIds"));
+    ASSERT_NE(parents, nullptr);
+    vtkIdType npts;
+    const vtkIdType* pts;
+    vtkCellArray* polys = output->GetPolys();
+    polys->InitTraversal();
+    for (vtkIdType c = 0; c < quads.GetNumberOfCells(); ++c)
+    {
+      ASSERT_TRUE(polys->GetNextCell(npts, pts));
+      ASSERT_EQ(npts, quads.Offsets[c + 1] - quads.Offsets[c]);
+      for (vtkIdType i = 0; i < npts; ++i)
+      {
+        EXPECT_EQ(pts[i], quads.Connectivity[quads.Offsets[c] + i]);
+      }
+      EXPECT_EQ(parents->GetValue(c), quads.Parent[c]);
+    }
+    for (size_t k = 0; k < quads.NewPoints.size(); ++k)
+    {
+      double x[3], y[3];
+      tritoquad::EvaluatePoint(quads.NewPoints[k], core.Coords.data(), x);
+      output->GetPoint(mesh.NumberOfPoints + static_cast<vtkIdType>(k), y);
+      EXPECT_EQ(x[0], y[0]);
+      EXPECT_EQ(x[1], y[1]);
+      EXPECT_EQ(x[2], y[2]);
+    }
+  }
+}
