@@ -99,9 +99,12 @@ public:
    * How triangles are paired: ADVANCING_FRONT (the paper, default), GREEDY, or OPTIMAL: among
    * the admissible pairs, as many pairs as possible and then the largest summed quality, solved
    * exactly per connected component with LEMON's maximum-weight matching. Measured on a 2-core
-   * machine: 0.04 s at 20 thousand triangles, 0.26 s at 100 thousand, 3 s at a million (five
-   * times the advancing front, with several hundred bytes per triangle); its worst case grows
-   * faster than linearly, so the advancing front stays the default.
+   * machine (quad-dominant conversion, the advancing front's time in brackets): 0.23 s (0.03 s)
+   * at 100 thousand triangles and 2.3 s (0.24 s) at a million on a jittered grid, 0.40 s (0.06 s)
+   * at 100 thousand on a Delaunay triangulation of scattered points; on Gmsh's frontal-Delaunay
+   * mesh of a square (well-shaped triangles) 20.6 s were reported at 96 thousand triangles, and no
+   * result after 10 minutes at 964 thousand. Its worst case grows much faster than linearly, so
+   * the advancing front stays the default.
    */
   vtkSetClampMacro(PairingStrategy, int, ADVANCING_FRONT, OPTIMAL);
   vtkGetMacro(PairingStrategy, int);

@@ -56,8 +56,12 @@ data is converted block by block.
 How triangles are paired: *Advancing Front* (the paper: waves from the
 boundary inwards), *Greedy* (best quality first over the whole mesh), or
 *Optimal*: as many pairs as possible and then the best summed quality,
-solved exactly with LEMON's maximum-weight matching (about 0.3 s at 100
-thousand triangles and 3 s at a million: five times the advancing front).
+solved exactly with LEMON's maximum-weight matching. About ten times the
+advancing front on a jittered grid (0.23 s at 100 thousand triangles, 2.3 s
+at a million) and on scattered points (0.40 s at 100 thousand); on Gmsh's
+frontal-Delaunay meshes (well-shaped triangles) 20.6 s were reported at 96
+thousand triangles and no result after 10 minutes at 964 thousand: its worst
+case grows much faster than linearly.
         </Documentation>
       </IntVectorProperty>
 
