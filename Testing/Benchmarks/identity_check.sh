@@ -17,7 +17,7 @@ trap 'git worktree remove --force "$work/base" >/dev/null 2>&1 || true; rm -rf "
 
 # One build per tree: VTK only, Release, with the digest program added to its Testing/.
 build_digest() { # source dir, build dir
-  cp Testing/Benchmarks/TriToQuadIdentity.cxx "$1/Testing/Benchmarks/"
+  [ "$1" = . ] || cp Testing/Benchmarks/TriToQuadIdentity.cxx "$1/Testing/Benchmarks/"
   if ! grep -q "add_executable(tritoquad_identity" "$1/Testing/CMakeLists.txt"; then
     printf '%s\n' 'add_executable(tritoquad_identity Benchmarks/TriToQuadIdentity.cxx)' \
       'target_link_libraries(tritoquad_identity PRIVATE tritoquad_test_helpers)' \
