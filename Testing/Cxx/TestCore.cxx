@@ -1,13 +1,17 @@
 // Core-level tests of the method's steps, driven directly on plain arrays: the edge topology,
 // the quality thresholds, the admissible pairs against an independent definition, each quad
-// template, the repair's search limit, and the driver against the filter.
+// template, the repair's search limit, the faces of a pairing and the T-join paths, and the
+// driver against the filter.
 #include "TestHelpers.h"
+#include "tqAdvancingFront.h"
 #include "tqCandidatePairs.h"
 #include "tqConvert.h"
 #include "tqGeometry.h"
 #include "tqLeftoverRepair.h"
 #include "tqMeshTopology.h"
+#include "tqQuadFaces.h"
 #include "tqQuadTemplates.h"
+#include "tqTJoinPaths.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -331,6 +335,87 @@ TEST(Repair, SearchLimitBoundsTheAugmentingPaths)
     ASSERT_GE(mate[t], 0) << t;
     EXPECT_EQ(mate[mate[t]], t);
     EXPECT_EQ(std::abs(mate[t] - t), 1);
+  }
+}
+
+TEST(TJoinPaths, EveryQuadEndsWithAnEvenNumberOfSplitSides)
+{
+  // A front pairing of a jittered grid with every 37th pair broken up: the isolated triangles'
+  // edges are split (as stage 2 marks them), and the paths must make every quad even.
+  const CoreMesh core = ToCore(JitteredGrid(6000, false));
+  const vtkIdType n = core.NumberOfTriangles;
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(core.Tris.data(), n, topology);
+  std::vector<float> quality;
+  tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, {}, quality);
+  std::vector<vtkIdType> mate;
+  tritoquad::PairByAdvancingFront(topology, quality, mate);
+  vtkIdType broken = 0;
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    if (mate[t] > t && t % 37 == 0)
+    {
+      mate[mate[t]] = -1;
+      mate[t] = -1;
+      ++broken;
+    }
+  }
+  ASSERT_GT(broken, 20);
+  const tritoquad::QuadFaces faces(topology, mate);
+  std::vector<unsigned char> split(topology.GetNumberOfEdges(), 0);
+  std::vector<unsigned char> forced(topology.GetNumberOfEdges(), 0);
+  vtkIdType oddBefore = 0;
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    vtkIdType sides[4];
+    if (!faces.IsQuad(t))
+    {
+      ASSERT_EQ(faces.Sides(t, sides), 3);
+      for (int i = 0; i < 3; ++i)
+      {
+        split[topology.EdgeOf[sides[i]]] = forced[topology.EdgeOf[sides[i]]] = 1;
+      }
+      continue;
+    }
+    if (faces.FaceOf(t) != t)
+    {
+      continue;
+    }
+    // A quad's sides run from corner i to corner i + 1, as QuadCorners numbers them.
+    vtkIdType corners[4];
+    ASSERT_EQ(faces.Sides(t, sides), 4);
+    tritoquad::QuadCorners(core.Tris.data(), topology, faces.PairEdge(t), corners);
+    for (int i = 0; i < 4; ++i)
+    {
+      EXPECT_EQ(tritoquad::HalfEdgeStart(core.Tris.data(), sides[i]), corners[i]);
+      EXPECT_EQ(tritoquad::HalfEdgeEnd(core.Tris.data(), sides[i]), corners[(i + 1) % 4]);
+      EXPECT_EQ(faces.SideIndex(t, sides[i]), i);
+    }
+  }
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    oddBefore += faces.IsQuad(t) && faces.FaceOf(t) == t &&
+        tritoquad::HasOddSplitSides(faces.SplitMask(t, split))
+      ? 1
+      : 0;
+  }
+  ASSERT_GT(oddBefore, 0);
+  tritoquad::TJoinResult result;
+  ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result));
+  EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
+  vtkIdType extra = 0;
+  for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
+  {
+    EXPECT_TRUE(split[e] || !forced[e]) << "a divided triangle's edge lost its midpoint";
+    extra += split[e] && !forced[e] ? 1 : 0;
+  }
+  EXPECT_GT(extra, 0); // the paths split edges of their own
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    if (faces.IsQuad(t) && faces.FaceOf(t) == t)
+    {
+      EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
+    }
   }
 }
 
