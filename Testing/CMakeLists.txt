@@ -149,4 +149,4 @@ add_executable(tritoquad_identity Benchmarks/TriToQuadIdentity.cxx)
 target_link_libraries(tritoquad_identity PRIVATE tritoquad_test_helpers)
 add_executable(tritoquad_speed Benchmarks/TriToQuadSpeed.cxx)
 target_link_libraries(tritoquad_speed PRIVATE tritoquad_test_helpers TriToQuad::Filters VTK::CommonCore
-  VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore)
+  VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore VTK::IOXML)

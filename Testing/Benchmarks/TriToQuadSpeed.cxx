@@ -1,8 +1,10 @@
 // Speed and memory of vtkTriangleToQuadFilter against vtkPolyDataNormals on the same meshes.
 //
 //   tritoquad_speed [max triangles, default 4000000] [min triangles, default 0] [backend ...]
+//   tritoquad_speed --files BACKEND MESH.vtp ...
 //
-// (backends default to Sequential and STDThread)
+// (backends default to Sequential and STDThread; --files: the given meshes instead of the
+// generated ones, for instance those of make_user_meshes.py)
 // Generates planar and curved triangle meshes (a jittered grid, each cell split along its
 // shorter diagonal: a Delaunay-like mesh; curved: the same lifted onto a smooth bump) of 10
 // thousand to 4 million triangles and prints, for the Sequential and the STDThread SMP backends:
@@ -21,6 +23,8 @@
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkTimerLog.h"
+#include "vtkXMLPolyDataReader.h"
+#include "vtksys/SystemTools.hxx"
 
 #include <cstdio>
 #include <cstdlib>
@@ -103,10 +107,58 @@ double RunNormals(vtkPolyData* mesh)
   }
   return best;
 }
+
+// The rows of one mesh: quad-dominant and conforming, and vtkPolyDataNormals.
+void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
+{
+  const vtkIdType n = mesh->GetNumberOfCells();
+  const double normals = RunNormals(mesh);
+  for (int mode : { vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::CONFORMING })
+  {
+    const Measure m = RunFilter(mesh, mode);
+    std::printf("| %s | %s | %lld | %s |", backend, name.c_str(), static_cast<long long>(n),
+      mode == vtkTriangleToQuadFilter::CONFORMING ? "conforming" : "quad-dominant");
+    for (size_t k = 0; k < 8; ++k)
+    {
+      std::printf(" %.3f |", k < m.Stages.size() ? m.Stages[k] : 0.0);
+    }
+    std::printf(" %.3f | %.1f | %.0f | %.3f | %.2f |\n", m.Seconds, m.PeakMB,
+      m.PeakMB * 1024.0 * 1024.0 / n, normals, m.Seconds / normals);
+    std::fflush(stdout);
+  }
+}
+
+void PrintHeader()
+{
+  std::printf("| backend | mesh | triangles | mode | input | topology | candidates | pairing | "
+              "repair | stage 2 | points | cells | total (s) | peak MB | bytes/triangle | "
+              "normals (s) | ratio |\n");
+  std::printf(
+    "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+}
 } // namespace
 
 int main(int argc, char* argv[])
 {
+  if (argc > 2 && std::string(argv[1]) == "--files")
+  {
+    const char* backend = argv[2];
+    if (!vtkSMPTools::SetBackend(backend))
+    {
+      std::fprintf(stderr, "Unknown SMP backend %s\n", backend);
+      return 1;
+    }
+    PrintHeader();
+    for (int i = 3; i < argc; ++i)
+    {
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName(argv[i]);
+      reader->Update();
+      std::string name = vtksys::SystemTools::GetFilenameWithoutLastExtension(argv[i]);
+      PrintRows(backend, name, reader->GetOutput());
+    }
+    return 0;
+  }
   const vtkIdType maximum = argc > 1 ? std::atoll(argv[1]) : 4000000;
   const vtkIdType minimum = argc > 2 ? std::atoll(argv[2]) : 0;
   std::vector<std::string> backends;
@@ -118,11 +170,7 @@ int main(int argc, char* argv[])
   {
     backends = { "Sequential", "STDThread" };
   }
-  std::printf("| backend | mesh | triangles | mode | input | topology | candidates | pairing | "
-              "repair | stage 2 | points | cells | total (s) | peak MB | bytes/triangle | "
-              "normals (s) | ratio |\n");
-  std::printf(
-    "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  PrintHeader();
   for (const std::string& name : backends)
   {
     const char* backend = name.c_str();
@@ -140,23 +188,7 @@ int main(int argc, char* argv[])
       for (bool curved : { false, true })
       {
         vtkSmartPointer<vtkPolyData> mesh = tqtest::JitteredGrid(size, curved);
-        const vtkIdType n = mesh->GetNumberOfCells();
-        const double normals = RunNormals(mesh);
-        for (int mode :
-          { vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::CONFORMING })
-        {
-          const Measure m = RunFilter(mesh, mode);
-          std::printf("| %s | %s | %lld | %s |", backend, curved ? "curved" : "planar",
-            static_cast<long long>(n),
-            mode == vtkTriangleToQuadFilter::CONFORMING ? "conforming" : "quad-dominant");
-          for (size_t k = 0; k < 8; ++k)
-          {
-            std::printf(" %.3f |", k < m.Stages.size() ? m.Stages[k] : 0.0);
-          }
-          std::printf(" %.3f | %.1f | %.0f | %.3f | %.2f |\n", m.Seconds, m.PeakMB,
-            m.PeakMB * 1024.0 * 1024.0 / n, normals, m.Seconds / normals);
-          std::fflush(stdout);
-        }
+        PrintRows(backend, curved ? "curved" : "planar", mesh);
       }
     }
   }

@@ -1,0 +1,35 @@
+#!/bin/bash
+# The speed and memory table on meshes as meshers make them: generates them with Gmsh
+# (make_user_meshes.py; needs python3-gmsh) in build/user-meshes when missing, builds the speed
+# benchmark, and prints one table: for each SMP backend and mesh, in a process of its own, the
+# quad-dominant and conforming conversions with their stage times, against vtkPolyDataNormals in
+# the same process (columns as in speed_table.sh; each figure the best of 7 runs).
+#
+#   bash Testing/Benchmarks/user_mesh_table.sh [triangles ...]   (default: 100000 1000000)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+sizes=("$@")
+[ ${#sizes[@]} -gt 0 ] || sizes=(100000 1000000)
+if [ ! -f build/CMakeCache.txt ]; then
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+fi
+cmake --build build --target tritoquad_speed >/dev/null
+meshes=()
+for n in "${sizes[@]}"; do
+  for kind in frontal_square frontal_square_shuffled torus; do
+    meshes+=("build/user-meshes/${kind}_${n}.vtp")
+  done
+  if [ ! -f "build/user-meshes/torus_${n}.vtp" ]; then
+    /usr/bin/python3 Testing/Benchmarks/make_user_meshes.py build/user-meshes "$n" >/dev/null
+  fi
+done
+model=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
+echo "Machine: ${model:-unknown CPU}, $(nproc) cores, $(free -g | awk '/^Mem:/ {print $2}') GiB;" \
+  "$(lsb_release -ds 2>/dev/null || echo Linux); Release build."
+echo
+build/bin/tritoquad_speed --files Sequential | head -2 # the header
+for backend in Sequential STDThread; do
+  for mesh in "${meshes[@]}"; do
+    build/bin/tritoquad_speed --files "$backend" "$mesh" | tail -n +3
+  done
+done
