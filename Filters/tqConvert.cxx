@@ -21,9 +21,10 @@ constexpr double StepEnd[] = { 0.125, 0.3125, 0.5, 0.6875, 0.8125, 1.0 };
 class Steps
 {
 public:
-  Steps(Monitor* monitor, std::vector<double>& seconds)
+  Steps(Monitor* monitor, std::vector<double>& seconds, bool& aborted)
     : Progress(monitor)
     , Seconds(seconds)
+    , Aborted(aborted)
     , Start(std::chrono::steady_clock::now())
   {
     this->Seconds.clear();
@@ -34,18 +35,20 @@ public:
     const size_t k = this->Seconds.size();
     return StepRange(this->Progress, k == 0 ? 0.0 : StepEnd[k - 1], StepEnd[k]);
   }
-  /// The next step is done: its time, its progress; false when asked to stop.
+  /// The next step is done: its time, its progress; false (and aborted set) when asked to stop.
   bool Done()
   {
     const auto now = std::chrono::steady_clock::now();
     this->Seconds.push_back(std::chrono::duration<double>(now - this->Start).count());
     this->Start = now;
-    return !this->Progress || this->Progress->Continue(StepEnd[this->Seconds.size() - 1]);
+    this->Aborted = this->Progress && !this->Progress->Continue(StepEnd[this->Seconds.size() - 1]);
+    return !this->Aborted;
   }
 
 private:
   Monitor* Progress;
   std::vector<double>& Seconds;
+  bool& Aborted;
   std::chrono::steady_clock::time_point Start;
 };
 } // namespace
@@ -54,7 +57,7 @@ private:
 QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* monitor)
 {
   QuadMesh result;
-  Steps steps(monitor, result.StepSeconds);
+  Steps steps(monitor, result.StepSeconds, result.Aborted);
   const vtkIdType n = mesh.NumberOfTriangles;
   const double* points = mesh.Points;
   const vtkIdType* tris = mesh.Triangles;
@@ -64,7 +67,6 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   result.NumberOfUnusableTriangles = MarkUsableTriangles(points, tris, n, usable);
   if (!steps.Done())
   {
-    result.Aborted = true;
     return result;
   }
 
@@ -78,7 +80,6 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   result.NumberOfInconsistentEdges = topology.NumberOfInconsistentEdges;
   if (!steps.Done())
   {
-    result.Aborted = true;
     return result;
   }
 
@@ -92,7 +93,6 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   ScoreCandidatePairs(points, tris, topology, candidates, quality);
   if (!steps.Done())
   {
-    result.Aborted = true;
     return result;
   }
 
@@ -122,7 +122,6 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   }
   if (!steps.Done())
   {
-    result.Aborted = true;
     return result;
   }
 
@@ -135,7 +134,6 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   }
   if (!steps.Done())
   {
-    result.Aborted = true;
     return result;
   }
   std::vector<float>().swap(quality); // not needed any more: release before stage 2
@@ -154,7 +152,7 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   {
     result.NumberOfPairs += mate[t] > t ? 1 : 0;
   }
-  result.Aborted = !steps.Done();
+  steps.Done();
   return result;
 }
 
