@@ -130,7 +130,8 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   if (options.RepairLeftovers && !optimal)
   {
     StepRange progress = steps.Inside();
-    RepairLeftovers(topology, quality, mate, options.RepairSearchLimit, progress.Get());
+    RepairLeftovers(
+      topology, quality, mate, options.RepairSearchLimit, options.RepairLongPaths, progress.Get());
   }
   if (!steps.Done())
   {

@@ -58,8 +58,11 @@ struct Options
   double MinimumQuality = 0.0;
   /// Re-pair isolated triangles along alternating paths after a front or greedy pairing.
   bool RepairLeftovers = true;
-  /// How many triangles one repair search may touch before it gives up.
+  /// How many triangles one repair search from one triangle may touch before it gives up.
   vtkIdType RepairSearchLimit = 4096;
+  /// After those searches, phases of searches from all the triangles left at once, until a
+  /// phase finds no path: the pairing is then a maximum matching of the admissible pairs.
+  bool RepairLongPaths = true;
   /// Stage 2.
   AllQuadMode Mode = AllQuadMode::Conforming;
   InteriorPoint Interior = InteriorPoint::Incenter;

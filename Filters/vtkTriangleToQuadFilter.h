@@ -144,8 +144,10 @@ public:
 
   ///@{
   /**
-   * Re-pair isolated triangles along alternating paths after the pairing. Default on; off
-   * reproduces the paper's stage 1 exactly.
+   * Re-pair isolated triangles along alternating paths after the pairing (Edmonds' augmenting
+   * paths: first a bounded search from each, then phases from all of them at once for the long
+   * paths), so that as few triangles remain as in a maximum matching of the admissible pairs, or
+   * nearly (see tqLeftoverRepair.h). Default on; off reproduces the paper's stage 1 exactly.
    */
   vtkSetMacro(RepairLeftovers, bool);
   vtkGetMacro(RepairLeftovers, bool);

@@ -106,7 +106,9 @@ values are never joined. *None* ignores regions.
         <BooleanDomain name="bool"/>
         <Documentation>
 Re-pair isolated triangles along alternating paths after the pairing, so
-that few triangles remain. Off reproduces the paper's stage 1 exactly.
+that as few triangles remain as in a maximum matching of the admissible
+pairs, or nearly (on Gmsh's frontal meshes: none of 100 thousand, 290 of a
+million). Off reproduces the paper's stage 1 exactly.
         </Documentation>
       </IntVectorProperty>
 

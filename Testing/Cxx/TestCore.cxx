@@ -21,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -304,7 +305,7 @@ tritoquad::MeshTopology Strip(int m, std::vector<vtkIdType>& tris, std::vector<d
 }
 } // namespace
 
-TEST(Repair, SearchLimitBoundsTheAugmentingPaths)
+TEST(Repair, SearchLimitBoundsTheSearchesAndThePhasesReachFurther)
 {
   // Paired (1,2), (3,4), ...: triangles 0 and 2m-1 are left, joined only by the alternating path
   // through all 2m triangles.
@@ -325,16 +326,60 @@ TEST(Repair, SearchLimitBoundsTheAugmentingPaths)
   }
   // A search that may touch fewer triangles than the path has does not find it.
   std::vector<vtkIdType> mate = shifted;
-  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, n / 2), 0);
+  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, n / 2, false), 0);
   EXPECT_EQ(mate, shifted);
-  // One that may touch them all does: every triangle paired, with a neighbour, symmetrically.
-  mate = shifted;
-  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, 2 * n), 1);
+  // One that may touch them all does, and so do the phases from all leftovers at once after the
+  // bounded searches: every triangle paired, with a neighbour, symmetrically.
+  for (const vtkIdType limit : { 2 * n, n / 2 })
+  {
+    mate = shifted;
+    EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, limit), 1) << limit;
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      ASSERT_GE(mate[t], 0) << t;
+      EXPECT_EQ(mate[mate[t]], t);
+      EXPECT_EQ(std::abs(mate[t] - t), 1);
+    }
+  }
+}
+
+TEST(Repair, PhasesReachAMaximumMatchingWherePathsAreLong)
+{
+  // A pairing shifted along the whole of a long strip with breaks: many leftovers, each joined
+  // to its partner only by a path far longer than the bounded searches reach.
+  const int m = 3000;
+  std::vector<vtkIdType> tris;
+  std::vector<double> xyz;
+  const tritoquad::MeshTopology topology = Strip(m, tris, xyz);
+  std::vector<float> quality;
+  tritoquad::PairingOptions options;
+  options.FeatureAngle = 180.0;
+  tritoquad::ScoreCandidatePairs(xyz.data(), tris.data(), topology, options, quality);
+  const vtkIdType n = 2 * m;
+  // Segments of 1200 triangles, each paired shifted by one: its two ends are left. The bounded
+  // searches join the ends of neighbouring segments; the first and the last triangle of the
+  // strip are left, 6000 triangles apart.
+  std::vector<vtkIdType> mate(n, -1);
+  for (vtkIdType start = 0; start < n; start += 1200)
+  {
+    for (vtkIdType t = start + 1; t + 2 < start + 1200; t += 2)
+    {
+      mate[t] = t + 1;
+      mate[t + 1] = t;
+    }
+  }
+  const vtkIdType leftBefore = std::count(mate.begin(), mate.end(), -1);
+  ASSERT_EQ(leftBefore, 2 * (n / 1200));
+  std::vector<vtkIdType> bounded = mate;
+  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, bounded, 256, false), leftBefore / 2 - 1);
+  EXPECT_EQ(bounded.front(), -1);
+  EXPECT_EQ(bounded.back(), -1);
+  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, 256, true), leftBefore / 2);
+  EXPECT_EQ(std::count(mate.begin(), mate.end(), -1), 0);
   for (vtkIdType t = 0; t < n; ++t)
   {
-    ASSERT_GE(mate[t], 0) << t;
+    ASSERT_GE(mate[t], 0);
     EXPECT_EQ(mate[mate[t]], t);
-    EXPECT_EQ(std::abs(mate[t] - t), 1);
   }
 }
 
