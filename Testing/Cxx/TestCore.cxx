@@ -285,24 +285,33 @@ TEST(QuadTemplates, EachTemplateTilesTheQuadConformingly)
 namespace
 {
 // A strip of 2m triangles over a 1 x m row of unit squares, each split along the same diagonal,
-// numbered along the strip: triangle k shares an edge with k - 1 and k + 1 only.
-tritoquad::MeshTopology Strip(int m, std::vector<vtkIdType>& tris, std::vector<double>& xyz)
+// numbered along the strip (triangle k shares an edge with k - 1 and k + 1 only), with its
+// topology and the qualities of its candidate pairs (every neighbour admissible).
+struct Strip
 {
-  xyz.clear();
-  tris.clear();
-  for (int i = 0; i <= m; ++i)
+  std::vector<vtkIdType> Tris;
+  std::vector<double> XYZ;
+  tritoquad::MeshTopology Topology;
+  std::vector<float> Quality;
+
+  explicit Strip(int m)
   {
-    xyz.insert(xyz.end(), { double(i), 0.0, 0.0, double(i), 1.0, 0.0 });
+    for (int i = 0; i <= m; ++i)
+    {
+      this->XYZ.insert(this->XYZ.end(), { double(i), 0.0, 0.0, double(i), 1.0, 0.0 });
+    }
+    for (int i = 0; i < m; ++i)
+    {
+      const vtkIdType a = 2 * i, b = 2 * i + 2, c = 2 * i + 3, d = 2 * i + 1;
+      this->Tris.insert(this->Tris.end(), { a, c, d, a, b, c }); // upper-left, then lower-right
+    }
+    tritoquad::BuildMeshTopology(this->Tris.data(), 2 * m, this->Topology);
+    tritoquad::PairingOptions options;
+    options.FeatureAngle = 180.0;
+    tritoquad::ScoreCandidatePairs(
+      this->XYZ.data(), this->Tris.data(), this->Topology, options, this->Quality);
   }
-  for (int i = 0; i < m; ++i)
-  {
-    const vtkIdType a = 2 * i, b = 2 * i + 2, c = 2 * i + 3, d = 2 * i + 1;
-    tris.insert(tris.end(), { a, c, d, a, b, c }); // upper-left, then lower-right
-  }
-  tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(tris.data(), 2 * m, topology);
-  return topology;
-}
+};
 } // namespace
 
 TEST(Repair, SearchLimitBoundsTheSearchesAndThePhasesReachFurther)
@@ -310,13 +319,9 @@ TEST(Repair, SearchLimitBoundsTheSearchesAndThePhasesReachFurther)
   // Paired (1,2), (3,4), ...: triangles 0 and 2m-1 are left, joined only by the alternating path
   // through all 2m triangles.
   const int m = 60;
-  std::vector<vtkIdType> tris;
-  std::vector<double> xyz;
-  const tritoquad::MeshTopology topology = Strip(m, tris, xyz);
-  std::vector<float> quality;
-  tritoquad::PairingOptions options;
-  options.FeatureAngle = 180.0;
-  tritoquad::ScoreCandidatePairs(xyz.data(), tris.data(), topology, options, quality);
+  const Strip strip(m);
+  const tritoquad::MeshTopology& topology = strip.Topology;
+  const std::vector<float>& quality = strip.Quality;
   const vtkIdType n = 2 * m;
   std::vector<vtkIdType> shifted(n, -1);
   for (vtkIdType t = 1; t + 1 < n; t += 2)
@@ -348,13 +353,9 @@ TEST(Repair, PhasesReachAMaximumMatchingWherePathsAreLong)
   // A pairing shifted along the whole of a long strip with breaks: many leftovers, each joined
   // to its partner only by a path far longer than the bounded searches reach.
   const int m = 3000;
-  std::vector<vtkIdType> tris;
-  std::vector<double> xyz;
-  const tritoquad::MeshTopology topology = Strip(m, tris, xyz);
-  std::vector<float> quality;
-  tritoquad::PairingOptions options;
-  options.FeatureAngle = 180.0;
-  tritoquad::ScoreCandidatePairs(xyz.data(), tris.data(), topology, options, quality);
+  const Strip strip(m);
+  const tritoquad::MeshTopology& topology = strip.Topology;
+  const std::vector<float>& quality = strip.Quality;
   const vtkIdType n = 2 * m;
   // Segments of 1200 triangles, each paired shifted by one: its two ends are left. The bounded
   // searches join the ends of neighbouring segments; the first and the last triangle of the
