@@ -2,17 +2,20 @@
 
 #include "tqGeometry.h" // QuadQuality
 
+#include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
-#include "vtkGenericCell.h"
+#include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMath.h"
 #include "vtkMeshQuality.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkQuad.h"
 #include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
+#include "vtkTriangle.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,18 +35,38 @@ void AddQualityArrays(vtkPolyData* output)
     arrays[k]->SetName(names[k]);
     arrays[k]->SetNumberOfValues(n);
   }
-  output->BuildCells();
-  vtkSMPThreadLocalObject<vtkGenericCell> cells;
+  // Each face's corners straight from the connectivity into a quad or triangle of the thread
+  // (cells are vertices and lines, then polygons: vtkPolyData::GetCell would do the same copy
+  // through a generic cell, at several times the cost).
+  const vtkIdType polyBase = output->GetNumberOfVerts() + output->GetNumberOfLines();
+  vtkCellArray* polys = output->GetPolys();
+  vtkPoints* points = output->GetPoints();
+  vtkSMPThreadLocalObject<vtkQuad> localQuads;
+  vtkSMPThreadLocalObject<vtkTriangle> localTriangles;
+  vtkSMPThreadLocalObject<vtkIdList> localIds;
   vtkSMPTools::For(0, n,
     [&](vtkIdType begin, vtkIdType end)
     {
-      vtkGenericCell* cell = cells.Local();
+      vtkQuad* quad = localQuads.Local();
+      vtkTriangle* triangle = localTriangles.Local();
+      vtkIdList* cellIds = localIds.Local();
       const double nan = vtkMath::Nan();
       for (vtkIdType c = begin; c < end; ++c)
       {
-        output->GetCell(c, cell);
+        vtkCell* cell = nullptr;
+        if (c >= polyBase)
+        {
+          polys->GetCellAtId(c - polyBase, cellIds);
+          const vtkIdType size = cellIds->GetNumberOfIds();
+          cell = size == 4 ? static_cast<vtkCell*>(quad)
+                           : (size == 3 ? static_cast<vtkCell*>(triangle) : nullptr);
+          for (vtkIdType i = 0; cell && i < size; ++i)
+          {
+            cell->GetPoints()->SetPoint(i, points->GetPoint(cellIds->GetId(i)));
+          }
+        }
         double values[5] = { nan, nan, nan, nan, nan };
-        if (cell->GetCellType() == VTK_QUAD)
+        if (cell == quad)
         {
           double p[4][3], normal[3] = { 0, 0, 0 };
           for (int i = 0; i < 4; ++i)
@@ -64,7 +87,7 @@ void AddQualityArrays(vtkPolyData* output)
           values[3] = vtkMeshQuality::QuadMinAngle(cell);
           values[4] = vtkMeshQuality::QuadMaxAngle(cell);
         }
-        else if (cell->GetCellType() == VTK_TRIANGLE)
+        else if (cell == triangle)
         {
           values[1] = vtkMeshQuality::TriangleScaledJacobian(cell);
           values[2] = vtkMeshQuality::TriangleAspectRatio(cell);
