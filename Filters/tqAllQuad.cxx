@@ -25,7 +25,7 @@ public:
     , Faces(topology, mate)
     , Options(options)
     , Output(output)
-    , Progress(monitor)
+    , Report(monitor)
   {
   }
 
@@ -47,7 +47,7 @@ public:
     if (this->Options.Mode == AllQuadMode::Conforming)
     {
       TJoinResult paths;
-      StepRange progress(this->Progress, 0.0, 0.5);
+      StepRange progress(this->Report.GetMonitor(), 0.0, 0.5);
       const bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get());
       this->Output.NumberOfUnresolvedQuads = paths.NumberOfUnresolvedQuads;
       this->Output.NumberOfStripPaths = paths.NumberOfStripPaths;
@@ -64,13 +64,6 @@ public:
   }
 
 private:
-  // Progress of the whole step; false when the caller asked to stop.
-  bool Report(double fraction)
-  {
-    this->Stopped = this->Stopped || (this->Progress && !this->Progress->Continue(fraction));
-    return !this->Stopped;
-  }
-
   bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
   const double* P(vtkIdType id) const { return this->Points + 3 * id; }
 
@@ -305,8 +298,7 @@ private:
   const QuadFaces Faces;
   const AllQuadOptions& Options;
   AllQuadMesh& Output;
-  Monitor* Progress;
-  bool Stopped = false;
+  ProgressReport Report; // progress of the whole step
 
   std::vector<unsigned char> Split;    // per edge: gets a midpoint
   std::vector<vtkIdType> Midpoint;     // per edge: its midpoint's id, or -1

@@ -225,12 +225,18 @@ private:
     if (this->Stamp[v] == this->Search && this->Label[v] != Unlabeled &&
       this->IsDead(this->Root[v]))
     {
-      this->Parent[v] = -1;
-      this->Base[v] = v;
-      this->Label[v] = Unlabeled;
-      this->OnRootPath[v] = 0;
+      this->Clear(v);
     }
     this->Touch(v);
+  }
+
+  // A triangle outside every tree.
+  void Clear(Id v)
+  {
+    this->Parent[v] = -1;
+    this->Base[v] = v;
+    this->Label[v] = Unlabeled;
+    this->OnRootPath[v] = 0;
   }
 
   // Initialise a triangle's state for this search.
@@ -239,10 +245,7 @@ private:
     if (this->Stamp[v] != this->Search)
     {
       this->Stamp[v] = this->Search;
-      this->Parent[v] = -1;
-      this->Base[v] = v;
-      this->Label[v] = Unlabeled;
-      this->OnRootPath[v] = 0;
+      this->Clear(v);
       ++this->Touched;
     }
   }
@@ -350,14 +353,15 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<float>& quality
   AugmentingPathSearch<Id> search(topology, across, mate);
   vtkIdType paths = 0;
   const vtkIdType n = topology.NumberOfTriangles;
+  // Whether triangle s has an admissible neighbour at all.
+  auto canPair = [&across](vtkIdType s)
+  { return across[3 * s] >= 0 || across[3 * s + 1] >= 0 || across[3 * s + 2] >= 0; };
   // First a search from each unpaired triangle in turn, within the bound (most paths are short).
   bool stopped = false;
   for (vtkIdType s = 0; s < n && !stopped; ++s)
   {
     stopped = !KeepGoing(monitor, s, 2 * n);
-    if (!stopped && mate[s] < 0 &&
-      (across[3 * s] >= 0 || across[3 * s + 1] >= 0 || across[3 * s + 2] >= 0) &&
-      search.Augment(static_cast<Id>(s), searchLimit))
+    if (!stopped && mate[s] < 0 && canPair(s) && search.Augment(static_cast<Id>(s), searchLimit))
     {
       ++paths;
     }
@@ -373,7 +377,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<float>& quality
     roots.clear();
     for (vtkIdType s = 0; s < n && !stopped; ++s)
     {
-      if (mate[s] < 0 && (across[3 * s] >= 0 || across[3 * s + 1] >= 0 || across[3 * s + 2] >= 0))
+      if (mate[s] < 0 && canPair(s))
       {
         roots.push_back(static_cast<Id>(s));
       }

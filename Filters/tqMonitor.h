@@ -29,6 +29,28 @@ inline bool KeepGoing(Monitor* monitor, vtkIdType i, vtkIdType n)
   return !monitor || (i & 0x3FFF) != 0 || monitor->Continue(n > 0 ? double(i) / double(n) : 1.0);
 }
 
+/// A step's reports to its monitor (which may be null): once the monitor asked to stop, every
+/// later report says so without asking again.
+class ProgressReport
+{
+public:
+  explicit ProgressReport(Monitor* monitor)
+    : Progress(monitor)
+  {
+  }
+  /// Report fraction (0..1) of the step; false when the caller asked to stop.
+  bool operator()(double fraction)
+  {
+    this->Stopped = this->Stopped || (this->Progress && !this->Progress->Continue(fraction));
+    return !this->Stopped;
+  }
+  Monitor* GetMonitor() const { return this->Progress; }
+
+private:
+  Monitor* Progress;
+  bool Stopped = false;
+};
+
 /// A step's progress 0..1 mapped onto [begin, end] of the parent's (which may be null).
 class StepRange : public Monitor
 {

@@ -32,7 +32,7 @@ public:
     , Topology(faces.GetTopology())
     , Split(split)
     , Result(result)
-    , Progress(monitor)
+    , Report(monitor)
   {
   }
 
@@ -135,13 +135,6 @@ public:
   }
 
 private:
-  // Progress of the step; false when the caller asked to stop.
-  bool Report(double fraction)
-  {
-    this->Stopped = this->Stopped || (this->Progress && !this->Progress->Continue(fraction));
-    return !this->Stopped;
-  }
-
   // Paths between the quads that have an odd number of split sides.
   //
   // A path runs through quads, entering each by one side and leaving by another; every side it
@@ -526,8 +519,7 @@ private:
   const MeshTopology& Topology;
   std::vector<unsigned char>& Split; // per edge: gets a midpoint
   TJoinResult& Result;
-  Monitor* Progress;
-  bool Stopped = false;
+  ProgressReport Report;
   // Search state, reused by every search: per state the entry side of its parent state
   // (Unsettled when no search since the last reset reached it), the states to reset, the queue.
   std::vector<unsigned char> ParentSide;
