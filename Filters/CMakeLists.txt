@@ -14,6 +14,7 @@
 #   tqTJoinPaths        which edges are split so that no hanging node is left
 #   tqQuadTemplates     how a quad with split sides is cut into quads
 #   tqPointPlacement    where the new points go
+#   tqSmoothing         step 6: stage 3, the points moved on the surface for better quads
 #   tqVTKInput, tqVTKOutput, tqQualityArrays   the VTK face's input and output
 set(classes
   vtkTriangleToQuadFilter)
@@ -33,6 +34,7 @@ set(core
   tqQualityArrays
   tqQuadFaces
   tqQuadTemplates
+  tqSmoothing
   tqTJoinPaths
   tqVTKInput
   tqVTKOutput)

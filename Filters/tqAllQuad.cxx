@@ -6,7 +6,10 @@
 #include "tqQuadTemplates.h"  // QuadTemplate, NumberOfPieces
 #include "tqTJoinPaths.h"     // MakeSplitSidesEven
 
+#include "vtkMath.h" // Pi
+
 #include <algorithm>
+#include <cmath>
 
 namespace tritoquad
 {
@@ -103,10 +106,11 @@ private:
     }
   }
 
-  vtkIdType AddPoint(int count, const vtkIdType* ids, const double* weights)
+  vtkIdType AddPoint(int count, const vtkIdType* ids, const double* weights, vtkIdType triangle)
   {
     NewPoint p;
     p.NumberOfIds = count;
+    p.Triangle = triangle;
     for (int i = 0; i < 3; ++i)
     {
       p.Ids[i] = i < count ? ids[i] : -1;
@@ -123,7 +127,7 @@ private:
     {
       const vtkIdType ids[2] = { HalfEdgeStart(this->Tris, h), HalfEdgeEnd(this->Tris, h) };
       const double weights[2] = { 0.5, 0.5 };
-      this->Midpoint[e] = this->AddPoint(2, ids, weights);
+      this->Midpoint[e] = this->AddPoint(2, ids, weights, TriangleOf(h));
       if (this->Topology.GetNumberOfUses(e) == 1)
       {
         ++this->Output.NumberOfBoundaryPoints;
@@ -148,7 +152,7 @@ private:
     const vtkIdType* c = this->Tris + 3 * t;
     double weights[3];
     DividedTriangleWeights(this->Points, c, this->Options.Interior, weights);
-    const vtkIdType interior = this->AddPoint(3, c, weights);
+    const vtkIdType interior = this->AddPoint(3, c, weights, t);
     const vtkIdType m[3] = { this->GetMidpoint(3 * t), this->GetMidpoint(3 * t + 1),
       this->GetMidpoint(3 * t + 2) };
     for (int i = 0; i < 3; ++i)
@@ -174,9 +178,9 @@ private:
       return;
     }
 
-    const std::vector<LocalQuad> pieces = QuadTemplate(mask);
-    vtkIdType ids[9];
-    double pos[9][3];
+    std::vector<LocalQuad> pieces = QuadTemplate(mask);
+    vtkIdType ids[10];
+    double pos[10][3];
     for (int i = 0; i < 4; ++i)
     {
       ids[i] = corners[i];
@@ -191,20 +195,41 @@ private:
         }
       }
     }
+    // The pieces are scored about the pair's mean normal, folds against the feature angle.
+    double nt[3], nu[3];
+    const vtkIdType* tp = this->Tris + 3 * t;
+    const vtkIdType* up = this->Tris + 3 * u;
+    TriangleNormal(this->P(tp[0]), this->P(tp[1]), this->P(tp[2]), nt);
+    TriangleNormal(this->P(up[0]), this->P(up[1]), this->P(up[2]), nu);
+    const double normal[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
+    const double cosFeature = std::cos(this->Options.FeatureAngle * vtkMath::Pi() / 180.0);
     if (pieces.size() > 2)
     {
       // The interior point, in one of the pair's triangles (on the input surface).
-      double nt[3], nu[3];
-      const vtkIdType* tp = this->Tris + 3 * t;
-      const vtkIdType* up = this->Tris + 3 * u;
-      TriangleNormal(this->P(tp[0]), this->P(tp[1]), this->P(tp[2]), nt);
-      TriangleNormal(this->P(up[0]), this->P(up[1]), this->P(up[2]), nu);
-      const double normal[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
       double weights[3];
-      const int triangle = PlaceQuadInterior(pieces, normal, pos, weights);
+      const int triangle = PlaceQuadInterior(pieces, normal, cosFeature, pos, weights);
       const vtkIdType cornerIds[3] = { corners[triangle == 0 ? 0 : 2],
         corners[triangle == 0 ? 1 : 3], corners[triangle == 0 ? 2 : 0] };
-      ids[InteriorCorner] = this->AddPoint(3, cornerIds, weights);
+      ids[InteriorCorner] = this->AddPoint(
+        3, cornerIds, weights, triangle == 0 ? TriangleOf(h) : TriangleOf(this->Topology.Twin[h]));
+    }
+    else if (WorstPieceScore(pieces, normal, cosFeature, pos) < 0.0)
+    {
+      // The cut across straddles the fold and gives an invalid piece: cut along the fold
+      // instead (two more pieces, two points on the removed diagonal), when that is better.
+      const std::vector<LocalQuad> along = FoldFollowingTemplate(mask);
+      double fractions[2];
+      if (PlaceDiagonalPoints(along, normal, cosFeature, pos, fractions) >
+        WorstPieceScore(pieces, normal, cosFeature, pos))
+      {
+        pieces = along;
+        const vtkIdType diagonal[2] = { corners[0], corners[2] };
+        for (int p = 0; p < 2; ++p)
+        {
+          const double weights[2] = { 1.0 - fractions[p], fractions[p] };
+          ids[DiagonalCorner0 + p] = this->AddPoint(2, diagonal, weights, TriangleOf(h));
+        }
+      }
     }
     for (const LocalQuad& q : pieces)
     {

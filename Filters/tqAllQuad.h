@@ -31,6 +31,8 @@ struct AllQuadOptions
 {
   AllQuadMode Mode = AllQuadMode::Conforming;
   InteriorPoint Interior = InteriorPoint::Incenter;
+  /// Pieces of a cut quad must not be folded beyond this angle (degrees; tqPointPlacement.h).
+  double FeatureAngle = 30.0;
   /// Optional per-triangle flags: triangles with a zero flag are kept as they are.
   const unsigned char* Usable = nullptr;
 };

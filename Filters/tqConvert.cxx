@@ -15,7 +15,7 @@ namespace tritoquad
 namespace
 {
 // Where each step ends in the conversion's progress (roughly the steps' shares of the time).
-constexpr double StepEnd[] = { 0.125, 0.3125, 0.5, 0.6875, 0.8125, 1.0 };
+constexpr double StepEnd[] = { 0.11, 0.28, 0.45, 0.6, 0.72, 0.9, 1.0 };
 
 // The progress and the wall time of the steps, and whether to go on.
 class Steps
@@ -144,6 +144,7 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
     AllQuadOptions allQuad;
     allQuad.Mode = options.Mode;
     allQuad.Interior = options.Interior;
+    allQuad.FeatureAngle = options.FeatureAngle;
     allQuad.Usable = usable.data();
     StepRange progress = steps.Inside();
     BuildAllQuadMesh(
@@ -152,6 +153,28 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   for (vtkIdType t = 0; t < n; ++t)
   {
     result.NumberOfPairs += mate[t] > t ? 1 : 0;
+  }
+  if (!steps.Done())
+  {
+    return result;
+  }
+
+  // Step 6: stage 3, the quads' shape improved on the input surface.
+  {
+    SmoothingOptions smoothing;
+    smoothing.Mode = options.SmoothingMode;
+    smoothing.Iterations = options.SmoothingIterations;
+    smoothing.FeatureAngle = options.FeatureAngle;
+    smoothing.RegionLabels = mesh.RegionLabels;
+    smoothing.Usable = usable.data();
+    smoothing.PinnedPoints = mesh.PinnedPoints;
+    StepRange progress = steps.Inside();
+    if (!SmoothQuadMesh(points, mesh.NumberOfPoints, tris, topology, smoothing, result,
+          result.MovedInputPoints, result.Smoothing, progress.Get()))
+    {
+      result.Aborted = true;
+      return result;
+    }
   }
   steps.Done();
   return result;

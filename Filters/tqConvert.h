@@ -14,6 +14,7 @@
  *   5. stage 2, all quads: the isolated triangles divided,  tqAllQuad.h
  *      hanging nodes resolved, faces cut into quads         tqTJoinPaths.h, tqQuadTemplates.h,
  *                                                           tqPointPlacement.h
+ *   6. stage 3, quality: points moved on the input surface  tqSmoothing.h
  * The pairing policy lives here: Optimal without LEMON falls back to the advancing front; an
  * optimal pairing has nothing to repair; a quad-dominant run builds no edge ids. The triangle
  * candidates' qualities are released before stage 2 and the topology before returning, so that
@@ -26,6 +27,7 @@
 #include "tqAllQuad.h"              // for AllQuadMesh
 #include "tqMonitor.h"              // for Monitor
 #include "tqOptions.h"              // for Options
+#include "tqSmoothing.h"            // for MovedPoint, SmoothingReport
 
 #include <vector> // for the step timings
 
@@ -41,6 +43,8 @@ struct TriangleMesh
   const vtkIdType* Triangles = nullptr;
   vtkIdType NumberOfTriangles = 0;
   const double* RegionLabels = nullptr;
+  /// Optional per-point flags: points that other cells use too (stage 3 does not move them).
+  const unsigned char* PinnedPoints = nullptr;
 };
 
 /// The steps whose wall time QuadMesh::StepSeconds holds, in this order.
@@ -52,6 +56,7 @@ enum class Step
   Pairing,    ///< 3
   Repair,     ///< 4
   AllQuads,   ///< 5: stage 2
+  Smoothing,  ///< 6: stage 3
   NumberOfSteps
 };
 
@@ -72,6 +77,9 @@ struct QuadMesh : AllQuadMesh
   vtkIdType NumberOfBoundaryEdges = 0;
   vtkIdType NumberOfNonManifoldEdges = 0;
   vtkIdType NumberOfInconsistentEdges = 0;
+  /// Stage 3: input points it moved (AllPoints), and the quality before and after it.
+  std::vector<MovedPoint> MovedInputPoints;
+  SmoothingReport Smoothing;
   /// Wall time of each step in seconds (indexed by Step).
   std::vector<double> StepSeconds;
 };

@@ -35,6 +35,18 @@ TRITOQUADFILTERS_EXPORT double QuadQuality(
   const double* p0, const double* p1, const double* p2, const double* p3, const double* normal);
 
 /**
+ * The score of a face of count (3 or 4) corners x, the measure of stage 2's point placement and
+ * stage 3's moves: eta when the face is valid (for a triangle the same with 60-degree ideal
+ * angles), else minus its violation, so that less invalid scores higher. Invalid: a corner not
+ * strictly convex (a sine above 1e-9) about the face's own (Newell) normal, the face turned against
+ * reference (the normal of the input triangles it came from, any length; zero: not checked), or,
+ * for a quad, folded: both ways of cutting it into two triangles give normals more than the feature
+ * angle apart (cosFeature: its cosine).
+ */
+TRITOQUADFILTERS_EXPORT double FaceScore(
+  int count, const double* const x[4], const double reference[3], double cosFeature);
+
+/**
  * Step 0 of the method: a triangle is usable (may be joined or divided) when its corners are
  * finite and its area is not negligible: twice its area above 1e-12 times its longest side
  * squared. usable gets one flag per triangle; returns the number of unusable ones. Parallel with
@@ -43,12 +55,15 @@ TRITOQUADFILTERS_EXPORT double QuadQuality(
 TRITOQUADFILTERS_EXPORT vtkIdType MarkUsableTriangles(const double* points, const vtkIdType* tris,
   vtkIdType numberOfTriangles, std::vector<unsigned char>& usable);
 
-/// A new point as a weighted sum of 1 to 3 input points (the weights sum to 1).
+/// A new point as a weighted sum of 1 to 3 input points (the weights sum to 1). Triangle is an
+/// input triangle that has those points as corners (for a midpoint: a triangle with that edge),
+/// so that the point lies on the input surface there; -1 when none is known.
 struct NewPoint
 {
   vtkIdType Ids[3];
   double Weights[3];
   int NumberOfIds;
+  vtkIdType Triangle = -1;
 };
 
 /// The coordinates of a new point, from the input points (3 doubles each).

@@ -38,6 +38,14 @@ enum class InteriorPoint
   Centroid = 1
 };
 
+/// Stage 3: which points the quality optimisation may move (tqSmoothing.h).
+enum class Smoothing
+{
+  Off = 0,       ///< no stage 3
+  NewPoints = 1, ///< only the points the conversion added: every input point stays as it is
+  AllPoints = 2  ///< input points too (corners of walls excepted)
+};
+
 /// What an output cell is, stored in the filter's TriToQuadOrigin cell array.
 enum CellOrigin : unsigned char
 {
@@ -66,6 +74,9 @@ struct Options
   /// Stage 2.
   AllQuadMode Mode = AllQuadMode::Conforming;
   InteriorPoint Interior = InteriorPoint::Incenter;
+  /// Stage 3.
+  Smoothing SmoothingMode = Smoothing::NewPoints;
+  int SmoothingIterations = 10;
 };
 
 } // namespace tritoquad

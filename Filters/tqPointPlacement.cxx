@@ -1,6 +1,6 @@
 #include "tqPointPlacement.h"
 
-#include "tqGeometry.h" // IncenterWeights, QuadQuality
+#include "tqGeometry.h" // FaceScore, IncenterWeights
 
 #include <algorithm>
 
@@ -27,8 +27,8 @@ void DividedTriangleWeights(
 }
 
 //------------------------------------------------------------------------------
-int PlaceQuadInterior(
-  const std::vector<LocalQuad>& pieces, const double normal[3], double pos[9][3], double weights[3])
+int PlaceQuadInterior(const std::vector<LocalQuad>& pieces, const double normal[3],
+  double cosFeature, double pos[10][3], double weights[3])
 {
   // Candidate = weights of corners (0, 1, 2) (first triangle) or (2, 3, 0) (second).
   auto evaluate = [&](int triangle, const double w[3])
@@ -38,12 +38,7 @@ int PlaceQuadInterior(
     {
       pos[InteriorCorner][k] = w[0] * pos[c[0]][k] + w[1] * pos[c[1]][k] + w[2] * pos[c[2]][k];
     }
-    double worst = 1.0;
-    for (const LocalQuad& q : pieces)
-    {
-      worst = std::min(worst, QuadQuality(pos[q[0]], pos[q[1]], pos[q[2]], pos[q[3]], normal));
-    }
-    return worst;
+    return WorstPieceScore(pieces, normal, cosFeature, pos);
   };
   int bestTriangle = 0;
   double best[3] = { 0.5, 0.0, 0.5 };
@@ -70,6 +65,57 @@ int PlaceQuadInterior(
   }
   std::copy(best, best + 3, weights);
   return bestTriangle;
+}
+
+//------------------------------------------------------------------------------
+double WorstPieceScore(const std::vector<LocalQuad>& pieces, const double normal[3],
+  double cosFeature, const double pos[10][3])
+{
+  double worst = 1.0;
+  for (const LocalQuad& q : pieces)
+  {
+    const double* corners[4] = { pos[q[0]], pos[q[1]], pos[q[2]], pos[q[3]] };
+    worst = std::min(worst, FaceScore(4, corners, normal, cosFeature));
+  }
+  return worst;
+}
+
+//------------------------------------------------------------------------------
+double PlaceDiagonalPoints(const std::vector<LocalQuad>& pieces, const double normal[3],
+  double cosFeature, double pos[10][3], double fractions[2])
+{
+  double best = -1e300;
+  fractions[0] = 1.0 / 3.0;
+  fractions[1] = 2.0 / 3.0;
+  for (int i = 1; i < 20; ++i)
+  {
+    for (int j = i + 1; j < 20; ++j)
+    {
+      const double f[2] = { 0.05 * i, 0.05 * j };
+      for (int p = 0; p < 2; ++p)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          pos[DiagonalCorner0 + p][k] = (1.0 - f[p]) * pos[0][k] + f[p] * pos[2][k];
+        }
+      }
+      const double worst = WorstPieceScore(pieces, normal, cosFeature, pos);
+      if (worst > best + 1e-12)
+      {
+        best = worst;
+        fractions[0] = f[0];
+        fractions[1] = f[1];
+      }
+    }
+  }
+  for (int p = 0; p < 2; ++p)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      pos[DiagonalCorner0 + p][k] = (1.0 - fractions[p]) * pos[0][k] + fractions[p] * pos[2][k];
+    }
+  }
+  return best;
 }
 
 } // namespace tritoquad

@@ -5,7 +5,7 @@
  * Edge midpoints are the middle of their edge. The point a divided triangle's quads meet at is its
  * incentre (the paper) or its centroid. The interior point of a quad cut into 3 or 4 pieces
  * (tqQuadTemplates.h) lies in one of the pair's two triangles, so on the input surface: the
- * middle of the removed diagonal first, and when a piece would be poor (eta below 0.3) the point
+ * middle of the removed diagonal first, and when a piece would be poor (score below 0.3) the point
  * of a barycentric grid of both triangles whose worst piece is best. Every new point is a weighted
  * sum of the corners of one input triangle (tqGeometry.h's NewPoint).
  */
@@ -31,11 +31,27 @@ TRITOQUADFILTERS_EXPORT void DividedTriangleWeights(
 /**
  * The interior point of a quad cut into pieces. pos holds the local points' coordinates (corners
  * 0-3 and the split sides' midpoints 4-7; tqQuadTemplates.h), normal the pair's mean normal (any
- * length). Returns 0 when the point lies in the first triangle (weights of corners 0, 1, 2) or 1
- * in the second (corners 2, 3, 0); pos[InteriorCorner] is left at an undefined candidate.
+ * length), cosFeature the cosine of the feature angle. The pieces are scored by FaceScore
+ * (tqGeometry.h), which also sees pieces that are not convex about their own normal, turned
+ * against the pair or folded. Returns 0 when the point lies in the first triangle (weights of
+ * corners 0, 1, 2) or 1 in the second (corners 2, 3, 0); pos[InteriorCorner] is left at an
+ * undefined candidate.
  */
 TRITOQUADFILTERS_EXPORT int PlaceQuadInterior(const std::vector<LocalQuad>& pieces,
-  const double normal[3], double pos[9][3], double weights[3]);
+  const double normal[3], double cosFeature, double pos[10][3], double weights[3]);
+
+/// The worst FaceScore of pieces at the local positions pos.
+TRITOQUADFILTERS_EXPORT double WorstPieceScore(const std::vector<LocalQuad>& pieces,
+  const double normal[3], double cosFeature, const double pos[10][3]);
+
+/**
+ * The two diagonal points of FoldFollowingTemplate's pieces: the fractions along the diagonal
+ * from corner 0 to corner 2 (first < second) whose worst piece is best, from a grid of
+ * 0.05 steps. pos as for PlaceQuadInterior; pos[DiagonalCorner0/2] are left at the best.
+ * Returns the worst piece's score there.
+ */
+TRITOQUADFILTERS_EXPORT double PlaceDiagonalPoints(const std::vector<LocalQuad>& pieces,
+  const double normal[3], double cosFeature, double pos[10][3], double fractions[2]);
 
 } // namespace tritoquad
 

@@ -22,6 +22,10 @@ namespace tritoquad
 using LocalQuad = std::array<int, 4>;
 /// The local number of a template's interior point.
 constexpr int InteriorCorner = 8;
+/// The local numbers of the fold-following template's two points on the diagonal 0-2, the
+/// first nearer corner 0.
+constexpr int DiagonalCorner0 = 8;
+constexpr int DiagonalCorner2 = 9;
 
 /// An odd number of split sides (bits of mask): no template, the quad keeps a hanging node.
 inline bool HasOddSplitSides(int mask)
@@ -31,6 +35,15 @@ inline bool HasOddSplitSides(int mask)
 
 /// The pieces of a quad whose split sides are mask (non-zero, even).
 TRITOQUADFILTERS_EXPORT std::vector<LocalQuad> QuadTemplate(int mask);
+
+/**
+ * For two opposite split sides (mask 5 or 10), the 4 pieces that follow the pair's fold: two
+ * points on the removed diagonal 0-2 (DiagonalCorner0, DiagonalCorner2), so that each piece lies
+ * in one of the pair's triangles or is cut by the diagonal itself and so is folded no more than
+ * the pair. Used where the plain cut across (2 pieces, each straddling the fold) would give an
+ * invalid piece (tqAllQuad.h).
+ */
+TRITOQUADFILTERS_EXPORT std::vector<LocalQuad> FoldFollowingTemplate(int mask);
 
 /// The number of quads QuadTemplate(mask) gives (1 for mask 0: the quad whole).
 inline int NumberOfPieces(int mask)

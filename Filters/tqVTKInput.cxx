@@ -10,6 +10,7 @@
 #include "vtkDataArrayRange.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdList.h"
+#include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -275,6 +276,7 @@ TriangleMesh VTKInput::Mesh() const
   mesh.Triangles = this->Triangles.Tris();
   mesh.NumberOfTriangles = this->Triangles.Size();
   mesh.RegionLabels = this->RegionLabels.empty() ? nullptr : this->RegionLabels.data();
+  mesh.PinnedPoints = this->PinnedPoints.empty() ? nullptr : this->PinnedPoints.data();
   return mesh;
 }
 
@@ -301,6 +303,35 @@ void CollectInput(
     AssignLarge(collected.ConvertedPoints, 3 * collected.NumberOfPoints, 0.0);
     CopyPoints(input->GetPoints()->GetData(), collected.ConvertedPoints.data());
     collected.Points = collected.ConvertedPoints.data();
+  }
+  // Points that other cells share: the quality stage must not move them.
+  if (input->GetNumberOfVerts() + input->GetNumberOfLines() > 0 ||
+    !collected.Triangles.OtherPolys.empty())
+  {
+    collected.PinnedPoints.assign(collected.NumberOfPoints, 0);
+    auto pin = [&](vtkCellArray* cells)
+    {
+      vtkIdType count;
+      const vtkIdType* ids;
+      for (cells->InitTraversal(); cells->GetNextCell(count, ids);)
+      {
+        for (vtkIdType i = 0; i < count; ++i)
+        {
+          collected.PinnedPoints[ids[i]] = 1;
+        }
+      }
+    };
+    pin(input->GetVerts());
+    pin(input->GetLines());
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType cell : collected.Triangles.OtherPolys)
+    {
+      input->GetCellPoints(cell, ids);
+      for (vtkIdType i = 0; i < ids->GetNumberOfIds(); ++i)
+      {
+        collected.PinnedPoints[ids->GetId(i)] = 1;
+      }
+    }
   }
   // Region labels, per triangle.
   if (regions)

@@ -59,6 +59,8 @@ struct VTKInput
   const double* Points = nullptr;
   vtkIdType NumberOfPoints = 0;
   std::vector<double> RegionLabels;
+  /// Per point, 1 when a vertex, line or passed-through polygon uses it (empty when none does).
+  std::vector<unsigned char> PinnedPoints;
 
   TriangleMesh Mesh() const;
 };

@@ -59,9 +59,8 @@ void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& m
     outPD->CopyData(inPD, i, i);
   }
   vtkNew<vtkIdList> ids;
-  for (vtkIdType k = 0; k < numberOfNewPoints; ++k)
+  auto place = [&](vtkIdType id, const NewPoint& np)
   {
-    const NewPoint& np = mesh.NewPoints[k];
     double x[3];
     EvaluatePoint(np, coords, x);
     ids->SetNumberOfIds(np.NumberOfIds);
@@ -69,8 +68,17 @@ void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& m
     {
       ids->SetId(j, np.Ids[j]);
     }
-    points->SetPoint(numberOfPoints + k, x);
-    outPD->InterpolatePoint(inPD, numberOfPoints + k, ids, const_cast<double*>(np.Weights));
+    points->SetPoint(id, x);
+    outPD->InterpolatePoint(inPD, id, ids, const_cast<double*>(np.Weights));
+  };
+  for (vtkIdType k = 0; k < numberOfNewPoints; ++k)
+  {
+    place(numberOfPoints + k, mesh.NewPoints[k]);
+  }
+  // Input points the quality stage moved: where they went, their point data interpolated there.
+  for (const MovedPoint& moved : mesh.MovedInputPoints)
+  {
+    place(moved.Id, moved.Place);
   }
   output->SetPoints(points);
   vtkNew<vtkUnsignedCharArray> hanging;
@@ -180,17 +188,37 @@ void AddSummary(vtkPolyData* input, vtkIdType numberOfTriangles, const QuadMesh&
   AddFieldValue(fd, "HangingNodes", mesh.NumberOfHangingNodes);
   AddFieldValue(fd, "BoundaryPointsAdded", mesh.NumberOfBoundaryPoints);
   AddFieldValue(fd, "PassedThroughCells", counts.PassedThrough);
+  // Stage 3: the quads' eta before and after it (over all output quads), and what moved.
+  const SmoothingReport& smoothing = mesh.Smoothing;
+  if (smoothing.Iterations > 0)
+  {
+    vtkNew<vtkDoubleArray> quality;
+    quality->SetName("SmoothingQuadQuality");
+    quality->SetNumberOfComponents(4);
+    quality->SetComponentName(0, "MeanBefore");
+    quality->SetComponentName(1, "MinimumBefore");
+    quality->SetComponentName(2, "MeanAfter");
+    quality->SetComponentName(3, "MinimumAfter");
+    const double values[4] = { smoothing.MeanBefore, smoothing.MinimumBefore, smoothing.MeanAfter,
+      smoothing.MinimumAfter };
+    quality->InsertNextTuple(values);
+    fd->AddArray(quality);
+    AddFieldValue(fd, "SmoothingMovedPoints", smoothing.MovedPoints);
+    AddFieldValue(fd, "SmoothingPasses", smoothing.Iterations);
+    AddFieldValue(fd, "InvalidQuadsBefore", smoothing.InvalidBefore);
+    AddFieldValue(fd, "InvalidQuadsAfter", smoothing.InvalidAfter);
+  }
 }
 
 //------------------------------------------------------------------------------
 void AddStageSeconds(const std::vector<double>& seconds, vtkPolyData* output)
 {
   const char* names[] = { "input", "topology", "candidates", "pairing", "repair", "stage2",
-    "points", "cells", "summary" };
+    "smoothing", "points", "cells", "summary" };
   vtkNew<vtkDoubleArray> array;
   array->SetName("TriToQuadStageSeconds");
   array->SetNumberOfComponents(static_cast<int>(seconds.size()));
-  for (size_t k = 0; k < seconds.size() && k < 9; ++k)
+  for (size_t k = 0; k < seconds.size() && k < 10; ++k)
   {
     array->SetComponentName(static_cast<vtkIdType>(k), names[k]);
   }

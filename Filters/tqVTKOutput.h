@@ -44,7 +44,7 @@ void AddSummary(vtkPolyData* input, vtkIdType numberOfTriangles, const QuadMesh&
   const OutputCellCounts& counts, vtkPolyData* output);
 
 /// TriToQuadStageSeconds: one tuple, a component per step, named after it (input, topology,
-/// candidates, pairing, repair, stage2, points, cells, summary).
+/// candidates, pairing, repair, stage2, smoothing, points, cells, summary).
 void AddStageSeconds(const std::vector<double>& seconds, vtkPolyData* output);
 
 } // namespace tritoquad

@@ -37,6 +37,11 @@ static_assert(
   vtkTriangleToQuadFilter::INCENTER == static_cast<int>(tritoquad::InteriorPoint::Incenter) &&
     vtkTriangleToQuadFilter::CENTROID == static_cast<int>(tritoquad::InteriorPoint::Centroid),
   "InteriorPoint values");
+static_assert(
+  vtkTriangleToQuadFilter::SMOOTHING_OFF == static_cast<int>(tritoquad::Smoothing::Off) &&
+    vtkTriangleToQuadFilter::NEW_POINTS == static_cast<int>(tritoquad::Smoothing::NewPoints) &&
+    vtkTriangleToQuadFilter::ALL_POINTS == static_cast<int>(tritoquad::Smoothing::AllPoints),
+  "Smoothing values");
 
 namespace
 {
@@ -102,6 +107,8 @@ tritoquad::Options vtkTriangleToQuadFilter::GetConversionOptions() const
   options.RepairLeftovers = this->RepairLeftovers;
   options.Mode = static_cast<tritoquad::AllQuadMode>(this->AllQuadMode);
   options.Interior = static_cast<tritoquad::InteriorPoint>(this->InteriorPoint);
+  options.SmoothingMode = static_cast<tritoquad::Smoothing>(this->Smoothing);
+  options.SmoothingIterations = this->SmoothingIterations;
   return options;
 }
 
@@ -270,6 +277,8 @@ void vtkTriangleToQuadFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RepairLeftovers: " << (this->RepairLeftovers ? "On" : "Off") << "\n";
   os << indent << "AllQuadMode: " << this->AllQuadMode << "\n";
   os << indent << "InteriorPoint: " << this->InteriorPoint << "\n";
+  os << indent << "Smoothing: " << this->Smoothing << "\n";
+  os << indent << "SmoothingIterations: " << this->SmoothingIterations << "\n";
   os << indent << "OutputPointsPrecision: " << this->OutputPointsPrecision << "\n";
   os << indent << "ComputeQuality: " << (this->ComputeQuality ? "On" : "Off") << "\n";
   os << indent << "MergePoints: " << (this->MergePoints ? "On" : "Off") << "\n";

@@ -94,6 +94,13 @@ public:
     CENTROID = 1
   };
 
+  enum SmoothingModes
+  {
+    SMOOTHING_OFF = 0, ///< no quality stage
+    NEW_POINTS = 1,    ///< move only the points the conversion added
+    ALL_POINTS = 2     ///< move input points too (wall corners excepted)
+  };
+
   ///@{
   /**
    * How triangles are paired: ADVANCING_FRONT (the paper, default), GREEDY, or OPTIMAL: among
@@ -173,6 +180,30 @@ public:
 
   ///@{
   /**
+   * Stage 3, quality optimisation (tqSmoothing.h): which points move, on the input surface, to
+   * make the faces squarer. NEW_POINTS (default) moves only the points the conversion added, so
+   * every input point keeps its id and position; ALL_POINTS moves input points too, except
+   * where the boundary or a feature curve turns or branches; SMOOTHING_OFF leaves the points as
+   * placed. Moved points stay on the input triangles (point data interpolated there), points on
+   * the boundary or on a feature edge slide along it, and a move is kept only if the worst face
+   * around the point gets no worse. In a quad-dominant output (KEEP_TRIANGLES) there is no new
+   * point, so NEW_POINTS changes nothing there.
+   */
+  vtkSetClampMacro(Smoothing, int, SMOOTHING_OFF, ALL_POINTS);
+  vtkGetMacro(Smoothing, int);
+  ///@}
+
+  ///@{
+  /**
+   * Passes of the quality stage over the movable points; it stops earlier when a pass moves no
+   * point. Default 10, range 0..1000.
+   */
+  vtkSetClampMacro(SmoothingIterations, int, 0, 1000);
+  vtkGetMacro(SmoothingIterations, int);
+  ///@}
+
+  ///@{
+  /**
    * Add per-cell quality arrays to the output, for colouring and thresholding: QuadQuality (Gmsh's
    * eta, the pairing's measure; NaN on non-quads), and vtkMeshQuality's ScaledJacobian,
    * AspectRatio, MinimumAngle and MaximumAngle (quad measures on quads, triangle measures on
@@ -236,6 +267,8 @@ protected:
   bool RepairLeftovers = true;
   int AllQuadMode = CONFORMING;
   int InteriorPoint = INCENTER;
+  int Smoothing = NEW_POINTS;
+  int SmoothingIterations = 10;
   int OutputPointsPrecision = DEFAULT_PRECISION;
   bool ComputeQuality = false;
   bool MergePoints = false;

@@ -118,7 +118,7 @@ void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
     const Measure m = RunFilter(mesh, mode);
     std::printf("| %s | %s | %lld | %s |", backend, name.c_str(), static_cast<long long>(n),
       mode == vtkTriangleToQuadFilter::CONFORMING ? "conforming" : "quad-dominant");
-    for (size_t k = 0; k < 8; ++k)
+    for (size_t k = 0; k < 9; ++k)
     {
       std::printf(" %.3f |", k < m.Stages.size() ? m.Stages[k] : 0.0);
     }
@@ -130,11 +130,12 @@ void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
 
 void PrintHeader()
 {
-  std::printf("| backend | mesh | triangles | mode | input | topology | candidates | pairing | "
-              "repair | stage 2 | points | cells | total (s) | peak MB | bytes/triangle | "
-              "normals (s) | ratio |\n");
   std::printf(
-    "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    "| backend | mesh | triangles | mode | input | topology | candidates | pairing | "
+    "repair | stage 2 | smoothing | points | cells | total (s) | peak MB | bytes/triangle | "
+    "normals (s) | ratio |\n");
+  std::printf(
+    "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 }
 } // namespace
 

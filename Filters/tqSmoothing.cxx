@@ -1,0 +1,1031 @@
+#include "tqSmoothing.h"
+
+#include "tqGeometry.h" // MinimumCornerSine, TriangleNormal
+
+#include "vtkMath.h"     // Pi
+#include "vtkSMPTools.h" // the colours' passes
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace tritoquad
+{
+namespace
+{
+// A walk crosses at most this many input triangles (a move is a fraction of a face's size).
+constexpr int MaximumCrossings = 32;
+// A point on a wall keeps this fraction of a wall edge from the edge's ends.
+constexpr double CurveMargin = 0.05;
+// A walk that meets a wall stops this fraction of the way to it.
+constexpr double WallBackOff = 0.9;
+// A move must raise the mean score of the faces around the point by more than this.
+constexpr double MeanTolerance = 1e-4;
+// Quads are scored in blocks of this many for the report (a fixed order: the same sums on every
+// backend).
+constexpr vtkIdType ReportBlock = 4096;
+
+inline void Subtract(const double* a, const double* b, double* r)
+{
+  r[0] = a[0] - b[0];
+  r[1] = a[1] - b[1];
+  r[2] = a[2] - b[2];
+}
+inline double Dot(const double* a, const double* b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+inline void Cross(const double* a, const double* b, double* r)
+{
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+// Where a movable point is. Free: on input triangle Tri at barycentric B. On a wall: in a chart
+// along one or two wall edges from input point Base, U in [Low, High]: U >= 0 towards Plus,
+// U < 0 towards Minus (an input point on a wall is at U = 0 between its two wall edges; a new
+// point on a wall edge stays inside that edge).
+struct Place
+{
+  vtkIdType Tri = -1;
+  double B[3] = { 0.0, 0.0, 0.0 };
+  bool OnWall = false;
+  vtkIdType Base = -1, Plus = -1, Minus = -1;
+  double U = 0.0, Low = 0.0, High = 0.0;
+};
+
+// A face's score and validity for the moves around one point.
+struct LocalScore
+{
+  double Minimum = 1.0;
+  double Mean = 0.0;
+  bool Floors = true; // every face at least min(its score before the stage, QualityFloor)
+};
+
+class Smoother
+{
+public:
+  Smoother(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,
+    const MeshTopology& topology, const SmoothingOptions& options, AllQuadMesh& mesh)
+    : Points(points)
+    , NumberOfPoints(numberOfPoints)
+    , Tris(tris)
+    , Topology(topology)
+    , Options(options)
+    , Mesh(mesh)
+    , CosFeature(std::cos(options.FeatureAngle * vtkMath::Pi() / 180.0))
+  {
+  }
+
+  // (a) The walls, found when a walk or a point first needs them (a pure function of the input,
+  // so threads that find one at once store the same value).
+  void PrepareWalls()
+  {
+    this->WallState = std::vector<std::atomic<unsigned char>>(3 * this->Topology.NumberOfTriangles);
+  }
+
+  // (b) Which points may move and where each is: new points always (hanging nodes excepted),
+  // input points in AllPoints mode unless they are wall corners, pinned, or on unusable
+  // triangles.
+  void FindMovablePoints()
+  {
+    const vtkIdType numberOfNew = static_cast<vtkIdType>(this->Mesh.NewPoints.size());
+    const vtkIdType total = this->NumberOfPoints + numberOfNew;
+    this->Slot.assign(total, -1);
+    std::vector<unsigned char> pinned(total, 0);
+    const vtkIdType cells = this->Mesh.GetNumberOfCells();
+    const bool all = this->Options.Mode == Smoothing::AllPoints;
+    if (all)
+    {
+      this->ClassifyInputPoints(pinned);
+    }
+    // Hanging nodes stay on their neighbour's straight side, so they and its ends do not move.
+    for (vtkIdType k = 0; k < numberOfNew; ++k)
+    {
+      const NewPoint& np = this->Mesh.NewPoints[k];
+      if (this->Mesh.Hanging[k] || np.Triangle < 0)
+      {
+        pinned[this->NumberOfPoints + k] = 1;
+        for (int j = 0; this->Mesh.Hanging[k] && j < np.NumberOfIds; ++j)
+        {
+          pinned[np.Ids[j]] = 1;
+        }
+      }
+    }
+    // A kept unusable triangle is not scored: its corners stay.
+    for (vtkIdType c = 0; c < cells; ++c)
+    {
+      if (!this->IsUsable(this->Mesh.Parent[c]))
+      {
+        for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
+        {
+          pinned[this->Mesh.Connectivity[i]] = 1;
+        }
+      }
+    }
+    // The movable points in id order, each with its place.
+    for (vtkIdType c = 0; c < cells; ++c)
+    {
+      for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
+      {
+        const vtkIdType id = this->Mesh.Connectivity[i];
+        if (!pinned[id] && (id >= this->NumberOfPoints || all))
+        {
+          this->Slot[id] = 0;
+        }
+      }
+    }
+    for (vtkIdType id = 0; id < total; ++id)
+    {
+      if (this->Slot[id] < 0)
+      {
+        continue;
+      }
+      Place place;
+      if (!(id < this->NumberOfPoints
+              ? this->InputPlace(id, place)
+              : this->NewPlace(this->Mesh.NewPoints[id - this->NumberOfPoints], place)))
+      {
+        this->Slot[id] = -1;
+        continue;
+      }
+      this->Slot[id] = static_cast<vtkIdType>(this->Ids.size());
+      this->Ids.push_back(id);
+      this->Places.push_back(place);
+    }
+    this->X.resize(3 * this->Ids.size());
+    for (size_t m = 0; m < this->Ids.size(); ++m)
+    {
+      this->Evaluate(this->Places[m], &this->X[3 * m]);
+    }
+    // Fixed new points' coordinates, for the faces' corners.
+    this->NewX.resize(3 * numberOfNew);
+    for (vtkIdType k = 0; k < numberOfNew; ++k)
+    {
+      EvaluatePoint(this->Mesh.NewPoints[k], this->Points, &this->NewX[3 * k]);
+    }
+  }
+
+  // (c) Each movable point's faces (a compressed list), each face's score before the stage, and
+  // the colours: greedily the smallest not used by a point sharing a face.
+  void BuildFacesAndColours()
+  {
+    const vtkIdType cells = this->Mesh.GetNumberOfCells();
+    const size_t movable = this->Ids.size();
+    this->FaceStart.assign(movable + 1, 0);
+    for (vtkIdType c = 0; c < cells; ++c)
+    {
+      for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
+      {
+        const vtkIdType m = this->Slot[this->Mesh.Connectivity[i]];
+        if (m >= 0)
+        {
+          ++this->FaceStart[m + 1];
+        }
+      }
+    }
+    for (size_t m = 0; m < movable; ++m)
+    {
+      this->FaceStart[m + 1] += this->FaceStart[m];
+    }
+    this->FaceList.resize(this->FaceStart[movable]);
+    std::vector<vtkIdType> fill(this->FaceStart.begin(), this->FaceStart.end() - 1);
+    for (vtkIdType c = 0; c < cells; ++c)
+    {
+      for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
+      {
+        const vtkIdType m = this->Slot[this->Mesh.Connectivity[i]];
+        if (m >= 0)
+        {
+          this->FaceList[fill[m]++] = c;
+        }
+      }
+    }
+    // Colours.
+    std::vector<int> colour(movable, -1);
+    std::vector<int> seen;
+    int colours = 0;
+    for (size_t m = 0; m < movable; ++m)
+    {
+      seen.clear();
+      for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
+      {
+        const vtkIdType f = this->FaceList[j];
+        for (vtkIdType i = this->Mesh.Offsets[f]; i < this->Mesh.Offsets[f + 1]; ++i)
+        {
+          const vtkIdType other = this->Slot[this->Mesh.Connectivity[i]];
+          if (other >= 0 && colour[other] >= 0)
+          {
+            seen.push_back(colour[other]);
+          }
+        }
+      }
+      std::sort(seen.begin(), seen.end());
+      int free = 0;
+      for (int s : seen)
+      {
+        free += s == free ? 1 : 0;
+      }
+      colour[m] = free;
+      colours = std::max(colours, free + 1);
+    }
+    this->ColourStart.assign(colours + 1, 0);
+    for (size_t m = 0; m < movable; ++m)
+    {
+      ++this->ColourStart[colour[m] + 1];
+    }
+    for (int c = 0; c < colours; ++c)
+    {
+      this->ColourStart[c + 1] += this->ColourStart[c];
+    }
+    this->ByColour.resize(movable);
+    std::vector<vtkIdType> next(this->ColourStart.begin(), this->ColourStart.end() - 1);
+    for (size_t m = 0; m < movable; ++m)
+    {
+      this->ByColour[next[colour[m]]++] = static_cast<vtkIdType>(m);
+    }
+  }
+
+  // (d) The passes: every colour in turn, its points in parallel. Returns false when stopped.
+  bool Run(int iterations, ProgressReport& report, int& passes, vtkIdType& movedPoints)
+  {
+    // A point is tried again only when it or a point of its faces moved since its last try
+    // (steps counted as pass * colours + colour: the same on every backend).
+    const size_t movable = this->Ids.size();
+    const int colours = static_cast<int>(this->ColourStart.size()) - 1;
+    std::vector<int> movedAt(movable, -1), triedAt(movable, -1);
+    passes = 0;
+    for (int it = 0; it < iterations; ++it)
+    {
+      std::atomic<vtkIdType> accepted(0);
+      for (int c = 0; c < colours; ++c)
+      {
+        const int step = it * colours + c;
+        vtkSMPTools::For(this->ColourStart[c], this->ColourStart[c + 1],
+          [&](vtkIdType begin, vtkIdType end)
+          {
+            vtkIdType count = 0;
+            for (vtkIdType i = begin; i < end; ++i)
+            {
+              const vtkIdType m = this->ByColour[i];
+              if (it > 0 && movedAt[m] != triedAt[m] &&
+                !this->NeighbourMovedSince(m, triedAt[m], movedAt))
+              {
+                continue;
+              }
+              triedAt[m] = step;
+              if (this->Move(m))
+              {
+                movedAt[m] = step;
+                ++count;
+              }
+            }
+            accepted += count;
+          });
+      }
+      ++passes;
+      if (!report(double(it + 1) / iterations))
+      {
+        return false;
+      }
+      if (accepted.load() == 0)
+      {
+        break;
+      }
+    }
+    movedPoints = 0;
+    for (size_t m = 0; m < movable; ++m)
+    {
+      movedPoints += movedAt[m] >= 0 ? 1 : 0;
+    }
+    return true;
+  }
+
+  bool NeighbourMovedSince(vtkIdType m, int step, const std::vector<int>& movedAt) const
+  {
+    for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
+    {
+      const vtkIdType f = this->FaceList[j];
+      for (vtkIdType i = this->Mesh.Offsets[f]; i < this->Mesh.Offsets[f + 1]; ++i)
+      {
+        const vtkIdType other = this->Slot[this->Mesh.Connectivity[i]];
+        if (other >= 0 && movedAt[other] > step)
+        {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  // (e) The moved points as weighted sums of input points.
+  void WriteBack(std::vector<MovedPoint>& movedInput)
+  {
+    movedInput.clear();
+    for (size_t m = 0; m < this->Ids.size(); ++m)
+    {
+      const Place& p = this->Places[m];
+      NewPoint np;
+      if (p.OnWall)
+      {
+        const double u = std::abs(p.U);
+        np.NumberOfIds = 2;
+        np.Ids[0] = p.Base;
+        np.Ids[1] = p.U >= 0.0 ? p.Plus : p.Minus;
+        np.Ids[2] = -1;
+        np.Weights[0] = 1.0 - u;
+        np.Weights[1] = u;
+        np.Weights[2] = 0.0;
+        np.Triangle = -1;
+      }
+      else
+      {
+        np.NumberOfIds = 3;
+        for (int j = 0; j < 3; ++j)
+        {
+          np.Ids[j] = this->Tris[3 * p.Tri + j];
+          np.Weights[j] = p.B[j];
+        }
+        np.Triangle = p.Tri;
+      }
+      const vtkIdType id = this->Ids[m];
+      if (id >= this->NumberOfPoints)
+      {
+        this->Mesh.NewPoints[id - this->NumberOfPoints] = np;
+      }
+      else if (this->Moved(m))
+      {
+        movedInput.push_back(MovedPoint{ id, np });
+      }
+    }
+  }
+
+  // Every face's score now (into FaceScoreBefore): the floors of the moves and the report.
+  void ScoreAllFaces()
+  {
+    const vtkIdType cells = this->Mesh.GetNumberOfCells();
+    this->FaceScoreBefore.resize(cells);
+    vtkSMPTools::For(0, cells,
+      [this](vtkIdType begin, vtkIdType end)
+      {
+        for (vtkIdType f = begin; f < end; ++f)
+        {
+          const double score = this->Score(f);
+          float rounded = static_cast<float>(score);
+          if (rounded > score)
+          {
+            rounded = std::nextafter(rounded, -2.0f);
+          }
+          this->FaceScoreBefore[f] = rounded;
+        }
+      });
+  }
+
+  // The faces' scores after the passes: those around a movable point scored again.
+  std::vector<float> ScoreAfter() const
+  {
+    std::vector<float> after(this->FaceScoreBefore);
+    for (vtkIdType f : this->FaceList)
+    {
+      after[f] = static_cast<float>(this->Score(f));
+    }
+    return after;
+  }
+
+  // The quads' mean and worst eta (0 when invalid) and how many are invalid, from scores.
+  void Measure(
+    const std::vector<float>& scores, double& mean, double& minimum, vtkIdType& invalid) const
+  {
+    const vtkIdType cells = this->Mesh.GetNumberOfCells();
+    const vtkIdType blocks = (cells + ReportBlock - 1) / ReportBlock;
+    std::vector<double> sum(blocks, 0.0), worst(blocks, 1.0);
+    std::vector<vtkIdType> quads(blocks, 0), bad(blocks, 0);
+    vtkSMPTools::For(0, blocks,
+      [&](vtkIdType first, vtkIdType last)
+      {
+        for (vtkIdType b = first; b < last; ++b)
+        {
+          for (vtkIdType c = b * ReportBlock; c < std::min(cells, (b + 1) * ReportBlock); ++c)
+          {
+            if (this->Mesh.Offsets[c + 1] - this->Mesh.Offsets[c] != 4)
+            {
+              continue;
+            }
+            const double s = scores[c];
+            sum[b] += std::max(0.0, s);
+            worst[b] = std::min(worst[b], std::max(0.0, s));
+            ++quads[b];
+            bad[b] += s < 0.0 ? 1 : 0;
+          }
+        }
+      });
+    double total = 0.0;
+    vtkIdType count = 0;
+    minimum = 1.0;
+    invalid = 0;
+    for (vtkIdType b = 0; b < blocks; ++b)
+    {
+      total += sum[b];
+      count += quads[b];
+      minimum = std::min(minimum, worst[b]);
+      invalid += bad[b];
+    }
+    mean = count > 0 ? total / count : 0.0;
+    minimum = count > 0 ? minimum : 0.0;
+  }
+
+  const std::vector<float>& GetScoresBefore() const { return this->FaceScoreBefore; }
+
+  vtkIdType NumberOfMovable() const { return static_cast<vtkIdType>(this->Ids.size()); }
+
+private:
+  bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
+  const double* P(vtkIdType id) const { return this->Points + 3 * id; }
+
+  // A point's coordinates now.
+  const double* Position(vtkIdType id) const
+  {
+    const vtkIdType m = this->Slot[id];
+    if (m >= 0)
+    {
+      return &this->X[3 * m];
+    }
+    return id < this->NumberOfPoints ? this->P(id) : &this->NewX[3 * (id - this->NumberOfPoints)];
+  }
+
+  bool Moved(size_t m) const
+  {
+    const vtkIdType id = this->Ids[m];
+    const double* x = &this->X[3 * m];
+    return id >= this->NumberOfPoints || x[0] != this->P(id)[0] || x[1] != this->P(id)[1] ||
+      x[2] != this->P(id)[2];
+  }
+
+  bool IsWall(vtkIdType h) const
+  {
+    unsigned char state = this->WallState[h].load(std::memory_order_relaxed);
+    if (state == 0)
+    {
+      state = this->FindWall(h) ? 2 : 1;
+      this->WallState[h].store(state, std::memory_order_relaxed);
+    }
+    return state == 2;
+  }
+
+  // Half-edge h is a wall: the walks do not cross it and points on it slide along it.
+  bool FindWall(vtkIdType h) const
+  {
+    const vtkIdType twin = this->Topology.Twin[h];
+    if (twin < 0 || HalfEdgeStart(this->Tris, twin) != HalfEdgeEnd(this->Tris, h))
+    {
+      return true; // boundary, non-manifold, or neighbours of opposite orientation
+    }
+    const vtkIdType t = TriangleOf(h), u = TriangleOf(twin);
+    if (!this->IsUsable(t) || !this->IsUsable(u))
+    {
+      return true;
+    }
+    if (this->Options.RegionLabels &&
+      this->Options.RegionLabels[t] != this->Options.RegionLabels[u])
+    {
+      return true;
+    }
+    double nt[3], nu[3];
+    const vtkIdType* a = this->Tris + 3 * t;
+    const vtkIdType* b = this->Tris + 3 * u;
+    TriangleNormal(this->P(a[0]), this->P(a[1]), this->P(a[2]), nt);
+    TriangleNormal(this->P(b[0]), this->P(b[1]), this->P(b[2]), nu);
+    return Dot(nt, nu) < this->CosFeature;
+  }
+
+  // AllPoints: an input point on exactly two walls that turn by at most FeatureAngle slides
+  // along them; other wall points (ends, branches, sharp turns), points of non-manifold edges
+  // and of unusable triangles are pinned.
+  void ClassifyInputPoints(std::vector<unsigned char>& pinned)
+  {
+    this->WallCount.assign(this->NumberOfPoints, 0);
+    this->WallEnds.assign(2 * this->NumberOfPoints, -1);
+    this->AnyTriangle.assign(this->NumberOfPoints, -1);
+    const vtkIdType n = this->Topology.NumberOfTriangles;
+    auto addWall = [&](vtkIdType v, vtkIdType w)
+    {
+      if (this->WallCount[v] < 2)
+      {
+        this->WallEnds[2 * v + this->WallCount[v]] = w;
+      }
+      this->WallCount[v] = static_cast<unsigned char>(std::min(this->WallCount[v] + 1, 255));
+    };
+    for (vtkIdType h = 0; h < 3 * n; ++h)
+    {
+      const vtkIdType a = HalfEdgeStart(this->Tris, h), b = HalfEdgeEnd(this->Tris, h);
+      if (this->AnyTriangle[a] < 0)
+      {
+        this->AnyTriangle[a] = TriangleOf(h);
+      }
+      if (!this->IsUsable(TriangleOf(h)))
+      {
+        pinned[a] = pinned[b] = 1;
+      }
+      const vtkIdType twin = this->Topology.Twin[h];
+      if (twin >= 0 && twin < h && HalfEdgeStart(this->Tris, twin) == b)
+      {
+        continue; // a manifold edge: counted once, from its other half
+      }
+      if (this->IsWall(h))
+      {
+        addWall(a, b);
+        addWall(b, a);
+      }
+    }
+    for (vtkIdType v = 0; v < this->NumberOfPoints; ++v)
+    {
+      if (this->Options.PinnedPoints && this->Options.PinnedPoints[v])
+      {
+        pinned[v] = 1;
+      }
+      const int walls = this->WallCount[v];
+      if (walls == 0)
+      {
+        continue;
+      }
+      if (walls != 2)
+      {
+        pinned[v] = 1; // an end or a branch
+        continue;
+      }
+      double in[3], out[3];
+      Subtract(this->P(v), this->P(this->WallEnds[2 * v]), in);
+      Subtract(this->P(this->WallEnds[2 * v + 1]), this->P(v), out);
+      const double lengths = std::sqrt(Dot(in, in) * Dot(out, out));
+      if (lengths == 0.0 || Dot(in, out) < this->CosFeature * lengths)
+      {
+        pinned[v] = 1; // the wall turns: a corner
+      }
+    }
+  }
+
+  bool InputPlace(vtkIdType v, Place& place) const
+  {
+    if (this->WallCount[v] == 2)
+    {
+      place.OnWall = true;
+      place.Base = v;
+      place.Plus = this->WallEnds[2 * v];
+      place.Minus = this->WallEnds[2 * v + 1];
+      place.U = 0.0;
+      place.Low = -(1.0 - CurveMargin);
+      place.High = 1.0 - CurveMargin;
+      return true;
+    }
+    const vtkIdType t = this->AnyTriangle[v];
+    if (t < 0)
+    {
+      return false;
+    }
+    place.Tri = t;
+    for (int j = 0; j < 3; ++j)
+    {
+      place.B[j] = this->Tris[3 * t + j] == v ? 1.0 : 0.0;
+    }
+    return true;
+  }
+
+  bool NewPlace(const NewPoint& np, Place& place) const
+  {
+    const vtkIdType t = np.Triangle;
+    const vtkIdType* c = this->Tris + 3 * t;
+    if (np.NumberOfIds == 2)
+    {
+      // A midpoint: on a wall it slides inside its edge.
+      for (int k = 0; k < 3; ++k)
+      {
+        const vtkIdType a = c[k], b = c[(k + 1) % 3];
+        if ((a == np.Ids[0] && b == np.Ids[1]) || (a == np.Ids[1] && b == np.Ids[0]))
+        {
+          if (this->IsWall(3 * t + k))
+          {
+            place.OnWall = true;
+            place.Base = np.Ids[0];
+            place.Plus = np.Ids[1];
+            place.U = np.Weights[1];
+            place.Low = CurveMargin;
+            place.High = 1.0 - CurveMargin;
+            return true;
+          }
+        }
+      }
+    }
+    place.Tri = t;
+    for (int j = 0; j < 3; ++j)
+    {
+      place.B[j] = 0.0;
+      for (int i = 0; i < np.NumberOfIds; ++i)
+      {
+        place.B[j] += np.Ids[i] == c[j] ? np.Weights[i] : 0.0;
+      }
+    }
+    return true;
+  }
+
+  void Evaluate(const Place& p, double x[3]) const
+  {
+    if (p.OnWall)
+    {
+      const double u = std::abs(p.U);
+      const double* a = this->P(p.Base);
+      const double* b = this->P(p.U >= 0.0 ? p.Plus : p.Minus);
+      for (int k = 0; k < 3; ++k)
+      {
+        x[k] = (1.0 - u) * a[k] + u * b[k];
+      }
+      return;
+    }
+    const vtkIdType* c = this->Tris + 3 * p.Tri;
+    for (int k = 0; k < 3; ++k)
+    {
+      x[k] = p.B[0] * this->P(c[0])[k] + p.B[1] * this->P(c[1])[k] + p.B[2] * this->P(c[2])[k];
+    }
+  }
+
+  // A point on a wall goes to the nearest point of its chart to target.
+  Place Slide(Place p, const double target[3]) const
+  {
+    double best = -1.0;
+    double bestU = p.U;
+    for (int side = 0; side < 2; ++side)
+    {
+      const vtkIdType end = side == 0 ? p.Plus : p.Minus;
+      if (end < 0)
+      {
+        continue;
+      }
+      double e[3], d[3];
+      Subtract(this->P(end), this->P(p.Base), e);
+      Subtract(target, this->P(p.Base), d);
+      const double ee = Dot(e, e);
+      if (ee == 0.0)
+      {
+        continue;
+      }
+      double u = std::max(0.0, std::min(1.0, Dot(d, e) / ee));
+      u = side == 0 ? std::min(p.High, std::max(p.Low, u)) : std::max(p.Low, std::min(0.0, -u));
+      const double a = std::abs(u);
+      double r[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        r[k] = (1.0 - a) * this->P(p.Base)[k] + a * this->P(end)[k] - target[k];
+      }
+      const double dist = Dot(r, r);
+      if (best < 0.0 || dist < best)
+      {
+        best = dist;
+        bestU = u;
+      }
+    }
+    p.U = bestU;
+    return p;
+  }
+
+  // A free point walks by displacement d over the input triangles: straight in each (d in its
+  // plane), the rest of d turned about the edge it crosses into the next triangle's plane; it
+  // stops short of a wall, and after MaximumCrossings triangles.
+  Place Walk(Place p, const double displacement[3]) const
+  {
+    double d[3] = { displacement[0], displacement[1], displacement[2] };
+    for (int crossing = 0; crossing <= MaximumCrossings; ++crossing)
+    {
+      const vtkIdType* c = this->Tris + 3 * p.Tri;
+      const double *A = this->P(c[0]), *B = this->P(c[1]), *C = this->P(c[2]);
+      double ab[3], ac[3], n[3];
+      Subtract(B, A, ab);
+      Subtract(C, A, ac);
+      Cross(ab, ac, n);
+      const double nn = Dot(n, n);
+      if (nn == 0.0)
+      {
+        return p;
+      }
+      const double off = Dot(d, n) / nn;
+      for (int k = 0; k < 3; ++k)
+      {
+        d[k] -= off * n[k];
+      }
+      // The rates of the barycentric weights along d.
+      double cb[3], ac2[3], w[3], rate[3];
+      Subtract(C, B, cb);
+      Cross(cb, d, w);
+      rate[0] = Dot(w, n) / nn;
+      Subtract(A, C, ac2);
+      Cross(ac2, d, w);
+      rate[1] = Dot(w, n) / nn;
+      rate[2] = -rate[0] - rate[1];
+      double s = 1.0;
+      int exit = -1;
+      for (int i = 0; i < 3; ++i)
+      {
+        if (rate[i] < 0.0)
+        {
+          const double si = -p.B[i] / rate[i];
+          if (si < s)
+          {
+            s = si;
+            exit = i;
+          }
+        }
+      }
+      const double start[3] = { p.B[0], p.B[1], p.B[2] };
+      auto advance = [&](double by)
+      {
+        double sum = 0.0;
+        for (int i = 0; i < 3; ++i)
+        {
+          p.B[i] = std::max(0.0, start[i] + by * rate[i]);
+          sum += p.B[i];
+        }
+        for (int i = 0; i < 3; ++i)
+        {
+          p.B[i] /= sum;
+        }
+      };
+      advance(s);
+      if (exit < 0)
+      {
+        return p;
+      }
+      p.B[exit] = 0.0;
+      // The edge opposite corner exit is half-edge (exit+1)%3.
+      const int k = (exit + 1) % 3;
+      const vtkIdType h = 3 * p.Tri + k;
+      if (this->IsWall(h))
+      {
+        advance(WallBackOff * s);
+        return p;
+      }
+      const vtkIdType twin = this->Topology.Twin[h];
+      const vtkIdType u = TriangleOf(twin);
+      const int j = static_cast<int>(twin % 3);
+      // The rest of the move, turned about the edge into u's plane.
+      double rest[3], e[3];
+      for (int q = 0; q < 3; ++q)
+      {
+        rest[q] = (1.0 - s) * d[q];
+      }
+      Subtract(this->P(HalfEdgeEnd(this->Tris, h)), this->P(HalfEdgeStart(this->Tris, h)), e);
+      const double el = std::sqrt(Dot(e, e));
+      for (int q = 0; q < 3; ++q)
+      {
+        e[q] /= el;
+      }
+      const double along = Dot(rest, e);
+      double perpendicular[3];
+      for (int q = 0; q < 3; ++q)
+      {
+        perpendicular[q] = rest[q] - along * e[q];
+      }
+      const double across = std::sqrt(Dot(perpendicular, perpendicular));
+      double inward[3];
+      Subtract(
+        this->P(this->Tris[3 * u + (j + 2) % 3]), this->P(HalfEdgeStart(this->Tris, twin)), inward);
+      const double ie = Dot(inward, e);
+      for (int q = 0; q < 3; ++q)
+      {
+        inward[q] -= ie * e[q];
+      }
+      const double il = std::sqrt(Dot(inward, inward));
+      for (int q = 0; q < 3; ++q)
+      {
+        d[q] = along * e[q] + (il > 0.0 ? across * inward[q] / il : 0.0);
+      }
+      // twin runs from h's end (corner (k+1)%3 of t) to h's start (corner k).
+      Place next;
+      next.Tri = u;
+      next.B[j] = p.B[(k + 1) % 3];
+      next.B[(j + 1) % 3] = p.B[k];
+      next.B[(j + 2) % 3] = 0.0;
+      p = next;
+    }
+    return p;
+  }
+
+  // The reference normal of face f: the input triangles it came from.
+  void Reference(vtkIdType f, double reference[3]) const
+  {
+    const vtkIdType* a = this->Tris + 3 * this->Mesh.Parent[f];
+    TriangleNormal(this->P(a[0]), this->P(a[1]), this->P(a[2]), reference);
+    const vtkIdType partner = this->Mesh.Partner[f];
+    if (partner >= 0)
+    {
+      double other[3];
+      const vtkIdType* b = this->Tris + 3 * partner;
+      TriangleNormal(this->P(b[0]), this->P(b[1]), this->P(b[2]), other);
+      for (int k = 0; k < 3; ++k)
+      {
+        reference[k] += other[k];
+      }
+    }
+  }
+
+  double Score(vtkIdType f) const
+  {
+    const vtkIdType begin = this->Mesh.Offsets[f];
+    const int count = static_cast<int>(this->Mesh.Offsets[f + 1] - begin);
+    const double* x[4] = { nullptr, nullptr, nullptr, nullptr };
+    for (int i = 0; i < count; ++i)
+    {
+      x[i] = this->Position(this->Mesh.Connectivity[begin + i]);
+    }
+    double reference[3];
+    this->Reference(f, reference);
+    return FaceScore(count, x, reference, this->CosFeature);
+  }
+
+  LocalScore Around(vtkIdType m) const
+  {
+    LocalScore s;
+    const vtkIdType begin = this->FaceStart[m], end = this->FaceStart[m + 1];
+    double sum = 0.0;
+    for (vtkIdType j = begin; j < end; ++j)
+    {
+      const vtkIdType f = this->FaceList[j];
+      const double q = this->Score(f);
+      s.Minimum = std::min(s.Minimum, q);
+      sum += q;
+      s.Floors = s.Floors && q >= std::min<double>(this->FaceScoreBefore[f], QualityFloor);
+    }
+    s.Mean = end > begin ? sum / (end - begin) : 0.0;
+    return s;
+  }
+
+  // Where the faces around movable point m would like it: the mean of their parallelogram
+  // points (an equilateral apex for a triangle), and the mean of its neighbours.
+  void Targets(vtkIdType m, double parallelogram[3], double laplace[3]) const
+  {
+    const vtkIdType id = this->Ids[m];
+    parallelogram[0] = parallelogram[1] = parallelogram[2] = 0.0;
+    laplace[0] = laplace[1] = laplace[2] = 0.0;
+    int faces = 0;
+    for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
+    {
+      const vtkIdType f = this->FaceList[j];
+      const vtkIdType begin = this->Mesh.Offsets[f];
+      const int count = static_cast<int>(this->Mesh.Offsets[f + 1] - begin);
+      int i = 0;
+      while (i < count && this->Mesh.Connectivity[begin + i] != id)
+      {
+        ++i;
+      }
+      const double* next = this->Position(this->Mesh.Connectivity[begin + (i + 1) % count]);
+      const double* prev = this->Position(this->Mesh.Connectivity[begin + (i + count - 1) % count]);
+      if (count == 4)
+      {
+        const double* opposite = this->Position(this->Mesh.Connectivity[begin + (i + 2) % 4]);
+        for (int k = 0; k < 3; ++k)
+        {
+          parallelogram[k] += next[k] + prev[k] - opposite[k];
+        }
+      }
+      else
+      {
+        // The apex of the equilateral triangle on prev -> next, on the face's side.
+        double reference[3], side[3], out[3];
+        this->Reference(f, reference);
+        Subtract(prev, next, side);
+        Cross(reference, side, out);
+        const double ol = std::sqrt(Dot(out, out));
+        const double sl = std::sqrt(Dot(side, side));
+        for (int k = 0; k < 3; ++k)
+        {
+          parallelogram[k] +=
+            0.5 * (next[k] + prev[k]) + (ol > 0.0 ? 0.5 * std::sqrt(3.0) * sl * out[k] / ol : 0.0);
+        }
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        laplace[k] += 0.5 * (next[k] + prev[k]);
+      }
+      ++faces;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      parallelogram[k] /= faces;
+      laplace[k] /= faces;
+    }
+  }
+
+  // One move of movable point m: the best admissible candidate, if better than staying.
+  bool Move(vtkIdType m)
+  {
+    double* x = &this->X[3 * m];
+    const double here[3] = { x[0], x[1], x[2] };
+    const Place start = this->Places[m];
+    const LocalScore now = this->Around(m);
+    double targets[2][3];
+    this->Targets(m, targets[0], targets[1]);
+    LocalScore best = now;
+    Place bestPlace = start;
+    bool found = false;
+    for (int candidate = 0; candidate < 4; ++candidate)
+    {
+      const double* t = targets[candidate % 2];
+      const double step = candidate < 2 ? 1.0 : 0.5;
+      double to[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        to[k] = here[k] + step * (t[k] - here[k]);
+      }
+      Place place;
+      if (start.OnWall)
+      {
+        place = this->Slide(start, to);
+      }
+      else
+      {
+        const double d[3] = { to[0] - here[0], to[1] - here[1], to[2] - here[2] };
+        place = this->Walk(start, d);
+      }
+      this->Evaluate(place, x);
+      const LocalScore s = this->Around(m);
+      // Never worse: the worst face around stays at least as good, every face keeps its floor.
+      if (!s.Floors || s.Minimum < now.Minimum)
+      {
+        continue;
+      }
+      // While a face is invalid the worst is raised first; then the mean.
+      const bool better = best.Minimum < 0.0 ? s.Minimum > best.Minimum + 1e-12 ||
+          (s.Minimum >= best.Minimum && s.Mean > best.Mean + MeanTolerance)
+                                             : s.Mean > best.Mean + MeanTolerance;
+      if (better)
+      {
+        best = s;
+        bestPlace = place;
+        found = true;
+      }
+    }
+    this->Places[m] = bestPlace;
+    this->Evaluate(bestPlace, x);
+    return found;
+  }
+
+  const double* Points;
+  vtkIdType NumberOfPoints;
+  const vtkIdType* Tris;
+  const MeshTopology& Topology;
+  const SmoothingOptions& Options;
+  AllQuadMesh& Mesh;
+  double CosFeature;
+
+  // Output point id -> movable index or -1.
+  std::vector<vtkIdType> Slot;
+  // Per movable point: its output id, its place, its coordinates.
+  std::vector<vtkIdType> Ids;
+  std::vector<Place> Places;
+  std::vector<double> X;
+  // The new points' coordinates before the stage (the fixed ones' for good).
+  std::vector<double> NewX;
+  // Per movable point, its faces.
+  std::vector<vtkIdType> FaceStart, FaceList;
+  // Per face, its score before the stage (a float rounded down, so that a face that did not
+  // change always keeps its floor).
+  std::vector<float> FaceScoreBefore;
+  // Per half-edge: 0 not known yet, 1 not a wall, 2 a wall.
+  mutable std::vector<std::atomic<unsigned char>> WallState;
+  // The movable points by colour.
+  std::vector<vtkIdType> ColourStart, ByColour;
+  // AllPoints: per input point, its walls.
+  std::vector<unsigned char> WallCount;
+  std::vector<vtkIdType> WallEnds, AnyTriangle;
+};
+} // namespace
+
+//------------------------------------------------------------------------------
+bool SmoothQuadMesh(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,
+  const MeshTopology& topology, const SmoothingOptions& options, AllQuadMesh& mesh,
+  std::vector<MovedPoint>& moved, SmoothingReport& report, Monitor* monitor)
+{
+  report = SmoothingReport();
+  moved.clear();
+  Smoother smoother(points, numberOfPoints, tris, topology, options, mesh);
+  if (options.Mode == Smoothing::Off)
+  {
+    return true;
+  }
+  // (a) the walls, (b) what may move, (c) the faces around each and the colours, every face's
+  // score before, (d) the passes, (e) the new places as weighted sums of input points.
+  smoother.PrepareWalls();
+  smoother.FindMovablePoints();
+  report.MovablePoints = smoother.NumberOfMovable();
+  smoother.BuildFacesAndColours();
+  smoother.ScoreAllFaces();
+  smoother.Measure(
+    smoother.GetScoresBefore(), report.MeanBefore, report.MinimumBefore, report.InvalidBefore);
+  ProgressReport progress(monitor);
+  const bool done =
+    smoother.Run(std::max(0, options.Iterations), progress, report.Iterations, report.MovedPoints);
+  smoother.Measure(
+    smoother.ScoreAfter(), report.MeanAfter, report.MinimumAfter, report.InvalidAfter);
+  smoother.WriteBack(moved);
+  return done;
+}
+
+} // namespace tritoquad
