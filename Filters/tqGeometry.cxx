@@ -128,15 +128,35 @@ void IncenterWeights(const double* a, const double* b, const double* c, double w
 //------------------------------------------------------------------------------
 double FaceScore(int count, const double* const x[4], const double reference[3], double cosFeature)
 {
-  // The face's own normal (Newell's), against which its corners must all turn the same way.
-  double normal[3] = { 0.0, 0.0, 0.0 };
+  // The sides once (side i from corner i to corner i+1), and each corner's cross product
+  // (previous side x next side), which also gives the two ways of cutting a quad into triangles.
+  double side[4][3], length[4], corner[4][3];
   for (int i = 0; i < count; ++i)
   {
-    const double* a = x[i];
-    const double* b = x[(i + 1) % count];
-    normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
+    Sub(x[(i + 1) % count], x[i], side[i]);
+    length[i] = std::sqrt(vtkMath::Dot(side[i], side[i]));
+    if (length[i] == 0.0)
+    {
+      return -2.0;
+    }
+  }
+  for (int i = 0; i < count; ++i)
+  {
+    vtkMath::Cross(side[(i + count - 1) % count], side[i], corner[i]);
+  }
+  // The face's own normal (Newell's; for a quad, the cross product of its diagonals), about
+  // which its corners must all turn the same way.
+  double normal[3];
+  if (count == 4)
+  {
+    double d0[3], d1[3];
+    Sub(x[2], x[0], d0);
+    Sub(x[3], x[1], d1);
+    vtkMath::Cross(d0, d1, normal);
+  }
+  else
+  {
+    std::copy(corner[0], corner[0] + 3, normal);
   }
   const double nl = std::sqrt(vtkMath::Dot(normal, normal));
   if (nl == 0.0)
@@ -150,50 +170,37 @@ double FaceScore(int count, const double* const x[4], const double reference[3],
     const double facing = vtkMath::Dot(normal, reference) / (nl * rl);
     violation = facing > 0.0 ? 0.0 : 1.0 - facing; // turned against its input triangles
   }
-  const double ideal = count == 4 ? 90.0 : 60.0;
-  double worst = 0.0;       // triangles: the largest deviation from 60 degrees
-  double largestCosine = 0; // quads: |90 - angle| = asin |cos angle|
+  double worst = 0.0;         // triangles: the largest deviation from 60 degrees
+  double largestCosine = 0.0; // quads: |90 - angle| = asin |cos angle|
   for (int i = 0; i < count; ++i)
   {
-    double u[3], v[3], c[3];
-    Sub(x[(i + 1) % count], x[i], u);
-    Sub(x[(i + count - 1) % count], x[i], v);
-    const double lu = std::sqrt(vtkMath::Dot(u, u)), lv = std::sqrt(vtkMath::Dot(v, v));
-    if (lu == 0.0 || lv == 0.0)
-    {
-      return -2.0;
-    }
-    vtkMath::Cross(u, v, c);
-    const double sine = vtkMath::Dot(c, normal) / (nl * lu * lv);
+    const int previous = (i + count - 1) % count;
+    const double lengths = length[i] * length[previous];
+    const double sine = vtkMath::Dot(corner[i], normal) / (nl * lengths);
     violation = std::max(violation, ConvexCornerSine - sine);
-    const double cosine = std::max(-1.0, std::min(1.0, vtkMath::Dot(u, v) / (lu * lv)));
+    // The corner's sides run from it to the next corner and to the previous one.
+    const double cosine =
+      std::max(-1.0, std::min(1.0, -vtkMath::Dot(side[i], side[previous]) / lengths));
     if (count == 4)
     {
       largestCosine = std::max(largestCosine, std::abs(cosine));
     }
     else
     {
-      worst = std::max(worst, std::abs(std::acos(cosine) * 180.0 / vtkMath::Pi() - ideal));
+      worst = std::max(worst, std::abs(std::acos(cosine) * 180.0 / vtkMath::Pi() - 60.0));
     }
   }
   if (count == 4)
   {
     worst = std::asin(largestCosine) * 180.0 / vtkMath::Pi();
-  }
-  if (count == 4)
-  {
     // Folded: both ways of cutting it into two triangles give normals more than the feature
     // angle apart (the pairing's rule for the removed diagonal, applied to both diagonals).
+    // Cut along 0-2, the triangles are corners 1 and 3; along 1-3, corners 0 and 2.
     double flattest = -1.0;
     for (int d = 0; d < 2; ++d)
     {
-      const double *a = x[d], *b = x[d + 1], *c = x[d + 2], *e = x[(d + 3) % 4];
-      double ab[3], ac[3], ae[3], n1[3], n2[3];
-      Sub(b, a, ab);
-      Sub(c, a, ac);
-      Sub(e, a, ae);
-      vtkMath::Cross(ab, ac, n1);
-      vtkMath::Cross(ac, ae, n2);
+      const double* n1 = corner[d];
+      const double* n2 = corner[d + 2];
       const double l = std::sqrt(vtkMath::Dot(n1, n1) * vtkMath::Dot(n2, n2));
       flattest = std::max(flattest, l > 0.0 ? vtkMath::Dot(n1, n2) / l : -1.0);
     }
@@ -203,7 +210,7 @@ double FaceScore(int count, const double* const x[4], const double reference[3],
   {
     return -violation;
   }
-  return std::max(0.0, 1.0 - worst / ideal);
+  return std::max(0.0, 1.0 - worst / (count == 4 ? 90.0 : 60.0));
 }
 
 } // namespace tritoquad

@@ -1,6 +1,6 @@
 #include "tqQualityArrays.h"
 
-#include "tqGeometry.h" // QuadQuality
+#include "tqGeometry.h" // FaceScore
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -68,20 +68,15 @@ void AddQualityArrays(vtkPolyData* output)
         double values[5] = { nan, nan, nan, nan, nan };
         if (cell == quad)
         {
-          double p[4][3], normal[3] = { 0, 0, 0 };
+          double p[4][3];
           for (int i = 0; i < 4; ++i)
           {
             cell->GetPoints()->GetPoint(i, p[i]);
           }
-          for (int i = 0; i < 4; ++i) // Newell normal
-          {
-            const double* a = p[i];
-            const double* b = p[(i + 1) % 4];
-            normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
-            normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
-            normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
-          }
-          values[0] = std::max(0.0, QuadQuality(p[0], p[1], p[2], p[3], normal));
+          // eta as the quality stage scores it, without the input's normals nor the folds.
+          const double* corners[4] = { p[0], p[1], p[2], p[3] };
+          const double noReference[3] = { 0.0, 0.0, 0.0 };
+          values[0] = std::max(0.0, FaceScore(4, corners, noReference, -1.0));
           values[1] = vtkMeshQuality::QuadScaledJacobian(cell);
           values[2] = vtkMeshQuality::QuadAspectRatio(cell);
           values[3] = vtkMeshQuality::QuadMinAngle(cell);

@@ -17,8 +17,13 @@ namespace
 constexpr int MaximumCrossings = 32;
 // A point on a wall keeps this fraction of a wall edge from the edge's ends.
 constexpr double CurveMargin = 0.05;
+// An input point on a wall slides along it only where it is straight: a turn whose sine is
+// below this (so the wall's curve stays exactly the same).
+constexpr double StraightWallSine = 1e-6;
 // A walk that meets a wall stops this fraction of the way to it.
 constexpr double WallBackOff = 0.9;
+// The compass search about the best candidate: this many step halvings.
+constexpr int CompassLevels = 3;
 // A move must raise the mean score of the faces around the point by more than this.
 constexpr double MeanTolerance = 1e-4;
 // Quads are scored in blocks of this many for the report (a fixed order: the same sums on every
@@ -60,7 +65,8 @@ struct LocalScore
 {
   double Minimum = 1.0;
   double Mean = 0.0;
-  bool Floors = true; // every face at least min(its score before the stage, QualityFloor)
+  double Shortfall = 0.0; // the mean of (1 - score)^3 (invalid faces: 100 |score| more)
+  bool Floors = true;     // every face at least min(its score before the stage, QualityFloor)
 };
 
 class Smoother
@@ -361,16 +367,24 @@ public:
     }
   }
 
-  // Every face's score now (into FaceScoreBefore): the floors of the moves and the report.
+  // Every face's reference normal (kept in single precision: it only tells which way the face
+  // must turn) and its score now (into FaceScoreBefore): the floors of the moves and the report.
   void ScoreAllFaces()
   {
     const vtkIdType cells = this->Mesh.GetNumberOfCells();
     this->FaceScoreBefore.resize(cells);
+    this->FaceReference.resize(3 * cells);
     vtkSMPTools::For(0, cells,
       [this](vtkIdType begin, vtkIdType end)
       {
         for (vtkIdType f = begin; f < end; ++f)
         {
+          double reference[3];
+          this->Reference(f, reference);
+          for (int k = 0; k < 3; ++k)
+          {
+            this->FaceReference[3 * f + k] = static_cast<float>(reference[k]);
+          }
           const double score = this->Score(f);
           float rounded = static_cast<float>(score);
           if (rounded > score)
@@ -499,9 +513,9 @@ private:
     return Dot(nt, nu) < this->CosFeature;
   }
 
-  // AllPoints: an input point on exactly two walls that turn by at most FeatureAngle slides
-  // along them; other wall points (ends, branches, sharp turns), points of non-manifold edges
-  // and of unusable triangles are pinned.
+  // AllPoints: an input point on exactly two walls that meet in a straight line slides along
+  // them; other wall points (ends, branches, any turn), points of non-manifold edges and of
+  // unusable triangles are pinned.
   void ClassifyInputPoints(std::vector<unsigned char>& pinned)
   {
     this->WallCount.assign(this->NumberOfPoints, 0);
@@ -558,9 +572,12 @@ private:
       Subtract(this->P(v), this->P(this->WallEnds[2 * v]), in);
       Subtract(this->P(this->WallEnds[2 * v + 1]), this->P(v), out);
       const double lengths = std::sqrt(Dot(in, in) * Dot(out, out));
-      if (lengths == 0.0 || Dot(in, out) < this->CosFeature * lengths)
+      double turn[3];
+      Cross(in, out, turn);
+      if (lengths == 0.0 || Dot(in, out) <= 0.0 ||
+        Dot(turn, turn) > StraightWallSine * StraightWallSine * lengths * lengths)
       {
-        pinned[v] = 1; // the wall turns: a corner
+        pinned[v] = 1; // the wall turns here: moving the point would change its curve
       }
     }
   }
@@ -808,6 +825,15 @@ private:
     return p;
   }
 
+  // The reference normal of face f as ScoreAllFaces stored it.
+  void CachedReference(vtkIdType f, double reference[3]) const
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      reference[k] = this->FaceReference[3 * f + k];
+    }
+  }
+
   // The reference normal of face f: the input triangles it came from.
   void Reference(vtkIdType f, double reference[3]) const
   {
@@ -828,6 +854,13 @@ private:
 
   double Score(vtkIdType f) const
   {
+    double reference[3];
+    this->CachedReference(f, reference);
+    return this->ScoreWith(f, reference);
+  }
+
+  double ScoreWith(vtkIdType f, const double reference[3]) const
+  {
     const vtkIdType begin = this->Mesh.Offsets[f];
     const int count = static_cast<int>(this->Mesh.Offsets[f + 1] - begin);
     const double* x[4] = { nullptr, nullptr, nullptr, nullptr };
@@ -835,8 +868,6 @@ private:
     {
       x[i] = this->Position(this->Mesh.Connectivity[begin + i]);
     }
-    double reference[3];
-    this->Reference(f, reference);
     return FaceScore(count, x, reference, this->CosFeature);
   }
 
@@ -844,23 +875,29 @@ private:
   {
     LocalScore s;
     const vtkIdType begin = this->FaceStart[m], end = this->FaceStart[m + 1];
-    double sum = 0.0;
+    double sum = 0.0, cubed = 0.0;
     for (vtkIdType j = begin; j < end; ++j)
     {
       const vtkIdType f = this->FaceList[j];
       const double q = this->Score(f);
       s.Minimum = std::min(s.Minimum, q);
       sum += q;
+      const double shortfall = 1.0 - q;
+      cubed += q < 0.0 ? 1.0 - 100.0 * q : shortfall * shortfall * shortfall;
       s.Floors = s.Floors && q >= std::min<double>(this->FaceScoreBefore[f], QualityFloor);
     }
     s.Mean = end > begin ? sum / (end - begin) : 0.0;
+    s.Shortfall = end > begin ? cubed / (end - begin) : 0.0;
     return s;
   }
 
   // Where the faces around movable point m would like it: the mean of their parallelogram
   // points (an equilateral apex for a triangle), and the mean of its neighbours.
-  void Targets(vtkIdType m, double parallelogram[3], double laplace[3]) const
+  void Targets(
+    vtkIdType m, double parallelogram[3], double laplace[3], double& scale, double normal[3]) const
   {
+    scale = 0.0;
+    normal[0] = normal[1] = normal[2] = 0.0;
     const vtkIdType id = this->Ids[m];
     parallelogram[0] = parallelogram[1] = parallelogram[2] = 0.0;
     laplace[0] = laplace[1] = laplace[2] = 0.0;
@@ -889,7 +926,7 @@ private:
       {
         // The apex of the equilateral triangle on prev -> next, on the face's side.
         double reference[3], side[3], out[3];
-        this->Reference(f, reference);
+        this->CachedReference(f, reference);
         Subtract(prev, next, side);
         Cross(reference, side, out);
         const double ol = std::sqrt(Dot(out, out));
@@ -904,6 +941,15 @@ private:
       {
         laplace[k] += 0.5 * (next[k] + prev[k]);
       }
+      double reference[3], side[3];
+      this->CachedReference(f, reference);
+      for (int k = 0; k < 3; ++k)
+      {
+        normal[k] += reference[k];
+      }
+      const double* self = this->Position(id);
+      Subtract(next, self, side);
+      scale += std::sqrt(Dot(side, side));
       ++faces;
     }
     for (int k = 0; k < 3; ++k)
@@ -911,19 +957,65 @@ private:
       parallelogram[k] /= faces;
       laplace[k] /= faces;
     }
+    scale /= faces;
   }
 
   // One move of movable point m: the best admissible candidate, if better than staying.
+  // Whether the faces around a point score better by s than by best (the objective of a move).
+  static bool Better(const LocalScore& s, const LocalScore& best)
+  {
+    // While a face is invalid the worst is raised first (then the mean); otherwise the mean
+    // shortfall cubed, which pays more for raising a poor face than for polishing a good one.
+    if (best.Minimum < 0.0)
+    {
+      return s.Minimum > best.Minimum + MeanTolerance ||
+        (s.Minimum >= best.Minimum && s.Mean > best.Mean + MeanTolerance);
+    }
+    return s.Shortfall < best.Shortfall - MeanTolerance;
+  }
+
+  // Movable point m tried at to (from its place start at here): kept in best/bestPlace when it is
+  // admissible and better.
+  bool Try(vtkIdType m, const Place& start, const double here[3], const double to[3],
+    const LocalScore& now, LocalScore& best, Place& bestPlace, double bestX[3])
+  {
+    double* x = &this->X[3 * m];
+    Place place;
+    if (start.OnWall)
+    {
+      place = this->Slide(start, to);
+    }
+    else
+    {
+      const double d[3] = { to[0] - here[0], to[1] - here[1], to[2] - here[2] };
+      place = this->Walk(start, d);
+    }
+    this->Evaluate(place, x);
+    const LocalScore s = this->Around(m);
+    // Never worse: the worst face around stays at least as good, every face keeps its floor.
+    if (!s.Floors || s.Minimum < now.Minimum || !Better(s, best))
+    {
+      return false;
+    }
+    best = s;
+    bestPlace = place;
+    std::copy(x, x + 3, bestX);
+    return true;
+  }
+
+  // One move of movable point m: the best admissible candidate, if better than staying. The
+  // candidates: the targets and halfway to them, then a compass search about the best so far.
   bool Move(vtkIdType m)
   {
     double* x = &this->X[3 * m];
     const double here[3] = { x[0], x[1], x[2] };
     const Place start = this->Places[m];
     const LocalScore now = this->Around(m);
-    double targets[2][3];
-    this->Targets(m, targets[0], targets[1]);
+    double targets[2][3], scale, normal[3];
+    this->Targets(m, targets[0], targets[1], scale, normal);
     LocalScore best = now;
     Place bestPlace = start;
+    double bestX[3] = { here[0], here[1], here[2] };
     bool found = false;
     for (int candidate = 0; candidate < 4; ++candidate)
     {
@@ -934,33 +1026,34 @@ private:
       {
         to[k] = here[k] + step * (t[k] - here[k]);
       }
-      Place place;
-      if (start.OnWall)
+      found = this->Try(m, start, here, to, now, best, bestPlace, bestX) || found;
+    }
+    // The compass: 4 directions in the tangent plane, the step halved when none is better.
+    double u[3], v[3];
+    u[0] = 1.0;
+    u[1] = u[2] = 0.0;
+    if (std::abs(normal[0]) > 0.9)
+    {
+      u[0] = 0.0;
+      u[1] = 1.0;
+    }
+    Cross(normal, u, v);
+    Cross(v, normal, u);
+    const double lu = std::sqrt(Dot(u, u)), lv = std::sqrt(Dot(v, v));
+    double step = 0.25 * scale;
+    for (int level = 0; level < CompassLevels && lu > 0.0 && lv > 0.0; ++level, step *= 0.5)
+    {
+      const double centre[3] = { bestX[0], bestX[1], bestX[2] };
+      bool improved = false;
+      for (int dir = 0; dir < 4; ++dir)
       {
-        place = this->Slide(start, to);
+        const double* e = dir < 2 ? u : v;
+        const double sign = (dir % 2 == 0 ? 1.0 : -1.0) * step / (dir < 2 ? lu : lv);
+        const double to[3] = { centre[0] + sign * e[0], centre[1] + sign * e[1],
+          centre[2] + sign * e[2] };
+        improved = this->Try(m, start, here, to, now, best, bestPlace, bestX) || improved;
       }
-      else
-      {
-        const double d[3] = { to[0] - here[0], to[1] - here[1], to[2] - here[2] };
-        place = this->Walk(start, d);
-      }
-      this->Evaluate(place, x);
-      const LocalScore s = this->Around(m);
-      // Never worse: the worst face around stays at least as good, every face keeps its floor.
-      if (!s.Floors || s.Minimum < now.Minimum)
-      {
-        continue;
-      }
-      // While a face is invalid the worst is raised first; then the mean.
-      const bool better = best.Minimum < 0.0 ? s.Minimum > best.Minimum + 1e-12 ||
-          (s.Minimum >= best.Minimum && s.Mean > best.Mean + MeanTolerance)
-                                             : s.Mean > best.Mean + MeanTolerance;
-      if (better)
-      {
-        best = s;
-        bestPlace = place;
-        found = true;
-      }
+      found = found || improved;
     }
     this->Places[m] = bestPlace;
     this->Evaluate(bestPlace, x);
@@ -988,6 +1081,8 @@ private:
   // Per face, its score before the stage (a float rounded down, so that a face that did not
   // change always keeps its floor).
   std::vector<float> FaceScoreBefore;
+  // Per face, the normal of the input triangles it came from.
+  std::vector<float> FaceReference;
   // Per half-edge: 0 not known yet, 1 not a wall, 2 a wall.
   mutable std::vector<std::atomic<unsigned char>> WallState;
   // The movable points by colour.

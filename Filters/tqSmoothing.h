@@ -12,8 +12,9 @@
  *    and is stored as a weighted sum of that triangle's corners (its point data are interpolated
  *    there). Walls stop the walk: boundary, non-manifold and feature edges (normals more than
  *    FeatureAngle apart), region borders and the edges of unusable triangles. A point on a wall
- *    slides along it only (the boundary and the feature curves keep their shape); points where the
- *    walls turn by more than FeatureAngle or branch (corners) never move;
+ *    slides along it only, and an input point on a wall only where the wall runs straight on both
+ *    sides of it (a turn below 1e-6 rad): the boundary and the feature curves stay exactly the
+ *    same polylines; input points where walls turn, end or branch never move;
  *  - never worse: a move is kept only if no face around the point ends below the worst of them
  *    before the move, and no face ends below min(its quality before the stage, QualityFloor). So
  *    the output's worst face is never worse than the unsmoothed output's, and every face keeps its
@@ -48,7 +49,7 @@ namespace tritoquad
 {
 
 /// A face (or a whole move) keeps at least min(its quality before, QualityFloor).
-constexpr double QualityFloor = 0.5;
+constexpr double QualityFloor = 0.3;
 
 struct SmoothingOptions
 {

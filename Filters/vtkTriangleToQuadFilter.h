@@ -205,7 +205,8 @@ public:
   ///@{
   /**
    * Add per-cell quality arrays to the output, for colouring and thresholding: QuadQuality (Gmsh's
-   * eta, the pairing's measure; NaN on non-quads), and vtkMeshQuality's ScaledJacobian,
+   * eta, the pairing's and the smoothing's measure, 0 for a quad that is not strictly convex about
+   * its own normal; NaN on non-quads), and vtkMeshQuality's ScaledJacobian,
    * AspectRatio, MinimumAngle and MaximumAngle (quad measures on quads, triangle measures on
    * triangles, NaN on other cells). The field data then also holds QuadQualityMinimum,
    * QuadQualityMean, ScaledJacobianMinimum and AcceptableQuads (quads with a scaled Jacobian of

@@ -143,6 +143,35 @@ paper) or its centroid.
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="Smoothing" label="Smoothing"
+        command="SetSmoothing" number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off"/>
+          <Entry value="1" text="New Points"/>
+          <Entry value="2" text="All Points"/>
+        </EnumerationDomain>
+        <Documentation>
+The quality stage: points move on the input surface to make the quads
+squarer. *New Points* (default): only the points the conversion added, so
+every input point keeps its id and position. *All Points*: input points too,
+except where the boundary or a feature curve turns or branches (the best
+quads). *Off*: points stay where the conversion placed them. Moved points
+stay on the input triangles (their point data are interpolated there),
+points on the boundary or a feature edge slide along it, and a move is kept
+only if the worst quad around the point gets no worse.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="SmoothingIterations" label="Smoothing Iterations"
+        command="SetSmoothingIterations" number_of_elements="1" default_values="10"
+        panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1000"/>
+        <Documentation>
+Passes of the quality stage over the movable points (it stops earlier when
+a pass moves no point).
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="ComputeQuality" label="Compute Quality"
         command="SetComputeQuality" number_of_elements="1" default_values="0">
         <BooleanDomain name="bool"/>

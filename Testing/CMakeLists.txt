@@ -20,7 +20,8 @@ add_executable(TriToQuadTests
   Cxx/TestStage2.cxx
   Cxx/TestRealData.cxx
   Cxx/TestQuality.cxx
-  Cxx/TestOptimal.cxx)
+  Cxx/TestOptimal.cxx
+  Cxx/TestSmoothing.cxx)
 target_link_libraries(TriToQuadTests PRIVATE
   tritoquad_test_helpers GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore

@@ -68,6 +68,8 @@ void Usage()
        "  --AllQuadMode      Conforming (default) | 'Keep Triangles' | 'Hanging Nodes' |\n"
        "                     'Subdivide All'\n"
        "  --InteriorPoint    Incenter (default) | Centroid\n"
+       "  --Smoothing        Off | 'New Points' (default) | 'All Points'\n"
+       "  --SmoothingIterations  passes of the quality stage, default 10\n"
        "  --quiet            no progress output\n";
 }
 
@@ -184,6 +186,9 @@ int main(int argc, char* argv[])
     { "subdivideall", vtkTriangleToQuadFilter::SUBDIVIDE_ALL } };
   const std::map<std::string, int> interiors = { { "incenter", vtkTriangleToQuadFilter::INCENTER },
     { "centroid", vtkTriangleToQuadFilter::CENTROID } };
+  const std::map<std::string, int> smoothings = { { "off", vtkTriangleToQuadFilter::SMOOTHING_OFF },
+    { "newpoints", vtkTriangleToQuadFilter::NEW_POINTS },
+    { "allpoints", vtkTriangleToQuadFilter::ALL_POINTS } };
 
   for (int i = 1; i < argc; ++i)
   {
@@ -240,6 +245,14 @@ int main(int argc, char* argv[])
     else if (arg == "--InteriorPoint")
     {
       filter->SetInteriorPoint(choose(interiors));
+    }
+    else if (arg == "--Smoothing")
+    {
+      filter->SetSmoothing(choose(smoothings));
+    }
+    else if (arg == "--SmoothingIterations")
+    {
+      filter->SetSmoothingIterations(std::atoi(value().c_str()));
     }
     else if (arg == "--quiet")
     {
@@ -350,5 +363,16 @@ int main(int argc, char* argv[])
             << (quads ? 100.0 * acceptable / quads : 0.0)
             << "%: scaled Jacobian >= 0.3, angles in 45..135)\n"
             << "time:                  " << timer->GetElapsedTime() << " s\n";
+  // The quality stage's own report (its eta: invalid quads count 0).
+  if (vtkDataArray* smoothing = result->GetFieldData()->GetArray("SmoothingQuadQuality"))
+  {
+    std::cout << "smoothing (eta):       before min " << smoothing->GetComponent(0, 1) << ", mean "
+              << smoothing->GetComponent(0, 0) << "; after min " << smoothing->GetComponent(0, 3)
+              << ", mean " << smoothing->GetComponent(0, 2) << "; "
+              << FieldValue(result, "SmoothingMovedPoints") << " points moved in "
+              << FieldValue(result, "SmoothingPasses") << " passes; invalid quads "
+              << FieldValue(result, "InvalidQuadsBefore") << " -> "
+              << FieldValue(result, "InvalidQuadsAfter") << "\n";
+  }
   return 0;
 }

@@ -208,6 +208,105 @@ vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints, int seed)
   return mesh;
 }
 
+vtkSmartPointer<vtkPolyData> ScatteredDisk(int numberOfPoints, int seed, bool curved)
+{
+  vtkNew<vtkMinimalStandardRandomSequence> random;
+  random->SetSeed(seed);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  const int rim = static_cast<int>(2.0 * std::sqrt(static_cast<double>(numberOfPoints)));
+  for (int i = 0; i < rim; ++i)
+  {
+    const double a = 2.0 * vtkMath::Pi() * i / rim;
+    points->InsertNextPoint(std::cos(a), std::sin(a), 0.0);
+  }
+  while (points->GetNumberOfPoints() < numberOfPoints)
+  {
+    const double x = 2.0 * random->GetNextValue() - 1.0;
+    const double y = 2.0 * random->GetNextValue() - 1.0;
+    if (x * x + y * y < 0.95)
+    {
+      points->InsertNextPoint(x, y, 0.0);
+    }
+  }
+  vtkNew<vtkPolyData> cloud;
+  cloud->SetPoints(points);
+  vtkNew<vtkDelaunay2D> delaunay;
+  delaunay->SetInputData(cloud);
+  delaunay->Update();
+  vtkSmartPointer<vtkPolyData> mesh = vtkSmartPointer<vtkPolyData>::New();
+  mesh->DeepCopy(delaunay->GetOutput());
+  if (curved)
+  {
+    for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i)
+    {
+      double x[3];
+      mesh->GetPoint(i, x);
+      x[2] = std::sqrt(std::max(0.0, 1.0 - x[0] * x[0] - x[1] * x[1]));
+      mesh->GetPoints()->SetPoint(i, x);
+    }
+  }
+  return mesh;
+}
+
+vtkSmartPointer<vtkPolyData> SliveredCadPart(int resolution)
+{
+  std::vector<double> xyz;
+  std::vector<std::vector<vtkIdType>> cells;
+  auto ring = [&](double r, double z, int n, double phase)
+  {
+    const vtkIdType first = static_cast<vtkIdType>(xyz.size() / 3);
+    for (int i = 0; i < n; ++i)
+    {
+      const double a = 2.0 * vtkMath::Pi() * (i + phase) / n;
+      xyz.insert(xyz.end(), { r * std::cos(a), r * std::sin(a), z });
+    }
+    return first;
+  };
+  // Two rings joined by slivers, walking both by angle (as CAD exporters do); a is below or
+  // outside b, so that the band faces outwards.
+  auto band = [&](vtkIdType a, int na, vtkIdType b, int nb)
+  {
+    int i = 0, j = 0;
+    while (i < na || j < nb)
+    {
+      if (j >= nb || (i < na && (i + 1) * nb <= (j + 1) * na))
+      {
+        cells.push_back({ a + i % na, a + (i + 1) % na, b + j % nb });
+        ++i;
+      }
+      else
+      {
+        cells.push_back({ a + i % na, b + (j + 1) % nb, b + j % nb });
+        ++j;
+      }
+    }
+  };
+  const int n = resolution;
+  const vtkIdType r0 = ring(1.0, 0.0, n, 0.0), r1 = ring(1.0, 0.9, n, 0.0);
+  const vtkIdType f1 = ring(0.99, 0.96, n, 0.5), f2 = ring(0.96, 0.99, n, 0.0);
+  const vtkIdType f3 = ring(0.9, 1.0, n, 0.5);
+  const int n1 = n / 3 | 1, n2 = 7;
+  const vtkIdType c1 = ring(0.5, 1.0, n1, 0.0), c2 = ring(0.15, 1.0, n2, 0.0);
+  const vtkIdType top = static_cast<vtkIdType>(xyz.size() / 3);
+  xyz.insert(xyz.end(), { 0.0, 0.0, 1.0 });
+  band(r0, n, r1, n);
+  band(r1, n, f1, n);
+  band(f1, n, f2, n);
+  band(f2, n, f3, n);
+  band(f3, n, c1, n1);
+  band(c1, n1, c2, n2);
+  for (int i = 0; i < n2; ++i)
+  {
+    cells.push_back({ c2 + i, c2 + (i + 1) % n2, top });
+  }
+  for (int i = 1; i + 1 < n; ++i)
+  {
+    cells.push_back({ r0, r0 + i + 1, r0 + i });
+  }
+  return MakeMesh(xyz, cells);
+}
+
 vtkSmartPointer<vtkPolyData> MakeMesh(
   const std::vector<double>& xyz, const std::vector<std::vector<vtkIdType>>& cells)
 {

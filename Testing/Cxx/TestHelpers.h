@@ -29,6 +29,15 @@ vtkSmartPointer<vtkPolyData> MakeMesh(
 /// diagonals) and a capped cylinder; both have sharp 90-degree creases.
 vtkSmartPointer<vtkPolyData> TriangulatedCube(int n);
 vtkSmartPointer<vtkPolyData> TriangulatedCylinder(int resolution);
+/// Delaunay triangulation of numberOfPoints points: about 2 sqrt(n) on the unit circle, the rest
+/// scattered inside (fixed seed); curved: lifted onto the unit hemisphere (z = sqrt(1 - r^2)), a
+/// strongly curved mesh when the points are few.
+vtkSmartPointer<vtkPolyData> ScatteredDisk(int numberOfPoints, int seed, bool curved);
+/// A CAD-like closed part as an STL exporter triangulates it: a cylinder (radius 1, height 1)
+/// with `resolution` facets, its side one band of tall slivers, a fillet of three thin bands to
+/// the top (two of its rings are creases above 30 degrees), the top cap as rings of different
+/// resolutions joined by slivers, the bottom cap fanned from one rim point.
+vtkSmartPointer<vtkPolyData> SliveredCadPart(int resolution);
 
 // --- running the filter
 vtkSmartPointer<vtkPolyData> Convert(

@@ -1,0 +1,535 @@
+// Stage 3 (tqSmoothing.h), and the validity of every output quad with the stage on or off:
+// generated meshes of the kinds users bring (scattered points, a strongly curved scattered
+// surface, a CAD-like part of slivers along creases) and the bundled scattered hemisphere.
+#include "TestHelpers.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkLine.h"
+#include "vtkMath.h"
+#include "vtkMeshQuality.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkSMPTools.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace tqtest;
+
+namespace
+{
+// A quad's shape, computed here from the definitions: eta from the acos of each corner, convex
+// when every corner turns positively about the Newell normal, and the fold: the smaller, over
+// the two diagonals, of the angle between the normals of the two triangles it cuts (degrees).
+struct QuadShape
+{
+  double Eta = 0.0;
+  double Fold = 0.0;
+  bool Convex = false;
+};
+
+QuadShape Shape(vtkPolyData* mesh, vtkIdType cell)
+{
+  vtkIdType npts;
+  const vtkIdType* pts;
+  mesh->GetCellPoints(cell, npts, pts);
+  double p[4][3];
+  for (int i = 0; i < 4; ++i)
+  {
+    mesh->GetPoint(pts[i], p[i]);
+  }
+  double n[3] = { 0.0, 0.0, 0.0 };
+  for (int i = 0; i < 4; ++i)
+  {
+    const double* a = p[i];
+    const double* b = p[(i + 1) % 4];
+    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  QuadShape shape;
+  shape.Convex = true;
+  double worst = 0.0;
+  for (int i = 0; i < 4; ++i)
+  {
+    double u[3], v[3], c[3];
+    vtkMath::Subtract(p[(i + 1) % 4], p[i], u);
+    vtkMath::Subtract(p[(i + 3) % 4], p[i], v);
+    vtkMath::Cross(u, v, c);
+    shape.Convex = shape.Convex && vtkMath::Dot(c, n) > 0.0;
+    const double angle = vtkMath::DegreesFromRadians(std::acos(
+      std::max(-1.0, std::min(1.0, vtkMath::Dot(u, v) / (vtkMath::Norm(u) * vtkMath::Norm(v))))));
+    worst = std::max(worst, std::abs(angle - 90.0));
+  }
+  shape.Eta = shape.Convex ? std::max(0.0, 1.0 - worst / 90.0) : 0.0;
+  shape.Fold = 180.0;
+  for (int d = 0; d < 2; ++d)
+  {
+    double ab[3], ac[3], ae[3], n1[3], n2[3];
+    vtkMath::Subtract(p[d + 1], p[d], ab);
+    vtkMath::Subtract(p[d + 2], p[d], ac);
+    vtkMath::Subtract(p[(d + 3) % 4], p[d], ae);
+    vtkMath::Cross(ab, ac, n1);
+    vtkMath::Cross(ac, ae, n2);
+    shape.Fold =
+      std::min(shape.Fold, vtkMath::DegreesFromRadians(vtkMath::AngleBetweenVectors(n1, n2)));
+  }
+  return shape;
+}
+
+std::vector<double> ScaledJacobians(vtkPolyData* mesh)
+{
+  vtkNew<vtkMeshQuality> quality;
+  quality->SetInputData(mesh);
+  quality->SetQuadQualityMeasureToScaledJacobian();
+  quality->Update();
+  vtkDataArray* values = quality->GetOutput()->GetCellData()->GetArray("Quality");
+  std::vector<double> result(mesh->GetNumberOfCells());
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    result[c] = values->GetTuple1(c);
+  }
+  return result;
+}
+
+std::vector<std::pair<std::string, vtkSmartPointer<vtkPolyData>>> UserMeshes()
+{
+  return { { "hemisphere_scattered", ReadData("hemisphere_scattered.vtp") },
+    { "curved scattered", ScatteredDisk(300, 11, true) },
+    { "slivered CAD part", SliveredCadPart(95) },
+    { "scattered disk", ScatteredDisk(3000, 7, false) } };
+}
+
+auto Settings(int mode, int smoothing, int strategy = vtkTriangleToQuadFilter::ADVANCING_FRONT)
+{
+  return [=](vtkTriangleToQuadFilter* f)
+  {
+    f->SetAllQuadMode(mode);
+    f->SetSmoothing(smoothing);
+    f->SetPairingStrategy(strategy);
+  };
+}
+
+const int SmoothingModes[] = { vtkTriangleToQuadFilter::SMOOTHING_OFF,
+  vtkTriangleToQuadFilter::NEW_POINTS, vtkTriangleToQuadFilter::ALL_POINTS };
+
+// Input segments on walls: boundary edges, and edges whose two triangles' normals are more than
+// featureAngle apart.
+std::vector<std::pair<vtkIdType, vtkIdType>> WallSegments(vtkPolyData* input, double featureAngle)
+{
+  std::map<std::pair<vtkIdType, vtkIdType>, std::vector<vtkIdType>> uses;
+  for (vtkIdType c = 0; c < input->GetNumberOfCells(); ++c)
+  {
+    vtkIdType npts;
+    const vtkIdType* pts;
+    input->GetCellPoints(c, npts, pts);
+    for (vtkIdType i = 0; i < npts; ++i)
+    {
+      const vtkIdType a = pts[i], b = pts[(i + 1) % npts];
+      uses[{ std::min(a, b), std::max(a, b) }].push_back(c);
+    }
+  }
+  auto normal = [&](vtkIdType c, double n[3])
+  {
+    vtkIdType npts;
+    const vtkIdType* pts;
+    input->GetCellPoints(c, npts, pts);
+    double a[3], b[3], d[3], u[3], v[3];
+    input->GetPoint(pts[0], a);
+    input->GetPoint(pts[1], b);
+    input->GetPoint(pts[2], d);
+    vtkMath::Subtract(b, a, u);
+    vtkMath::Subtract(d, a, v);
+    vtkMath::Cross(u, v, n);
+  };
+  std::vector<std::pair<vtkIdType, vtkIdType>> walls;
+  for (const auto& entry : uses)
+  {
+    bool wall = entry.second.size() != 2;
+    if (!wall)
+    {
+      double n1[3], n2[3];
+      normal(entry.second[0], n1);
+      normal(entry.second[1], n2);
+      wall = vtkMath::DegreesFromRadians(vtkMath::AngleBetweenVectors(n1, n2)) > featureAngle;
+    }
+    if (wall)
+    {
+      walls.push_back(entry.first);
+    }
+  }
+  return walls;
+}
+
+// The total length of the output's edges that lie on an input wall segment (both ends on the
+// same segment, within tolerance).
+double LengthOnWalls(vtkPolyData* output, vtkPolyData* input,
+  const std::vector<std::pair<vtkIdType, vtkIdType>>& walls, double tolerance)
+{
+  auto onSegment = [&](const double x[3], const std::pair<vtkIdType, vtkIdType>& s)
+  {
+    double a[3], b[3], t, closest[3];
+    input->GetPoint(s.first, a);
+    input->GetPoint(s.second, b);
+    return vtkLine::DistanceToLine(x, a, b, t, closest) <= tolerance * tolerance;
+  };
+  std::set<std::pair<vtkIdType, vtkIdType>> edges;
+  for (vtkIdType c = 0; c < output->GetNumberOfCells(); ++c)
+  {
+    vtkIdType npts;
+    const vtkIdType* pts;
+    output->GetCellPoints(c, npts, pts);
+    for (vtkIdType i = 0; i < npts; ++i)
+    {
+      const vtkIdType a = pts[i], b = pts[(i + 1) % npts];
+      edges.insert({ std::min(a, b), std::max(a, b) });
+    }
+  }
+  double length = 0.0;
+  for (const auto& e : edges)
+  {
+    double a[3], b[3];
+    output->GetPoint(e.first, a);
+    output->GetPoint(e.second, b);
+    for (const auto& s : walls)
+    {
+      if (onSegment(a, s) && onSegment(b, s))
+      {
+        length += std::sqrt(vtkMath::Distance2BetweenPoints(a, b));
+        break;
+      }
+    }
+  }
+  return length;
+}
+} // namespace
+
+TEST(Validity, NoInvertedDegenerateOrFoldedQuadInAnyAllQuadMode)
+{
+  // Every all-quad mode, the quality stage off and on: every quad strictly convex with eta > 0,
+  // a positive scaled Jacobian, and folded no more than the feature angle (30 degrees).
+  for (const auto& named : UserMeshes())
+  {
+    for (int mode : { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::HANGING_NODES,
+           vtkTriangleToQuadFilter::SUBDIVIDE_ALL })
+    {
+      for (int smoothing : SmoothingModes)
+      {
+        SCOPED_TRACE(named.first + ", mode " + std::to_string(mode) + ", smoothing " +
+          std::to_string(smoothing));
+        vtkSmartPointer<vtkPolyData> out = Convert(named.second, Settings(mode, smoothing));
+        const std::vector<double> sj = ScaledJacobians(out);
+        const CellCounts counts = CountCells(out);
+        EXPECT_GT(counts.Quads, 0);
+        if (mode != vtkTriangleToQuadFilter::HANGING_NODES)
+        {
+          EXPECT_EQ(counts.Triangles, 0);
+        }
+        vtkIdType bad = 0;
+        for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+        {
+          if (out->GetCellSize(c) != 4)
+          {
+            continue;
+          }
+          const QuadShape s = Shape(out, c);
+          const bool ok = s.Convex && s.Eta > 0.0 && sj[c] > 0.0 && s.Fold <= 30.0 + 1e-9;
+          bad += ok ? 0 : 1;
+          if (!ok && bad <= 3)
+          {
+            ADD_FAILURE() << "cell " << c << ": eta " << s.Eta << ", scaled Jacobian " << sj[c]
+                          << ", fold " << s.Fold << " degrees";
+          }
+        }
+        EXPECT_EQ(bad, 0);
+      }
+    }
+  }
+}
+
+TEST(Smoothing, NewPointsKeepsEveryInputPointAndAllPointsMovesSome)
+{
+  vtkSmartPointer<vtkPolyData> input = ReadData("hemisphere_scattered.vtp");
+  auto movedInputPoints = [&](vtkPolyData* out)
+  {
+    vtkIdType moved = 0;
+    for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+    {
+      double a[3], b[3];
+      input->GetPoint(i, a);
+      out->GetPoint(i, b);
+      moved += (a[0] != b[0] || a[1] != b[1] || a[2] != b[2]) ? 1 : 0;
+    }
+    return moved;
+  };
+  // The default is New Points: the input points keep their ids and positions, new points move.
+  vtkSmartPointer<vtkPolyData> standard = Convert(input);
+  vtkSmartPointer<vtkPolyData> off = Convert(
+    input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::SMOOTHING_OFF));
+  EXPECT_EQ(movedInputPoints(standard), 0);
+  ASSERT_EQ(standard->GetNumberOfPoints(), off->GetNumberOfPoints());
+  vtkIdType movedNew = 0;
+  for (vtkIdType i = input->GetNumberOfPoints(); i < off->GetNumberOfPoints(); ++i)
+  {
+    double a[3], b[3];
+    off->GetPoint(i, a);
+    standard->GetPoint(i, b);
+    movedNew += vtkMath::Distance2BetweenPoints(a, b) > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(movedNew, 100);
+  EXPECT_GT(FieldValue(standard, "SmoothingMovedPoints"), 100);
+  // All Points moves input points too.
+  vtkSmartPointer<vtkPolyData> all = Convert(
+    input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS));
+  EXPECT_GT(movedInputPoints(all), input->GetNumberOfPoints() / 2);
+}
+
+TEST(Smoothing, EveryPointStaysOnTheInputSurface)
+{
+  for (const auto& named : UserMeshes())
+  {
+    for (int smoothing :
+      { vtkTriangleToQuadFilter::NEW_POINTS, vtkTriangleToQuadFilter::ALL_POINTS })
+    {
+      for (int mode :
+        { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::KEEP_TRIANGLES })
+      {
+        SCOPED_TRACE(named.first + ", smoothing " + std::to_string(smoothing));
+        vtkSmartPointer<vtkPolyData> out = Convert(named.second, Settings(mode, smoothing));
+        EXPECT_LE(MaxDistanceToSurface(out, named.second), 1e-9 * Diagonal(named.second));
+        EXPECT_EQ(CountFlippedFaces(out, named.second), 0);
+        const EdgeReport edges = CheckEdges(out);
+        EXPECT_EQ(edges.OverUsed, 0);
+        EXPECT_EQ(edges.SameDirection, 0);
+      }
+    }
+  }
+}
+
+TEST(Smoothing, BoundaryAndFeatureCurvesStayTheSame)
+{
+  // The disk's boundary circle, and the CAD part's creases (the bottom rim at 90 degrees and two
+  // fillet rings above 30): the output's edges on them add up to exactly their length, with the
+  // stage off and on, so no point left them and no edge cuts across them.
+  const vtkSmartPointer<vtkPolyData> inputs[] = { ScatteredDisk(3000, 7, false),
+    SliveredCadPart(95) };
+  for (vtkPolyData* input : inputs)
+  {
+    const auto walls = WallSegments(input, 30.0);
+    ASSERT_FALSE(walls.empty());
+    double length = 0.0;
+    for (const auto& s : walls)
+    {
+      double a[3], b[3];
+      input->GetPoint(s.first, a);
+      input->GetPoint(s.second, b);
+      length += std::sqrt(vtkMath::Distance2BetweenPoints(a, b));
+    }
+    const double tolerance = 1e-9 * Diagonal(input);
+    for (int smoothing : SmoothingModes)
+    {
+      SCOPED_TRACE("smoothing " + std::to_string(smoothing));
+      vtkSmartPointer<vtkPolyData> out =
+        Convert(input, Settings(vtkTriangleToQuadFilter::CONFORMING, smoothing));
+      EXPECT_NEAR(LengthOnWalls(out, input, walls, tolerance), length, 1e-9 * length);
+      EXPECT_LE(MaxBoundaryDistance(out, input), tolerance);
+      EXPECT_NEAR(SurfaceArea(out), SurfaceArea(input), 1e-3 * SurfaceArea(input));
+    }
+  }
+}
+
+TEST(Smoothing, NeverWorseFaceByFace)
+{
+  // The same cells with the stage off and on; every quad keeps at least min(its eta before,
+  // QualityFloor = 0.3), the worst quad is no worse, and the mean rises.
+  for (const auto& named : UserMeshes())
+  {
+    for (int mode :
+      { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::KEEP_TRIANGLES })
+    {
+      vtkSmartPointer<vtkPolyData> off =
+        Convert(named.second, Settings(mode, vtkTriangleToQuadFilter::SMOOTHING_OFF));
+      for (int smoothing :
+        { vtkTriangleToQuadFilter::NEW_POINTS, vtkTriangleToQuadFilter::ALL_POINTS })
+      {
+        SCOPED_TRACE(named.first + ", mode " + std::to_string(mode) + ", smoothing " +
+          std::to_string(smoothing));
+        vtkSmartPointer<vtkPolyData> on = Convert(named.second, Settings(mode, smoothing));
+        ASSERT_EQ(on->GetNumberOfCells(), off->GetNumberOfCells());
+        double worstOff = 1.0, worstOn = 1.0, sumOff = 0.0, sumOn = 0.0;
+        vtkIdType quads = 0, worse = 0;
+        for (vtkIdType c = 0; c < on->GetNumberOfCells(); ++c)
+        {
+          vtkIdType n1, n2;
+          const vtkIdType *p1, *p2;
+          off->GetCellPoints(c, n1, p1);
+          on->GetCellPoints(c, n2, p2);
+          ASSERT_EQ(n1, n2);
+          ASSERT_TRUE(std::equal(p1, p1 + n1, p2));
+          if (n1 != 4)
+          {
+            continue;
+          }
+          const double before = Shape(off, c).Eta, after = Shape(on, c).Eta;
+          worse += after < std::min(before, 0.3) - 1e-6 ? 1 : 0;
+          worstOff = std::min(worstOff, before);
+          worstOn = std::min(worstOn, after);
+          sumOff += before;
+          sumOn += after;
+          ++quads;
+        }
+        EXPECT_EQ(worse, 0);
+        EXPECT_GE(worstOn, worstOff - 1e-9);
+        EXPECT_GE(sumOn, sumOff);
+        if (smoothing == vtkTriangleToQuadFilter::ALL_POINTS)
+        {
+          EXPECT_GT(sumOn / quads, sumOff / quads + 0.05) << "mean eta " << sumOff / quads;
+        }
+      }
+    }
+  }
+}
+
+TEST(Smoothing, PointDataInterpolatedWhereThePointsLand)
+{
+  // A linear field interpolated on an input triangle is the same linear function of the landed
+  // point: so every output point's value must be the field at its output coordinates.
+  vtkSmartPointer<vtkPolyData> input = ScatteredDisk(400, 3, true);
+  vtkNew<vtkDoubleArray> field;
+  field->SetName("field");
+  field->SetNumberOfComponents(2);
+  auto f = [](const double x[3], int k)
+  { return k == 0 ? 1.0 + x[0] + 2.0 * x[1] - 3.0 * x[2] : 4.0 * x[2] - x[0]; };
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    const double* x = input->GetPoint(i);
+    field->InsertNextTuple2(f(x, 0), f(x, 1));
+  }
+  input->GetPointData()->AddArray(field);
+  for (int smoothing : { vtkTriangleToQuadFilter::NEW_POINTS, vtkTriangleToQuadFilter::ALL_POINTS })
+  {
+    vtkSmartPointer<vtkPolyData> out =
+      Convert(input, Settings(vtkTriangleToQuadFilter::CONFORMING, smoothing));
+    vtkDataArray* values = out->GetPointData()->GetArray("field");
+    ASSERT_NE(values, nullptr);
+    double worst = 0.0;
+    for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+    {
+      const double* x = out->GetPoint(i);
+      for (int k = 0; k < 2; ++k)
+      {
+        worst = std::max(worst, std::abs(values->GetComponent(i, k) - f(x, k)));
+      }
+    }
+    EXPECT_LE(worst, 1e-9);
+    EXPECT_GT(FieldValue(out, "SmoothingMovedPoints"), 10);
+  }
+}
+
+TEST(Smoothing, SameOutputOnEveryBackend)
+{
+  // Large enough for every colour's loop to be split between threads.
+  const vtkSmartPointer<vtkPolyData> inputs[] = { ReadData("hemisphere_scattered.vtp"),
+    ScatteredDisk(30000, 5, true) };
+  for (vtkPolyData* input : inputs)
+  {
+    for (int smoothing :
+      { vtkTriangleToQuadFilter::NEW_POINTS, vtkTriangleToQuadFilter::ALL_POINTS })
+    {
+      auto run = [&](const char* backend)
+      {
+        EXPECT_TRUE(vtkSMPTools::SetBackend(backend));
+        vtkSmartPointer<vtkPolyData> out =
+          Convert(input, Settings(vtkTriangleToQuadFilter::CONFORMING, smoothing));
+        std::vector<double> values;
+        for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+        {
+          const double* x = out->GetPoint(i);
+          values.insert(values.end(), x, x + 3);
+        }
+        vtkDataArray* quality = out->GetFieldData()->GetArray("SmoothingQuadQuality");
+        for (int k = 0; quality && k < 4; ++k)
+        {
+          values.push_back(quality->GetComponent(0, k));
+        }
+        return values;
+      };
+      const auto sequential = run("Sequential");
+      EXPECT_EQ(sequential, run("STDThread"));
+    }
+  }
+  vtkSMPTools::SetBackend("Sequential");
+}
+
+TEST(Smoothing, SummaryReportsQualityBeforeAndAfter)
+{
+  vtkSmartPointer<vtkPolyData> input = ScatteredDisk(1000, 9, true);
+  auto meanEta = [](vtkPolyData* mesh)
+  {
+    double sum = 0.0;
+    vtkIdType quads = 0;
+    for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+    {
+      if (mesh->GetCellSize(c) == 4)
+      {
+        sum += Shape(mesh, c).Eta;
+        ++quads;
+      }
+    }
+    return sum / quads;
+  };
+  vtkSmartPointer<vtkPolyData> off = Convert(
+    input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::SMOOTHING_OFF));
+  EXPECT_EQ(off->GetFieldData()->GetArray("SmoothingQuadQuality"), nullptr);
+  vtkSmartPointer<vtkPolyData> on = Convert(
+    input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS));
+  vtkDataArray* quality = on->GetFieldData()->GetArray("SmoothingQuadQuality");
+  ASSERT_NE(quality, nullptr);
+  EXPECT_NEAR(quality->GetComponent(0, 0), meanEta(off), 1e-6);
+  EXPECT_NEAR(quality->GetComponent(0, 2), meanEta(on), 1e-6);
+  EXPECT_GT(quality->GetComponent(0, 2), quality->GetComponent(0, 0));
+  EXPECT_GE(quality->GetComponent(0, 3), quality->GetComponent(0, 1));
+  EXPECT_EQ(FieldValue(on, "InvalidQuadsAfter"), 0);
+}
+
+TEST(Smoothing, PointsSharedWithOtherCellsAndHangingNodesStay)
+{
+  // A polyline through some input points: All Points must not move them. In Hanging Nodes mode
+  // every hanging node must still lie on its neighbour's side (a geometric T-junction).
+  vtkSmartPointer<vtkPolyData> input = ScatteredDisk(500, 4, true);
+  vtkNew<vtkCellArray> lines;
+  const vtkIdType polyline[] = { 40, 41, 42, 43, 44 };
+  lines->InsertNextCell(5, polyline);
+  input->SetLines(lines);
+  vtkSmartPointer<vtkPolyData> out = Convert(
+    input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS));
+  for (vtkIdType id : polyline)
+  {
+    double a[3], b[3];
+    out->GetPoint(id, a);
+    input->GetPoint(id, b);
+    EXPECT_EQ(vtkMath::Distance2BetweenPoints(a, b), 0.0);
+  }
+  input->SetLines(nullptr);
+  vtkSmartPointer<vtkPolyData> hanging = Convert(
+    input, Settings(vtkTriangleToQuadFilter::HANGING_NODES, vtkTriangleToQuadFilter::ALL_POINTS));
+  vtkDataArray* marks = hanging->GetPointData()->GetArray("HangingNode");
+  vtkIdType marked = 0;
+  for (vtkIdType i = 0; i < hanging->GetNumberOfPoints(); ++i)
+  {
+    marked += marks->GetTuple1(i) != 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(marked, 0);
+  EXPECT_EQ(static_cast<vtkIdType>(HangingNodes(hanging).size()), marked);
+}
