@@ -76,7 +76,7 @@ struct Options
   InteriorPoint Interior = InteriorPoint::Incenter;
   /// Stage 3.
   Smoothing SmoothingMode = Smoothing::NewPoints;
-  int SmoothingIterations = 10;
+  int SmoothingIterations = 5;
 };
 
 } // namespace tritoquad

@@ -10,19 +10,34 @@ namespace
 {
 // A split quad's interior point is searched for only when a piece would be worse than this.
 constexpr double GoodPieceQuality = 0.3;
+// A divided triangle's interior point gives no corner more weight than this (see below).
+constexpr double MaximumInteriorWeight = 0.48;
 } // namespace
 
 //------------------------------------------------------------------------------
 void DividedTriangleWeights(
   const double* points, const vtkIdType* tri, InteriorPoint kind, double weights[3])
 {
-  if (kind == InteriorPoint::Incenter)
+  weights[0] = weights[1] = weights[2] = 1.0 / 3.0;
+  if (kind != InteriorPoint::Incenter)
   {
-    IncenterWeights(points + 3 * tri[0], points + 3 * tri[1], points + 3 * tri[2], weights);
+    return;
   }
-  else
+  // The quad at corner i turns at the interior point only if the point's weight of corner i is
+  // below 1/2 (it lies beyond the line through the midpoints of corner i's sides). The
+  // incentre's weights are the opposite sides over the perimeter: below 1/2 always, but close
+  // to it at a corner of almost 180 degrees, where that quad is all but degenerate. There the
+  // point moves towards the centroid (weights 1/3) until every weight is at most
+  // MaximumInteriorWeight.
+  double incentre[3];
+  IncenterWeights(points + 3 * tri[0], points + 3 * tri[1], points + 3 * tri[2], incentre);
+  const double largest = std::max(incentre[0], std::max(incentre[1], incentre[2]));
+  const double toCentroid = largest > MaximumInteriorWeight
+    ? (largest - MaximumInteriorWeight) / (largest - 1.0 / 3.0)
+    : 0.0;
+  for (int i = 0; i < 3; ++i)
   {
-    weights[0] = weights[1] = weights[2] = 1.0 / 3.0;
+    weights[i] = (1.0 - toCentroid) * incentre[i] + toCentroid / 3.0;
   }
 }
 

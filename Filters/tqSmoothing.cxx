@@ -22,8 +22,9 @@ constexpr double CurveMargin = 0.05;
 constexpr double StraightWallSine = 1e-6;
 // A walk that meets a wall stops this fraction of the way to it.
 constexpr double WallBackOff = 0.9;
-// The compass search about the best candidate: this many step halvings.
-constexpr int CompassLevels = 3;
+// The compass search about the best candidate: this many step sizes in AllPoints mode (the
+// quality mode), one in NewPoints mode (the default, kept cheap).
+constexpr int CompassLevels = 2;
 // A move must raise the mean score of the faces around the point by more than this.
 constexpr double MeanTolerance = 1e-4;
 // Quads are scored in blocks of this many for the report (a fixed order: the same sums on every
@@ -1041,7 +1042,8 @@ private:
     Cross(v, normal, u);
     const double lu = std::sqrt(Dot(u, u)), lv = std::sqrt(Dot(v, v));
     double step = 0.25 * scale;
-    for (int level = 0; level < CompassLevels && lu > 0.0 && lv > 0.0; ++level, step *= 0.5)
+    const int levels = this->Options.Mode == Smoothing::AllPoints ? CompassLevels : 1;
+    for (int level = 0; level < levels && lu > 0.0 && lv > 0.0; ++level, step *= 0.5)
     {
       const double centre[3] = { bestX[0], bestX[1], bestX[2] };
       bool improved = false;

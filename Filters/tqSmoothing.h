@@ -55,7 +55,7 @@ struct SmoothingOptions
 {
   Smoothing Mode = Smoothing::NewPoints;
   /// Passes over the movable points (the stage stops earlier when a pass moves nothing).
-  int Iterations = 10;
+  int Iterations = 5;
   double FeatureAngle = 30.0;
   /// Optional per-triangle region labels: their borders are walls.
   const double* RegionLabels = nullptr;

@@ -196,7 +196,7 @@ public:
   ///@{
   /**
    * Passes of the quality stage over the movable points; it stops earlier when a pass moves no
-   * point. Default 10, range 0..1000.
+   * point. Default 5, range 0..1000.
    */
   vtkSetClampMacro(SmoothingIterations, int, 0, 1000);
   vtkGetMacro(SmoothingIterations, int);
@@ -269,7 +269,7 @@ protected:
   int AllQuadMode = CONFORMING;
   int InteriorPoint = INCENTER;
   int Smoothing = NEW_POINTS;
-  int SmoothingIterations = 10;
+  int SmoothingIterations = 5;
   int OutputPointsPrecision = DEFAULT_PRECISION;
   bool ComputeQuality = false;
   bool MergePoints = false;

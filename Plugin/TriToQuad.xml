@@ -163,7 +163,7 @@ only if the worst quad around the point gets no worse.
       </IntVectorProperty>
 
       <IntVectorProperty name="SmoothingIterations" label="Smoothing Iterations"
-        command="SetSmoothingIterations" number_of_elements="1" default_values="10"
+        command="SetSmoothingIterations" number_of_elements="1" default_values="5"
         panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="1000"/>
         <Documentation>

@@ -69,7 +69,7 @@ void Usage()
        "                     'Subdivide All'\n"
        "  --InteriorPoint    Incenter (default) | Centroid\n"
        "  --Smoothing        Off | 'New Points' (default) | 'All Points'\n"
-       "  --SmoothingIterations  passes of the quality stage, default 10\n"
+       "  --SmoothingIterations  passes of the quality stage, default 5\n"
        "  --quiet            no progress output\n";
 }
 

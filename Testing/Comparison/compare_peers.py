@@ -4,10 +4,13 @@
   /usr/bin/python3 Testing/Comparison/compare_peers.py BUILD_DIR [DATA_DIR]
 
 Needs the Debian packages python3-gmsh, blender and meshlab (those that are missing are skipped).
-For each mesh (the paper's three samples and a planar Delaunay mesh of 10 thousand triangles) it
-prints one row per tool and mode: quads, triangles left, quads per input triangle, minimum and mean
-quad quality (Gmsh's eta, computed the same way on every output) and the time of the conversion
-call alone (no file reading or writing).
+For each mesh (the paper's three samples, a planar Delaunay mesh of 10 thousand triangles, and
+the meshes the tests generate as users have them: a strongly curved scattered surface, a
+slivered CAD-like part and a scattered disk of 100 thousand triangles) it prints one row per tool
+and mode: quads, triangles left, quads per input triangle, minimum and mean quad quality (Gmsh's
+eta, computed the same way on every output), the smallest scaled Jacobian (vtkMeshQuality), the
+share of acceptable quads (scaled Jacobian >= 0.3, every angle within 45..135 degrees) and the
+time of the conversion call alone (no file reading or writing).
 """
 import math
 import os
@@ -23,7 +26,8 @@ data = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file
 sys.path.insert(0, os.path.join(build, "lib", "python3.11", "site-packages"))
 from tritoquad import vtkTriangleToQuadFilter  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkMinimalStandardRandomSequence, vtkPoints  # noqa: E402
-from vtkmodules.vtkCommonDataModel import vtkPolyData  # noqa: E402
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData  # noqa: E402
+from vtkmodules.vtkFiltersVerdict import vtkMeshQuality  # noqa: E402
 from vtkmodules.vtkFiltersCore import vtkDelaunay2D  # noqa: E402
 from vtkmodules.vtkIOGeometry import vtkOBJReader, vtkOBJWriter, vtkSTLWriter  # noqa: E402
 from vtkmodules.vtkIOPLY import vtkPLYWriter  # noqa: E402
@@ -56,16 +60,121 @@ def eta(p):
 
 
 def measure_polydata(mesh):
-    quads, triangles, qualities = 0, 0, []
+    """Quads, triangles, the quads' eta values, their smallest scaled Jacobian and how many are
+    acceptable (scaled Jacobian >= 0.3, angles within 45..135 degrees)."""
+    quality = {}
+    for measure in ("ScaledJacobian", "MinAngle", "MaxAngle"):
+        q = vtkMeshQuality()
+        q.SetInputData(mesh)
+        getattr(q, "SetQuadQualityMeasureTo" + measure)()
+        q.Update()
+        quality[measure] = q.GetOutput().GetCellData().GetArray("Quality")
+    quads, triangles, qualities, jacobian, acceptable = 0, 0, [], 1.0, 0
     for c in range(mesh.GetNumberOfCells()):
         cell = mesh.GetCell(c)
         n = cell.GetNumberOfPoints()
         if n == 4:
             quads += 1
             qualities.append(eta([cell.GetPoints().GetPoint(i) for i in range(4)]))
+            sj = quality["ScaledJacobian"].GetValue(c)
+            jacobian = min(jacobian, sj)
+            acceptable += 1 if (sj >= 0.3 and quality["MinAngle"].GetValue(c) >= 45.0 and
+                                quality["MaxAngle"].GetValue(c) <= 135.0) else 0
         elif n == 3:
             triangles += 1
-    return quads, triangles, qualities
+    return quads, triangles, qualities, jacobian, acceptable
+
+
+def quads_polydata(points, quads):
+    """A polydata of the given quads (point lists), to be measured like the other outputs."""
+    pts = vtkPoints()
+    cells = vtkCellArray()
+    for quad in quads:
+        ids = [pts.InsertNextPoint(p) for p in quad]
+        cells.InsertNextCell(4, ids)
+    mesh = vtkPolyData()
+    mesh.SetPoints(pts)
+    mesh.SetPolys(cells)
+    return mesh
+
+
+def scattered_disk(count, seed, curved):
+    """As the tests' ScatteredDisk: about 2 sqrt(count) points on the unit circle, the rest
+    scattered inside, Delaunay; curved: lifted onto the unit hemisphere."""
+    random = vtkMinimalStandardRandomSequence()
+    random.SetSeed(seed)
+    points = vtkPoints()
+    points.SetDataTypeToDouble()
+    rim = int(2.0 * math.sqrt(count))
+    for i in range(rim):
+        a = 2.0 * math.pi * i / rim
+        points.InsertNextPoint(math.cos(a), math.sin(a), 0.0)
+    while points.GetNumberOfPoints() < count:
+        x = 2.0 * random.GetNextValue() - 1.0
+        y = 2.0 * random.GetNextValue() - 1.0
+        if x * x + y * y < 0.95:
+            points.InsertNextPoint(x, y, 0.0)
+    cloud = vtkPolyData()
+    cloud.SetPoints(points)
+    d = vtkDelaunay2D()
+    d.SetInputData(cloud)
+    d.Update()
+    mesh = vtkPolyData()
+    mesh.DeepCopy(d.GetOutput())
+    if curved:
+        p = mesh.GetPoints()
+        for i in range(p.GetNumberOfPoints()):
+            x, y, _ = p.GetPoint(i)
+            p.SetPoint(i, x, y, math.sqrt(max(0.0, 1.0 - x * x - y * y)))
+    return mesh
+
+
+def slivered_cad_part(n):
+    """As the tests' SliveredCadPart: a cylinder with a side band of tall slivers, a fillet of
+    thin bands, a top cap of rings joined by slivers and a bottom cap fanned from one point."""
+    xyz, cells = [], []
+
+    def ring(r, z, count, phase):
+        first = len(xyz)
+        for i in range(count):
+            a = 2.0 * math.pi * (i + phase) / count
+            xyz.append((r * math.cos(a), r * math.sin(a), z))
+        return first
+
+    def band(a, na, b, nb):
+        i = j = 0
+        while i < na or j < nb:
+            if j >= nb or (i < na and (i + 1) * nb <= (j + 1) * na):
+                cells.append((a + i % na, a + (i + 1) % na, b + j % nb))
+                i += 1
+            else:
+                cells.append((a + i % na, b + (j + 1) % nb, b + j % nb))
+                j += 1
+
+    r0, r1 = ring(1.0, 0.0, n, 0.0), ring(1.0, 0.9, n, 0.0)
+    f1, f2, f3 = ring(0.99, 0.96, n, 0.5), ring(0.96, 0.99, n, 0.0), ring(0.9, 1.0, n, 0.5)
+    n1, n2 = (n // 3) | 1, 7
+    c1, c2 = ring(0.5, 1.0, n1, 0.0), ring(0.15, 1.0, n2, 0.0)
+    top = len(xyz)
+    xyz.append((0.0, 0.0, 1.0))
+    for lo, nlo, hi, nhi in ((r0, n, r1, n), (r1, n, f1, n), (f1, n, f2, n), (f2, n, f3, n),
+                             (f3, n, c1, n1), (c1, n1, c2, n2)):
+        band(lo, nlo, hi, nhi)
+    for i in range(n2):
+        cells.append((c2 + i, c2 + (i + 1) % n2, top))
+    for i in range(1, n - 1):
+        cells.append((r0, r0 + i + 1, r0 + i))
+    points = vtkPoints()
+    points.SetDataTypeToDouble()
+    for p in xyz:
+        points.InsertNextPoint(p)
+    polys = vtkCellArray()
+    for c in cells:
+        polys.InsertNextCell(3, c)
+    mesh = vtkPolyData()
+    mesh.SetPoints(points)
+    mesh.SetPolys(polys)
+    return mesh
 
 
 def read_vtp(path):
@@ -91,11 +200,12 @@ def delaunay(count):
     return d.GetOutput()
 
 
-def ours(mesh, strategy, mode):
+def ours(mesh, strategy, mode, smoothing):
     f = vtkTriangleToQuadFilter()
     f.SetInputData(mesh)
     f.SetPairingStrategy(strategy)
     f.SetAllQuadMode(mode)
+    f.SetSmoothing(smoothing)
     start = time.perf_counter()
     f.Update()
     return f.GetOutput(), time.perf_counter() - start
@@ -115,17 +225,17 @@ def gmsh_recombine(stl, algorithm):
     tags, coords, _ = gmsh.model.mesh.getNodes()
     where = {int(t): (coords[3 * i], coords[3 * i + 1], coords[3 * i + 2])
              for i, t in enumerate(tags)}
-    quads, triangles, qualities = 0, 0, []
+    quads, triangles = [], 0
     types, _, nodes = gmsh.model.mesh.getElements(2)
     for kind, node_list in zip(types, nodes):
         if kind == 3:  # 4-node quadrangle
             for i in range(0, len(node_list), 4):
-                quads += 1
-                qualities.append(eta([where[int(n)] for n in node_list[i:i + 4]]))
+                quads.append([where[int(n)] for n in node_list[i:i + 4]])
         elif kind == 2:
             triangles += len(node_list) // 3
     gmsh.finalize()
-    return quads, triangles, qualities, seconds
+    count, _, qualities, jacobian, acceptable = measure_polydata(quads_polydata(where, quads))
+    return count, triangles, qualities, jacobian, acceptable, seconds
 
 
 BLENDER_SCRIPT = r'''
@@ -167,7 +277,10 @@ def main():
     meshes = [("hemisphere_uniform", read_vtp(os.path.join(data, "hemisphere_uniform.vtp"))),
               ("hemisphere_scattered", read_vtp(os.path.join(data, "hemisphere_scattered.vtp"))),
               ("torus", read_vtp(os.path.join(data, "torus.vtp"))),
-              ("delaunay_10k", delaunay(5000))]
+              ("delaunay_10k", delaunay(5000)),
+              ("curved_scattered", scattered_disk(300, 11, True)),
+              ("slivered_cad_part", slivered_cad_part(95)),
+              ("scattered_disk_100k", scattered_disk(50000, 7, False))]
     have_gmsh = True
     try:
         import gmsh  # noqa: F401
@@ -176,23 +289,30 @@ def main():
     blender = shutil.which("blender")
     meshlab = shutil.which("meshlabserver")
     print("| mesh | triangles | tool | mode | quads | triangles left | quads/triangle | eta min "
-          "| eta mean | time (s) |")
-    print("|---|---:|---|---|---:|---:|---:|---:|---:|---:|")
+          "| eta mean | scaled Jacobian min | acceptable | time (s) |")
+    print("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
 
-    def row(name, n, tool, mode, quads, triangles, qualities, seconds):
-        print("| %s | %d | %s | %s | %d | %d | %.3f | %.3f | %.3f | %.3f |" % (
+    def row(name, n, tool, mode, quads, triangles, qualities, jacobian, acceptable, seconds):
+        print("| %s | %d | %s | %s | %d | %d | %.3f | %.3f | %.3f | %.3f | %.0f%% | %.3f |" % (
             name, n, tool, mode, quads, triangles, quads / n,
             min(qualities) if qualities else 0.0,
-            sum(qualities) / len(qualities) if qualities else 0.0, seconds), flush=True)
+            sum(qualities) / len(qualities) if qualities else 0.0, jacobian,
+            100.0 * acceptable / quads if quads else 0.0, seconds), flush=True)
 
     for name, mesh in meshes:
         n = mesh.GetNumberOfCells()
-        for label, strategy, mode in (
-                ("advancing front + repair, quad-dominant", 0, 0),
-                ("optimal, quad-dominant", 2, 0),
-                ("advancing front + repair, conforming all-quad", 0, 1),
-                ("subdivide all", 0, 3)):
-            out, seconds = ours(mesh, strategy, mode)
+        for label, strategy, mode, smoothing in (
+                ("front + repair, quad-dominant (default smoothing: none to move)", 0, 0, 1),
+                ("front + repair, quad-dominant, All Points", 0, 0, 2),
+                ("optimal, quad-dominant, All Points", 2, 0, 2),
+                ("front + repair, conforming, smoothing Off", 0, 1, 0),
+                ("front + repair, conforming (defaults: New Points)", 0, 1, 1),
+                ("front + repair, conforming, All Points", 0, 1, 2),
+                ("optimal, conforming, All Points", 2, 1, 2),
+                ("subdivide all (default smoothing)", 0, 3, 1)):
+            if strategy == 2 and n > 20000:
+                continue  # Optimal's time on large meshes: see the speed section
+            out, seconds = ours(mesh, strategy, mode, smoothing)
             row(name, n, "TriToQuad", label, *measure_polydata(out), seconds)
         stl = os.path.join(work, name + ".stl")
         obj = os.path.join(work, name + ".obj")
@@ -209,8 +329,7 @@ def main():
             # recombine() on a given triangulation does what modes 0 and 1 do.)
             for algorithm, label in ((0, "simple"), (1, "blossom")):
                 try:
-                    quads, triangles, qualities, seconds = gmsh_recombine(stl, algorithm)
-                    row(name, n, "Gmsh 4.8", label, quads, triangles, qualities, seconds)
+                    row(name, n, "Gmsh 4.8", label, *gmsh_recombine(stl, algorithm))
                 except Exception as error:  # an algorithm this build lacks
                     print("| %s | %d | Gmsh 4.8 | %s | failed: %s |" % (name, n, label, error))
         if blender:
@@ -246,14 +365,14 @@ def main():
                            text=True)
             seconds = time.perf_counter() - start  # whole process: meshlabserver prints no timing
             if os.path.exists(out):
-                quads, triangles, qualities = measure_polydata(read_obj(out))
+                quads, triangles, qualities, jacobian, acceptable = measure_polydata(read_obj(out))
                 if quads == 0:
                     print("| %s | %d | MeshLab 2020.09 | Quad-Dominant (fewest triangles) | "
                           "written as %d triangles: quads not countable | | | | | %.3f "
                           "(process) |" % (name, n, triangles, seconds))
                 else:
                     row(name, n, "MeshLab 2020.09", "Quad-Dominant (process time)", quads,
-                        triangles, qualities, seconds)
+                        triangles, qualities, jacobian, acceptable, seconds)
     shutil.rmtree(work)
 
 
