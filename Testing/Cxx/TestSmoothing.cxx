@@ -13,6 +13,7 @@
 #include "vtkMeshQuality.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
+#include "vtkPoints.h"
 #include "vtkSMPTools.h"
 
 #include <gtest/gtest.h>
@@ -103,11 +104,24 @@ std::vector<double> ScaledJacobians(vtkPolyData* mesh)
   return result;
 }
 
+// The 10k-triangle Delaunay square of the comparison script, whose points are single precision
+// (as vtkPoints makes them by default): its slivers on the border have corners of almost 180
+// degrees.
+vtkSmartPointer<vtkPolyData> SinglePrecisionDelaunay()
+{
+  vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(5000, 42);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->DeepCopy(mesh->GetPoints());
+  mesh->SetPoints(points);
+  return mesh;
+}
+
 std::vector<std::pair<std::string, vtkSmartPointer<vtkPolyData>>> UserMeshes()
 {
   return { { "hemisphere_scattered", ReadData("hemisphere_scattered.vtp") },
     { "curved scattered", ScatteredDisk(300, 11, true) },
-    { "slivered CAD part", SliveredCadPart(95) }, { "Delaunay 10k", PlanarDelaunay(5000, 42) },
+    { "slivered CAD part", SliveredCadPart(95) }, { "Delaunay 10k", SinglePrecisionDelaunay() },
     { "scattered disk", ScatteredDisk(3000, 7, false) } };
 }
 
