@@ -5,8 +5,8 @@
  * Edge midpoints are the middle of their edge. The point a divided triangle's quads meet at is its
  * incentre (the paper) or its centroid; at a corner of almost 180 degrees (an incentre weight of
  * that corner above 0.48), where the incentre all but flattens that corner's quad, the incentre
- * moved towards the centroid until the weight is 0.48. The interior point of a quad cut into 3 or 4 pieces
- * (tqQuadTemplates.h) lies in one of the pair's two triangles, so on the input surface: the
+ * moved towards the centroid until the weight is 0.48. The interior point of a quad cut into 3 or 4
+ * pieces (tqQuadTemplates.h) lies in one of the pair's two triangles, so on the input surface: the
  * middle of the removed diagonal first, and when a piece would be poor (score below 0.3) the point
  * of a barycentric grid of both triangles whose worst piece is best. Every new point is a weighted
  * sum of the corners of one input triangle (tqGeometry.h's NewPoint).

@@ -27,9 +27,6 @@ constexpr double WallBackOff = 0.9;
 constexpr int CompassLevels = 2;
 // A move must raise the mean score of the faces around the point by more than this.
 constexpr double MeanTolerance = 1e-4;
-// Quads are scored in blocks of this many for the report (a fixed order: the same sums on every
-// backend).
-constexpr vtkIdType ReportBlock = 4096;
 
 inline void Subtract(const double* a, const double* b, double* r)
 {
@@ -368,18 +365,34 @@ public:
     }
   }
 
-  // Every face's reference normal (kept in single precision: it only tells which way the face
-  // must turn) and its score now (into FaceScoreBefore): the floors of the moves and the report.
-  void ScoreAllFaces()
+  // The faces the stage can change (those around a movable point), their reference normals (kept
+  // in single precision: they only tell which way a face must turn) and their scores now (into
+  // FaceScoreBefore): the floors of the moves and the report. The other faces are never scored.
+  void ScoreChangeableFaces()
   {
     const vtkIdType cells = this->Mesh.GetNumberOfCells();
+    std::vector<unsigned char> changeable(cells, 0);
+    for (vtkIdType f : this->FaceList)
+    {
+      changeable[f] = 1;
+    }
+    this->Changeable.clear();
+    for (vtkIdType f = 0; f < cells; ++f)
+    {
+      if (changeable[f])
+      {
+        this->Changeable.push_back(f);
+      }
+    }
     this->FaceScoreBefore.resize(cells);
     this->FaceReference.resize(3 * cells);
-    vtkSMPTools::For(0, cells,
+    const vtkIdType count = static_cast<vtkIdType>(this->Changeable.size());
+    vtkSMPTools::For(0, count,
       [this](vtkIdType begin, vtkIdType end)
       {
-        for (vtkIdType f = begin; f < end; ++f)
+        for (vtkIdType i = begin; i < end; ++i)
         {
+          const vtkIdType f = this->Changeable[i];
           double reference[3];
           this->Reference(f, reference);
           for (int k = 0; k < 3; ++k)
@@ -397,60 +410,51 @@ public:
       });
   }
 
-  // The faces' scores after the passes: those around a movable point scored again.
-  std::vector<float> ScoreAfter() const
+  // The changeable faces' scores before the passes, and after them.
+  std::vector<float> ScoresBefore() const
   {
-    std::vector<float> after(this->FaceScoreBefore);
-    for (vtkIdType f : this->FaceList)
+    std::vector<float> before(this->Changeable.size());
+    for (size_t i = 0; i < this->Changeable.size(); ++i)
     {
-      after[f] = static_cast<float>(this->Score(f));
+      before[i] = this->FaceScoreBefore[this->Changeable[i]];
+    }
+    return before;
+  }
+  std::vector<float> ScoresAfter() const
+  {
+    std::vector<float> after(this->Changeable.size());
+    for (size_t i = 0; i < this->Changeable.size(); ++i)
+    {
+      after[i] = static_cast<float>(this->Score(this->Changeable[i]));
     }
     return after;
   }
 
-  // The quads' mean and worst eta (0 when invalid) and how many are invalid, from scores.
+  // The mean and worst eta (0 when invalid) of the changeable quads, and how many are invalid,
+  // from their scores (in the order of Changeable).
   void Measure(
     const std::vector<float>& scores, double& mean, double& minimum, vtkIdType& invalid) const
   {
-    const vtkIdType cells = this->Mesh.GetNumberOfCells();
-    const vtkIdType blocks = (cells + ReportBlock - 1) / ReportBlock;
-    std::vector<double> sum(blocks, 0.0), worst(blocks, 1.0);
-    std::vector<vtkIdType> quads(blocks, 0), bad(blocks, 0);
-    vtkSMPTools::For(0, blocks,
-      [&](vtkIdType first, vtkIdType last)
-      {
-        for (vtkIdType b = first; b < last; ++b)
-        {
-          for (vtkIdType c = b * ReportBlock; c < std::min(cells, (b + 1) * ReportBlock); ++c)
-          {
-            if (this->Mesh.Offsets[c + 1] - this->Mesh.Offsets[c] != 4)
-            {
-              continue;
-            }
-            const double s = scores[c];
-            sum[b] += std::max(0.0, s);
-            worst[b] = std::min(worst[b], std::max(0.0, s));
-            ++quads[b];
-            bad[b] += s < 0.0 ? 1 : 0;
-          }
-        }
-      });
     double total = 0.0;
     vtkIdType count = 0;
     minimum = 1.0;
     invalid = 0;
-    for (vtkIdType b = 0; b < blocks; ++b)
+    for (size_t i = 0; i < scores.size(); ++i)
     {
-      total += sum[b];
-      count += quads[b];
-      minimum = std::min(minimum, worst[b]);
-      invalid += bad[b];
+      const vtkIdType f = this->Changeable[i];
+      if (this->Mesh.Offsets[f + 1] - this->Mesh.Offsets[f] != 4)
+      {
+        continue;
+      }
+      const double s = scores[i];
+      total += std::max(0.0, s);
+      minimum = std::min(minimum, std::max(0.0, s));
+      ++count;
+      invalid += s < 0.0 ? 1 : 0;
     }
     mean = count > 0 ? total / count : 0.0;
     minimum = count > 0 ? minimum : 0.0;
   }
-
-  const std::vector<float>& GetScoresBefore() const { return this->FaceScoreBefore; }
 
   vtkIdType NumberOfMovable() const { return static_cast<vtkIdType>(this->Ids.size()); }
 
@@ -826,7 +830,7 @@ private:
     return p;
   }
 
-  // The reference normal of face f as ScoreAllFaces stored it.
+  // The reference normal of face f as ScoreChangeableFaces stored it.
   void CachedReference(vtkIdType f, double reference[3]) const
   {
     for (int k = 0; k < 3; ++k)
@@ -1083,6 +1087,8 @@ private:
   // Per face, its score before the stage (a float rounded down, so that a face that did not
   // change always keeps its floor).
   std::vector<float> FaceScoreBefore;
+  // The faces around movable points, in id order.
+  std::vector<vtkIdType> Changeable;
   // Per face, the normal of the input triangles it came from.
   std::vector<float> FaceReference;
   // Per half-edge: 0 not known yet, 1 not a wall, 2 a wall.
@@ -1103,24 +1109,29 @@ bool SmoothQuadMesh(const double* points, vtkIdType numberOfPoints, const vtkIdT
   report = SmoothingReport();
   moved.clear();
   Smoother smoother(points, numberOfPoints, tris, topology, options, mesh);
-  if (options.Mode == Smoothing::Off)
+  if (options.Mode == Smoothing::Off ||
+    (options.Mode == Smoothing::NewPoints && mesh.NewPoints.empty()))
   {
-    return true;
+    return true; // nothing to move
   }
   // (a) the walls, (b) what may move, (c) the faces around each and the colours, every face's
   // score before, (d) the passes, (e) the new places as weighted sums of input points.
   smoother.PrepareWalls();
   smoother.FindMovablePoints();
   report.MovablePoints = smoother.NumberOfMovable();
+  if (report.MovablePoints == 0)
+  {
+    return true; // nothing to move (a quad-dominant output has no new point)
+  }
   smoother.BuildFacesAndColours();
-  smoother.ScoreAllFaces();
+  smoother.ScoreChangeableFaces();
   smoother.Measure(
-    smoother.GetScoresBefore(), report.MeanBefore, report.MinimumBefore, report.InvalidBefore);
+    smoother.ScoresBefore(), report.MeanBefore, report.MinimumBefore, report.InvalidBefore);
   ProgressReport progress(monitor);
   const bool done =
     smoother.Run(std::max(0, options.Iterations), progress, report.Iterations, report.MovedPoints);
   smoother.Measure(
-    smoother.ScoreAfter(), report.MeanAfter, report.MinimumAfter, report.InvalidAfter);
+    smoother.ScoresAfter(), report.MeanAfter, report.MinimumAfter, report.InvalidAfter);
   smoother.WriteBack(moved);
   return done;
 }

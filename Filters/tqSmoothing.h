@@ -73,7 +73,8 @@ struct MovedPoint
   NewPoint Place;
 };
 
-/// Quality before and after the stage, over the output quads (eta, 0 for an invalid quad).
+/// Quality before and after the stage, over the quads it could change (those with a movable
+/// point; eta, 0 for an invalid quad). All zero when no point could move.
 struct SmoothingReport
 {
   double MeanBefore = 0.0, MinimumBefore = 0.0;

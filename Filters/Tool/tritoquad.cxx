@@ -366,12 +366,12 @@ int main(int argc, char* argv[])
   // The quality stage's own report (its eta: invalid quads count 0).
   if (vtkDataArray* smoothing = result->GetFieldData()->GetArray("SmoothingQuadQuality"))
   {
-    std::cout << "smoothing (eta):       before min " << smoothing->GetComponent(0, 1) << ", mean "
-              << smoothing->GetComponent(0, 0) << "; after min " << smoothing->GetComponent(0, 3)
-              << ", mean " << smoothing->GetComponent(0, 2) << "; "
-              << FieldValue(result, "SmoothingMovedPoints") << " points moved in "
-              << FieldValue(result, "SmoothingPasses") << " passes; invalid quads "
-              << FieldValue(result, "InvalidQuadsBefore") << " -> "
+    std::cout << "smoothing (eta of the quads around movable points): before min "
+              << smoothing->GetComponent(0, 1) << ", mean " << smoothing->GetComponent(0, 0)
+              << "; after min " << smoothing->GetComponent(0, 3) << ", mean "
+              << smoothing->GetComponent(0, 2) << "; " << FieldValue(result, "SmoothingMovedPoints")
+              << " points moved in " << FieldValue(result, "SmoothingPasses")
+              << " passes; invalid quads " << FieldValue(result, "InvalidQuadsBefore") << " -> "
               << FieldValue(result, "InvalidQuadsAfter") << "\n";
   }
   return 0;

@@ -1,8 +1,11 @@
 // Speed and memory of vtkTriangleToQuadFilter against vtkPolyDataNormals on the same meshes.
 //
-//   tritoquad_speed [max triangles, default 4000000] [min triangles, default 0] [backend ...]
-//   tritoquad_speed --files BACKEND MESH.vtp ...
+//   tritoquad_speed [--all-points] [max triangles, default 4000000] [min triangles, default 0]
+//                   [backend ...]
+//   tritoquad_speed [--all-points] --files BACKEND MESH.vtp ...
 //
+// (--all-points: a third row per mesh, conforming with Smoothing All Points, the quality mode;
+// best of 2 runs instead of 7, since it takes tens of seconds at 4 million triangles)
 // (backends default to Sequential and STDThread; --files: the given meshes instead of the
 // generated ones, for instance those of make_user_meshes.py)
 // Generates planar and curved triangle meshes (a jittered grid, each cell split along its
@@ -61,10 +64,10 @@ struct Measure
   vtkIdType Quads = 0;
 };
 
-Measure RunFilter(vtkPolyData* mesh, int mode)
+Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, int repeats)
 {
   Measure best;
-  for (int repeat = 0; repeat < Repeats; ++repeat)
+  for (int repeat = 0; repeat < repeats; ++repeat)
   {
     malloc_trim(0); // so that the peak counts pages this call touches, not reused free ones
     std::ofstream("/proc/self/clear_refs") << "5"; // reset VmHWM to the current RSS
@@ -72,6 +75,7 @@ Measure RunFilter(vtkPolyData* mesh, int mode)
     vtkNew<vtkTriangleToQuadFilter> filter;
     filter->SetInputData(mesh);
     filter->SetAllQuadMode(mode);
+    filter->SetSmoothing(smoothing);
     const double start = vtkTimerLog::GetUniversalTime();
     filter->Update();
     const double seconds = vtkTimerLog::GetUniversalTime() - start;
@@ -108,16 +112,34 @@ double RunNormals(vtkPolyData* mesh)
   return best;
 }
 
-// The rows of one mesh: quad-dominant and conforming, and vtkPolyDataNormals.
+// With --all-points, a row conforming with Smoothing All Points too.
+bool AllPointsRows = false;
+
+// The rows of one mesh: quad-dominant and conforming (default smoothing: New Points), and
+// vtkPolyDataNormals.
 void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
 {
   const vtkIdType n = mesh->GetNumberOfCells();
   const double normals = RunNormals(mesh);
-  for (int mode : { vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::CONFORMING })
+  struct Row
   {
-    const Measure m = RunFilter(mesh, mode);
-    std::printf("| %s | %s | %lld | %s |", backend, name.c_str(), static_cast<long long>(n),
-      mode == vtkTriangleToQuadFilter::CONFORMING ? "conforming" : "quad-dominant");
+    int Mode, Smoothing, Repeats;
+    const char* Label;
+  };
+  std::vector<Row> rows = { { vtkTriangleToQuadFilter::KEEP_TRIANGLES,
+                              vtkTriangleToQuadFilter::NEW_POINTS, Repeats, "quad-dominant" },
+    { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::NEW_POINTS, Repeats,
+      "conforming" } };
+  if (AllPointsRows)
+  {
+    rows.push_back({ vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS, 2,
+      "conforming, All Points" });
+  }
+  for (const Row& row : rows)
+  {
+    const Measure m = RunFilter(mesh, row.Mode, row.Smoothing, row.Repeats);
+    std::printf(
+      "| %s | %s | %lld | %s |", backend, name.c_str(), static_cast<long long>(n), row.Label);
     for (size_t k = 0; k < 9; ++k)
     {
       std::printf(" %.3f |", k < m.Stages.size() ? m.Stages[k] : 0.0);
@@ -141,6 +163,12 @@ void PrintHeader()
 
 int main(int argc, char* argv[])
 {
+  if (argc > 1 && std::string(argv[1]) == "--all-points")
+  {
+    AllPointsRows = true;
+    --argc;
+    ++argv;
+  }
   if (argc > 2 && std::string(argv[1]) == "--files")
   {
     const char* backend = argv[2];

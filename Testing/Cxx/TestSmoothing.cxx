@@ -321,7 +321,9 @@ TEST(Smoothing, EveryPointStaysOnTheInputSurface)
       {
         SCOPED_TRACE(named.first + ", smoothing " + std::to_string(smoothing));
         vtkSmartPointer<vtkPolyData> out = Convert(named.second, Settings(mode, smoothing));
-        EXPECT_LE(MaxDistanceToSurface(out, named.second), 1e-9 * Diagonal(named.second));
+        // Up to rounding: the output points have the input's precision.
+        const double rounding = named.second->GetPoints()->GetDataType() == VTK_FLOAT ? 1e-6 : 1e-9;
+        EXPECT_LE(MaxDistanceToSurface(out, named.second), rounding * Diagonal(named.second));
         EXPECT_EQ(CountFlippedFaces(out, named.second), 0);
         const EdgeReport edges = CheckEdges(out);
         EXPECT_EQ(edges.OverUsed, 0);
@@ -488,14 +490,20 @@ TEST(Smoothing, SameOutputOnEveryBackend)
 
 TEST(Smoothing, SummaryReportsQualityBeforeAndAfter)
 {
+  // The report covers the quads the stage could change: in New Points mode (conforming, so no
+  // hanging node is pinned) those with a new point.
   vtkSmartPointer<vtkPolyData> input = ScatteredDisk(1000, 9, true);
-  auto meanEta = [](vtkPolyData* mesh)
+  const vtkIdType inputPoints = input->GetNumberOfPoints();
+  auto meanEta = [&](vtkPolyData* mesh)
   {
     double sum = 0.0;
     vtkIdType quads = 0;
     for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
     {
-      if (mesh->GetCellSize(c) == 4)
+      vtkIdType npts;
+      const vtkIdType* pts;
+      mesh->GetCellPoints(c, npts, pts);
+      if (npts == 4 && *std::max_element(pts, pts + 4) >= inputPoints)
       {
         sum += Shape(mesh, c).Eta;
         ++quads;
@@ -507,7 +515,7 @@ TEST(Smoothing, SummaryReportsQualityBeforeAndAfter)
     input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::SMOOTHING_OFF));
   EXPECT_EQ(off->GetFieldData()->GetArray("SmoothingQuadQuality"), nullptr);
   vtkSmartPointer<vtkPolyData> on = Convert(
-    input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS));
+    input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::NEW_POINTS));
   vtkDataArray* quality = on->GetFieldData()->GetArray("SmoothingQuadQuality");
   ASSERT_NE(quality, nullptr);
   EXPECT_NEAR(quality->GetComponent(0, 0), meanEta(off), 1e-6);
@@ -515,6 +523,10 @@ TEST(Smoothing, SummaryReportsQualityBeforeAndAfter)
   EXPECT_GT(quality->GetComponent(0, 2), quality->GetComponent(0, 0));
   EXPECT_GE(quality->GetComponent(0, 3), quality->GetComponent(0, 1));
   EXPECT_EQ(FieldValue(on, "InvalidQuadsAfter"), 0);
+  // A quad-dominant output has no new point: nothing to move, no report.
+  vtkSmartPointer<vtkPolyData> dominant = Convert(
+    input, Settings(vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::NEW_POINTS));
+  EXPECT_EQ(dominant->GetFieldData()->GetArray("SmoothingQuadQuality"), nullptr);
 }
 
 TEST(Smoothing, PointsSharedWithOtherCellsAndHangingNodesStay)
