@@ -128,14 +128,15 @@ void IncenterWeights(const double* a, const double* b, const double* c, double w
 //------------------------------------------------------------------------------
 double FaceScore(int count, const double* const x[4], const double reference[3], double cosFeature)
 {
-  // The sides once (side i from corner i to corner i+1), and each corner's cross product
-  // (previous side x next side), which also gives the two ways of cutting a quad into triangles.
-  double side[4][3], length[4], corner[4][3];
+  // The sides once (side i from corner i to corner i+1) with their squared lengths, and each
+  // corner's cross product (previous side x next side), which also gives the two ways of cutting
+  // a quad into triangles.
+  double side[4][3], length2[4], corner[4][3];
   for (int i = 0; i < count; ++i)
   {
     Sub(x[(i + 1) % count], x[i], side[i]);
-    length[i] = std::sqrt(vtkMath::Dot(side[i], side[i]));
-    if (length[i] == 0.0)
+    length2[i] = vtkMath::Dot(side[i], side[i]);
+    if (length2[i] == 0.0)
     {
       return -2.0;
     }
@@ -158,11 +159,60 @@ double FaceScore(int count, const double* const x[4], const double reference[3],
   {
     std::copy(corner[0], corner[0] + 3, normal);
   }
-  const double nl = std::sqrt(vtkMath::Dot(normal, normal));
-  if (nl == 0.0)
+  const double normal2 = vtkMath::Dot(normal, normal);
+  if (normal2 == 0.0)
   {
     return -2.0;
   }
+  // Validity first, without square roots: facing its input triangles, every corner turning by a
+  // sine above ConvexCornerSine, and for a quad a diagonal along which it is folded no more than
+  // the feature angle (cos >= cosFeature). The size of a violation is computed only when there
+  // is one.
+  bool valid = vtkMath::Dot(normal, reference) > 0.0 || vtkMath::Dot(reference, reference) == 0.0;
+  double largestCosine2 = 0.0; // quads: |90 - angle| = asin |cos angle|
+  double worst = 0.0;          // triangles: the largest deviation from 60 degrees
+  for (int i = 0; i < count && valid; ++i)
+  {
+    const int previous = (i + count - 1) % count;
+    const double lengths2 = length2[i] * length2[previous];
+    const double turn = vtkMath::Dot(corner[i], normal);
+    valid = turn > 0.0 && turn * turn > ConvexCornerSine * ConvexCornerSine * normal2 * lengths2;
+    // The corner's sides run from it to the next corner and to the previous one.
+    const double dot = -vtkMath::Dot(side[i], side[previous]);
+    if (count == 4)
+    {
+      largestCosine2 = std::max(largestCosine2, dot * dot / lengths2);
+    }
+    else
+    {
+      const double cosine = std::max(-1.0, std::min(1.0, dot / std::sqrt(lengths2)));
+      worst = std::max(worst, std::abs(std::acos(cosine) * 180.0 / vtkMath::Pi() - 60.0));
+    }
+  }
+  if (valid && count == 4)
+  {
+    // Cut along 0-2, the triangles are corners 1 and 3; along 1-3, corners 0 and 2.
+    bool flat = false;
+    for (int d = 0; d < 2 && !flat; ++d)
+    {
+      const double dot = vtkMath::Dot(corner[d], corner[d + 2]);
+      const double product =
+        vtkMath::Dot(corner[d], corner[d]) * vtkMath::Dot(corner[d + 2], corner[d + 2]);
+      flat = cosFeature <= 0.0 ? dot >= cosFeature * std::sqrt(product)
+                               : dot > 0.0 && dot * dot >= cosFeature * cosFeature * product;
+    }
+    valid = flat;
+  }
+  if (valid)
+  {
+    if (count == 4)
+    {
+      worst = std::asin(std::min(1.0, std::sqrt(largestCosine2))) * 180.0 / vtkMath::Pi();
+    }
+    return std::max(0.0, 1.0 - worst / (count == 4 ? 90.0 : 60.0));
+  }
+  // Invalid: minus the largest violation (so that less invalid scores higher).
+  const double nl = std::sqrt(normal2);
   double violation = 0.0;
   const double rl = std::sqrt(vtkMath::Dot(reference, reference));
   if (rl > 0.0)
@@ -170,32 +220,17 @@ double FaceScore(int count, const double* const x[4], const double reference[3],
     const double facing = vtkMath::Dot(normal, reference) / (nl * rl);
     violation = facing > 0.0 ? 0.0 : 1.0 - facing; // turned against its input triangles
   }
-  double worst = 0.0;         // triangles: the largest deviation from 60 degrees
-  double largestCosine = 0.0; // quads: |90 - angle| = asin |cos angle|
   for (int i = 0; i < count; ++i)
   {
     const int previous = (i + count - 1) % count;
-    const double lengths = length[i] * length[previous];
-    const double sine = vtkMath::Dot(corner[i], normal) / (nl * lengths);
+    const double sine =
+      vtkMath::Dot(corner[i], normal) / (nl * std::sqrt(length2[i] * length2[previous]));
     violation = std::max(violation, ConvexCornerSine - sine);
-    // The corner's sides run from it to the next corner and to the previous one.
-    const double cosine =
-      std::max(-1.0, std::min(1.0, -vtkMath::Dot(side[i], side[previous]) / lengths));
-    if (count == 4)
-    {
-      largestCosine = std::max(largestCosine, std::abs(cosine));
-    }
-    else
-    {
-      worst = std::max(worst, std::abs(std::acos(cosine) * 180.0 / vtkMath::Pi() - 60.0));
-    }
   }
   if (count == 4)
   {
-    worst = std::asin(largestCosine) * 180.0 / vtkMath::Pi();
     // Folded: both ways of cutting it into two triangles give normals more than the feature
     // angle apart (the pairing's rule for the removed diagonal, applied to both diagonals).
-    // Cut along 0-2, the triangles are corners 1 and 3; along 1-3, corners 0 and 2.
     double flattest = -1.0;
     for (int d = 0; d < 2; ++d)
     {
@@ -206,11 +241,7 @@ double FaceScore(int count, const double* const x[4], const double reference[3],
     }
     violation = std::max(violation, cosFeature - flattest);
   }
-  if (violation > 0.0)
-  {
-    return -violation;
-  }
-  return std::max(0.0, 1.0 - worst / (count == 4 ? 90.0 : 60.0));
+  return -std::max(violation, 1e-300);
 }
 
 } // namespace tritoquad

@@ -91,13 +91,23 @@ int main(int argc, char* argv[])
     const char* Name;
     int Value;
     int Interior;
+    int Smoothing;
   };
-  const Mode modes[] = { { "keep triangles", vtkTriangleToQuadFilter::KEEP_TRIANGLES, 0 },
-    { "conforming", vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::INCENTER },
+  constexpr int newPoints = vtkTriangleToQuadFilter::NEW_POINTS;
+  const Mode modes[] = { { "keep triangles", vtkTriangleToQuadFilter::KEEP_TRIANGLES, 0,
+                           newPoints },
+    { "keep triangles/all points", vtkTriangleToQuadFilter::KEEP_TRIANGLES, 0,
+      vtkTriangleToQuadFilter::ALL_POINTS },
+    { "conforming", vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::INCENTER,
+      newPoints },
+    { "conforming/smoothing off", vtkTriangleToQuadFilter::CONFORMING,
+      vtkTriangleToQuadFilter::INCENTER, vtkTriangleToQuadFilter::SMOOTHING_OFF },
+    { "conforming/all points", vtkTriangleToQuadFilter::CONFORMING,
+      vtkTriangleToQuadFilter::INCENTER, vtkTriangleToQuadFilter::ALL_POINTS },
     { "conforming/centroid", vtkTriangleToQuadFilter::CONFORMING,
-      vtkTriangleToQuadFilter::CENTROID },
-    { "hanging nodes", vtkTriangleToQuadFilter::HANGING_NODES, 0 },
-    { "subdivide all", vtkTriangleToQuadFilter::SUBDIVIDE_ALL, 0 } };
+      vtkTriangleToQuadFilter::CENTROID, newPoints },
+    { "hanging nodes", vtkTriangleToQuadFilter::HANGING_NODES, 0, newPoints },
+    { "subdivide all", vtkTriangleToQuadFilter::SUBDIVIDE_ALL, 0, newPoints } };
 
   std::printf("| mesh | triangles | strategy | mode | quads | triangles left | quads/triangle | "
               "eta min | eta mean | sJ min | sJ mean | time (ms) |\n");
@@ -115,6 +125,7 @@ int main(int argc, char* argv[])
         filter->SetRepairLeftovers(strategy.Repair);
         filter->SetAllQuadMode(mode.Value);
         filter->SetInteriorPoint(mode.Interior);
+        filter->SetSmoothing(mode.Smoothing);
         vtkNew<vtkTimerLog> timer;
         timer->StartTimer();
         filter->Update();

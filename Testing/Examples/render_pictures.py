@@ -3,9 +3,12 @@
   xvfb-run -a pvbatch render_pictures.py PLUGIN_SO DATA_DIR OUTPUT_DIR [MESH_FILE ...]
 
 For each mesh (default: the paper's hemispheres and torus from DATA_DIR, a marching-cubes
-isosurface standing in for a scanned model, and the OpenCASCADE sample head.stl when installed): NAME_triangles.png (the input with its edges) and
-NAME_quads.png (the conforming all-quad output, cells coloured by QuadQuality, with edges); and
-quality_histogram.png, the distribution of QuadQuality for each mesh (matplotlib). The OCC
+isosurface standing in for a scanned model, and the OpenCASCADE sample head.stl when installed):
+NAME_triangles.png (the input with its edges), NAME_quads.png (the conforming all-quad output
+with the default options, cells coloured by QuadQuality, with edges), NAME_unsmoothed.png (the
+same with Smoothing Off: before the quality stage) and NAME_all_points.png (Smoothing All Points,
+the best quads); and quality_histogram.png, the distribution of QuadQuality for each mesh, with
+the quality stage off, default (New Points) and All Points (matplotlib). The OCC
 "head" is a machined part (Debian ships no scanned model), meshed by a CAD tessellator: long thin
 triangles, which make poor quads.
 """
@@ -65,26 +68,29 @@ for path in meshes:
     SaveScreenshot(os.path.join(out, name + "_triangles.png"), view, ImageResolution=[480, 400])
     Hide(reader, view)
 
-    shown = Show(quads, view)
-    shown.SetRepresentationType("Surface With Edges")
-    ColorBy(shown, ("CELLS", "QuadQuality"))
-    lut = GetColorTransferFunction("QuadQuality")
-    lut.ApplyPreset("Viridis (matplotlib)", True)
-    lut.RescaleTransferFunction(0.0, 1.0)
-    bar = GetScalarBar(lut, view)
-    bar.Title = "quad quality (eta)"
-    bar.ComponentTitle = ""
-    bar.TitleColor = [0.0, 0.0, 0.0]
-    bar.LabelColor = [0.0, 0.0, 0.0]
-    shown.SetScalarBarVisibility(view, True)
-    shown.EdgeColor = [0.1, 0.1, 0.1]
-    Render(view)
-    SaveScreenshot(os.path.join(out, name + "_quads.png"), view, ImageResolution=[480, 400])
-    shown.SetScalarBarVisibility(view, False)
-    Hide(quads, view)
+    for suffix, smoothing in (("_quads", "New Points"), ("_unsmoothed", "Off"),
+                              ("_all_points", "All Points")):
+        quads.Smoothing = smoothing
+        shown = Show(quads, view)
+        shown.SetRepresentationType("Surface With Edges")
+        ColorBy(shown, ("CELLS", "QuadQuality"))
+        lut = GetColorTransferFunction("QuadQuality")
+        lut.ApplyPreset("Viridis (matplotlib)", True)
+        lut.RescaleTransferFunction(0.0, 1.0)
+        bar = GetScalarBar(lut, view)
+        bar.Title = "quad quality (eta)"
+        bar.ComponentTitle = ""
+        bar.TitleColor = [0.0, 0.0, 0.0]
+        bar.LabelColor = [0.0, 0.0, 0.0]
+        shown.SetScalarBarVisibility(view, True)
+        shown.EdgeColor = [0.1, 0.1, 0.1]
+        Render(view)
+        SaveScreenshot(os.path.join(out, name + suffix + ".png"), view, ImageResolution=[480, 400])
+        shown.SetScalarBarVisibility(view, False)
+        Hide(quads, view)
 
-    values = vtk_to_numpy(servermanager.Fetch(quads).GetCellData().GetArray("QuadQuality"))
-    histogram[name] = values[values == values]  # drop NaN (non-quads)
+        values = vtk_to_numpy(servermanager.Fetch(quads).GetCellData().GetArray("QuadQuality"))
+        histogram[(name, smoothing)] = values[values == values]  # drop NaN (non-quads)
     Delete(quads)
     Delete(reader)
 
@@ -92,14 +98,18 @@ import matplotlib  # noqa: E402 (after ParaView, which sets up its Python)
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-figure, axes = plt.subplots(figsize=(6, 3.5), dpi=80)
-for name, values in histogram.items():
-    axes.hist(values, bins=40, range=(0.0, 1.0), histtype="step", density=True,
-              label="%s (%d quads)" % (name, len(values)))
-axes.set_xlabel("quad quality eta (1 = rectangle)")
-axes.set_ylabel("density")
-axes.set_title("Triangles To Quads, conforming mode")
-axes.legend(fontsize=7)
+figure, panels = plt.subplots(1, 3, figsize=(12, 3.6), dpi=80, sharey=True)
+for axes, smoothing in zip(panels, ("Off", "New Points", "All Points")):
+    for (name, variant), values in histogram.items():
+        if variant == smoothing:
+            axes.hist(values, bins=40, range=(0.0, 1.0), histtype="step", density=True,
+                      label="%s (mean %.2f)" % (name, values.mean()))
+    axes.set_xlabel("quad quality eta (1 = rectangle)")
+    axes.set_title("conforming, Smoothing %s%s" % (smoothing,
+                                                   " (default)" if smoothing == "New Points"
+                                                   else ""))
+    axes.legend(fontsize=7)
+panels[0].set_ylabel("density")
 figure.tight_layout()
 figure.savefig(os.path.join(out, "quality_histogram.png"))
 print("pictures written to", out)

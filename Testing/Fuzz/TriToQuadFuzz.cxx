@@ -2,7 +2,8 @@
 // output's invariants under AddressSanitizer and UndefinedBehaviorSanitizer.
 //
 // Bytes: [options][number of points][x y per point (a 16 x 16 grid, z = 0)][triangles: 3 point
-// indices each]. Options: all-quad mode, strategy, repair, interior point. Invariants:
+// indices each]. Options: all-quad mode, strategy, repair, interior point, smoothing (New Points
+// or All Points; the checks below run with smoothing off, then again with it). Invariants:
 // - no crash, no sanitizer report;
 // - the signed area of the output cells equals that of the input triangles (a linear invariant:
 //   it holds for any subdivision, convex or not), so every input triangle's area is accounted for;
@@ -11,6 +12,9 @@
 //   must have replaced that edge: no output cell may still run from a to b. (Checked only when no
 //   triangle is kept unchanged next to a split edge, and no quad was left unresolved; the filter
 //   reports both.)
+// - with smoothing: the same cells as without (the stage only moves points), every point finite,
+//   and the same signed area (moved points stay on their triangles, points on the boundary slide
+//   along straight edges, hanging nodes stay: the area's boundary terms do not change).
 // The core runs through the driver (tqConvert.h), as the filter runs it; the VTK filter runs on
 // the same mesh too, for crashes in the attribute and output code.
 #include "tqConvert.h"
@@ -23,6 +27,7 @@
 #include "vtkPolyData.h"
 #include "vtkTriangleToQuadFilter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -90,6 +95,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   options.Interior =
     (flags & 16) ? tritoquad::InteriorPoint::Centroid : tritoquad::InteriorPoint::Incenter;
   options.FeatureAngle = 180.0;
+  options.SmoothingMode = tritoquad::Smoothing::Off;
   tritoquad::TriangleMesh triangles;
   triangles.Points = xyz.data();
   triangles.NumberOfPoints = numberOfPoints;
@@ -179,6 +185,45 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     }
   }
 
+  // The quality stage: the same cells, finite points, the same signed area.
+  options.SmoothingMode =
+    (flags & 128) ? tritoquad::Smoothing::AllPoints : tritoquad::Smoothing::NewPoints;
+  const tritoquad::QuadMesh smoothed = tritoquad::Convert(triangles, options);
+  if (smoothed.Connectivity.size() != mesh.Connectivity.size() ||
+    !std::equal(mesh.Connectivity.begin(), mesh.Connectivity.end(), smoothed.Connectivity.begin()))
+  {
+    Fail("the quality stage changed the cells");
+  }
+  std::vector<double> moved = xyz;
+  for (const tritoquad::MovedPoint& p : smoothed.MovedInputPoints)
+  {
+    tritoquad::EvaluatePoint(p.Place, xyz.data(), &moved[3 * p.Id]);
+  }
+  for (const tritoquad::NewPoint& p : smoothed.NewPoints)
+  {
+    double x[3];
+    tritoquad::EvaluatePoint(p, xyz.data(), x);
+    moved.insert(moved.end(), x, x + 3);
+  }
+  double smoothedArea = 0.0;
+  for (vtkIdType c = 0; c < smoothed.GetNumberOfCells(); ++c)
+  {
+    const vtkIdType* ids = smoothed.Connectivity.begin() + smoothed.Offsets[c];
+    smoothedArea +=
+      SignedArea(moved, ids, static_cast<int>(smoothed.Offsets[c + 1] - smoothed.Offsets[c]));
+  }
+  for (double x : moved)
+  {
+    if (!std::isfinite(x))
+    {
+      Fail("the quality stage made a point that is not finite");
+    }
+  }
+  if (std::abs(smoothedArea - inputArea) > 1e-9 * (1.0 + std::abs(inputArea)) + 1e-9 * n)
+  {
+    Fail("the quality stage changed the area");
+  }
+
   // The VTK face on the same mesh.
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -200,6 +245,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   filter->SetFeatureAngle(180.0);
   filter->SetMergePoints((flags & 32) != 0);
   filter->SetComputeQuality((flags & 64) != 0);
+  filter->SetSmoothing((flags & 128) ? vtkTriangleToQuadFilter::ALL_POINTS
+                                     : vtkTriangleToQuadFilter::NEW_POINTS);
   filter->Update();
   return 0;
 }

@@ -37,6 +37,12 @@ for name in names:
     if before.shape != after.shape or numpy.abs(before - after).mean() < 5:
         print("FAIL %s: the before and after pictures do not differ" % name)
         failures += 1
+    # The quality stage: All Points moves the quads of the scattered hemisphere visibly.
+    unsmoothed = pixels(os.path.join(out, name + "_unsmoothed.png"))
+    smoothed = pixels(os.path.join(out, name + "_all_points.png"))
+    if name == "hemisphere_scattered" and numpy.abs(unsmoothed - smoothed).mean() < 1:
+        print("FAIL %s: the pictures before and after smoothing do not differ" % name)
+        failures += 1
 histogram = pixels(os.path.join(out, "quality_histogram.png"))
 if len(numpy.unique(histogram[:, :3], axis=0)) < 5:
     print("FAIL the histogram looks blank")
