@@ -104,8 +104,8 @@ int main(int argc, char* argv[])
       vtkTriangleToQuadFilter::INCENTER, vtkTriangleToQuadFilter::SMOOTHING_OFF },
     { "conforming/all points", vtkTriangleToQuadFilter::CONFORMING,
       vtkTriangleToQuadFilter::INCENTER, vtkTriangleToQuadFilter::ALL_POINTS },
-    { "conforming/centroid", vtkTriangleToQuadFilter::CONFORMING,
-      vtkTriangleToQuadFilter::CENTROID, newPoints },
+    { "conforming/centroid", vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::CENTROID,
+      newPoints },
     { "hanging nodes", vtkTriangleToQuadFilter::HANGING_NODES, 0, newPoints },
     { "subdivide all", vtkTriangleToQuadFilter::SUBDIVIDE_ALL, 0, newPoints } };
 

@@ -245,8 +245,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   filter->SetFeatureAngle(180.0);
   filter->SetMergePoints((flags & 32) != 0);
   filter->SetComputeQuality((flags & 64) != 0);
-  filter->SetSmoothing((flags & 128) ? vtkTriangleToQuadFilter::ALL_POINTS
-                                     : vtkTriangleToQuadFilter::NEW_POINTS);
+  filter->SetSmoothing(
+    (flags & 128) ? vtkTriangleToQuadFilter::ALL_POINTS : vtkTriangleToQuadFilter::NEW_POINTS);
   filter->Update();
   return 0;
 }
