@@ -203,25 +203,33 @@ private:
     TriangleNormal(this->P(up[0]), this->P(up[1]), this->P(up[2]), nu);
     const double normal[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
     const double cosFeature = std::cos(this->Options.FeatureAngle * vtkMath::Pi() / 180.0);
+    double worst = 1.0; // the worst piece's score (tqGeometry.h's FaceScore)
     if (pieces.size() > 2)
     {
       // The interior point, in one of the pair's triangles (on the input surface).
       double weights[3];
       const int triangle = PlaceQuadInterior(pieces, normal, cosFeature, pos, weights);
-      const vtkIdType cornerIds[3] = { corners[triangle == 0 ? 0 : 2],
-        corners[triangle == 0 ? 1 : 3], corners[triangle == 0 ? 2 : 0] };
+      const int c[3] = { triangle == 0 ? 0 : 2, triangle == 0 ? 1 : 3, triangle == 0 ? 2 : 0 };
+      for (int k = 0; k < 3; ++k)
+      {
+        pos[InteriorCorner][k] =
+          weights[0] * pos[c[0]][k] + weights[1] * pos[c[1]][k] + weights[2] * pos[c[2]][k];
+      }
+      worst = WorstPieceScore(pieces, normal, cosFeature, pos);
+      const vtkIdType cornerIds[3] = { corners[c[0]], corners[c[1]], corners[c[2]] };
       ids[InteriorCorner] = this->AddPoint(
         3, cornerIds, weights, triangle == 0 ? TriangleOf(h) : TriangleOf(this->Topology.Twin[h]));
     }
-    else if (WorstPieceScore(pieces, normal, cosFeature, pos) < 0.0)
+    else if ((worst = WorstPieceScore(pieces, normal, cosFeature, pos)) < 0.0)
     {
       // The cut across straddles the fold and gives an invalid piece: cut along the fold
       // instead (two more pieces, two points on the removed diagonal), when that is better.
       const std::vector<LocalQuad> along = FoldFollowingTemplate(mask);
       double fractions[2];
-      if (PlaceDiagonalPoints(along, normal, cosFeature, pos, fractions) >
-        WorstPieceScore(pieces, normal, cosFeature, pos))
+      const double alongWorst = PlaceDiagonalPoints(along, normal, cosFeature, pos, fractions);
+      if (alongWorst > worst)
       {
+        worst = alongWorst;
         pieces = along;
         const vtkIdType diagonal[2] = { corners[0], corners[2] };
         for (int p = 0; p < 2; ++p)
@@ -238,6 +246,10 @@ private:
     }
     this->Consumed[t] = 1;
     ++this->Output.NumberOfSplitQuads;
+    if (worst < 0.0)
+    {
+      this->Output.InvalidPairs.push_back(t); // no valid cut: the driver undoes the pair
+    }
   }
 
   // The split sides quad t is cut along, or 0 when it is output whole: no split side, stage 2

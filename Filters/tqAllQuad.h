@@ -60,6 +60,10 @@ struct AllQuadMesh
   vtkIdType NumberOfBoundaryPoints = 0;  ///< new points put on boundary edges
   vtkIdType NumberOfUnresolvedQuads = 0; ///< conforming mode: quads left with a hanging node
   vtkIdType NumberOfStripPaths = 0;      ///< conforming mode: paths laid along quad strips
+  /// The lower triangle of each pair that no template could cut into valid pieces (a piece not
+  /// convex, turned or folded beyond the feature angle: tqPointPlacement.h). The driver undoes
+  /// these pairs and builds stage 2 again, so that their triangles are divided instead.
+  std::vector<vtkIdType> InvalidPairs;
 
   vtkIdType GetNumberOfCells() const { return static_cast<vtkIdType>(this->Parent.size()); }
 };

@@ -14,6 +14,8 @@ namespace tritoquad
 {
 namespace
 {
+// Stage 2 is built at most this many times (see step 5).
+constexpr int MaximumStage2Rounds = 4;
 // Where each step ends in the conversion's progress (roughly the steps' shares of the time).
 constexpr double StepEnd[] = { 0.11, 0.28, 0.45, 0.6, 0.72, 0.9, 1.0 };
 
@@ -147,8 +149,27 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
     allQuad.FeatureAngle = options.FeatureAngle;
     allQuad.Usable = usable.data();
     StepRange progress = steps.Inside();
-    BuildAllQuadMesh(
-      points, mesh.NumberOfPoints, tris, topology, mate, allQuad, result, progress.Get());
+    // A pair that no template cuts into valid pieces (a sliver pair folded or bent so that
+    // every cut gives a piece that is not convex) is undone, and stage 2 built again: its two
+    // triangles are then divided, whose quads are convex by construction. A new round can only
+    // undo pairs next to the previous ones, so a few rounds suffice.
+    vtkIdType undone = 0;
+    for (int round = 0;; ++round)
+    {
+      BuildAllQuadMesh(
+        points, mesh.NumberOfPoints, tris, topology, mate, allQuad, result, progress.Get());
+      if (result.InvalidPairs.empty() || round == MaximumStage2Rounds - 1)
+      {
+        break;
+      }
+      for (vtkIdType t : result.InvalidPairs)
+      {
+        mate[mate[t]] = -1;
+        mate[t] = -1;
+        ++undone;
+      }
+    }
+    result.NumberOfUndonePairs = undone;
   }
   for (vtkIdType t = 0; t < n; ++t)
   {

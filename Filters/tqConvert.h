@@ -70,8 +70,10 @@ struct QuadMesh : AllQuadMesh
   bool OptimalUnavailable = false;
   /// Triangles with zero area or non-finite corners: kept as they are, never joined nor divided.
   vtkIdType NumberOfUnusableTriangles = 0;
-  /// Pairs of triangles joined by stage 1 (and its repair).
+  /// Pairs of triangles joined by stage 1 (and its repair), after stage 2 undid those it could
+  /// not cut into valid pieces (NumberOfUndonePairs).
   vtkIdType NumberOfPairs = 0;
+  vtkIdType NumberOfUndonePairs = 0;
   /// The topology (step 1).
   vtkIdType NumberOfEdges = 0;
   vtkIdType NumberOfBoundaryEdges = 0;

@@ -1,6 +1,8 @@
 #include "tqPointPlacement.h"
 
-#include "tqGeometry.h" // FaceScore, IncenterWeights
+#include "tqGeometry.h" // FaceScore, IncenterWeights, MinimumCornerSine, TriangleNormal
+
+#include "vtkMath.h" // Cross, Dot, Norm
 
 #include <algorithm>
 
@@ -13,6 +15,38 @@ constexpr double GoodPieceQuality = 0.3;
 // A divided triangle's interior point gives no corner more weight than this (see below).
 constexpr double MaximumInteriorWeight = 0.48;
 } // namespace
+
+//------------------------------------------------------------------------------
+double InteriorCornerSine(const double* points, const vtkIdType* tri, const double weights[3])
+{
+  const double* p[3] = { points + 3 * tri[0], points + 3 * tri[1], points + 3 * tri[2] };
+  double normal[3], x[3], m[3][3];
+  TriangleNormal(p[0], p[1], p[2], normal);
+  for (int k = 0; k < 3; ++k)
+  {
+    x[k] = weights[0] * p[0][k] + weights[1] * p[1][k] + weights[2] * p[2][k];
+    for (int i = 0; i < 3; ++i)
+    {
+      m[i][k] = 0.5 * (p[i][k] + p[(i + 1) % 3][k]);
+    }
+  }
+  // The quad at corner i is (corner i, m[i], x, m[i-1]); its corner at x turns from m[i] to
+  // m[i-1].
+  double smallest = 1.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    double a[3], b[3], c[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      a[k] = m[i][k] - x[k];
+      b[k] = m[(i + 2) % 3][k] - x[k];
+    }
+    vtkMath::Cross(a, b, c);
+    const double lengths = vtkMath::Norm(a) * vtkMath::Norm(b);
+    smallest = std::min(smallest, lengths > 0.0 ? vtkMath::Dot(c, normal) / lengths : -1.0);
+  }
+  return smallest;
+}
 
 //------------------------------------------------------------------------------
 void DividedTriangleWeights(
@@ -38,6 +72,19 @@ void DividedTriangleWeights(
   for (int i = 0; i < 3; ++i)
   {
     weights[i] = (1.0 - toCentroid) * incentre[i] + toCentroid / 3.0;
+  }
+  // A sliver (a corner of a fraction of a degree) can still leave that quad's corner at the
+  // interior point within a degree of 180, which rounding to single precision can flip: there
+  // the centroid, which keeps six times the distance from the midlines, is taken when it turns
+  // more sharply.
+  const double incentreTurn = InteriorCornerSine(points, tri, weights);
+  if (incentreTurn < MinimumCornerSine)
+  {
+    const double centroid[3] = { 1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0 };
+    if (InteriorCornerSine(points, tri, centroid) > incentreTurn)
+    {
+      std::copy(centroid, centroid + 3, weights);
+    }
   }
 }
 

@@ -5,11 +5,12 @@
  * Edge midpoints are the middle of their edge. The point a divided triangle's quads meet at is its
  * incentre (the paper) or its centroid; at a corner of almost 180 degrees (an incentre weight of
  * that corner above 0.48), where the incentre all but flattens that corner's quad, the incentre
- * moved towards the centroid until the weight is 0.48. The interior point of a quad cut into 3 or 4
- * pieces (tqQuadTemplates.h) lies in one of the pair's two triangles, so on the input surface: the
- * middle of the removed diagonal first, and when a piece would be poor (score below 0.3) the point
- * of a barycentric grid of both triangles whose worst piece is best. Every new point is a weighted
- * sum of the corners of one input triangle (tqGeometry.h's NewPoint).
+ * moved towards the centroid until the weight is 0.48, and the centroid itself where the quad's
+ * corner at the interior point would still be within a degree of 180 (a sliver). The interior point
+ * of a quad cut into 3 or 4 pieces (tqQuadTemplates.h) lies in one of the pair's two triangles, so
+ * on the input surface: the middle of the removed diagonal first, and when a piece would be poor
+ * (score below 0.3) the point of a barycentric grid of both triangles whose worst piece is best.
+ * Every new point is a weighted sum of the corners of one input triangle (tqGeometry.h's NewPoint).
  */
 #ifndef tqPointPlacement_h
 #define tqPointPlacement_h
@@ -24,6 +25,11 @@
 
 namespace tritoquad
 {
+
+/// The smallest sine, about the triangle's normal, of the corners the three quads of a divided
+/// triangle tri have at the interior point with the given weights (negative: a quad not convex).
+TRITOQUADFILTERS_EXPORT double InteriorCornerSine(
+  const double* points, const vtkIdType* tri, const double weights[3]);
 
 /// The weights of triangle tri's corners (3 point ids into points, 3 doubles each) for the point
 /// its three quads meet at.

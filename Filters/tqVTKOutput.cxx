@@ -1,6 +1,6 @@
 #include "tqVTKOutput.h"
 
-#include "tqGeometry.h" // EvaluatePoint
+#include "tqGeometry.h" // EvaluatePoint, FaceScore
 #include "tqMemory.h"   // PrepareForWriting
 
 #include "vtkAlgorithm.h"
@@ -92,6 +92,43 @@ void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& m
 }
 
 //------------------------------------------------------------------------------
+vtkIdType CountQuadsSpoiledByRounding(
+  const QuadMesh& mesh, vtkIdType numberOfInputPoints, vtkPolyData* output)
+{
+  if (output->GetPoints()->GetDataType() != VTK_FLOAT)
+  {
+    return 0;
+  }
+  std::vector<unsigned char> moved(numberOfInputPoints, 0);
+  for (const MovedPoint& p : mesh.MovedInputPoints)
+  {
+    moved[p.Id] = 1;
+  }
+  vtkPoints* points = output->GetPoints();
+  vtkIdType spoiled = 0;
+  const double noReference[3] = { 0.0, 0.0, 0.0 };
+  for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
+  {
+    const vtkIdType begin = mesh.Offsets[c];
+    if (mesh.Offsets[c + 1] - begin != 4)
+    {
+      continue;
+    }
+    bool changed = false;
+    double x[4][3];
+    for (int i = 0; i < 4; ++i)
+    {
+      const vtkIdType id = mesh.Connectivity[begin + i];
+      changed = changed || id >= numberOfInputPoints || moved[id];
+      points->GetPoint(id, x[i]);
+    }
+    const double* corners[4] = { x[0], x[1], x[2], x[3] };
+    spoiled += changed && FaceScore(4, corners, noReference, -1.0) < 0.0 ? 1 : 0;
+  }
+  return spoiled;
+}
+
+//------------------------------------------------------------------------------
 OutputCellCounts AddOutputCells(
   vtkPolyData* input, const InputTriangles& triangles, QuadMesh& mesh, vtkPolyData* output)
 {
@@ -180,6 +217,7 @@ void AddSummary(vtkPolyData* input, vtkIdType numberOfTriangles, const QuadMesh&
   fd->PassData(input->GetFieldData());
   AddFieldValue(fd, "InputTriangles", numberOfTriangles);
   AddFieldValue(fd, "JoinedPairs", mesh.NumberOfPairs);
+  AddFieldValue(fd, "UndonePairs", mesh.NumberOfUndonePairs);
   AddFieldValue(fd, "OutputQuads", counts.Quads);
   AddFieldValue(fd, "KeptTriangles", counts.KeptTriangles);
   AddFieldValue(fd, "DividedTriangles", mesh.NumberOfDividedTriangles);

@@ -29,6 +29,12 @@ namespace tritoquad
 void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& mesh, int precision,
   vtkPolyData* output);
 
+/// Output quads with a new or moved point that are valid in double precision but not once their
+/// points are stored in the output's single precision (FaceScore below 0; tqGeometry.h): input
+/// triangles smaller than the rounding of their coordinates. 0 when the output is double.
+vtkIdType CountQuadsSpoiledByRounding(
+  const QuadMesh& mesh, vtkIdType numberOfInputPoints, vtkPolyData* output);
+
 struct OutputCellCounts
 {
   vtkIdType Quads = 0, KeptTriangles = 0, PassedThrough = 0;

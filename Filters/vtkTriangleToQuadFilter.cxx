@@ -252,6 +252,17 @@ int vtkTriangleToQuadFilter::RequestData(
   this->StageStart = vtkTimerLog::GetUniversalTime();
 
   tritoquad::AddOutputPoints(input, collected.Points, mesh, this->OutputPointsPrecision, output);
+  const vtkIdType spoiled =
+    tritoquad::CountQuadsSpoiledByRounding(mesh, input->GetNumberOfPoints(), output);
+  if (spoiled > 0)
+  {
+    vtkWarningMacro(<< spoiled
+                    << " output quads are flat or inverted once their points are stored in "
+                       "single precision (input triangles smaller than the rounding of their "
+                       "coordinates; in double precision they are valid): set "
+                       "OutputPointsPrecision to double precision, or turn MergePoints on to "
+                       "merge such points.");
+  }
   this->ReachedStage(0.9);
   const tritoquad::OutputCellCounts counts =
     tritoquad::AddOutputCells(input, collected.Triangles, mesh, output);

@@ -14,6 +14,7 @@
 #include "vtkFloatArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMath.h"
+#include "vtkMeshQuality.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -457,6 +458,63 @@ TEST(RealData, STLFromOpenCascadeConverts)
   EXPECT_EQ(CheckEdges(run.Output).OverUsed, CheckEdges(mesh).OverUsed);
   std::cout << path << ": " << mesh->GetNumberOfCells() << " triangles -> " << counts.Quads
             << " quads; messages: " << run.Warnings << "\n";
+}
+
+TEST(RealData, CadSTLGivesOnlyValidQuadsAndWarnsWhereSinglePrecisionSpoilsThem)
+{
+  // OpenCASCADE's machined "head": slivers along creases, sides of 2e-5 at coordinates of 250.
+  // In double precision every quad is valid in every all-quad mode, smoothing off or on (pairs
+  // that no template cuts validly are undone); in the input's single precision, rounding spoils
+  // a few quads of the smallest triangles, and the filter says how many.
+  const std::string path = "/usr/share/opencascade/data/stl/head.stl";
+  if (!std::ifstream(path))
+  {
+    GTEST_SKIP() << path << " is missing (Debian package occt-misc)";
+  }
+  vtkNew<vtkSTLReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* mesh = reader->GetOutput();
+  auto badQuads = [](vtkPolyData* out)
+  {
+    vtkNew<vtkMeshQuality> quality;
+    quality->SetInputData(out);
+    quality->SetQuadQualityMeasureToScaledJacobian();
+    quality->Update();
+    vtkDataArray* sj = quality->GetOutput()->GetCellData()->GetArray("Quality");
+    vtkIdType bad = 0;
+    for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+    {
+      bad += out->GetCellSize(c) == 4 && !(sj->GetTuple1(c) > 0.0) ? 1 : 0;
+    }
+    return bad;
+  };
+  for (int mode : { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::SUBDIVIDE_ALL })
+  {
+    for (int smoothing : { vtkTriangleToQuadFilter::SMOOTHING_OFF,
+           vtkTriangleToQuadFilter::NEW_POINTS, vtkTriangleToQuadFilter::ALL_POINTS })
+    {
+      SCOPED_TRACE("mode " + std::to_string(mode) + ", smoothing " + std::to_string(smoothing));
+      const Observed run = ConvertObserved(mesh,
+        [&](vtkTriangleToQuadFilter* f)
+        {
+          f->SetAllQuadMode(mode);
+          f->SetSmoothing(smoothing);
+          f->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+        });
+      EXPECT_EQ(badQuads(run.Output), 0);
+      EXPECT_EQ(CountCells(run.Output).Triangles, 0);
+      EXPECT_FALSE(Contains(run.Warnings, "single precision")) << run.Warnings;
+    }
+  }
+  const Observed single = ConvertObserved(mesh);
+  const vtkIdType spoiled = badQuads(single.Output);
+  EXPECT_GT(spoiled, 0);
+  EXPECT_TRUE(Contains(single.Warnings,
+    std::to_string(spoiled) +
+      " output quads are flat or inverted once their points are stored in "
+      "single precision"))
+    << single.Warnings;
 }
 
 TEST(RealData, UnstructuredGridFromVTUConvertsAndSkipsVolumeCells)
