@@ -189,6 +189,7 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
     smoothing.RegionLabels = mesh.RegionLabels;
     smoothing.Usable = usable.data();
     smoothing.PinnedPoints = mesh.PinnedPoints;
+    smoothing.SinglePrecision = options.SinglePrecisionOutput;
     StepRange progress = steps.Inside();
     if (!SmoothQuadMesh(points, mesh.NumberOfPoints, tris, topology, smoothing, result,
           result.MovedInputPoints, result.Smoothing, progress.Get()))

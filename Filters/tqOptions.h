@@ -77,6 +77,8 @@ struct Options
   /// Stage 3.
   Smoothing SmoothingMode = Smoothing::NewPoints;
   int SmoothingIterations = 5;
+  /// The output points are single precision (stage 3 scores faces as they will be stored).
+  bool SinglePrecisionOutput = false;
 };
 
 } // namespace tritoquad

@@ -23,8 +23,10 @@ constexpr double StraightWallSine = 1e-6;
 // A walk that meets a wall stops this fraction of the way to it.
 constexpr double WallBackOff = 0.9;
 // The compass search about the best candidate: this many step sizes in AllPoints mode (the
-// quality mode), one in NewPoints mode (the default, kept cheap).
+// quality mode), one in NewPoints mode (the default, kept cheap); in AllPoints mode a point that
+// nothing improved yet tries halved steps down to FinestCompassLevel.
 constexpr int CompassLevels = 2;
+constexpr int FinestCompassLevel = 4;
 // A move must raise the mean score of the faces around the point by more than this.
 constexpr double MeanTolerance = 1e-4;
 
@@ -158,16 +160,29 @@ public:
       this->Ids.push_back(id);
       this->Places.push_back(place);
     }
+    // Where the points are now, computed as the output computes them (a point that does not move
+    // keeps exactly its coordinates).
     this->X.resize(3 * this->Ids.size());
     for (size_t m = 0; m < this->Ids.size(); ++m)
     {
-      this->Evaluate(this->Places[m], &this->X[3 * m]);
+      const vtkIdType id = this->Ids[m];
+      if (id < this->NumberOfPoints)
+      {
+        std::copy(this->P(id), this->P(id) + 3, &this->X[3 * m]);
+      }
+      else
+      {
+        EvaluatePoint(
+          this->Mesh.NewPoints[id - this->NumberOfPoints], this->Points, &this->X[3 * m]);
+        this->Round(&this->X[3 * m]);
+      }
     }
     // Fixed new points' coordinates, for the faces' corners.
     this->NewX.resize(3 * numberOfNew);
     for (vtkIdType k = 0; k < numberOfNew; ++k)
     {
       EvaluatePoint(this->Mesh.NewPoints[k], this->Points, &this->NewX[3 * k]);
+      this->Round(&this->NewX[3 * k]);
     }
   }
 
@@ -299,9 +314,11 @@ public:
       }
     }
     movedPoints = 0;
+    this->HasMoved.assign(movable, 0);
     for (size_t m = 0; m < movable; ++m)
     {
-      movedPoints += movedAt[m] >= 0 ? 1 : 0;
+      this->HasMoved[m] = movedAt[m] >= 0 ? 1 : 0;
+      movedPoints += this->HasMoved[m];
     }
     return true;
   }
@@ -329,6 +346,10 @@ public:
     movedInput.clear();
     for (size_t m = 0; m < this->Ids.size(); ++m)
     {
+      if (m >= this->HasMoved.size() || !this->HasMoved[m])
+      {
+        continue; // not moved: its point stays as the conversion made it
+      }
       const Place& p = this->Places[m];
       NewPoint np;
       if (p.OnWall)
@@ -661,12 +682,29 @@ private:
       {
         x[k] = (1.0 - u) * a[k] + u * b[k];
       }
-      return;
     }
-    const vtkIdType* c = this->Tris + 3 * p.Tri;
-    for (int k = 0; k < 3; ++k)
+    else
     {
-      x[k] = p.B[0] * this->P(c[0])[k] + p.B[1] * this->P(c[1])[k] + p.B[2] * this->P(c[2])[k];
+      const vtkIdType* c = this->Tris + 3 * p.Tri;
+      for (int k = 0; k < 3; ++k)
+      {
+        x[k] = p.B[0] * this->P(c[0])[k] + p.B[1] * this->P(c[1])[k] + p.B[2] * this->P(c[2])[k];
+      }
+    }
+    this->Round(x);
+  }
+
+  // Points the output stores in single precision are scored as stored.
+  void Round(double x[3]) const
+  {
+    if (this->Options.SinglePrecision)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        // Through a volatile: GCC 12 at -O3 dropped the plain double-float-double round trip here.
+        volatile float stored = static_cast<float>(x[k]);
+        x[k] = stored;
+      }
     }
   }
 
@@ -1046,9 +1084,14 @@ private:
     Cross(v, normal, u);
     const double lu = std::sqrt(Dot(u, u)), lv = std::sqrt(Dot(v, v));
     double step = 0.25 * scale;
-    const int levels = this->Options.Mode == Smoothing::AllPoints ? CompassLevels : 1;
-    for (int level = 0; level < levels && lu > 0.0 && lv > 0.0; ++level, step *= 0.5)
+    const bool all = this->Options.Mode == Smoothing::AllPoints;
+    for (int level = 0; level < (all ? FinestCompassLevel : 1) && lu > 0.0 && lv > 0.0;
+         ++level, step *= 0.5)
     {
+      if (level >= CompassLevels && found)
+      {
+        break; // the finer steps only for a point nothing has improved yet
+      }
       const double centre[3] = { bestX[0], bestX[1], bestX[2] };
       bool improved = false;
       for (int dir = 0; dir < 4; ++dir)
@@ -1061,8 +1104,9 @@ private:
       }
       found = found || improved;
     }
+    // The best place, or back exactly where the point was.
     this->Places[m] = bestPlace;
-    this->Evaluate(bestPlace, x);
+    std::copy(found ? bestX : here, (found ? bestX : here) + 3, x);
     return found;
   }
 
@@ -1080,6 +1124,8 @@ private:
   std::vector<vtkIdType> Ids;
   std::vector<Place> Places;
   std::vector<double> X;
+  // Per movable point, after the passes: 1 when it moved.
+  std::vector<unsigned char> HasMoved;
   // The new points' coordinates before the stage (the fixed ones' for good).
   std::vector<double> NewX;
   // Per movable point, its faces.

@@ -64,6 +64,8 @@ struct SmoothingOptions
   const unsigned char* Usable = nullptr;
   /// Optional per-input-point flags: points that other cells use too, never moved.
   const unsigned char* PinnedPoints = nullptr;
+  /// The output stores points in single precision: faces are scored with the points so rounded.
+  bool SinglePrecision = false;
 };
 
 /// An input point moved by the stage (AllPoints): where it went, on the input surface.

@@ -10,6 +10,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
+#include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkTimerLog.h"
@@ -98,9 +99,14 @@ int vtkTriangleToQuadFilter::FillInputPortInformation(int, vtkInformation* info)
 }
 
 //------------------------------------------------------------------------------
-tritoquad::Options vtkTriangleToQuadFilter::GetConversionOptions() const
+tritoquad::Options vtkTriangleToQuadFilter::GetConversionOptions(vtkPolyData* input) const
 {
   tritoquad::Options options;
+  // The output's point precision (vtkAlgorithm::DesiredOutputPrecision), which the quality
+  // stage scores faces in.
+  options.SinglePrecisionOutput = this->OutputPointsPrecision == SINGLE_PRECISION ||
+    (this->OutputPointsPrecision == DEFAULT_PRECISION &&
+      input->GetPoints()->GetDataType() == VTK_FLOAT);
   options.Strategy = static_cast<tritoquad::PairingStrategy>(this->PairingStrategy);
   options.FeatureAngle = this->FeatureAngle;
   options.MinimumQuality = this->MinimumQuality;
@@ -241,7 +247,7 @@ int vtkTriangleToQuadFilter::RequestData(
   // The method: stages 1 and 2 (80% of the progress), then the output.
   FilterProgress progress(this, 0.0, 0.8);
   tritoquad::QuadMesh mesh =
-    tritoquad::Convert(collected.Mesh(), this->GetConversionOptions(), &progress);
+    tritoquad::Convert(collected.Mesh(), this->GetConversionOptions(input), &progress);
   this->ReportInputProblems(input, collected.Triangles, mesh);
   if (mesh.Aborted)
   {

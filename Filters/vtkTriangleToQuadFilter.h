@@ -277,7 +277,7 @@ protected:
 
 private:
   // The properties as the core's options (tqOptions.h).
-  tritoquad::Options GetConversionOptions() const;
+  tritoquad::Options GetConversionOptions(vtkPolyData* input) const;
   // The region cell array of the input, or null (with a warning when it is named but missing).
   vtkDataArray* GetRegionArray(vtkPolyData* input);
   // Warnings about what the conversion found in the input (bad cells, non-manifold or
