@@ -29,6 +29,7 @@ public:
     , Options(options)
     , Output(output)
     , Report(monitor)
+    , CosFeature(std::cos(options.FeatureAngle * vtkMath::Pi() / 180.0))
   {
   }
 
@@ -202,7 +203,7 @@ private:
     TriangleNormal(this->P(tp[0]), this->P(tp[1]), this->P(tp[2]), nt);
     TriangleNormal(this->P(up[0]), this->P(up[1]), this->P(up[2]), nu);
     const double normal[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
-    const double cosFeature = std::cos(this->Options.FeatureAngle * vtkMath::Pi() / 180.0);
+    const double cosFeature = this->CosFeature;
     double worst = 1.0; // the worst piece's score (tqGeometry.h's FaceScore)
     if (pieces.size() > 2)
     {
@@ -335,7 +336,8 @@ private:
   const QuadFaces Faces;
   const AllQuadOptions& Options;
   AllQuadMesh& Output;
-  ProgressReport Report; // progress of the whole step
+  ProgressReport Report;   // progress of the whole step
+  const double CosFeature; // cos(FeatureAngle): the fold a piece may have
 
   std::vector<unsigned char> Split;    // per edge: gets a midpoint
   std::vector<vtkIdType> Midpoint;     // per edge: its midpoint's id, or -1

@@ -98,6 +98,18 @@ def quads_polydata(points, quads):
     return mesh
 
 
+def triangulate(points):
+    """vtkDelaunay2D of points in the plane z = 0, as a mesh of its own."""
+    cloud = vtkPolyData()
+    cloud.SetPoints(points)
+    d = vtkDelaunay2D()
+    d.SetInputData(cloud)
+    d.Update()
+    mesh = vtkPolyData()
+    mesh.DeepCopy(d.GetOutput())
+    return mesh
+
+
 def scattered_disk(count, seed, curved):
     """As the tests' ScatteredDisk: about 2 sqrt(count) points on the unit circle, the rest
     scattered inside, Delaunay; curved: lifted onto the unit hemisphere."""
@@ -114,13 +126,7 @@ def scattered_disk(count, seed, curved):
         y = 2.0 * random.GetNextValue() - 1.0
         if x * x + y * y < 0.95:
             points.InsertNextPoint(x, y, 0.0)
-    cloud = vtkPolyData()
-    cloud.SetPoints(points)
-    d = vtkDelaunay2D()
-    d.SetInputData(cloud)
-    d.Update()
-    mesh = vtkPolyData()
-    mesh.DeepCopy(d.GetOutput())
+    mesh = triangulate(points)
     if curved:
         p = mesh.GetPoints()
         for i in range(p.GetNumberOfPoints()):
@@ -192,12 +198,7 @@ def delaunay(count):
         x = random.GetNextValue()
         y = random.GetNextValue()
         points.InsertNextPoint(x, y, 0.0)
-    cloud = vtkPolyData()
-    cloud.SetPoints(points)
-    d = vtkDelaunay2D()
-    d.SetInputData(cloud)
-    d.Update()
-    return d.GetOutput()
+    return triangulate(points)
 
 
 def ours(mesh, strategy, mode, smoothing):

@@ -49,35 +49,6 @@ std::vector<std::vector<vtkIdType>> Faces(vtkPolyData* mesh)
   return faces;
 }
 
-std::map<std::pair<vtkIdType, vtkIdType>, std::vector<int>> EdgeUses(vtkPolyData* mesh)
-{
-  // value: +1 for a use a->b with a<b, -1 for b->a
-  std::map<std::pair<vtkIdType, vtkIdType>, std::vector<int>> uses;
-  for (const auto& f : Faces(mesh))
-  {
-    for (size_t i = 0; i < f.size(); ++i)
-    {
-      const vtkIdType a = f[i], b = f[(i + 1) % f.size()];
-      uses[{ std::min(a, b), std::max(a, b) }].push_back(a < b ? 1 : -1);
-    }
-  }
-  return uses;
-}
-
-void Newell(vtkPolyData* mesh, const std::vector<vtkIdType>& f, double n[3])
-{
-  n[0] = n[1] = n[2] = 0.0;
-  for (size_t i = 0; i < f.size(); ++i)
-  {
-    double a[3], b[3];
-    mesh->GetPoint(f[i], a);
-    mesh->GetPoint(f[(i + 1) % f.size()], b);
-    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
-}
-
 double TriangleArea(const double* a, const double* b, const double* c)
 {
   double n[3];
@@ -108,7 +79,48 @@ std::set<vtkIdType> UsedPoints(vtkPolyData* mesh)
   }
   return used;
 }
+// vtkDelaunay2D of points in the plane z = 0, as a mesh of its own.
+vtkSmartPointer<vtkPolyData> Triangulate(vtkPoints* points)
+{
+  vtkNew<vtkPolyData> cloud;
+  cloud->SetPoints(points);
+  vtkNew<vtkDelaunay2D> delaunay;
+  delaunay->SetInputData(cloud);
+  delaunay->Update();
+  vtkSmartPointer<vtkPolyData> mesh = vtkSmartPointer<vtkPolyData>::New();
+  mesh->DeepCopy(delaunay->GetOutput());
+  return mesh;
+}
 } // namespace
+
+std::map<std::pair<vtkIdType, vtkIdType>, std::vector<int>> EdgeUses(vtkPolyData* mesh)
+{
+  // value: +1 for a use a->b with a<b, -1 for b->a
+  std::map<std::pair<vtkIdType, vtkIdType>, std::vector<int>> uses;
+  for (const auto& f : Faces(mesh))
+  {
+    for (size_t i = 0; i < f.size(); ++i)
+    {
+      const vtkIdType a = f[i], b = f[(i + 1) % f.size()];
+      uses[{ std::min(a, b), std::max(a, b) }].push_back(a < b ? 1 : -1);
+    }
+  }
+  return uses;
+}
+
+void Newell(vtkPolyData* mesh, const std::vector<vtkIdType>& f, double n[3])
+{
+  n[0] = n[1] = n[2] = 0.0;
+  for (size_t i = 0; i < f.size(); ++i)
+  {
+    double a[3], b[3];
+    mesh->GetPoint(f[i], a);
+    mesh->GetPoint(f[(i + 1) % f.size()], b);
+    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+}
 
 vtkSmartPointer<vtkPolyData> ReadData(const std::string& name)
 {
@@ -198,14 +210,7 @@ vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints, int seed)
     const double y = random->GetNextValue();
     points->InsertNextPoint(x, y, 0.0);
   }
-  vtkNew<vtkPolyData> cloud;
-  cloud->SetPoints(points);
-  vtkNew<vtkDelaunay2D> delaunay;
-  delaunay->SetInputData(cloud);
-  delaunay->Update();
-  vtkSmartPointer<vtkPolyData> mesh = vtkSmartPointer<vtkPolyData>::New();
-  mesh->DeepCopy(delaunay->GetOutput());
-  return mesh;
+  return Triangulate(points);
 }
 
 vtkSmartPointer<vtkPolyData> ScatteredDisk(int numberOfPoints, int seed, bool curved)
@@ -229,13 +234,7 @@ vtkSmartPointer<vtkPolyData> ScatteredDisk(int numberOfPoints, int seed, bool cu
       points->InsertNextPoint(x, y, 0.0);
     }
   }
-  vtkNew<vtkPolyData> cloud;
-  cloud->SetPoints(points);
-  vtkNew<vtkDelaunay2D> delaunay;
-  delaunay->SetInputData(cloud);
-  delaunay->Update();
-  vtkSmartPointer<vtkPolyData> mesh = vtkSmartPointer<vtkPolyData>::New();
-  mesh->DeepCopy(delaunay->GetOutput());
+  vtkSmartPointer<vtkPolyData> mesh = Triangulate(points);
   if (curved)
   {
     for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i)

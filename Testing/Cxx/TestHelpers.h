@@ -8,6 +8,7 @@
 #include "vtkTriangleToQuadFilter.h"
 
 #include <functional>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -58,6 +59,11 @@ struct EdgeReport
 EdgeReport CheckEdges(vtkPolyData* mesh);
 /// Points that lie strictly inside some face's edge (geometric T-junctions), relative tolerance.
 std::set<vtkIdType> HangingNodes(vtkPolyData* mesh, double relativeTolerance = 1e-9);
+/// Every edge of the mesh's polygons (lower, higher point id) with one value per use: +1 when the
+/// face runs it from the lower id, -1 otherwise.
+std::map<std::pair<vtkIdType, vtkIdType>, std::vector<int>> EdgeUses(vtkPolyData* mesh);
+/// Newell's normal (twice the vector area) of the polygon f of mesh.
+void Newell(vtkPolyData* mesh, const std::vector<vtkIdType>& f, double n[3]);
 /// Sum of face areas (quads as two triangles over their 0-2 diagonal).
 double SurfaceArea(vtkPolyData* mesh);
 /// Largest distance from a point of `mesh` used by a cell to the surface of `input`, and from a

@@ -111,6 +111,26 @@ double Linear(const double* x)
 {
   return 2.0 * x[0] - 3.0 * x[1] + 0.5 * x[2] + 1.0;
 }
+
+// A sample STL of OpenCASCADE (Debian package occt-misc), and an STL read, or null when the file
+// is missing.
+std::string OpenCascadeSample(const std::string& name)
+{
+  return "/usr/share/opencascade/data/stl/" + name;
+}
+
+vtkSmartPointer<vtkPolyData> ReadSTL(const std::string& path)
+{
+  if (!std::ifstream(path))
+  {
+    return nullptr;
+  }
+  vtkNew<vtkSTLReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkSmartPointer<vtkPolyData> mesh = reader->GetOutput();
+  return mesh;
+}
 } // namespace
 
 TEST(BadInput, EmptyInputWarnsAndGivesAnEmptyOutput)
@@ -440,15 +460,12 @@ TEST(MixedCells, VertsLinesPolygonsPassThroughAndStripsAreConverted)
 
 TEST(RealData, STLFromOpenCascadeConverts)
 {
-  const std::string path = "/usr/share/opencascade/data/stl/propeller.stl";
-  if (!std::ifstream(path))
+  const std::string path = OpenCascadeSample("propeller.stl");
+  vtkSmartPointer<vtkPolyData> mesh = ReadSTL(path);
+  if (!mesh)
   {
     GTEST_SKIP() << path << " is missing (Debian package occt-misc)";
   }
-  vtkNew<vtkSTLReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkPolyData* mesh = reader->GetOutput();
   ASSERT_GT(mesh->GetNumberOfCells(), 1000);
   const Observed run =
     ConvertObserved(mesh, [](vtkTriangleToQuadFilter* f) { f->MergePointsOn(); });
@@ -466,15 +483,12 @@ TEST(RealData, CadSTLGivesOnlyValidQuadsAndWarnsWhereSinglePrecisionSpoilsThem)
   // In double precision every quad is valid in every all-quad mode, smoothing off or on (pairs
   // that no template cuts validly are undone); in the input's single precision, rounding spoils
   // a few quads of the smallest triangles, and the filter says how many.
-  const std::string path = "/usr/share/opencascade/data/stl/head.stl";
-  if (!std::ifstream(path))
+  const std::string path = OpenCascadeSample("head.stl");
+  vtkSmartPointer<vtkPolyData> mesh = ReadSTL(path);
+  if (!mesh)
   {
     GTEST_SKIP() << path << " is missing (Debian package occt-misc)";
   }
-  vtkNew<vtkSTLReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkPolyData* mesh = reader->GetOutput();
   auto badQuads = [](vtkPolyData* out)
   {
     vtkNew<vtkMeshQuality> quality;

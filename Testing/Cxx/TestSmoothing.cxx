@@ -21,7 +21,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -50,15 +49,8 @@ QuadShape Shape(vtkPolyData* mesh, vtkIdType cell)
   {
     mesh->GetPoint(pts[i], p[i]);
   }
-  double n[3] = { 0.0, 0.0, 0.0 };
-  for (int i = 0; i < 4; ++i)
-  {
-    const double* a = p[i];
-    const double* b = p[(i + 1) % 4];
-    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
+  double n[3];
+  Newell(mesh, std::vector<vtkIdType>(pts, pts + 4), n);
   QuadShape shape;
   shape.Convex = true;
   double worst = 0.0;
@@ -198,24 +190,12 @@ double LengthOnWalls(vtkPolyData* output, vtkPolyData* input,
     input->GetPoint(s.second, b);
     return vtkLine::DistanceToLine(x, a, b, t, closest) <= tolerance * tolerance;
   };
-  std::set<std::pair<vtkIdType, vtkIdType>> edges;
-  for (vtkIdType c = 0; c < output->GetNumberOfCells(); ++c)
-  {
-    vtkIdType npts;
-    const vtkIdType* pts;
-    output->GetCellPoints(c, npts, pts);
-    for (vtkIdType i = 0; i < npts; ++i)
-    {
-      const vtkIdType a = pts[i], b = pts[(i + 1) % npts];
-      edges.insert({ std::min(a, b), std::max(a, b) });
-    }
-  }
   double length = 0.0;
-  for (const auto& e : edges)
+  for (const auto& entry : EdgeUses(output))
   {
     double a[3], b[3];
-    output->GetPoint(e.first, a);
-    output->GetPoint(e.second, b);
+    output->GetPoint(entry.first.first, a);
+    output->GetPoint(entry.first.second, b);
     for (const auto& s : walls)
     {
       if (onSegment(a, s) && onSegment(b, s))
