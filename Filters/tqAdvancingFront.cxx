@@ -1,7 +1,7 @@
 #include "tqAdvancingFront.h"
 
 #include "tqMemory.h"    // AssignLarge
-#include "tqPairGraph.h" // CompactNeighbours, CopyMates
+#include "tqPairGraph.h" // CopyMates
 
 #include <cstdint>
 
@@ -15,9 +15,16 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
   std::vector<vtkIdType>& mateOut, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
-  std::vector<Id> across, mate;
-  CompactNeighbours(topology, quality, across);
+  std::vector<Id> mate;
   AssignLarge<Id>(mate, n, -1);
+  // The neighbour across half-edge h: the triangle when joining the two is admissible, -2 - the
+  // triangle when it is a manifold neighbour that may not be joined, -1 on the boundary (read
+  // from the twins and the qualities: a copy of the mesh's size would cost more than it saves).
+  auto across = [&](vtkIdType h) -> Id
+  {
+    const vtkIdType twin = topology.Twin[h];
+    return static_cast<Id>(twin < 0 ? -1 : (quality[h] >= 0.0f ? twin / 3 : -2 - twin / 3));
+  };
   std::vector<Id> front, joined;
   std::vector<Id> byDegree[3];              // front triangles with 1, 2, 3 free neighbours
   std::vector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
@@ -28,7 +35,7 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
     int degree = 0;
     for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
     {
-      degree += across[h] >= 0 && mate[across[h]] < 0 ? 1 : 0;
+      degree += across(h) >= 0 && mate[across(h)] < 0 ? 1 : 0;
     }
     return degree;
   };
@@ -38,23 +45,24 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
     vtkIdType best = -1;
     for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
     {
-      if (across[h] < 0 || mate[across[h]] >= 0)
+      const Id a = across(h);
+      if (a < 0 || mate[a] >= 0)
       {
         continue;
       }
       if (best < 0 || quality[h] > quality[best] ||
-        (quality[h] == quality[best] && across[h] < across[best]))
+        (quality[h] == quality[best] && a < across(best)))
       {
         best = h;
       }
     }
-    return best < 0 ? Id(-1) : across[best];
+    return best < 0 ? Id(-1) : across(best);
   };
 
   // Initial front: the triangles on the boundary (and on non-manifold edges).
   for (vtkIdType t = 0; t < n; ++t)
   {
-    if (across[3 * t] == -1 || across[3 * t + 1] == -1 || across[3 * t + 2] == -1)
+    if (across(3 * t) == -1 || across(3 * t + 1) == -1 || across(3 * t + 2) == -1)
     {
       front.push_back(static_cast<Id>(t));
     }
@@ -125,7 +133,7 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
     {
       for (vtkIdType h = 3 * vtkIdType(q); h < 3 * vtkIdType(q) + 3; ++h)
       {
-        const Id a = across[h];
+        const Id a = across(h);
         if (a == -1)
         {
           continue;

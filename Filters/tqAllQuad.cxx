@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace tritoquad
 {
@@ -40,7 +41,7 @@ public:
     if (this->Options.Mode != AllQuadMode::KeepTriangles) // otherwise no edge gets a midpoint
     {
       AssignLarge<unsigned char>(this->Split, this->Topology.GetNumberOfEdges(), 0);
-      AssignLarge<vtkIdType>(this->Midpoint, this->Topology.GetNumberOfEdges(), -1);
+      AssignLarge<std::int32_t>(this->Midpoint, this->Topology.GetNumberOfEdges(), -1);
     }
     AssignLarge<unsigned char>(this->Divided, n, 0);
     AssignLarge<unsigned char>(this->Consumed, n, 0);
@@ -128,13 +129,14 @@ private:
     {
       const vtkIdType ids[2] = { HalfEdgeStart(this->Tris, h), HalfEdgeEnd(this->Tris, h) };
       const double weights[2] = { 0.5, 0.5 };
-      this->Midpoint[e] = this->AddPoint(2, ids, weights, TriangleOf(h));
+      this->Midpoint[e] = static_cast<std::int32_t>(
+        this->AddPoint(2, ids, weights, TriangleOf(h)) - this->NumberOfPoints);
       if (this->Topology.GetNumberOfUses(e) == 1)
       {
         ++this->Output.NumberOfBoundaryPoints;
       }
     }
-    return this->Midpoint[e];
+    return this->NumberOfPoints + this->Midpoint[e];
   }
 
   void AddCell(
@@ -322,7 +324,7 @@ private:
       const vtkIdType midpoint = this->Midpoint[this->Topology.EdgeOf[h]];
       if (midpoint >= 0 && !this->Consumed[this->Faces.FaceOf(TriangleOf(h))])
       {
-        unsigned char& hanging = this->Output.Hanging[midpoint - this->NumberOfPoints];
+        unsigned char& hanging = this->Output.Hanging[midpoint];
         this->Output.NumberOfHangingNodes += hanging ? 0 : 1;
         hanging = 1;
       }
@@ -340,7 +342,7 @@ private:
   const double CosFeature; // cos(FeatureAngle): the fold a piece may have
 
   std::vector<unsigned char> Split;    // per edge: gets a midpoint
-  std::vector<vtkIdType> Midpoint;     // per edge: its midpoint's id, or -1
+  std::vector<std::int32_t> Midpoint;  // per edge: its midpoint's index in NewPoints, or -1
   std::vector<unsigned char> Divided;  // per triangle: an isolated triangle being divided
   std::vector<unsigned char> Consumed; // per face: output with its split sides' midpoints
 };

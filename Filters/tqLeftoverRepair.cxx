@@ -1,7 +1,9 @@
 #include "tqLeftoverRepair.h"
 
 #include "tqMemory.h"    // AssignLarge, AdviseHugePages
-#include "tqPairGraph.h" // CompactNeighbours, CopyMates
+#include "tqPairGraph.h" // CopyMates
+
+#include "vtkSMPTools.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -23,109 +25,122 @@ namespace
 // between their roots is augmented and both trees are dissolved, their triangles free for the
 // other trees to grow into. A phase finds a set of disjoint augmenting paths; a phase that finds
 // none proves the matching maximum (Berge's theorem).
-template <typename Id>
+//
+// Triangle ids are 32-bit (the topology's): the search jumps around the mesh, and half the bytes
+// is half the cache misses.
+using Id = std::int32_t;
+
 class AugmentingPathSearch
 {
 public:
-  /// across: CompactNeighbours; mate: compact ids, updated in place.
-  AugmentingPathSearch(
-    const MeshTopology& topology, const std::vector<Id>& across, std::vector<Id>& mate)
-    : Across(across)
+  /// admissible: AdmissibleSides; mate: 32-bit, updated in place.
+  AugmentingPathSearch(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
+    std::vector<Id>& mate)
+    : Twin(topology.Twin)
+    , Admissible(admissible)
     , Mate(mate)
   {
     // Only the stamps need a value: the rest is set when a search first touches a triangle
     // (left uninitialised, the pages no search reaches are never even mapped).
     const vtkIdType n = topology.NumberOfTriangles;
     AssignLarge<std::uint32_t>(this->Stamp, n, 0);
-    this->Parent.reset(new Id[n]);
-    this->Base.reset(new Id[n]);
-    this->Label.reset(new unsigned char[n]);
-    this->OnRootPath.reset(new std::uint32_t[n]);
-    this->Root.reset(new Id[n]);
-    AdviseHugePages(this->Parent.get(), n * sizeof(Id));
-    AdviseHugePages(this->Base.get(), n * sizeof(Id));
-    AdviseHugePages(this->OnRootPath.get(), n * sizeof(std::uint32_t));
+    this->Node.reset(new TriangleState[n]);
+    AdviseHugePages(this->Node.get(), n * sizeof(TriangleState));
   }
 
-  /// One phase from all the roots (unpaired triangles) at once; returns the number of paths
-  /// applied.
-  vtkIdType AugmentAll(const std::vector<Id>& roots, vtkIdType limit)
+  /// The search grown from all the roots (unpaired triangles) at once until nothing can grow:
+  /// returns the number of paths applied. Afterwards the pairing is a maximum matching.
+  vtkIdType AugmentAll(const std::vector<Id>& roots, Monitor* monitor)
   {
     this->StartSearch();
-    for (const Id r : roots)
+    this->Dead.assign(roots.size(), 0);
+    this->WaitHead.assign(roots.size(), -1);
+    this->Waiting.clear();
+    for (size_t i = 0; i < roots.size(); ++i)
     {
+      const Id r = roots[i];
       this->Touch(r);
-      this->Label[r] = Outer;
-      this->Root[r] = r;
+      this->Node[r].Label = Outer;
+      this->Node[r].Root = static_cast<Id>(i);
       this->Queue.push_back(r);
     }
     vtkIdType paths = 0;
     for (size_t head = 0; head < this->Queue.size(); ++head)
     {
-      if (static_cast<vtkIdType>(head) > limit)
+      // Progress: the second half of the step, by the queue against a few passes of the mesh.
+      if ((head & 0xFFFF) == 0 && monitor &&
+        !monitor->Continue(0.5 + 0.5 * std::min(1.0, double(head) / (4.0 * this->Stamp.size()))))
       {
-        break; // the phase's reach is spent (a triangle freed by a used tree may be queued again)
+        break;
       }
+      this->Prefetch(head);
       const Id v = this->Queue[head];
-      if (this->Label[v] != Outer || this->IsDead(this->Root[v]))
+      if (this->Node[v].Label != Outer || this->IsDead(this->Node[v].Root))
       {
         continue; // in a tree a path used (or since taken into another tree as inner)
       }
       for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
-        if (this->IsDead(this->Root[v]))
-        {
-          break; // v's tree was used by a path
-        }
-        const Id to = this->Across[h];
+        const Id to = this->Neighbour(h);
         if (to < 0)
         {
           continue; // not admissible
         }
         this->Refresh(to);
-        if (this->Label[to] == Inner || this->Find(v) == this->Find(to))
+        if (this->Find(v) == this->Find(to))
         {
+          continue; // inside one blossom
+        }
+        if (this->Node[to].Label == Inner)
+        {
+          if (this->Node[to].Root != this->Node[v].Root)
+          {
+            // Inner in another tree: nothing through it now, but if a path uses that tree, `to`
+            // is free again and v must look again.
+            this->Waiting.push_back({ v, this->WaitHead[this->Node[to].Root] });
+            this->WaitHead[this->Node[to].Root] = static_cast<Id>(this->Waiting.size() - 1);
+          }
           continue;
         }
-        if (this->Label[to] == Outer && this->Root[to] == this->Root[v])
+        if (this->Node[to].Label == Outer && this->Node[to].Root == this->Node[v].Root)
         {
           const Id base = this->LowestCommonAncestor(this->Find(v), this->Find(to));
           this->ContractBlossom(v, to, base);
           this->ContractBlossom(to, v, base);
           continue;
         }
-        if (this->Label[to] == Outer)
+        if (this->Node[to].Label == Outer)
         {
           // Two trees meet: root(to) ... to - v ... root(v). First the path from to to its
           // root, then, entering to from v, the rest.
-          const Id otherRoot = this->Root[to];
+          const Id otherRoot = this->Node[to].Root;
           if (this->Mate[to] >= 0)
           {
             this->Flip(this->Mate[to]);
           }
-          this->Parent[to] = v;
-          const Id root = this->Root[v];
+          this->Node[to].Parent = v;
+          const Id root = this->Node[v].Root;
           this->Flip(to);
-          this->Kill(root);
-          this->Kill(otherRoot);
+          this->Dissolve(root);
+          this->Dissolve(otherRoot);
           ++paths;
           break;
         }
-        this->Parent[to] = v;
+        this->Node[to].Parent = v;
         if (this->Mate[to] < 0)
         {
-          const Id root = this->Root[v];
+          const Id root = this->Node[v].Root;
           this->Flip(to); // an unpaired triangle that is no root (none here, kept for safety)
-          this->Kill(root);
+          this->Dissolve(root);
           ++paths;
           break;
         }
-        this->Label[to] = Inner;
-        this->Root[to] = this->Root[v];
+        this->Node[to].Label = Inner;
+        this->Node[to].Root = this->Node[v].Root;
         const Id next = this->Mate[to];
         this->Refresh(next);
-        this->Label[next] = Outer;
-        this->Root[next] = this->Root[v];
+        this->Node[next].Label = Outer;
+        this->Node[next].Root = this->Node[v].Root;
         this->Queue.push_back(next);
       }
     }
@@ -137,24 +152,24 @@ public:
   {
     this->StartSearch();
     this->Touch(root);
-    this->Label[root] = Outer;
+    this->Node[root].Label = Outer;
     this->Queue.push_back(root);
     for (size_t head = 0; head < this->Queue.size(); ++head)
     {
       const Id v = this->Queue[head];
       for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
-        const Id to = this->Across[h];
+        const Id to = this->Neighbour(h);
         if (to < 0)
         {
           continue; // not admissible
         }
         this->Touch(to);
-        if (this->Label[to] == Inner || this->Find(v) == this->Find(to))
+        if (this->Node[to].Label == Inner || this->Find(v) == this->Find(to))
         {
           continue; // an odd cycle's even side, or inside one blossom: nothing new
         }
-        if (this->Label[to] == Outer)
+        if (this->Node[to].Label == Outer)
         {
           // Two outer triangles joined: an odd cycle, contracted into its base.
           const Id base = this->LowestCommonAncestor(this->Find(v), this->Find(to));
@@ -162,17 +177,17 @@ public:
           this->ContractBlossom(to, v, base);
           continue;
         }
-        this->Parent[to] = v;
+        this->Node[to].Parent = v;
         if (this->Mate[to] < 0)
         {
           this->Flip(to);
           return true;
         }
         // Grow the tree by the pair of `to`: `to` is inner, its mate outer.
-        this->Label[to] = Inner;
+        this->Node[to].Label = Inner;
         const Id next = this->Mate[to];
         this->Touch(next);
-        this->Label[next] = Outer;
+        this->Node[next].Label = Outer;
         this->Queue.push_back(next);
       }
       if (this->Touched > limit)
@@ -184,6 +199,12 @@ public:
   }
 
 private:
+  // The triangle across half-edge h when joining the two is admissible, else -1.
+  Id Neighbour(vtkIdType h) const
+  {
+    return (this->Admissible[h / 3] >> (h % 3)) & 1 ? this->Twin[h] / 3 : -1;
+  }
+
   enum : unsigned char
   {
     Unlabeled = 0,
@@ -191,39 +212,77 @@ private:
     Inner = 2  // odd distance
   };
 
+  // The forest's queue jumps between trees all over the mesh, so nearly every triangle it takes
+  // misses the caches: ask for what the coming entries will read (their neighbours, far ahead;
+  // the neighbours' state, nearer).
+  void Prefetch(size_t head) const
+  {
+#if defined(__GNUC__)
+    constexpr size_t Far = 16, Near = 8;
+    if (head + Far < this->Queue.size())
+    {
+      const Id v = this->Queue[head + Far];
+      __builtin_prefetch(this->Twin.data() + 3 * vtkIdType(v));
+      __builtin_prefetch(this->Node.get() + v);
+    }
+    if (head + Near < this->Queue.size())
+    {
+      const Id v = this->Queue[head + Near];
+      for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
+      {
+        const Id to = this->Neighbour(h);
+        if (to >= 0)
+        {
+          __builtin_prefetch(this->Stamp.data() + to);
+          __builtin_prefetch(this->Node.get() + to);
+          __builtin_prefetch(this->Mate.data() + to);
+        }
+      }
+    }
+#else
+    (void)head;
+#endif
+  }
+
   // A new search (or phase): every triangle's state becomes stale.
   void StartSearch()
   {
     if (++this->Search == 0) // the stamps wrapped around: start afresh
     {
       std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
-      std::fill(this->DeadStamp.begin(), this->DeadStamp.end(), 0);
       this->Search = 1;
     }
     this->Touched = 0;
     this->Queue.clear();
   }
 
-  // Trees of a phase that a path used: their root's stamp is the phase's.
+  // In AugmentAll: the trees a path used (root: index in the roots).
   bool IsDead(Id root) const
   {
-    return !this->DeadStamp.empty() && this->DeadStamp[root] == this->Search;
+    return this->Dead[root] != 0;
   }
   void Kill(Id root)
   {
-    if (this->DeadStamp.empty())
+    this->Dead[root] = 1;
+  }
+
+  // A path used the tree of root: its triangles are free for the other trees, and the outer
+  // triangles that met it as inner look again.
+  void Dissolve(Id root)
+  {
+    this->Kill(root);
+    for (Id w = this->WaitHead[root]; w >= 0; w = this->Waiting[w].Next)
     {
-      this->DeadStamp.assign(this->Stamp.size(), 0);
+      this->Queue.push_back(this->Waiting[w].Triangle);
     }
-    this->DeadStamp[root] = this->Search;
   }
 
   // In a phase: a triangle of a tree a path used is free again for the other trees (its pair is
   // unchanged unless it was on the path, and then its new mate is in that tree too).
   void Refresh(Id v)
   {
-    if (this->Stamp[v] == this->Search && this->Label[v] != Unlabeled &&
-      this->IsDead(this->Root[v]))
+    if (this->Stamp[v] == this->Search && this->Node[v].Label != Unlabeled &&
+      this->IsDead(this->Node[v].Root))
     {
       this->Clear(v);
     }
@@ -233,10 +292,10 @@ private:
   // A triangle outside every tree.
   void Clear(Id v)
   {
-    this->Parent[v] = -1;
-    this->Base[v] = v;
-    this->Label[v] = Unlabeled;
-    this->OnRootPath[v] = 0;
+    this->Node[v].Parent = -1;
+    this->Node[v].Base = v;
+    this->Node[v].Label = Unlabeled;
+    this->Node[v].Mark = 0;
   }
 
   // Initialise a triangle's state for this search.
@@ -253,10 +312,10 @@ private:
   // The base of the blossom holding v (union-find with path halving).
   Id Find(Id v)
   {
-    while (this->Base[v] != v)
+    while (this->Node[v].Base != v)
     {
-      this->Base[v] = this->Base[this->Base[v]];
-      v = this->Base[v];
+      this->Node[v].Base = this->Node[this->Node[v].Base].Base;
+      v = this->Node[v].Base;
     }
     return v;
   }
@@ -268,7 +327,7 @@ private:
     {
       for (const Id v : this->Queue)
       {
-        this->OnRootPath[v] = 0;
+        this->Node[v].Mark = 0;
       }
       this->Mark = 1;
     }
@@ -278,12 +337,12 @@ private:
       {
         continue; // this side reached the root: walk the other one
       }
-      if (this->OnRootPath[a] == this->Mark)
+      if (this->Node[a].Mark == this->Mark)
       {
         return a;
       }
-      this->OnRootPath[a] = this->Mark;
-      a = this->Mate[a] < 0 ? -1 : this->Find(this->Parent[this->Mate[a]]);
+      this->Node[a].Mark = this->Mark;
+      a = this->Mate[a] < 0 ? -1 : this->Find(this->Node[this->Mate[a]].Parent);
     }
   }
 
@@ -293,22 +352,22 @@ private:
   {
     while (this->Find(v) != base)
     {
-      this->Parent[v] = from;
+      this->Node[v].Parent = from;
       from = this->Mate[v];
-      if (this->Label[from] == Inner)
+      if (this->Node[from].Label == Inner)
       {
-        this->Label[from] = Outer;
+        this->Node[from].Label = Outer;
         this->Queue.push_back(from);
       }
       if (this->Find(v) == v)
       {
-        this->Base[v] = base;
+        this->Node[v].Base = base;
       }
       if (this->Find(from) == from)
       {
-        this->Base[from] = base;
+        this->Node[from].Base = base;
       }
-      v = this->Parent[from];
+      v = this->Node[from].Parent;
     }
   }
 
@@ -317,7 +376,7 @@ private:
   {
     while (v >= 0)
     {
-      const Id pv = this->Parent[v];
+      const Id pv = this->Node[v].Parent;
       const Id next = this->Mate[pv];
       this->Mate[v] = pv;
       this->Mate[pv] = v;
@@ -325,37 +384,49 @@ private:
     }
   }
 
-  const std::vector<Id>& Across;
+  const std::vector<std::int32_t>& Twin;
+  const std::vector<unsigned char>& Admissible;
   std::vector<Id>& Mate;
   std::uint32_t Search = 0;
   std::uint32_t Mark = 0;
   vtkIdType Touched = 0;
-  // Per triangle: the last search that touched it, its tree parent, its blossom set, its label,
-  // and the last common-ancestor walk that passed it.
+  // Per triangle: the last search that touched it; and its state in that search, together so that
+  // a step reads one cache line: its tree parent, its blossom set, in AugmentAll the root of its
+  // tree (by index in the roots), the last common-ancestor walk that passed it, its label.
+  struct TriangleState
+  {
+    Id Parent, Base, Root;
+    std::uint32_t Mark;
+    unsigned char Label;
+  };
   std::vector<std::uint32_t> Stamp;
-  std::unique_ptr<Id[]> Parent, Base;
-  std::unique_ptr<unsigned char[]> Label;
-  std::unique_ptr<std::uint32_t[]> OnRootPath;
-  // Per triangle, in a phase: the root of its tree; per root: the phase that used its tree.
-  std::unique_ptr<Id[]> Root;
-  std::vector<std::uint32_t> DeadStamp;
+  std::unique_ptr<TriangleState[]> Node;
+  // In AugmentAll, per root: whether a path used its tree; the roots' triangles.
+  std::vector<unsigned char> Dead;
+  std::vector<Id> Roots;
   std::vector<Id> Queue;
+  // Per root, in AugmentAll: a list of the outer triangles of other trees that met its tree's
+  // inner triangles (WaitHead: the root's first entry in Waiting, -1 for none).
+  struct Wait
+  {
+    Id Triangle;
+    Id Next;
+  };
+  std::vector<Id> WaitHead;
+  std::vector<Wait> Waiting;
 };
 
 //------------------------------------------------------------------------------
-template <typename Id>
-vtkIdType Repair(const MeshTopology& topology, const std::vector<float>& quality,
+vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
   std::vector<vtkIdType>& mateOut, vtkIdType searchLimit, bool longPaths, Monitor* monitor)
 {
-  std::vector<Id> across, mate;
-  CompactNeighbours(topology, quality, across);
+  std::vector<Id> mate;
   CopyMates(mateOut, mate);
-  AugmentingPathSearch<Id> search(topology, across, mate);
+  AugmentingPathSearch search(topology, admissible, mate);
   vtkIdType paths = 0;
   const vtkIdType n = topology.NumberOfTriangles;
   // Whether triangle s has an admissible neighbour at all.
-  auto canPair = [&across](vtkIdType s)
-  { return across[3 * s] >= 0 || across[3 * s + 1] >= 0 || across[3 * s + 2] >= 0; };
+  auto canPair = [&admissible](vtkIdType s) { return admissible[s] != 0; };
   // First a search from each unpaired triangle in turn, within the bound (most paths are short).
   bool stopped = false;
   for (vtkIdType s = 0; s < n && !stopped; ++s)
@@ -366,35 +437,21 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<float>& quality
       ++paths;
     }
   }
-  // Then the long paths: phases from all the unpaired triangles at once, each taking at most 16
-  // bounds a root and 4 per triangle of the mesh from its queue, while a phase pairs a tenth of
-  // its roots or more (the phases' yield falls fast, and each costs up to a few passes over the
-  // mesh); a phase finding none proves the pairing a maximum matching.
-  std::vector<Id> roots;
-  for (int phase = 0; longPaths && !stopped; ++phase)
+  // Then the long paths: one search grown from all the triangles still unpaired at once, until
+  // nothing can grow. It leaves a maximum matching.
+  if (longPaths && !stopped)
   {
-    stopped = monitor && !monitor->Continue(1.0 - 0.5 / (phase + 1));
-    roots.clear();
-    for (vtkIdType s = 0; s < n && !stopped; ++s)
+    std::vector<Id> roots;
+    for (vtkIdType s = 0; s < n; ++s)
     {
       if (mate[s] < 0 && canPair(s))
       {
         roots.push_back(static_cast<Id>(s));
       }
     }
-    if (stopped || roots.size() < 2)
+    if (roots.size() >= 2)
     {
-      break;
-    }
-    const vtkIdType perRoot = searchLimit > VTK_ID_MAX / 16 ? VTK_ID_MAX : 16 * searchLimit;
-    const vtkIdType count = static_cast<vtkIdType>(roots.size());
-    const vtkIdType reach =
-      std::min(4 * n, perRoot > VTK_ID_MAX / count ? VTK_ID_MAX : perRoot * count);
-    const vtkIdType found = search.AugmentAll(roots, reach);
-    paths += found;
-    if (20 * found < static_cast<vtkIdType>(roots.size()))
-    {
-      break;
+      paths += search.AugmentAll(roots, monitor);
     }
   }
   CopyMates(mate, mateOut);
@@ -403,12 +460,39 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<float>& quality
 } // namespace
 
 //------------------------------------------------------------------------------
+void AdmissibleSides(const MeshTopology& topology, const std::vector<float>& quality,
+  std::vector<unsigned char>& sides)
+{
+  const vtkIdType n = topology.NumberOfTriangles;
+  AssignLarge<unsigned char>(sides, n, 0);
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType t = begin; t < end; ++t)
+      {
+        for (int i = 0; i < 3; ++i)
+        {
+          sides[t] |= (topology.Twin[3 * t + i] >= 0 && quality[3 * t + i] >= 0.0f) << i;
+        }
+      }
+    });
+}
+
+//------------------------------------------------------------------------------
+vtkIdType RepairLeftovers(const MeshTopology& topology,
+  const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate, vtkIdType searchLimit,
+  bool longPaths, Monitor* monitor)
+{
+  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor);
+}
+
+//------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
   std::vector<vtkIdType>& mate, vtkIdType searchLimit, bool longPaths, Monitor* monitor)
 {
-  return FitsInt32(topology)
-    ? Repair<std::int32_t>(topology, quality, mate, searchLimit, longPaths, monitor)
-    : Repair<vtkIdType>(topology, quality, mate, searchLimit, longPaths, monitor);
+  std::vector<unsigned char> admissible;
+  AdmissibleSides(topology, quality, admissible);
+  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor);
 }
 
 } // namespace tritoquad

@@ -21,22 +21,36 @@ namespace tritoquad
 {
 
 /**
- * Leftover repair: for every unpaired triangle, Edmonds' search (breadth-first over alternating
- * paths, admissible non-pair edge then pair edge, contracting blossoms) looks for another
- * unpaired triangle; when found, the pairs along the path are swapped, pairing both ends. Each
- * search touches at most searchLimit triangles, so this pass costs at most searchLimit per
- * leftover triangle.
+ * Per triangle, bit i set when joining it across its half-edge 3t+i is admissible (quality >= 0:
+ * see tqCandidatePairs.h). One byte a triangle, against the 12 of the qualities: the repair needs
+ * no more, and the driver releases the qualities before it.
+ */
+TRITOQUADFILTERS_EXPORT void AdmissibleSides(const MeshTopology& topology,
+  const std::vector<float>& quality, std::vector<unsigned char>& sides);
+
+/**
+ * Leftover repair. First, for every unpaired triangle in turn, Edmonds' search (breadth-first over
+ * alternating paths, admissible non-pair edge then pair edge, contracting blossoms) looks for
+ * another unpaired triangle within searchLimit triangles; when found, the pairs along the path
+ * are swapped, pairing both ends. Most paths are short, and these searches find them cheaply.
  *
- * With longPaths, phases follow for the paths longer than that: the same search grown from all
- * the triangles still unpaired at once, a forest of alternating trees; where two trees meet the
- * path between their roots is swapped. A phase takes at most 16 * searchLimit triangles per root
- * and 4 per triangle of the mesh from its queue; phases go on while one pairs at least a tenth
- * of its roots. A phase that finds no path proves the pairing a maximum matching of the
- * admissible pairs (Berge's theorem); otherwise a few more triangles than in a maximum matching
- * may be left (measured on Gmsh's frontal-Delaunay meshes: none at 100 thousand triangles, 290
- * of 994,846 at a million, where a maximum matching leaves none).
+ * Then, with longPaths, the same search grown from all the triangles still unpaired at once, in
+ * one breadth-first queue (a forest of alternating trees, one per root): where two trees meet the
+ * path between their roots is swapped and both trees are dissolved, their triangles free again
+ * for the other trees, and the outer triangles of other trees that had met them as inner are
+ * searched from again. It runs until no tree can grow, so that no augmenting path is left: the
+ * pairing is then a maximum matching of the admissible pairs (Berge's theorem), the number of
+ * pairs the Optimal strategy finds. Its work is a few passes over the part of the mesh the trees
+ * reach (measured on Gmsh's frontal-Delaunay meshes of a million triangles: about 1.2 queue
+ * entries per triangle).
+ *
  * Returns the number of paths.
  */
+TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
+  const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate,
+  vtkIdType searchLimit = 4096, bool longPaths = true, Monitor* monitor = nullptr);
+
+/// The same, from the qualities of the candidate pairs.
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
   bool longPaths = true, Monitor* monitor = nullptr);

@@ -44,8 +44,8 @@ void BuildMeshTopology(
   auto low = [tris](vtkIdType h) { return std::min(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
   auto high = [tris](vtkIdType h)
   { return std::max(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
-  std::vector<vtkIdType> bucketStart;
-  AssignLarge<vtkIdType>(bucketStart, numberOfPoints + 1, 0);
+  std::vector<std::int32_t> bucketStart;
+  AssignLarge<std::int32_t>(bucketStart, numberOfPoints + 1, 0);
   for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
   {
     ++bucketStart[low(h) + 1];
@@ -54,14 +54,14 @@ void BuildMeshTopology(
   {
     bucketStart[p + 1] += bucketStart[p];
   }
-  std::vector<vtkIdType> uses; // half-edges, bucket by bucket
-  AssignLarge<vtkIdType>(uses, numberOfHalfEdges, 0);
-  std::vector<vtkIdType> perBucket;
+  std::vector<std::int32_t> uses; // half-edges, bucket by bucket
+  AssignLarge<std::int32_t>(uses, numberOfHalfEdges, 0);
+  std::vector<std::int32_t> perBucket;
   ReserveLarge(perBucket, numberOfPoints);
   perBucket.assign(bucketStart.begin(), bucketStart.end() - 1);
   for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
   {
-    uses[perBucket[low(h)]++] = h; // ascending h within each bucket
+    uses[perBucket[low(h)]++] = static_cast<std::int32_t>(h); // ascending h within each bucket
   }
 
   // Within each bucket, order by the higher point (stable: ties stay in ascending half-edge
@@ -69,9 +69,9 @@ void BuildMeshTopology(
   // its edge within the bucket and its twin, and for each bucket its number of edges.
   if (withEdgeIds)
   {
-    AssignLarge<vtkIdType>(topology.EdgeOf, numberOfHalfEdges, 0);
+    AssignLarge<std::int32_t>(topology.EdgeOf, numberOfHalfEdges, 0);
   }
-  AssignLarge<vtkIdType>(topology.Twin, numberOfHalfEdges, -1);
+  AssignLarge<std::int32_t>(topology.Twin, numberOfHalfEdges, -1);
   std::atomic<vtkIdType> inconsistent(0), boundary(0), nonManifold(0);
   vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)
@@ -81,14 +81,14 @@ void BuildMeshTopology(
       vtkIdType localInconsistent = 0, localBoundary = 0, localNonManifold = 0;
       for (vtkIdType p = begin; p < end; ++p)
       {
-        vtkIdType* bucket = uses.data() + bucketStart[p];
+        std::int32_t* bucket = uses.data() + bucketStart[p];
         const vtkIdType size = bucketStart[p + 1] - bucketStart[p];
         if (size <= Small)
         {
           // Insertion sort on cached keys: most buckets hold about 6 half-edges.
           for (vtkIdType i = 0; i < size; ++i)
           {
-            const vtkIdType h = bucket[i];
+            const std::int32_t h = bucket[i];
             const vtkIdType key = high(h);
             vtkIdType j = i;
             for (; j > 0 && keys[j - 1] > key; --j)
@@ -103,8 +103,8 @@ void BuildMeshTopology(
         else
         {
           // A point of high valence (the centre of a large fan).
-          std::stable_sort(
-            bucket, bucket + size, [&](vtkIdType a, vtkIdType b) { return high(a) < high(b); });
+          std::stable_sort(bucket, bucket + size,
+            [&](std::int32_t a, std::int32_t b) { return high(a) < high(b); });
         }
         auto key = [&](vtkIdType i) { return size <= Small ? keys[i] : high(bucket[i]); };
         vtkIdType rank = -1;
@@ -117,21 +117,21 @@ void BuildMeshTopology(
           {
             if (withEdgeIds)
             {
-              topology.EdgeOf[bucket[i]] = rank;
+              topology.EdgeOf[bucket[i]] = static_cast<std::int32_t>(rank);
             }
           }
           localBoundary += i - first == 1;
           localNonManifold += i - first > 2;
           if (i - first == 2)
           {
-            const vtkIdType h0 = bucket[first], h1 = bucket[first + 1];
+            const std::int32_t h0 = bucket[first], h1 = bucket[first + 1];
             topology.Twin[h0] = h1;
             topology.Twin[h1] = h0;
             // Neighbours of consistent orientation run their common edge in opposite directions.
             localInconsistent += HalfEdgeStart(tris, h0) == HalfEdgeStart(tris, h1);
           }
         }
-        perBucket[p] = rank + 1;
+        perBucket[p] = static_cast<std::int32_t>(rank + 1);
       }
       inconsistent += localInconsistent;
       boundary += localBoundary;
@@ -146,7 +146,7 @@ void BuildMeshTopology(
   for (vtkIdType p = 0; p < numberOfPoints; ++p)
   {
     const vtkIdType count = perBucket[p];
-    perBucket[p] = numberOfEdges;
+    perBucket[p] = static_cast<std::int32_t>(numberOfEdges);
     numberOfEdges += count;
   }
   topology.NumberOfEdges = numberOfEdges;

@@ -17,10 +17,15 @@
 #include "TriToQuadFiltersModule.h" // for the export macro
 #include "vtkType.h"                // for vtkIdType
 
-#include <vector> // for the per-half-edge and per-edge arrays
+#include <cstdint> // for the 32-bit ids
+#include <vector>  // for the per-half-edge and per-edge arrays
 
 namespace tritoquad
 {
+
+/// The topology stores half-edge and edge ids in 32 bits (on a million-triangle mesh, 24 MB less
+/// than 64-bit ids, and fewer cache misses): a mesh may have at most this many triangles.
+constexpr vtkIdType MaximumNumberOfTriangles = 715827882; // (2^31 - 1) / 3 half-edges
 
 struct TRITOQUADFILTERS_EXPORT MeshTopology
 {
@@ -28,9 +33,9 @@ struct TRITOQUADFILTERS_EXPORT MeshTopology
   vtkIdType NumberOfEdges = 0;
   /// Half-edge -> unique edge id. Edges are numbered in the order of (lower, higher) point id.
   /// Empty when built without edge ids.
-  std::vector<vtkIdType> EdgeOf;
+  std::vector<std::int32_t> EdgeOf;
   /// Half-edge -> the other half-edge of its edge when the edge is manifold, else -1.
-  std::vector<vtkIdType> Twin;
+  std::vector<std::int32_t> Twin;
   /// Unique edge -> how many half-edges use it (saturated at 255: non-manifold is 3 or more).
   /// Only counts are kept, not the list of uses: a manifold edge's uses are h and Twin[h], and
   /// the rest of the method never walks a non-manifold edge's uses.
