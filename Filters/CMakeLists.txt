@@ -1,6 +1,7 @@
 # The VTK class is the public face; the method lives in plain C++ (namespace tritoquad) in the
 # tq*.h/.cxx files, one step a file, so that tests can drive it directly:
 #   tqConvert           the driver: the steps in order, the pairing policy
+#   tqLocality          around the steps: the mesh renumbered for locality, the result back
 #   tqOptions           the options and the enumerations
 #   tqMemory, tqMonitor large arrays; progress and abort
 #   tqGeometry          normals, the quad quality eta, usable triangles, new points
@@ -27,6 +28,7 @@ set(core
   tqGeometry
   tqGreedyPairing
   tqLeftoverRepair
+  tqLocality
   tqMemory
   tqMeshTopology
   tqOptimalPairing

@@ -5,6 +5,7 @@
 #include "tqGeometry.h"       // MarkUsableTriangles
 #include "tqGreedyPairing.h"  // PairGreedy
 #include "tqLeftoverRepair.h" // RepairLeftovers
+#include "tqLocality.h"       // RenumberForLocality, RestoreInputNumbering
 #include "tqMeshTopology.h"   // BuildMeshTopology
 #include "tqOptimalPairing.h" // PairOptimal
 
@@ -16,8 +17,9 @@ namespace
 {
 // Stage 2 is built at most this many times (see step 5).
 constexpr int MaximumStage2Rounds = 4;
-// Where each step ends in the conversion's progress (roughly the steps' shares of the time).
-constexpr double StepEnd[] = { 0.11, 0.28, 0.45, 0.6, 0.72, 0.9, 1.0 };
+// Where each step ends in the conversion's progress (roughly the steps' shares of the time; the
+// locality step's two halves come first and last, outside the monitored range).
+constexpr double StepEnd[] = { 0.11, 0.28, 0.45, 0.6, 0.72, 0.9, 1.0, 1.0 };
 
 // The progress and the wall time of the steps, and whether to go on.
 class Steps
@@ -53,10 +55,14 @@ private:
   bool& Aborted;
   std::chrono::steady_clock::time_point Start;
 };
-} // namespace
 
-//------------------------------------------------------------------------------
-QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* monitor)
+double SecondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Steps 0 to 6 on mesh, in its numbering.
+QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor* monitor)
 {
   QuadMesh result;
   Steps steps(monitor, result.StepSeconds, result.Aborted);
@@ -128,18 +134,21 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   }
 
   // Step 4: stage 1, the repair of the isolated triangles (an optimal pairing has none to
-  // repair).
+  // repair). It needs only which pairs are admissible: the qualities are released first.
   if (options.RepairLeftovers && !optimal)
   {
     StepRange progress = steps.Inside();
-    RepairLeftovers(
-      topology, quality, mate, options.RepairSearchLimit, options.RepairLongPaths, progress.Get());
+    std::vector<unsigned char> admissible;
+    AdmissibleSides(topology, quality, admissible);
+    std::vector<float>().swap(quality);
+    RepairLeftovers(topology, admissible, mate, options.RepairSearchLimit, options.RepairLongPaths,
+      progress.Get());
   }
+  std::vector<float>().swap(quality); // not needed any more: release before stage 2
   if (!steps.Done())
   {
     return result;
   }
-  std::vector<float>().swap(quality); // not needed any more: release before stage 2
 
   // Step 5: stage 2, the output cells and new points.
   {
@@ -199,6 +208,45 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
     }
   }
   steps.Done();
+  return result;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* monitor)
+{
+  // Around the steps: on a mesh large enough for its numbering to matter, they convert a copy
+  // renumbered for locality and the result is numbered back (tqLocality.h).
+  const auto start = std::chrono::steady_clock::now();
+  if (mesh.NumberOfTriangles > MaximumNumberOfTriangles)
+  {
+    QuadMesh result;
+    result.TooLarge = result.Aborted = true;
+    return result;
+  }
+  const bool renumber = CanRenumber(mesh) &&
+    (options.Renumber == Options::Renumbering::Always ||
+      (options.Renumber == Options::Renumbering::Auto &&
+        mesh.NumberOfTriangles >= MinimumTrianglesToRenumber));
+  LocalMesh local;
+  if (renumber)
+  {
+    RenumberForLocality(mesh, local);
+  }
+  double seconds = SecondsSince(start);
+  QuadMesh result = ConvertSteps(renumber ? local.Mesh : mesh, options, monitor);
+  if (result.Aborted)
+  {
+    return result;
+  }
+  const auto back = std::chrono::steady_clock::now();
+  if (renumber)
+  {
+    local.ReleaseMesh();
+    RestoreInputNumbering(local, result);
+  }
+  NumberNewPointsByFirstUse(mesh.NumberOfPoints, result);
+  result.StepSeconds.push_back(seconds + SecondsSince(back));
   return result;
 }
 

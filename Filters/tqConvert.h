@@ -57,6 +57,7 @@ enum class Step
   Repair,     ///< 4
   AllQuads,   ///< 5: stage 2
   Smoothing,  ///< 6: stage 3
+  Locality,   ///< around the steps: renumbering for locality and back (tqLocality.h)
   NumberOfSteps
 };
 
@@ -66,6 +67,8 @@ struct QuadMesh : AllQuadMesh
 {
   /// The monitor asked to stop: the result is incomplete, to be discarded.
   bool Aborted = false;
+  /// The mesh has more than MaximumNumberOfTriangles triangles: nothing was done (Aborted too).
+  bool TooLarge = false;
   /// Optimal was asked for, but the build has no LEMON: the advancing front was used.
   bool OptimalUnavailable = false;
   /// Triangles with zero area or non-finite corners: kept as they are, never joined nor divided.

@@ -58,6 +58,14 @@ enum CellOrigin : unsigned char
 
 struct Options
 {
+  /// Convert a copy renumbered for locality (tqLocality.h): Auto from MinimumTrianglesToRenumber
+  /// triangles on, or always, or never (for tests and measurements).
+  enum class Renumbering
+  {
+    Auto,
+    Always,
+    Never
+  } Renumber = Renumbering::Auto;
   /// Stage 1.
   PairingStrategy Strategy = PairingStrategy::AdvancingFront;
   /// Largest angle in degrees between the normals of two triangles that may be joined (0..180).
@@ -68,8 +76,8 @@ struct Options
   bool RepairLeftovers = true;
   /// How many triangles one repair search from one triangle may touch before it gives up.
   vtkIdType RepairSearchLimit = 4096;
-  /// After those searches, phases of searches from all the triangles left at once, until a
-  /// phase finds no path: the pairing is then a maximum matching of the admissible pairs.
+  /// After those searches, one search grown from all the triangles left at once until none can
+  /// grow: the pairing is then a maximum matching of the admissible pairs.
   bool RepairLongPaths = true;
   /// Stage 2.
   AllQuadMode Mode = AllQuadMode::Conforming;

@@ -4,24 +4,283 @@
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkDataArrayRange.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMath.h"
-#include "vtkMeshQuality.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
-#include "vtkQuad.h"
 #include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
-#include "vtkTriangle.h"
+#include "vtkTypeInt64Array.h"
 
 #include <algorithm>
 #include <cmath>
 
+// Verdict's measures, the ones vtkMeshQuality computes (it calls these same functions), called on
+// the corners directly rather than through a vtkCell per measure: the cell and the copies cost
+// several times the measures themselves. Declared here as verdict.h declares them: Debian's
+// paraview-dev installs verdict.h without the verdict_config.h it includes. VTK builds verdict in
+// the namespace vtkverdict.
+namespace vtkverdict
+{
+double quad_scaled_jacobian(int numberOfNodes, const double coordinates[][3]);
+double quad_aspect_ratio(int numberOfNodes, const double coordinates[][3]);
+double quad_minimum_angle(int numberOfNodes, const double coordinates[][3]);
+double quad_maximum_angle(int numberOfNodes, const double coordinates[][3]);
+double tri_scaled_jacobian(int numberOfNodes, const double coordinates[][3]);
+double tri_aspect_ratio(int numberOfNodes, const double coordinates[][3]);
+double tri_minimum_angle(int numberOfNodes, const double coordinates[][3]);
+double tri_maximum_angle(int numberOfNodes, const double coordinates[][3]);
+}
+
 namespace tritoquad
 {
+namespace
+{
+// Verdict's constants (verdict.h).
+constexpr double VerdictMinimum = 1.0e-30;
+constexpr double VerdictMaximum = 1.0e+30;
+constexpr double VerdictPi = 3.1415926535897932384626;
+
+// Clamped to Verdict's range, as its measures return them.
+double VerdictClamp(double value)
+{
+  return value > 0 ? std::min(value, VerdictMaximum) : std::max(value, -VerdictMaximum);
+}
+
+// Verdict's four quad measures in one pass over the corners: its scaled Jacobian, aspect ratio,
+// minimum and maximum angle (V_QuadMetric.cpp), with its very arithmetic, so that the values are
+// those vtkMeshQuality gives; the edges, their lengths, the corner normals and the corner angles
+// are computed once for the four instead of once per measure. A collapsed quad (last two corners
+// equal) is measured by Verdict as the triangle it is.
+void QuadMeasures(const double p[4][3], double v[5])
+{
+  if (p[3][0] == p[2][0] && p[3][1] == p[2][1] && p[3][2] == p[2][2])
+  {
+    v[1] = vtkverdict::quad_scaled_jacobian(4, p);
+    v[2] = vtkverdict::quad_aspect_ratio(4, p);
+    v[3] = vtkverdict::quad_minimum_angle(4, p);
+    v[4] = vtkverdict::quad_maximum_angle(4, p);
+    return;
+  }
+  auto cross = [](const double a[3], const double b[3], double c[3])
+  {
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+  };
+  auto dot = [](const double a[3], const double b[3])
+  { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  double edges[4][3], length[4];
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      edges[i][c] = p[(i + 1) % 4][c] - p[i][c];
+    }
+    length[i] = std::sqrt(dot(edges[i], edges[i]));
+  }
+  // Signed corner areas: the corner normals (edge before x edge after) along the unit normal at
+  // the centre (the cross product of the principal axes).
+  double normals[4][3], axes[2][3], centre[3];
+  for (int i = 0; i < 4; ++i)
+  {
+    cross(edges[(i + 3) % 4], edges[i], normals[i]);
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    axes[0][c] = edges[0][c] - edges[2][c];
+    axes[1][c] = edges[1][c] - edges[3][c];
+  }
+  cross(axes[0], axes[1], centre);
+  const double magnitude = std::sqrt(dot(centre, centre));
+  if (magnitude != 0)
+  {
+    for (double& x : centre)
+    {
+      x = x / magnitude;
+    }
+  }
+  double areas[4];
+  for (int i = 0; i < 4; ++i)
+  {
+    areas[i] = dot(centre, normals[i]);
+  }
+  const bool zeroSide = length[0] < VerdictMinimum || length[1] < VerdictMinimum ||
+    length[2] < VerdictMinimum || length[3] < VerdictMinimum;
+  // Scaled Jacobian: the smallest signed corner area over its two sides.
+  if (zeroSide)
+  {
+    v[1] = 0.0;
+  }
+  else
+  {
+    double jacobian = VerdictMaximum;
+    for (int i = 0; i < 4; ++i)
+    {
+      jacobian = std::min(jacobian, areas[i] / (length[i] * length[(i + 3) % 4]));
+    }
+    v[1] = VerdictClamp(jacobian);
+  }
+  // Aspect ratio: the longest side times the perimeter over twice the sum of the two triangle
+  // areas (Heron's generalisation).
+  {
+    const double longest = std::max(std::max(length[0], length[1]), std::max(length[2], length[3]));
+    double ab[3], cd[3];
+    cross(edges[0], edges[1], ab);
+    cross(edges[2], edges[3], cd);
+    const double denominator = std::sqrt(dot(ab, ab)) + std::sqrt(dot(cd, cd));
+    v[2] = denominator < VerdictMinimum
+      ? VerdictMaximum
+      : VerdictClamp(.5 * longest * (length[0] + length[1] + length[2] + length[3]) / denominator);
+  }
+  // The corner angles (a reflex corner, with a negative signed area, turns the largest one).
+  if (length[0] <= VerdictMinimum || length[1] <= VerdictMinimum || length[2] <= VerdictMinimum ||
+    length[3] <= VerdictMinimum)
+  {
+    v[3] = 360.0;
+    v[4] = 0.0;
+    return;
+  }
+  // acos decreases: the smallest angle is that of the largest cosine, the largest that of the
+  // smallest (two arc cosines, not four, for the same values).
+  double largestCosine = -VerdictMaximum, smallestCosine = VerdictMaximum;
+  for (int i = 0; i < 4; ++i)
+  {
+    const int j = (i + 1) % 4;
+    const double cosine = -dot(edges[i], edges[j]) / (length[i] * length[j]);
+    largestCosine = std::max(largestCosine, cosine);
+    smallestCosine = std::min(smallestCosine, cosine);
+  }
+  double smallest = std::min(std::acos(largestCosine), 360.0) * 180.0 / VerdictPi;
+  double largest = std::max(std::acos(smallestCosine), 0.0) * 180.0 / VerdictPi;
+  if (areas[0] < 0 || areas[1] < 0 || areas[2] < 0 || areas[3] < 0)
+  {
+    largest = 360 - largest;
+  }
+  v[3] = VerdictClamp(smallest);
+  v[4] = VerdictClamp(largest);
+}
+
+// The measures of one cell from its corners (3 or 4; other cells keep NaN): eta on quads, then
+// Verdict's scaled Jacobian, aspect ratio, minimum and maximum angle.
+void MeasureCell(const double p[4][3], vtkIdType size, double v[5])
+{
+  if (size == 4)
+  {
+    // eta as the quality stage scores it, without the input's normals nor the folds.
+    const double* corners[4] = { p[0], p[1], p[2], p[3] };
+    const double noReference[3] = { 0.0, 0.0, 0.0 };
+    v[0] = std::max(0.0, FaceScore(4, corners, noReference, -1.0));
+    QuadMeasures(p, v);
+  }
+  else if (size == 3)
+  {
+    v[1] = vtkverdict::tri_scaled_jacobian(3, p);
+    v[2] = vtkverdict::tri_aspect_ratio(3, p);
+    v[3] = vtkverdict::tri_minimum_angle(3, p);
+    v[4] = vtkverdict::tri_maximum_angle(3, p);
+  }
+}
+
+// The coordinates in memory, when the array is one of VTK's arrays of structures.
+const double* RawCoordinates(vtkDoubleArray* array)
+{
+  return array->GetPointer(0);
+}
+const float* RawCoordinates(vtkFloatArray* array)
+{
+  return array->GetPointer(0);
+}
+const double* RawCoordinates(vtkDataArray*)
+{
+  return nullptr;
+}
+
+// The five measures of every cell, one pass per cell over its corners (read straight from the
+// connectivity when it is stored in vtkIdType, through a vtkIdList per thread otherwise).
+template <typename PointArray>
+void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays[5])
+{
+  const vtkIdType n = output->GetNumberOfCells();
+  const vtkIdType polyBase = output->GetNumberOfVerts() + output->GetNumberOfLines();
+  vtkCellArray* polys = output->GetPolys();
+  const vtkIdType* offsets = nullptr;
+  const vtkIdType* connectivity = nullptr;
+  if (polys->IsStorage64Bit() && sizeof(vtkIdType) == 8)
+  {
+    offsets = reinterpret_cast<const vtkIdType*>(polys->GetOffsetsArray64()->GetPointer(0));
+    connectivity =
+      reinterpret_cast<const vtkIdType*>(polys->GetConnectivityArray64()->GetPointer(0));
+  }
+  const auto points = vtk::DataArrayTupleRange<3>(pointArray);
+  const auto* raw = RawCoordinates(pointArray);
+  double* values[5];
+  for (int k = 0; k < 5; ++k)
+  {
+    values[k] = arrays[k]->GetPointer(0);
+  }
+  vtkSMPThreadLocalObject<vtkIdList> localIds;
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      const double nan = vtkMath::Nan();
+      vtkIdList* idList = localIds.Local();
+      for (vtkIdType c = begin; c < end; ++c)
+      {
+        double v[5] = { nan, nan, nan, nan, nan };
+        vtkIdType size = 0;
+        const vtkIdType* ids = nullptr;
+        if (c >= polyBase && offsets)
+        {
+          ids = connectivity + offsets[c - polyBase];
+          size = offsets[c - polyBase + 1] - offsets[c - polyBase];
+#if defined(__GNUC__)
+          // The output's cells are in the input's order, whose corners are anywhere in the
+          // points: ask for those of a cell a few ahead.
+          constexpr vtkIdType Ahead = 8;
+          if (raw && c + Ahead < end)
+          {
+            const vtkIdType* next = connectivity + offsets[c - polyBase + Ahead];
+            const vtkIdType nextSize =
+              offsets[c - polyBase + Ahead + 1] - offsets[c - polyBase + Ahead];
+            for (vtkIdType i = 0; i < nextSize && i < 4; ++i)
+            {
+              __builtin_prefetch(raw + 3 * next[i]);
+            }
+          }
+#endif
+        }
+        else if (c >= polyBase)
+        {
+          polys->GetCellAtId(c - polyBase, idList);
+          ids = idList->GetPointer(0);
+          size = idList->GetNumberOfIds();
+        }
+        if (size == 3 || size == 4)
+        {
+          double p[4][3];
+          for (vtkIdType i = 0; i < size; ++i)
+          {
+            const auto x = points[ids[i]];
+            p[i][0] = x[0];
+            p[i][1] = x[1];
+            p[i][2] = x[2];
+          }
+          MeasureCell(p, size, v);
+        }
+        for (int k = 0; k < 5; ++k)
+        {
+          values[k][c] = v[k];
+        }
+      }
+    });
+}
+} // namespace
 
 //------------------------------------------------------------------------------
 void AddQualityArrays(vtkPolyData* output)
@@ -30,71 +289,27 @@ void AddQualityArrays(vtkPolyData* output)
   const char* names[5] = { "QuadQuality", "ScaledJacobian", "AspectRatio", "MinimumAngle",
     "MaximumAngle" };
   vtkNew<vtkDoubleArray> arrays[5];
+  vtkDoubleArray* raw[5];
   for (int k = 0; k < 5; ++k)
   {
     arrays[k]->SetName(names[k]);
     arrays[k]->SetNumberOfValues(n);
+    raw[k] = arrays[k];
   }
-  // Each face's corners straight from the connectivity into a quad or triangle of the thread
-  // (cells are vertices and lines, then polygons: vtkPolyData::GetCell would do the same copy
-  // through a generic cell, at several times the cost).
-  const vtkIdType polyBase = output->GetNumberOfVerts() + output->GetNumberOfLines();
-  vtkCellArray* polys = output->GetPolys();
-  vtkPoints* points = output->GetPoints();
-  vtkSMPThreadLocalObject<vtkQuad> localQuads;
-  vtkSMPThreadLocalObject<vtkTriangle> localTriangles;
-  vtkSMPThreadLocalObject<vtkIdList> localIds;
-  vtkSMPTools::For(0, n,
-    [&](vtkIdType begin, vtkIdType end)
-    {
-      vtkQuad* quad = localQuads.Local();
-      vtkTriangle* triangle = localTriangles.Local();
-      vtkIdList* cellIds = localIds.Local();
-      const double nan = vtkMath::Nan();
-      for (vtkIdType c = begin; c < end; ++c)
-      {
-        vtkCell* cell = nullptr;
-        if (c >= polyBase)
-        {
-          polys->GetCellAtId(c - polyBase, cellIds);
-          const vtkIdType size = cellIds->GetNumberOfIds();
-          cell = size == 4 ? static_cast<vtkCell*>(quad)
-                           : (size == 3 ? static_cast<vtkCell*>(triangle) : nullptr);
-          for (vtkIdType i = 0; cell && i < size; ++i)
-          {
-            cell->GetPoints()->SetPoint(i, points->GetPoint(cellIds->GetId(i)));
-          }
-        }
-        double values[5] = { nan, nan, nan, nan, nan };
-        if (cell == quad)
-        {
-          double p[4][3];
-          for (int i = 0; i < 4; ++i)
-          {
-            cell->GetPoints()->GetPoint(i, p[i]);
-          }
-          // eta as the quality stage scores it, without the input's normals nor the folds.
-          const double* corners[4] = { p[0], p[1], p[2], p[3] };
-          const double noReference[3] = { 0.0, 0.0, 0.0 };
-          values[0] = std::max(0.0, FaceScore(4, corners, noReference, -1.0));
-          values[1] = vtkMeshQuality::QuadScaledJacobian(cell);
-          values[2] = vtkMeshQuality::QuadAspectRatio(cell);
-          values[3] = vtkMeshQuality::QuadMinAngle(cell);
-          values[4] = vtkMeshQuality::QuadMaxAngle(cell);
-        }
-        else if (cell == triangle)
-        {
-          values[1] = vtkMeshQuality::TriangleScaledJacobian(cell);
-          values[2] = vtkMeshQuality::TriangleAspectRatio(cell);
-          values[3] = vtkMeshQuality::TriangleMinAngle(cell);
-          values[4] = vtkMeshQuality::TriangleMaxAngle(cell);
-        }
-        for (int k = 0; k < 5; ++k)
-        {
-          arrays[k]->SetValue(c, values[k]);
-        }
-      }
-    });
+  // The corners straight from the connectivity and the typed coordinates.
+  vtkDataArray* coordinates = output->GetPoints()->GetData();
+  if (auto* d = vtkDoubleArray::FastDownCast(coordinates))
+  {
+    Measure(output, d, raw);
+  }
+  else if (auto* f = vtkFloatArray::FastDownCast(coordinates))
+  {
+    Measure(output, f, raw);
+  }
+  else
+  {
+    Measure(output, coordinates, raw);
+  }
   double etaMin = VTK_DOUBLE_MAX, etaSum = 0.0, jacobianMin = VTK_DOUBLE_MAX;
   vtkIdType quads = 0, acceptable = 0;
   for (vtkIdType c = 0; c < n; ++c)

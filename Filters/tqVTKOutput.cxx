@@ -252,11 +252,11 @@ void AddSummary(vtkPolyData* input, vtkIdType numberOfTriangles, const QuadMesh&
 void AddStageSeconds(const std::vector<double>& seconds, vtkPolyData* output)
 {
   const char* names[] = { "input", "topology", "candidates", "pairing", "repair", "stage2",
-    "smoothing", "points", "cells", "summary" };
+    "smoothing", "locality", "points", "cells", "summary" };
   vtkNew<vtkDoubleArray> array;
   array->SetName("TriToQuadStageSeconds");
   array->SetNumberOfComponents(static_cast<int>(seconds.size()));
-  for (size_t k = 0; k < seconds.size() && k < 10; ++k)
+  for (size_t k = 0; k < seconds.size() && k < sizeof(names) / sizeof(names[0]); ++k)
   {
     array->SetComponentName(static_cast<vtkIdType>(k), names[k]);
   }

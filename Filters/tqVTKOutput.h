@@ -50,7 +50,7 @@ void AddSummary(vtkPolyData* input, vtkIdType numberOfTriangles, const QuadMesh&
   const OutputCellCounts& counts, vtkPolyData* output);
 
 /// TriToQuadStageSeconds: one tuple, a component per step, named after it (input, topology,
-/// candidates, pairing, repair, stage2, smoothing, points, cells, summary).
+/// candidates, pairing, repair, stage2, smoothing, locality, points, cells, summary).
 void AddStageSeconds(const std::vector<double>& seconds, vtkPolyData* output);
 
 } // namespace tritoquad

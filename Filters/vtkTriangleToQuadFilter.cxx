@@ -248,6 +248,15 @@ int vtkTriangleToQuadFilter::RequestData(
   FilterProgress progress(this, 0.0, 0.8);
   tritoquad::QuadMesh mesh =
     tritoquad::Convert(collected.Mesh(), this->GetConversionOptions(input), &progress);
+  if (mesh.TooLarge)
+  {
+    vtkErrorMacro("The input has " << collected.Triangles.Size()
+                                   << " triangles: this filter converts at most "
+                                   << tritoquad::MaximumNumberOfTriangles
+                                   << " in one piece (split it, for instance with "
+                                      "RedistributeDataSet under MPI). The output is empty.");
+    return 0;
+  }
   this->ReportInputProblems(input, collected.Triangles, mesh);
   if (mesh.Aborted)
   {

@@ -35,7 +35,7 @@
  * KeptTriangles, DividedTriangles, SplitQuads, AddedPoints, HangingNodes, BoundaryPointsAdded,
  * PassedThroughCells), and TriToQuadStageSeconds: one tuple with the wall time in seconds of each
  * step of the last run, one named component per step (input, topology, candidates, pairing,
- * repair, stage2, points, cells, summary).
+ * repair, stage2, smoothing, locality, points, cells, summary).
  *
  * Input: vtkPolyData, or vtkUnstructuredGrid whose surface cells (vertices, lines, triangles,
  * quads, pixels, polygons, strips) are converted as above; its 3D and non-linear cells are

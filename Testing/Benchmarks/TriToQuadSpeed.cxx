@@ -29,6 +29,7 @@
 #include "vtkXMLPolyDataReader.h"
 #include "vtksys/SystemTools.hxx"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -64,7 +65,7 @@ struct Measure
   vtkIdType Quads = 0;
 };
 
-Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, int repeats)
+Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, bool quality, int repeats)
 {
   Measure best;
   for (int repeat = 0; repeat < repeats; ++repeat)
@@ -76,14 +77,16 @@ Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, int repeats)
     filter->SetInputData(mesh);
     filter->SetAllQuadMode(mode);
     filter->SetSmoothing(smoothing);
+    filter->SetComputeQuality(quality);
     const double start = vtkTimerLog::GetUniversalTime();
     filter->Update();
     const double seconds = vtkTimerLog::GetUniversalTime() - start;
     const long peak = StatusKB("VmHWM:");
+    // Time: the best run; memory: the worst (the heap's layout varies from run to run).
+    best.PeakMB = std::max(best.PeakMB, (peak - before) / 1024.0);
     if (repeat == 0 || seconds < best.Seconds)
     {
       best.Seconds = seconds;
-      best.PeakMB = (peak - before) / 1024.0;
       vtkDataArray* stages = filter->GetOutput()->GetFieldData()->GetArray("TriToQuadStageSeconds");
       best.Stages.assign(stages->GetNumberOfComponents(), 0.0);
       for (int k = 0; k < stages->GetNumberOfComponents(); ++k)
@@ -123,24 +126,29 @@ void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
   const double normals = RunNormals(mesh);
   struct Row
   {
-    int Mode, Smoothing, Repeats;
+    int Mode, Smoothing;
+    bool Quality;
+    int Repeats;
     const char* Label;
   };
   std::vector<Row> rows = { { vtkTriangleToQuadFilter::KEEP_TRIANGLES,
-                              vtkTriangleToQuadFilter::NEW_POINTS, Repeats, "quad-dominant" },
-    { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::NEW_POINTS, Repeats,
-      "conforming" } };
+                              vtkTriangleToQuadFilter::NEW_POINTS, false, Repeats,
+                              "quad-dominant" },
+    { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::NEW_POINTS, false, Repeats,
+      "conforming" },
+    { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::NEW_POINTS, true, Repeats,
+      "conforming, ComputeQuality" } };
   if (AllPointsRows)
   {
-    rows.push_back({ vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS, 2,
-      "conforming, All Points" });
+    rows.push_back({ vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS,
+      false, 2, "conforming, All Points" });
   }
   for (const Row& row : rows)
   {
-    const Measure m = RunFilter(mesh, row.Mode, row.Smoothing, row.Repeats);
+    const Measure m = RunFilter(mesh, row.Mode, row.Smoothing, row.Quality, row.Repeats);
     std::printf(
       "| %s | %s | %lld | %s |", backend, name.c_str(), static_cast<long long>(n), row.Label);
-    for (size_t k = 0; k < 9; ++k)
+    for (size_t k = 0; k < 11; ++k)
     {
       std::printf(" %.3f |", k < m.Stages.size() ? m.Stages[k] : 0.0);
     }
@@ -152,12 +160,12 @@ void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
 
 void PrintHeader()
 {
-  std::printf(
-    "| backend | mesh | triangles | mode | input | topology | candidates | pairing | "
-    "repair | stage 2 | smoothing | points | cells | total (s) | peak MB | bytes/triangle | "
-    "normals (s) | ratio |\n");
-  std::printf(
-    "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| backend | mesh | triangles | mode | input | topology | candidates | pairing | "
+              "repair | stage 2 | smoothing | locality | points | cells | summary | total (s) | "
+              "peak MB | bytes/triangle | "
+              "normals (s) | ratio |\n");
+  std::printf("|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|-"
+              "--:|---:|---:|\n");
 }
 } // namespace
 

@@ -213,6 +213,51 @@ vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints, int seed)
   return Triangulate(points);
 }
 
+vtkSmartPointer<vtkPolyData> Shuffled(vtkPolyData* mesh, int seed)
+{
+  vtkNew<vtkMinimalStandardRandomSequence> random;
+  random->SetSeed(seed);
+  auto permutation = [&](vtkIdType n)
+  {
+    std::vector<vtkIdType> order(n);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      order[i] = i;
+    }
+    for (vtkIdType i = n - 1; i > 0; --i) // Fisher-Yates
+    {
+      const vtkIdType j = std::min(i, static_cast<vtkIdType>(random->GetNextValue() * (i + 1)));
+      std::swap(order[i], order[j]);
+    }
+    return order;
+  };
+  // newPoint[old] and the cells in a random order, each cell's corners renumbered.
+  const std::vector<vtkIdType> pointOrder = permutation(mesh->GetNumberOfPoints());
+  std::vector<vtkIdType> newPoint(pointOrder.size());
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(pointOrder.size()); ++i)
+  {
+    newPoint[pointOrder[i]] = i;
+    points->InsertNextPoint(mesh->GetPoint(pointOrder[i]));
+  }
+  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkIdList> ids;
+  for (const vtkIdType c : permutation(mesh->GetNumberOfCells()))
+  {
+    mesh->GetCellPoints(c, ids);
+    for (vtkIdType i = 0; i < ids->GetNumberOfIds(); ++i)
+    {
+      ids->SetId(i, newPoint[ids->GetId(i)]);
+    }
+    polys->InsertNextCell(ids);
+  }
+  vtkNew<vtkPolyData> shuffled;
+  shuffled->SetPoints(points);
+  shuffled->SetPolys(polys);
+  return shuffled;
+}
+
 vtkSmartPointer<vtkPolyData> ScatteredDisk(int numberOfPoints, int seed, bool curved)
 {
   vtkNew<vtkMinimalStandardRandomSequence> random;

@@ -34,6 +34,9 @@ vtkSmartPointer<vtkPolyData> TriangulatedCylinder(int resolution);
 /// scattered inside (fixed seed); curved: lifted onto the unit hemisphere (z = sqrt(1 - r^2)), a
 /// strongly curved mesh when the points are few.
 vtkSmartPointer<vtkPolyData> ScatteredDisk(int numberOfPoints, int seed, bool curved);
+/// The polygons of mesh with their points and cells in a random order (fixed seed), as a mesher or
+/// a scanner may number them.
+vtkSmartPointer<vtkPolyData> Shuffled(vtkPolyData* mesh, int seed);
 /// A CAD-like closed part as an STL exporter triangulates it: a cylinder (radius 1, height 1)
 /// with `resolution` facets, its side one band of tall slivers, a fillet of three thin bands to
 /// the top (two of its rings are creases above 30 degrees), the top cap as rings of different

@@ -1,0 +1,81 @@
+/**
+ * @file tqLocality.h
+ * @brief Around the steps: the mesh renumbered so that neighbours are near in memory, and the
+ * result numbered back as the input is.
+ *
+ * The steps walk the mesh from triangle to neighbour (the front, the repair, stage 2) and read
+ * the corners of each triangle they score. In the numbering a mesher or a scanner writes, the
+ * neighbours of a triangle are anywhere in the arrays, and on a mesh of a million triangles most
+ * of those reads miss the caches: on Gmsh's frontal-Delaunay meshes the topology and the scoring
+ * took 3 to 4 times as long as on a mesh numbered row by row, and the front's ties, broken by
+ * triangle id, left four times as many isolated triangles. So the driver converts a copy whose
+ * triangles are in the order of a space-filling curve (Morton order of their centroids) and whose
+ * points are in the order of their first use by those triangles, then maps the result back:
+ * output cells, point ids and parent triangles are as they would be for the input's numbering
+ * (tqConvert.h), and the result does not depend on how the input was numbered, up to triangles
+ * with the same curve cell.
+ */
+#ifndef tqLocality_h
+#define tqLocality_h
+
+#include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqConvert.h"              // for TriangleMesh, QuadMesh
+
+#include <cstdint> // for the 32-bit maps
+#include <vector>  // for the renumbered arrays and the maps
+
+namespace tritoquad
+{
+
+/// The renumbered copy of a mesh and the way back.
+struct LocalMesh
+{
+  /// The copy as the steps take it (points into the arrays below).
+  TriangleMesh Mesh;
+  std::vector<vtkIdType> Triangles;
+  std::vector<double> Points;
+  std::vector<double> RegionLabels;
+  std::vector<unsigned char> PinnedPoints;
+  /// Per triangle and per point of the copy: its index in the input (32 bits: see
+  /// CanRenumber).
+  std::vector<std::int32_t> InputTriangle;
+  std::vector<std::int32_t> InputPoint;
+
+  /// The copy's arrays, not the maps (the steps are done with them).
+  void ReleaseMesh();
+};
+
+/// Whether the steps gain from a renumbered copy: meshes of this many triangles and more (below,
+/// the arrays stay in the caches and the copy would only cost).
+constexpr vtkIdType MinimumTrianglesToRenumber = 32768;
+
+/// Whether mesh can be renumbered: its point ids fit 32 bits (its triangle ids do, see
+/// MaximumNumberOfTriangles).
+inline bool CanRenumber(const TriangleMesh& mesh)
+{
+  return mesh.NumberOfPoints < VTK_INT_MAX && mesh.NumberOfTriangles < VTK_INT_MAX;
+}
+
+/**
+ * The copy of mesh in locality order: triangles by the Morton code of their centroid (10 bits
+ * per axis in the cube of the points' bounds; ties in input order), points by first use (points
+ * no triangle uses last, in input order).
+ */
+TRITOQUADFILTERS_EXPORT void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local);
+
+/**
+ * The result of converting local.Mesh, numbered as for the input: triangle and point ids mapped
+ * back, each cell's parent the lower input id of its pair, cells re-ordered face by face by that
+ * parent. Call ReleaseMesh before, to make room.
+ */
+TRITOQUADFILTERS_EXPORT void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result);
+
+/**
+ * New points numbered in the order the output cells first use them (the output's documented
+ * order whatever the steps' numbering; unused new points, if any, last in their order).
+ */
+TRITOQUADFILTERS_EXPORT void NumberNewPointsByFirstUse(vtkIdType numberOfPoints, QuadMesh& result);
+
+} // namespace tritoquad
+
+#endif

@@ -1,0 +1,281 @@
+// The steps run on a copy renumbered for locality (tqLocality.h); the result must still be numbered
+// as the input: cells face by face in the order of each face's lowest input triangle, input point
+// ids kept, new points in the order the cells first use them, every triangle in one face. And the
+// repair's forest must leave a maximum matching whatever the numbering.
+#include "TestHelpers.h"
+
+#include "tqAdvancingFront.h"
+#include "tqCandidatePairs.h"
+#include "tqConvert.h"
+#include "tqLeftoverRepair.h"
+#include "tqLocality.h"
+#include "tqMeshTopology.h"
+
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkPointData.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+using namespace tqtest;
+
+namespace
+{
+using Renumbering = tritoquad::Options::Renumbering;
+
+// The output contract of a core conversion of mesh (see tqConvert.h and tqAllQuad.h).
+void ExpectInputNumbering(const tritoquad::TriangleMesh& mesh, const tritoquad::QuadMesh& quads)
+{
+  const vtkIdType n = mesh.NumberOfTriangles;
+  const vtkIdType numberOfPoints = mesh.NumberOfPoints;
+  std::vector<int> covered(n, 0);
+  vtkIdType previousParent = -1, nextNewPoint = numberOfPoints;
+  for (vtkIdType c = 0; c < quads.GetNumberOfCells(); ++c)
+  {
+    const vtkIdType parent = quads.Parent[c], partner = quads.Partner[c];
+    ASSERT_GE(parent, 0);
+    ASSERT_LT(parent, n);
+    if (c == 0 || parent != quads.Parent[c - 1])
+    {
+      // A new face: after the previous one in input order, its parent the lower of its pair.
+      EXPECT_GT(parent, previousParent) << c;
+      previousParent = parent;
+      ++covered[parent];
+      if (partner >= 0)
+      {
+        EXPECT_GT(partner, parent) << c;
+        ++covered[partner];
+      }
+    }
+    else
+    {
+      EXPECT_EQ(partner, quads.Partner[c - 1]) << c;
+    }
+    // Input corners come from the face's triangles; new points appear in order.
+    std::set<vtkIdType> faceCorners(mesh.Triangles + 3 * parent, mesh.Triangles + 3 * parent + 3);
+    if (partner >= 0)
+    {
+      faceCorners.insert(mesh.Triangles + 3 * partner, mesh.Triangles + 3 * partner + 3);
+    }
+    for (vtkIdType k = quads.Offsets[c]; k < quads.Offsets[c + 1]; ++k)
+    {
+      const vtkIdType id = quads.Connectivity[k];
+      if (id < numberOfPoints)
+      {
+        EXPECT_TRUE(faceCorners.count(id)) << "cell " << c << " point " << id;
+      }
+      else
+      {
+        ASSERT_LE(id, nextNewPoint) << "new points numbered by first use";
+        nextNewPoint += id == nextNewPoint ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(nextNewPoint - numberOfPoints, static_cast<vtkIdType>(quads.NewPoints.size()));
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    EXPECT_EQ(covered[t], 1) << "triangle " << t;
+  }
+  // Each new point is a weighted sum of input points; where the input triangle it lies on is known,
+  // of that triangle's corners.
+  for (const tritoquad::NewPoint& p : quads.NewPoints)
+  {
+    ASSERT_LT(p.Triangle, n);
+    double sum = 0.0;
+    for (int j = 0; j < p.NumberOfIds; ++j)
+    {
+      ASSERT_GE(p.Ids[j], 0);
+      ASSERT_LT(p.Ids[j], numberOfPoints);
+      sum += p.Weights[j];
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+    if (p.Triangle < 0)
+    {
+      continue;
+    }
+    const vtkIdType* corners = mesh.Triangles + 3 * p.Triangle;
+    for (int j = 0; j < p.NumberOfIds; ++j)
+    {
+      EXPECT_TRUE(std::count(corners, corners + 3, p.Ids[j]) == 1);
+    }
+  }
+}
+} // namespace
+
+TEST(Locality, RenumberedStepsGiveTheInputsNumbering)
+{
+  struct Case
+  {
+    const char* Name;
+    vtkSmartPointer<vtkPolyData> Mesh;
+  };
+  const Case cases[] = { { "shuffled scattered disk", Shuffled(ScatteredDisk(3000, 5, false), 9) },
+    { "shuffled curved disk", Shuffled(ScatteredDisk(1500, 7, true), 3) },
+    { "slivered CAD part", SliveredCadPart(48) },
+    { "uniform hemisphere", ReadData("hemisphere_uniform.vtp") } };
+  for (const Case& test : cases)
+  {
+    const CoreMesh core = ToCore(test.Mesh);
+    // Two regions, so that labels are carried into the copy too.
+    std::vector<double> labels(core.NumberOfTriangles);
+    for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
+    {
+      labels[t] = core.Coords[3 * core.Tris[3 * t]] > 0.1 ? 1.0 : 0.0;
+    }
+    tritoquad::TriangleMesh mesh;
+    mesh.Points = core.Coords.data();
+    mesh.NumberOfPoints = test.Mesh->GetNumberOfPoints();
+    mesh.Triangles = core.Tris.data();
+    mesh.NumberOfTriangles = core.NumberOfTriangles;
+    for (const bool regions : { false, true })
+    {
+      mesh.RegionLabels = regions ? labels.data() : nullptr;
+      for (const auto mode :
+        { tritoquad::AllQuadMode::Conforming, tritoquad::AllQuadMode::KeepTriangles,
+          tritoquad::AllQuadMode::HangingNodes, tritoquad::AllQuadMode::SubdivideAll })
+      {
+        vtkIdType pairs[2];
+        for (const auto renumber : { Renumbering::Never, Renumbering::Always })
+        {
+          SCOPED_TRACE(std::string(test.Name) + (regions ? ", regions" : "") + ", mode " +
+            std::to_string(static_cast<int>(mode)) +
+            (renumber == Renumbering::Always ? ", renumbered" : ""));
+          tritoquad::Options options;
+          options.Mode = mode;
+          options.Renumber = renumber;
+          const tritoquad::QuadMesh quads = tritoquad::Convert(mesh, options);
+          ASSERT_FALSE(quads.Aborted);
+          EXPECT_EQ(quads.StepSeconds.size(), size_t(tritoquad::Step::NumberOfSteps));
+          ExpectInputNumbering(mesh, quads);
+          for (vtkIdType c = 0; c < quads.GetNumberOfCells(); ++c)
+          {
+            if (regions && quads.Partner[c] >= 0)
+            {
+              EXPECT_EQ(labels[quads.Parent[c]], labels[quads.Partner[c]]) << c;
+            }
+          }
+          // The repair leaves a maximum matching in both numberings (before stage 2 undoes
+          // the pairs it cannot cut).
+          pairs[renumber == Renumbering::Always] = quads.NumberOfPairs + quads.NumberOfUndonePairs;
+        }
+        EXPECT_EQ(pairs[0], pairs[1]) << test.Name;
+        if (!regions)
+        {
+          EXPECT_EQ(pairs[1], MaximumMatchingSize(test.Mesh, 30.0, 0.0)) << test.Name;
+        }
+      }
+    }
+  }
+}
+
+TEST(Locality, FilterOutputOfAMeshersNumberingIsNumberedAsItsInput)
+{
+  // Large enough for the filter to renumber on its own (tqLocality.h's threshold), with point and
+  // cell data that name their own ids.
+  vtkSmartPointer<vtkPolyData> original = ScatteredDisk(19000, 11, false);
+  ASSERT_GE(original->GetNumberOfCells(), tritoquad::MinimumTrianglesToRenumber);
+  const vtkIdType maximum = MaximumMatchingSize(original, 30.0, 0.0);
+  for (vtkSmartPointer<vtkPolyData> input : { original, Shuffled(original, 4) })
+  {
+    // (Point ids as doubles: VTK's interpolation of point data leaves id-type arrays out.)
+    vtkNew<vtkDoubleArray> pointIds;
+    vtkNew<vtkIdTypeArray> cellIds;
+    pointIds->SetName("PointId");
+    cellIds->SetName("CellId");
+    for (vtkIdType p = 0; p < input->GetNumberOfPoints(); ++p)
+    {
+      pointIds->InsertNextValue(p);
+    }
+    for (vtkIdType c = 0; c < input->GetNumberOfCells(); ++c)
+    {
+      cellIds->InsertNextValue(c);
+    }
+    input->GetPointData()->AddArray(pointIds);
+    input->GetCellData()->AddArray(cellIds);
+    vtkSmartPointer<vtkPolyData> output = Convert(input);
+    // All quads, conforming, on the surface, every pair a maximum matching's.
+    EXPECT_EQ(CountCells(output).Triangles, 0);
+    // (Delaunay2D leaves a few neighbours of opposite orientation in this mesh: those edges
+    // stay, each in at most two pieces.)
+    const EdgeReport edges = CheckEdges(output);
+    EXPECT_EQ(edges.OverUsed, 0);
+    EXPECT_LE(edges.SameDirection, 2 * CheckEdges(input).SameDirection);
+    EXPECT_TRUE(HangingNodes(output).empty());
+    EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-9 * SurfaceArea(input));
+    EXPECT_EQ(FieldValue(output, "JoinedPairs") + FieldValue(output, "UndonePairs"), maximum);
+    // Input points keep their ids, cells come in the order of their parent, and carry its data.
+    vtkDataArray* outPointIds = output->GetPointData()->GetArray("PointId");
+    ASSERT_NE(outPointIds, nullptr);
+    for (vtkIdType p = 0; p < input->GetNumberOfPoints(); ++p)
+    {
+      ASSERT_EQ(outPointIds->GetTuple1(p), p);
+      double in[3], out[3];
+      input->GetPoint(p, in);
+      output->GetPoint(p, out);
+      ASSERT_EQ(in[0], out[0]);
+    }
+    vtkDataArray* parents = output->GetCellData()->GetArray("vtkOriginalCellIds");
+    vtkDataArray* partners = output->GetCellData()->GetArray("vtkPairedCellIds");
+    vtkDataArray* outCellIds = output->GetCellData()->GetArray("CellId");
+    ASSERT_NE(parents, nullptr);
+    ASSERT_NE(partners, nullptr);
+    ASSERT_NE(outCellIds, nullptr);
+    for (vtkIdType c = 0; c < output->GetNumberOfCells(); ++c)
+    {
+      ASSERT_EQ(outCellIds->GetTuple1(c), parents->GetTuple1(c));
+      if (c > 0)
+      {
+        ASSERT_GE(parents->GetTuple1(c), parents->GetTuple1(c - 1)) << c;
+      }
+      if (partners->GetTuple1(c) >= 0)
+      {
+        ASSERT_GT(partners->GetTuple1(c), parents->GetTuple1(c)) << c;
+      }
+    }
+  }
+}
+
+TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
+{
+  // A Delaunay mesh of scattered points with shuffled ids, converted step by step without the
+  // renumbering: the front leaves isolated triangles joined by long alternating paths; the
+  // bounded searches and then the forest, or the forest alone, leave a maximum matching.
+  vtkSmartPointer<vtkPolyData> input = Shuffled(PlanarDelaunay(12000, 21), 2);
+  const CoreMesh core = ToCore(input);
+  const vtkIdType n = core.NumberOfTriangles;
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(core.Tris.data(), n, topology);
+  tritoquad::PairingOptions pairing;
+  std::vector<float> quality;
+  tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, pairing, quality);
+  std::vector<vtkIdType> front;
+  tritoquad::PairByAdvancingFront(topology, quality, front);
+  const vtkIdType maximum = MaximumMatchingSize(input, 30.0, 0.0);
+  auto unpaired = [](const std::vector<vtkIdType>& mate)
+  { return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), -1)); };
+  ASSERT_GT(unpaired(front), n - 2 * maximum) << "the front alone should leave more";
+  for (const vtkIdType limit : { vtkIdType(4096), vtkIdType(1) })
+  {
+    std::vector<vtkIdType> mate = front;
+    tritoquad::RepairLeftovers(topology, quality, mate, limit);
+    EXPECT_EQ(unpaired(mate), n - 2 * maximum) << limit;
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (mate[t] >= 0)
+      {
+        ASSERT_EQ(mate[mate[t]], t);
+        int neighbours = 0;
+        for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+        {
+          neighbours += topology.Twin[h] >= 0 && topology.Twin[h] / 3 == mate[t];
+        }
+        ASSERT_EQ(neighbours, 1) << t;
+      }
+    }
+  }
+}
