@@ -73,7 +73,6 @@ public:
       {
         break;
       }
-      this->Prefetch(head);
       const Id v = this->Queue[head];
       if (this->Node[v].Label != Outer || this->IsDead(this->Node[v].Root))
       {
@@ -211,38 +210,6 @@ private:
     Outer = 1, // even distance from the root along the tree
     Inner = 2  // odd distance
   };
-
-  // The forest's queue jumps between trees all over the mesh, so nearly every triangle it takes
-  // misses the caches: ask for what the coming entries will read (their neighbours, far ahead;
-  // the neighbours' state, nearer).
-  void Prefetch(size_t head) const
-  {
-#if defined(__GNUC__)
-    constexpr size_t Far = 16, Near = 8;
-    if (head + Far < this->Queue.size())
-    {
-      const Id v = this->Queue[head + Far];
-      __builtin_prefetch(this->Twin.data() + 3 * vtkIdType(v));
-      __builtin_prefetch(this->Node.get() + v);
-    }
-    if (head + Near < this->Queue.size())
-    {
-      const Id v = this->Queue[head + Near];
-      for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
-      {
-        const Id to = this->Neighbour(h);
-        if (to >= 0)
-        {
-          __builtin_prefetch(this->Stamp.data() + to);
-          __builtin_prefetch(this->Node.get() + to);
-          __builtin_prefetch(this->Mate.data() + to);
-        }
-      }
-    }
-#else
-    (void)head;
-#endif
-  }
 
   // A new search (or phase): every triangle's state becomes stale.
   void StartSearch()
