@@ -32,6 +32,7 @@ from vtkmodules.vtkFiltersCore import vtkDelaunay2D  # noqa: E402
 from vtkmodules.vtkIOGeometry import vtkOBJReader, vtkOBJWriter, vtkSTLWriter  # noqa: E402
 from vtkmodules.vtkIOPLY import vtkPLYWriter  # noqa: E402
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader  # noqa: E402
+from peer_scripts import BLENDER_SCRIPT, MESHLAB_SCRIPT  # noqa: E402
 
 work = tempfile.mkdtemp(prefix="tritoquad_peers_")
 
@@ -237,34 +238,6 @@ def gmsh_recombine(stl, algorithm):
     gmsh.finalize()
     count, _, qualities, jacobian, acceptable = measure_polydata(quads_polydata(where, quads))
     return count, triangles, qualities, jacobian, acceptable, seconds
-
-
-BLENDER_SCRIPT = r'''
-import sys, time, bpy
-args = sys.argv[sys.argv.index("--") + 1:]
-bpy.ops.object.select_all(action="SELECT")
-bpy.ops.object.delete()
-bpy.ops.import_scene.obj(filepath=args[0], split_mode="OFF")
-obj = bpy.context.selected_objects[0]
-bpy.context.view_layer.objects.active = obj
-bpy.ops.object.mode_set(mode="EDIT")
-bpy.ops.mesh.select_all(action="SELECT")
-start = time.perf_counter()
-bpy.ops.mesh.tris_convert_to_quads()
-seconds = time.perf_counter() - start
-bpy.ops.object.mode_set(mode="OBJECT")
-bpy.ops.export_scene.obj(filepath=args[1], use_selection=True, use_materials=False,
-                         use_normals=False, use_uvs=False, use_triangles=False)
-print("TRITOQUAD_SECONDS", seconds)
-'''
-
-MESHLAB_SCRIPT = '''<!DOCTYPE FilterScript>
-<FilterScript>
- <filter name="Turn into Quad-Dominant mesh">
-  <Param type="RichEnum" value="0" name="level" enum_val0="Fewest triangles" enum_val1="(in between)" enum_val2="Better quad shape" enum_cardinal="3"/>
- </filter>
-</FilterScript>
-'''
 
 
 def read_obj(path):
