@@ -29,10 +29,9 @@ from vtkmodules.vtkCommonCore import vtkMinimalStandardRandomSequence, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData  # noqa: E402
 from vtkmodules.vtkFiltersVerdict import vtkMeshQuality  # noqa: E402
 from vtkmodules.vtkFiltersCore import vtkDelaunay2D  # noqa: E402
-from vtkmodules.vtkIOGeometry import vtkOBJReader, vtkOBJWriter, vtkSTLWriter  # noqa: E402
-from vtkmodules.vtkIOPLY import vtkPLYWriter  # noqa: E402
+from vtkmodules.vtkIOGeometry import vtkOBJReader  # noqa: E402
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader  # noqa: E402
-from peer_scripts import BLENDER_SCRIPT, MESHLAB_SCRIPT  # noqa: E402
+from peer_scripts import BLENDER_SCRIPT, MESHLAB_SCRIPT, write_mesh, write_text  # noqa: E402
 
 work = tempfile.mkdtemp(prefix="tritoquad_peers_")
 
@@ -290,14 +289,8 @@ def main():
             row(name, n, "TriToQuad", label, *measure_polydata(out), seconds)
         stl = os.path.join(work, name + ".stl")
         obj = os.path.join(work, name + ".obj")
-        writer = vtkSTLWriter()
-        writer.SetInputData(mesh)
-        writer.SetFileName(stl)
-        writer.Write()
-        writer = vtkOBJWriter()
-        writer.SetInputData(mesh)
-        writer.SetFileName(obj)
-        writer.Write()
+        write_mesh(mesh, stl)
+        write_mesh(mesh, obj)
         if have_gmsh:
             # (Modes 2 and 3, "full-quad", subdivide only inside Gmsh's meshing pipeline;
             # recombine() on a given triangulation does what modes 0 and 1 do.)
@@ -308,8 +301,7 @@ def main():
                     print("| %s | %d | Gmsh 4.8 | %s | failed: %s |" % (name, n, label, error))
         if blender:
             script = os.path.join(work, "blender_tris_to_quads.py")
-            with open(script, "w") as f:
-                f.write(BLENDER_SCRIPT)
+            write_text(script, BLENDER_SCRIPT)
             out = os.path.join(work, name + "_blender.obj")
             result = subprocess.run([blender, "-b", "--factory-startup", "--python", script,
                                      "--", obj, out], capture_output=True, text=True)
@@ -326,13 +318,9 @@ def main():
             # lives in "faux" edges that meshlabserver's exporters drop: the file holds the
             # triangles again, so its quads cannot be counted from the command line.
             ply = os.path.join(work, name + ".ply")
-            writer = vtkPLYWriter()
-            writer.SetInputData(mesh)
-            writer.SetFileName(ply)
-            writer.Write()
+            write_mesh(mesh, ply)
             script = os.path.join(work, "quad_dominant.mlx")
-            with open(script, "w") as f:
-                f.write(MESHLAB_SCRIPT)
+            write_text(script, MESHLAB_SCRIPT)
             out = os.path.join(work, name + "_meshlab.obj")
             start = time.perf_counter()
             subprocess.run([meshlab, "-i", ply, "-o", out, "-s", script], capture_output=True,

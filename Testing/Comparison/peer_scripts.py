@@ -4,7 +4,24 @@ BLENDER_SCRIPT runs in Blender (blender -b --python SCRIPT -- IN.obj OUT.obj): T
 its defaults on the whole mesh, timing the operator alone (printed as TRITOQUAD_SECONDS).
 MESHLAB_SCRIPT is a meshlabserver filter script: Turn into Quad-Dominant mesh, fewest triangles;
 MESHLAB_NOTHING does nothing, to time meshlabserver's reading and writing on their own.
+write_mesh and write_text write the files the peers read.
 """
+from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLWriter
+from vtkmodules.vtkIOPLY import vtkPLYWriter
+
+
+def write_mesh(mesh, path):
+    """mesh as path's extension says: .stl (Gmsh), .obj (Blender), .ply (MeshLab)."""
+    writer = {"stl": vtkSTLWriter, "obj": vtkOBJWriter, "ply": vtkPLYWriter}[path[-3:]]()
+    writer.SetInputData(mesh)
+    writer.SetFileName(path)
+    writer.Write()
+
+
+def write_text(path, text):
+    with open(path, "w") as f:
+        f.write(text)
+
 
 BLENDER_SCRIPT = r'''
 import sys, time, bpy

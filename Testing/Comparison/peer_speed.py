@@ -25,10 +25,9 @@ import time
 build = sys.argv[1]
 sys.path.insert(0, os.path.join(build, "lib", "python3.11", "site-packages"))
 from tritoquad import vtkTriangleToQuadFilter  # noqa: E402
-from vtkmodules.vtkIOGeometry import vtkOBJWriter  # noqa: E402
-from vtkmodules.vtkIOPLY import vtkPLYWriter  # noqa: E402
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader  # noqa: E402
-from peer_scripts import BLENDER_SCRIPT, MESHLAB_NOTHING, MESHLAB_SCRIPT  # noqa: E402
+from peer_scripts import (BLENDER_SCRIPT, MESHLAB_NOTHING, MESHLAB_SCRIPT, write_mesh,  # noqa: E402
+                          write_text)
 
 REPEATS = 3
 
@@ -67,16 +66,12 @@ def main():
         print("| %s | %d | TriToQuad | quad-dominant | %.3f | |" % (name, n, dominant), flush=True)
         if meshlab:
             ply = os.path.join(work, name + ".ply")
-            writer = vtkPLYWriter()
-            writer.SetInputData(mesh)
-            writer.SetFileName(ply)
-            writer.Write()
+            write_mesh(mesh, ply)
             out = os.path.join(work, name + "_meshlab.ply")
             scripts = {}
             for key, text in (("filter", MESHLAB_SCRIPT), ("nothing", MESHLAB_NOTHING)):
                 scripts[key] = os.path.join(work, key + ".mlx")
-                with open(scripts[key], "w") as f:
-                    f.write(text)
+                write_text(scripts[key], text)
 
             def process(key):
                 def run():
@@ -90,13 +85,9 @@ def main():
                   "%.3f | %.1f |" % (name, n, seconds, seconds / conforming), flush=True)
         if blender:
             obj = os.path.join(work, name + ".obj")
-            writer = vtkOBJWriter()
-            writer.SetInputData(mesh)
-            writer.SetFileName(obj)
-            writer.Write()
+            write_mesh(mesh, obj)
             script = os.path.join(work, "blender_tris_to_quads.py")
-            with open(script, "w") as f:
-                f.write(BLENDER_SCRIPT)
+            write_text(script, BLENDER_SCRIPT)
             out = os.path.join(work, name + "_blender.obj")
 
             def run():
