@@ -31,8 +31,8 @@ for pass in $(seq "${2:-2}"); do
   done
 done
 build/bin/tritoquad_speed 0 | head -2 # the header
-# The best pass of each row (column 15 of a row is its total), in the order of the first pass.
+# The best pass of each row (column 17 of a row is its total), in the order of the first pass.
 awk -F'|' '{ key = $2 "|" $3 "|" $4 "|" $5; line = substr($0, index($0, "|"));
-             if (!(key in best)) { order[++n] = key; best[key] = line; total[key] = $15 }
-             else if ($15 + 0 < total[key] + 0) { best[key] = line; total[key] = $15 } }
+             if (!(key in best)) { order[++n] = key; best[key] = line; total[key] = $17 }
+             else if ($17 + 0 < total[key] + 0) { best[key] = line; total[key] = $17 } }
            END { for (i = 1; i <= n; ++i) print best[order[i]] }' "$rows"

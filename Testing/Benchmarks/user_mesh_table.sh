@@ -5,11 +5,11 @@
 # quad-dominant and conforming conversions with their stage times, against vtkPolyDataNormals in
 # the same process (columns as in speed_table.sh; each figure the best of 7 runs).
 #
-#   bash Testing/Benchmarks/user_mesh_table.sh [triangles ...]   (default: 100000 1000000)
+#   bash Testing/Benchmarks/user_mesh_table.sh [triangles ...]   (default: 10000 100000 1000000 4000000)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 sizes=("$@")
-[ ${#sizes[@]} -gt 0 ] || sizes=(100000 1000000)
+[ ${#sizes[@]} -gt 0 ] || sizes=(10000 100000 1000000 4000000)
 if [ ! -f build/CMakeCache.txt ]; then
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 fi
