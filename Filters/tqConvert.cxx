@@ -111,8 +111,11 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     StepRange progress = steps.Inside();
     if (options.Strategy == PairingStrategy::Optimal)
     {
-      optimal = HaveOptimalPairing();
-      result.OptimalUnavailable = !optimal;
+      // Above its limit the exact weighted matching is impractical: the front and the repair
+      // pair as many triangles (a maximum matching), though not with the best summed quality.
+      result.OptimalTooLarge = n > MaximumTrianglesForOptimal;
+      optimal = HaveOptimalPairing() && !result.OptimalTooLarge;
+      result.OptimalUnavailable = !HaveOptimalPairing();
       if (optimal && !PairOptimal(topology, quality, mate, progress.Get()))
       {
         result.Aborted = true;

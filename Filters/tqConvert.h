@@ -47,6 +47,11 @@ struct TriangleMesh
   const unsigned char* PinnedPoints = nullptr;
 };
 
+/// The most triangles the Optimal strategy converts (above, the front and the repair, which pair
+/// as many triangles): on Gmsh's frontal-Delaunay square LEMON's weighted matching took 5 s at
+/// 100 thousand triangles, and at a million it ran for 12 minutes and then crashed.
+constexpr vtkIdType MaximumTrianglesForOptimal = 200000;
+
 /// The steps whose wall time QuadMesh::StepSeconds holds, in this order.
 enum class Step
 {
@@ -71,6 +76,9 @@ struct QuadMesh : AllQuadMesh
   bool TooLarge = false;
   /// Optimal was asked for, but the build has no LEMON: the advancing front was used.
   bool OptimalUnavailable = false;
+  /// Optimal was asked for on more than MaximumTrianglesForOptimal triangles: the advancing front
+  /// and the repair were used.
+  bool OptimalTooLarge = false;
   /// Triangles with zero area or non-finite corners: kept as they are, never joined nor divided.
   vtkIdType NumberOfUnusableTriangles = 0;
   /// Pairs of triangles joined by stage 1 (and its repair), after stage 2 undid those it could

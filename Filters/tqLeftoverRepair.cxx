@@ -50,8 +50,11 @@ public:
 
   /// The search grown from all the roots (unpaired triangles) at once until nothing can grow:
   /// returns the number of paths applied. Afterwards the pairing is a maximum matching.
-  vtkIdType AugmentAll(const std::vector<Id>& roots, Monitor* monitor)
+  vtkIdType AugmentAll(
+    const std::vector<Id>& roots, size_t reach, bool regrow, bool& finished, Monitor* monitor)
   {
+    finished = false;
+    this->Regrow = regrow;
     this->StartSearch();
     this->Dead.assign(roots.size(), 0);
     this->WaitHead.assign(roots.size(), -1);
@@ -65,13 +68,19 @@ public:
       this->Queue.push_back(r);
     }
     vtkIdType paths = 0;
-    for (size_t head = 0; head < this->Queue.size(); ++head)
+    size_t head = 0;
+    for (; head < this->Queue.size(); ++head)
     {
+      if (head >= reach)
+      {
+        return paths; // spent: the driver starts afresh from the roots left
+      }
       // Progress: the second half of the step, by the queue against a few passes of the mesh.
       if ((head & 0xFFFF) == 0 && monitor &&
         !monitor->Continue(0.5 + 0.5 * std::min(1.0, double(head) / (4.0 * this->Stamp.size()))))
       {
-        break;
+        this->Stopped = true;
+        return paths;
       }
       const Id v = this->Queue[head];
       if (this->Node[v].Label != Outer || this->IsDead(this->Node[v].Root))
@@ -84,6 +93,10 @@ public:
         if (to < 0)
         {
           continue; // not admissible
+        }
+        if (!this->Regrow && this->InUsedTree(to))
+        {
+          continue;
         }
         this->Refresh(to);
         if (this->Find(v) == this->Find(to))
@@ -143,8 +156,13 @@ public:
         this->Queue.push_back(next);
       }
     }
+    // Nothing left to grow: with the used trees' triangles free to grow into, or with no tree
+    // used at all, no augmenting path is left (Berge).
+    finished = head == this->Queue.size() && (this->Regrow || paths == 0);
     return paths;
   }
+
+  bool WasStopped() const { return this->Stopped; }
 
   /// Augment from the unpaired triangle root; true when a path was found and applied.
   bool Augment(Id root, vtkIdType limit)
@@ -224,21 +242,15 @@ private:
   }
 
   // In AugmentAll: the trees a path used (root: index in the roots).
-  bool IsDead(Id root) const
-  {
-    return this->Dead[root] != 0;
-  }
-  void Kill(Id root)
-  {
-    this->Dead[root] = 1;
-  }
+  bool IsDead(Id root) const { return this->Dead[root] != 0; }
+  void Kill(Id root) { this->Dead[root] = 1; }
 
   // A path used the tree of root: its triangles are free for the other trees, and the outer
   // triangles that met it as inner look again.
   void Dissolve(Id root)
   {
     this->Kill(root);
-    for (Id w = this->WaitHead[root]; w >= 0; w = this->Waiting[w].Next)
+    for (Id w = this->Regrow ? this->WaitHead[root] : -1; w >= 0; w = this->Waiting[w].Next)
     {
       this->Queue.push_back(this->Waiting[w].Triangle);
     }
@@ -246,6 +258,12 @@ private:
 
   // In a phase: a triangle of a tree a path used is free again for the other trees (its pair is
   // unchanged unless it was on the path, and then its new mate is in that tree too).
+  // In AugmentAll: whether v is in a tree a path used.
+  bool InUsedTree(Id v) const
+  {
+    return this->Stamp[v] == this->Search && this->Node[v].Label != Unlabeled &&
+      this->IsDead(this->Node[v].Root);
+  }
   void Refresh(Id v)
   {
     if (this->Stamp[v] == this->Search && this->Node[v].Label != Unlabeled &&
@@ -372,6 +390,10 @@ private:
   std::vector<unsigned char> Dead;
   std::vector<Id> Roots;
   std::vector<Id> Queue;
+  // In AugmentAll: whether the other trees grow into the triangles of the trees a path used, and
+  // whether the monitor asked to stop.
+  bool Regrow = true;
+  bool Stopped = false;
   // Per root, in AugmentAll: a list of the outer triangles of other trees that met its tree's
   // inner triangles (WaitHead: the root's first entry in Waiting, -1 for none).
   struct Wait
@@ -382,6 +404,11 @@ private:
   std::vector<Id> WaitHead;
   std::vector<Wait> Waiting;
 };
+
+// Queue entries of the repair's first phase, per triangle of the mesh (measured on Gmsh's frontal
+// squares: a million triangles need 1.2 in one phase; at 4 million, one phase took 11 passes of
+// the mesh and 12 s, phases after the first 1.5 passes 5.5 s).
+constexpr double FirstPhaseReach = 1.5;
 
 //------------------------------------------------------------------------------
 vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
@@ -404,8 +431,12 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
       ++paths;
     }
   }
-  // Then the long paths: one search grown from all the triangles still unpaired at once, until
-  // nothing can grow. It leaves a maximum matching.
+  // Then the long paths: the search grown from all the triangles still unpaired at once. In the
+  // first phase the trees grow into those of the paths found; if that has not ended within
+  // FirstPhaseReach passes of the mesh (on a large mesh the last trees, grown over most of it,
+  // would regrow over what each path frees), phases follow in which they do not (as
+  // Hopcroft-Karp's: a phase costs at most a pass), until a phase finds no path. Either way the
+  // pairing is then a maximum matching.
   if (longPaths && !stopped)
   {
     std::vector<Id> roots;
@@ -416,9 +447,14 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
         roots.push_back(static_cast<Id>(s));
       }
     }
-    if (roots.size() >= 2)
+    for (bool finished = false, first = true; !finished && roots.size() >= 2 && !stopped;
+         first = false)
     {
-      paths += search.AugmentAll(roots, monitor);
+      const size_t reach = first ? static_cast<size_t>(FirstPhaseReach * n) : size_t(-1);
+      paths += search.AugmentAll(roots, reach, first, finished, monitor);
+      stopped = search.WasStopped();
+      roots.erase(std::remove_if(roots.begin(), roots.end(), [&](Id r) { return mate[r] >= 0; }),
+        roots.end());
     }
   }
   CopyMates(mate, mateOut);

@@ -36,13 +36,14 @@ TRITOQUADFILTERS_EXPORT void AdmissibleSides(const MeshTopology& topology,
  *
  * Then, with longPaths, the same search grown from all the triangles still unpaired at once, in
  * one breadth-first queue (a forest of alternating trees, one per root): where two trees meet the
- * path between their roots is swapped and both trees are dissolved, their triangles free again
- * for the other trees, and the outer triangles of other trees that had met them as inner are
- * searched from again. It runs until no tree can grow, so that no augmenting path is left: the
- * pairing is then a maximum matching of the admissible pairs (Berge's theorem), the number of
- * pairs the Optimal strategy finds. Its work is a few passes over the part of the mesh the trees
- * reach (measured on Gmsh's frontal-Delaunay meshes of a million triangles: about 1.2 queue
- * entries per triangle).
+ * path between their roots is swapped and both trees are dissolved. In a first phase their
+ * triangles are free again for the other trees, and the outer triangles of other trees that had
+ * met them as inner are searched from again, until no tree can grow or 1.5 passes of the mesh
+ * are spent; the phases after it leave the dissolved trees alone (as Hopcroft and Karp's
+ * phases, each costs at most one pass) until one finds no path. Either end proves the pairing a
+ * maximum matching of the admissible pairs (Berge's theorem): the number of pairs the Optimal
+ * strategy finds. Measured on Gmsh's frontal-Delaunay squares: at a million triangles the first
+ * phase ends (1.2 queue entries per triangle, 0.2 s); at 4 million, 5.5 s in some 25 phases.
  *
  * Returns the number of paths.
  */

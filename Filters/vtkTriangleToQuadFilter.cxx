@@ -189,6 +189,14 @@ void vtkTriangleToQuadFilter::ReportInputProblems(
   {
     vtkWarningMacro(<< unusedPoints << " points are used by no cell: they are kept unchanged.");
   }
+  if (mesh.OptimalTooLarge && !mesh.OptimalUnavailable)
+  {
+    vtkWarningMacro("The Optimal strategy is limited to "
+      << tritoquad::MaximumTrianglesForOptimal
+      << " triangles (its exact weighted matching grows much faster than the mesh): the advancing "
+         "front with the repair is used, which pairs as many triangles, though not with the best "
+         "summed quality.");
+  }
   if (mesh.OptimalUnavailable)
   {
     vtkWarningMacro("The Optimal strategy needs LEMON, which this build lacks: the advancing "

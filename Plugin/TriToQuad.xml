@@ -57,11 +57,12 @@ How triangles are paired: *Advancing Front* (the paper: waves from the
 boundary inwards), *Greedy* (best quality first over the whole mesh), or
 *Optimal*: as many pairs as possible and then the best summed quality,
 solved exactly with LEMON's maximum-weight matching. About ten times the
-advancing front on a jittered grid (0.23 s at 100 thousand triangles, 2.3 s
-at a million) and on scattered points (0.40 s at 100 thousand); on Gmsh's
-frontal-Delaunay meshes (well-shaped triangles) 20.6 s were reported at 96
-thousand triangles and no result after 10 minutes at 964 thousand: its worst
-case grows much faster than linearly.
+advancing front on a jittered grid; on Gmsh's frontal-Delaunay square
+(well-shaped triangles) 5.0 s at 100 thousand triangles, and at a million
+it ran for 12 minutes and then crashed. So above 200,000 triangles the
+filter warns and uses the advancing front with the repair, which pairs as
+many triangles (a maximum matching), though not with the best summed
+quality.
         </Documentation>
       </IntVectorProperty>
 

@@ -3,6 +3,7 @@
 #include "TestHelpers.h"
 
 #include "tqCandidatePairs.h"
+#include "tqConvert.h"
 #include "tqGeometry.h"
 #include "tqMeshTopology.h"
 #include "tqOptimalPairing.h"
@@ -204,4 +205,35 @@ TEST(Optimal, SmallMeshMatchesExhaustiveEnumeration)
   const auto viaFilter = PairsAndQuality(mesh, Paired(mesh, vtkTriangleToQuadFilter::OPTIMAL));
   EXPECT_EQ(viaFilter.first, bestPairs);
   EXPECT_NEAR(viaFilter.second, bestQuality, 1e-5);
+}
+
+TEST(Optimal, AboveItsLimitTheFrontAndTheRepairPairAsMany)
+{
+  // Past MaximumTrianglesForOptimal the driver does not run the weighted matching (it grows much
+  // faster than the mesh): it says so, and the front with the repair still leaves a maximum
+  // matching (on a jittered grid, every triangle paired).
+  vtkSmartPointer<vtkPolyData> input =
+    JitteredGrid(tritoquad::MaximumTrianglesForOptimal + 20000, false);
+  const CoreMesh core = ToCore(input);
+  ASSERT_GT(core.NumberOfTriangles, tritoquad::MaximumTrianglesForOptimal);
+  tritoquad::TriangleMesh mesh;
+  mesh.Points = core.Coords.data();
+  mesh.NumberOfPoints = input->GetNumberOfPoints();
+  mesh.Triangles = core.Tris.data();
+  mesh.NumberOfTriangles = core.NumberOfTriangles;
+  tritoquad::Options options;
+  options.Strategy = tritoquad::PairingStrategy::Optimal;
+  options.Mode = tritoquad::AllQuadMode::KeepTriangles;
+  const tritoquad::QuadMesh quads = tritoquad::Convert(mesh, options);
+  EXPECT_TRUE(quads.OptimalTooLarge);
+  EXPECT_EQ(2 * quads.NumberOfPairs, core.NumberOfTriangles);
+  // Below the limit it runs.
+  options.Strategy = tritoquad::PairingStrategy::Optimal;
+  vtkSmartPointer<vtkPolyData> small = JitteredGrid(2000, false);
+  const CoreMesh smallCore = ToCore(small);
+  mesh.Points = smallCore.Coords.data();
+  mesh.NumberOfPoints = small->GetNumberOfPoints();
+  mesh.Triangles = smallCore.Tris.data();
+  mesh.NumberOfTriangles = smallCore.NumberOfTriangles;
+  EXPECT_FALSE(tritoquad::Convert(mesh, options).OptimalTooLarge);
 }
