@@ -152,6 +152,28 @@ void SortByCode(const std::vector<std::uint32_t>& code, std::vector<std::int32_t
 } // namespace
 
 //------------------------------------------------------------------------------
+bool IsNumberedLocally(const TriangleMesh& mesh)
+{
+  constexpr vtkIdType Window = 64, Samples = 257;
+  const vtkIdType windows = mesh.NumberOfTriangles / Window;
+  if (windows == 0)
+  {
+    return true;
+  }
+  std::vector<vtkIdType> spans;
+  for (vtkIdType k = 0; k < Samples && k < windows; ++k)
+  {
+    const vtkIdType* first =
+      mesh.Triangles + 3 * Window * (k * windows / std::min(Samples, windows));
+    const auto range = std::minmax_element(first, first + 3 * Window);
+    spans.push_back(*range.second - *range.first);
+  }
+  std::nth_element(spans.begin(), spans.begin() + spans.size() / 2, spans.end());
+  const double limit = std::max(4096.0, 4.0 * std::sqrt(static_cast<double>(mesh.NumberOfPoints)));
+  return spans[spans.size() / 2] <= limit;
+}
+
+//------------------------------------------------------------------------------
 void LocalMesh::ReleaseMesh()
 {
   std::vector<vtkIdType>().swap(this->Triangles);

@@ -49,6 +49,15 @@ struct LocalMesh
 /// the arrays stay in the caches and the copy would only cost).
 constexpr vtkIdType MinimumTrianglesToRenumber = 32768;
 
+/**
+ * Whether mesh is numbered locally already (a grid numbered row by row): windows of 64
+ * consecutive triangles, sampled along the mesh, use points whose ids span at most
+ * max(4096, 4 sqrt(points)) in the median. Gmsh's frontal meshes span nearly all the points.
+ * There the copy would only cost (measured on the benchmark's grid: 0.08 s and 14 bytes per
+ * triangle more at a million triangles, for no gain).
+ */
+TRITOQUADFILTERS_EXPORT bool IsNumberedLocally(const TriangleMesh& mesh);
+
 /// Whether mesh can be renumbered: its point ids fit 32 bits (its triangle ids do, see
 /// MaximumNumberOfTriangles).
 inline bool CanRenumber(const TriangleMesh& mesh)

@@ -59,7 +59,8 @@ enum CellOrigin : unsigned char
 struct Options
 {
   /// Convert a copy renumbered for locality (tqLocality.h): Auto from MinimumTrianglesToRenumber
-  /// triangles on, or always, or never (for tests and measurements).
+  /// triangles on when the input is not numbered locally already, or always, or never (for tests
+  /// and measurements).
   enum class Renumbering
   {
     Auto,

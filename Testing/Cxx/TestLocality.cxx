@@ -279,3 +279,23 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
     }
   }
 }
+
+TEST(Locality, RowByRowGridsAreLeftAsTheyAreMeshersNumberingsAreNot)
+{
+  // Auto renumbers only where it pays: not a grid numbered row by row (the benchmark's), but the
+  // same grid shuffled, or a Delaunay mesh of scattered points.
+  auto numberedLocally = [](vtkPolyData* input)
+  {
+    const CoreMesh core = ToCore(input);
+    tritoquad::TriangleMesh mesh;
+    mesh.Points = core.Coords.data();
+    mesh.NumberOfPoints = input->GetNumberOfPoints();
+    mesh.Triangles = core.Tris.data();
+    mesh.NumberOfTriangles = core.NumberOfTriangles;
+    return tritoquad::IsNumberedLocally(mesh);
+  };
+  vtkSmartPointer<vtkPolyData> grid = JitteredGrid(200000, true);
+  EXPECT_TRUE(numberedLocally(grid));
+  EXPECT_FALSE(numberedLocally(Shuffled(grid, 1)));
+  EXPECT_FALSE(numberedLocally(ScatteredDisk(19000, 11, false)));
+}
