@@ -471,11 +471,7 @@ TEST(Driver, GivesTheFiltersCellsAndPoints)
   // new points, in every mode.
   vtkSmartPointer<vtkPolyData> input = ReadData("hemisphere_scattered.vtp");
   const CoreMesh core = ToCore(input);
-  tritoquad::TriangleMesh mesh;
-  mesh.Points = core.Coords.data();
-  mesh.NumberOfPoints = input->GetNumberOfPoints();
-  mesh.Triangles = core.Tris.data();
-  mesh.NumberOfTriangles = core.NumberOfTriangles;
+  tritoquad::TriangleMesh mesh = core.Mesh();
   for (int mode = 0; mode < 4; ++mode)
   {
     tritoquad::Options options;

@@ -3,6 +3,7 @@
 #ifndef TestHelpers_h
 #define TestHelpers_h
 
+#include "tqConvert.h" // for TriangleMesh
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkTriangleToQuadFilter.h"
@@ -97,6 +98,16 @@ struct CoreMesh
   std::vector<vtkIdType> Tris;
   std::vector<double> Coords;
   vtkIdType NumberOfTriangles = 0;
+  /// The driver's view of it (points into this).
+  tritoquad::TriangleMesh Mesh() const
+  {
+    tritoquad::TriangleMesh mesh;
+    mesh.Points = this->Coords.data();
+    mesh.NumberOfPoints = static_cast<vtkIdType>(this->Coords.size() / 3);
+    mesh.Triangles = this->Tris.data();
+    mesh.NumberOfTriangles = this->NumberOfTriangles;
+    return mesh;
+  }
 };
 CoreMesh ToCore(vtkPolyData* triangles);
 vtkIdType FieldValue(vtkPolyData* mesh, const char* name);

@@ -287,11 +287,7 @@ TEST(Locality, RowByRowGridsAreLeftAsTheyAreMeshersNumberingsAreNot)
   auto numberedLocally = [](vtkPolyData* input)
   {
     const CoreMesh core = ToCore(input);
-    tritoquad::TriangleMesh mesh;
-    mesh.Points = core.Coords.data();
-    mesh.NumberOfPoints = input->GetNumberOfPoints();
-    mesh.Triangles = core.Tris.data();
-    mesh.NumberOfTriangles = core.NumberOfTriangles;
+    tritoquad::TriangleMesh mesh = core.Mesh();
     return tritoquad::IsNumberedLocally(mesh);
   };
   vtkSmartPointer<vtkPolyData> grid = JitteredGrid(200000, true);

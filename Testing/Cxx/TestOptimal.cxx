@@ -216,11 +216,7 @@ TEST(Optimal, AboveItsLimitTheFrontAndTheRepairPairAsMany)
     JitteredGrid(tritoquad::MaximumTrianglesForOptimal + 20000, false);
   const CoreMesh core = ToCore(input);
   ASSERT_GT(core.NumberOfTriangles, tritoquad::MaximumTrianglesForOptimal);
-  tritoquad::TriangleMesh mesh;
-  mesh.Points = core.Coords.data();
-  mesh.NumberOfPoints = input->GetNumberOfPoints();
-  mesh.Triangles = core.Tris.data();
-  mesh.NumberOfTriangles = core.NumberOfTriangles;
+  tritoquad::TriangleMesh mesh = core.Mesh();
   tritoquad::Options options;
   options.Strategy = tritoquad::PairingStrategy::Optimal;
   options.Mode = tritoquad::AllQuadMode::KeepTriangles;
