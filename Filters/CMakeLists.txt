@@ -7,7 +7,7 @@
 #   tqGeometry          normals, the quad quality eta, usable triangles, new points
 #   tqMeshTopology      step 1: the edge topology
 #   tqCandidatePairs    step 2: admissible pairs and their quality
-#   tqPairGraph         the pairing (mates) and its compact form
+#   tqPairGraph         the pairing (mates) and its 32-bit form
 #   tqAdvancingFront, tqGreedyPairing, tqOptimalPairing   step 3: stage 1, the pairing
 #   tqLeftoverRepair    step 4: stage 1, the repair of isolated triangles
 #   tqAllQuad           step 5: stage 2, from the pairing to the output cells, with

@@ -9,8 +9,10 @@ namespace tritoquad
 {
 namespace
 {
-// The paper's advancing front on compact ids (see PairByAdvancingFront).
-template <typename Id>
+// The paper's advancing front on 32-bit mates (see PairByAdvancingFront; the topology's ids are
+// 32-bit too).
+using Id = std::int32_t;
+
 void AdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
   std::vector<vtkIdType>& mateOut, Monitor* monitor)
 {
@@ -160,14 +162,7 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
 void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
   std::vector<vtkIdType>& mate, Monitor* monitor)
 {
-  if (FitsInt32(topology))
-  {
-    AdvancingFront<std::int32_t>(topology, quality, mate, monitor);
-  }
-  else
-  {
-    AdvancingFront<vtkIdType>(topology, quality, mate, monitor);
-  }
+  AdvancingFront(topology, quality, mate, monitor);
 }
 
 } // namespace tritoquad

@@ -22,9 +22,10 @@ namespace
 //
 // AugmentAll is the same search grown from every unpaired triangle at once (a forest of
 // alternating trees, one per root, in one breadth-first queue): where two trees meet, the path
-// between their roots is augmented and both trees are dissolved, their triangles free for the
-// other trees to grow into. A phase finds a set of disjoint augmenting paths; a phase that finds
-// none proves the matching maximum (Berge's theorem).
+// between their roots is augmented and both trees are dissolved. With regrow, their triangles are
+// free for the other trees to grow into, and a phase that runs out of triangles to grow proves
+// the matching maximum; without, they stay out of the phase, and only a phase that finds no path
+// proves it (Berge's theorem).
 //
 // Triangle ids are 32-bit (the topology's): the search jumps around the mesh, and half the bytes
 // is half the cache misses.
@@ -48,8 +49,9 @@ public:
     AdviseHugePages(this->Node.get(), n * sizeof(TriangleState));
   }
 
-  /// The search grown from all the roots (unpaired triangles) at once until nothing can grow:
-  /// returns the number of paths applied. Afterwards the pairing is a maximum matching.
+  /// One phase of the search grown from all the roots (unpaired triangles) at once, taking at
+  /// most reach triangles from its queue: returns the number of paths applied; finished when the
+  /// phase proves the pairing a maximum matching (see above).
   vtkIdType AugmentAll(
     const std::vector<Id>& roots, size_t reach, bool regrow, bool& finished, Monitor* monitor)
   {
@@ -105,10 +107,10 @@ public:
         }
         if (this->Node[to].Label == Inner)
         {
-          if (this->Node[to].Root != this->Node[v].Root)
+          if (this->Regrow && this->Node[to].Root != this->Node[v].Root)
           {
             // Inner in another tree: nothing through it now, but if a path uses that tree, `to`
-            // is free again and v must look again.
+            // is free again and v must look again (when the phase regrows).
             this->Waiting.push_back({ v, this->WaitHead[this->Node[to].Root] });
             this->WaitHead[this->Node[to].Root] = static_cast<Id>(this->Waiting.size() - 1);
           }
@@ -250,24 +252,24 @@ private:
   void Dissolve(Id root)
   {
     this->Kill(root);
-    for (Id w = this->Regrow ? this->WaitHead[root] : -1; w >= 0; w = this->Waiting[w].Next)
+    for (Id w = this->WaitHead[root]; w >= 0; w = this->Waiting[w].Next)
     {
       this->Queue.push_back(this->Waiting[w].Triangle);
     }
   }
 
-  // In a phase: a triangle of a tree a path used is free again for the other trees (its pair is
-  // unchanged unless it was on the path, and then its new mate is in that tree too).
   // In AugmentAll: whether v is in a tree a path used.
   bool InUsedTree(Id v) const
   {
     return this->Stamp[v] == this->Search && this->Node[v].Label != Unlabeled &&
       this->IsDead(this->Node[v].Root);
   }
+
+  // In a phase: a triangle of a tree a path used is free again for the other trees (its pair is
+  // unchanged unless it was on the path, and then its new mate is in that tree too).
   void Refresh(Id v)
   {
-    if (this->Stamp[v] == this->Search && this->Node[v].Label != Unlabeled &&
-      this->IsDead(this->Node[v].Root))
+    if (this->InUsedTree(v))
     {
       this->Clear(v);
     }
