@@ -11,6 +11,7 @@
 #   tqAdvancingFront, tqGreedyPairing, tqOptimalPairing   step 3: stage 1, the pairing
 #   tqLeftoverRepair    step 4: stage 1, the repair of isolated triangles
 #   tqAllQuad           step 5: stage 2, from the pairing to the output cells, with
+#   tqFlipWalks         (FlipWalks mode) isolated triangles walked until two meet
 #   tqQuadFaces         the faces (quads and triangles) of the pairing
 #   tqTJoinPaths        which edges are split so that no hanging node is left
 #   tqQuadTemplates     how a quad with split sides is cut into quads
@@ -25,6 +26,7 @@ set(core
   tqAllQuad
   tqCandidatePairs
   tqConvert
+  tqFlipWalks
   tqGeometry
   tqGreedyPairing
   tqLeftoverRepair

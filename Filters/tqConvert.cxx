@@ -2,6 +2,7 @@
 
 #include "tqAdvancingFront.h" // PairByAdvancingFront
 #include "tqCandidatePairs.h" // ScoreCandidatePairs
+#include "tqFlipWalks.h"      // WalkIsolatedTriangles
 #include "tqGeometry.h"       // MarkUsableTriangles
 #include "tqGreedyPairing.h"  // PairGreedy
 #include "tqLeftoverRepair.h" // RepairLeftovers
@@ -68,7 +69,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
   Steps steps(monitor, result.StepSeconds, result.Aborted);
   const vtkIdType n = mesh.NumberOfTriangles;
   const double* points = mesh.Points;
-  const vtkIdType* tris = mesh.Triangles;
+  const vtkIdType* tris = mesh.Triangles; // re-divided where FlipWalks walked (step 5)
 
   // Step 0: which triangles may be joined or divided at all.
   std::vector<unsigned char> usable;
@@ -153,10 +154,41 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     return result;
   }
 
-  // Step 5: stage 2, the output cells and new points.
+  // Step 5: stage 2, the output cells and new points. In FlipWalks mode the isolated
+  // triangles are first walked through the quads until two meet (re-dividing a copy of the
+  // triangles, whose edge ids are then built again); stage 2 then divides those left, as in
+  // Conforming mode, and stage 3 smooths on the re-divided triangles.
+  std::vector<vtkIdType> walked;
+  if (options.Mode == AllQuadMode::FlipWalks)
+  {
+    FlipWalkOptions walk;
+    walk.FeatureAngle = options.FeatureAngle;
+    walk.MinimumQuality = options.MinimumQuality;
+    walk.RegionLabels = mesh.RegionLabels;
+    walk.Usable = usable.data();
+    walked.assign(tris, tris + 3 * n);
+    FlipWalkReport report;
+    StepRange progress = steps.Inside();
+    if (!WalkIsolatedTriangles(
+          points, walked, topology, mate, walk, result.WalkSource, report, progress.Get()))
+    {
+      result.Aborted = true;
+      return result;
+    }
+    result.NumberOfWalks = report.Walks;
+    if (report.Walks > 0)
+    {
+      BuildMeshTopology(walked.data(), n, topology, true);
+      tris = walked.data();
+    }
+    else
+    {
+      result.WalkSource.clear();
+    }
+  }
   {
     AllQuadOptions allQuad;
-    allQuad.Mode = options.Mode;
+    allQuad.Mode = options.Mode == AllQuadMode::FlipWalks ? AllQuadMode::Conforming : options.Mode;
     allQuad.Interior = options.Interior;
     allQuad.FeatureAngle = options.FeatureAngle;
     allQuad.Usable = usable.data();
@@ -183,9 +215,23 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     }
     result.NumberOfUndonePairs = undone;
   }
+  // Joined pairs of input triangles, and (FlipWalks) the walks' quads that stage 2 kept.
   for (vtkIdType t = 0; t < n; ++t)
   {
-    result.NumberOfPairs += mate[t] > t ? 1 : 0;
+    const bool walkedQuad = mate[t] > t && !result.WalkSource.empty() && result.WalkSource[t] >= 0;
+    result.NumberOfPairs += mate[t] > t && !walkedQuad ? 1 : 0;
+    result.NumberOfWalkedQuads += walkedQuad ? 1 : 0;
+  }
+  if (!result.WalkSource.empty())
+  {
+    // The walks' quads are not unions of two input triangles: they say so in their origin.
+    for (vtkIdType c = 0; c < result.GetNumberOfCells(); ++c)
+    {
+      if (result.Origin[c] == JoinedPair && result.WalkSource[result.Parent[c]] >= 0)
+      {
+        result.Origin[c] = WalkedQuad;
+      }
+    }
   }
   if (!steps.Done())
   {
@@ -249,6 +295,20 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
     RestoreInputNumbering(local, result);
   }
   NumberNewPointsByFirstUse(mesh.NumberOfPoints, result);
+  if (!result.WalkSource.empty())
+  {
+    // A cell of a re-divided triangle slot comes from the input triangle under its quad.
+    for (vtkIdType c = 0; c < result.GetNumberOfCells(); ++c)
+    {
+      const vtkIdType source = result.WalkSource[result.Parent[c]];
+      if (source >= 0)
+      {
+        result.Parent[c] = source;
+        result.Partner[c] = -1;
+      }
+    }
+    std::vector<vtkIdType>().swap(result.WalkSource);
+  }
   result.StepSeconds.push_back(seconds + SecondsSince(back));
   return result;
 }

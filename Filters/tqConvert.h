@@ -85,6 +85,13 @@ struct QuadMesh : AllQuadMesh
   /// not cut into valid pieces (NumberOfUndonePairs).
   vtkIdType NumberOfPairs = 0;
   vtkIdType NumberOfUndonePairs = 0;
+  /// FlipWalks mode: walks applied (pairs of isolated triangles joined) and the quads they made
+  /// that stage 2 kept (not counted in NumberOfPairs).
+  vtkIdType NumberOfWalks = 0;
+  vtkIdType NumberOfWalkedQuads = 0;
+  /// FlipWalks mode, inside the conversion: per triangle slot, -1 while it holds its input
+  /// triangle, else the input triangle under its walked quad (empty when nothing was walked).
+  std::vector<vtkIdType> WalkSource;
   /// The topology (step 1).
   vtkIdType NumberOfEdges = 0;
   vtkIdType NumberOfBoundaryEdges = 0;

@@ -290,6 +290,18 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   std::sort(result.MovedInputPoints.begin(), result.MovedInputPoints.end(),
     [](const MovedPoint& a, const MovedPoint& b) { return a.Id < b.Id; });
   result.InvalidPairs.clear(); // the driver's, used up
+  if (!result.WalkSource.empty())
+  {
+    std::vector<vtkIdType> source(n, -1);
+    for (vtkIdType s = 0; s < n; ++s)
+    {
+      if (result.WalkSource[s] >= 0)
+      {
+        source[inputTriangle[s]] = inputTriangle[result.WalkSource[s]];
+      }
+    }
+    result.WalkSource.swap(source);
+  }
 
   // The faces (each a run of consecutive cells with the same parent) in the steps' order: each
   // cell's parent becomes the lower input id of its pair and its corners input point ids (reading

@@ -28,7 +28,9 @@ enum class AllQuadMode
   KeepTriangles = 0, ///< stage 2 off: a quad-dominant output
   Conforming = 1,    ///< each divided into 3 quads, hanging nodes resolved (tqTJoinPaths.h)
   HangingNodes = 2,  ///< the paper's division exactly, neighbours untouched
-  SubdivideAll = 3   ///< every quad into 4, every isolated triangle into 3 (always conforming)
+  SubdivideAll = 3,  ///< every quad into 4, every isolated triangle into 3 (always conforming)
+  FlipWalks = 4      ///< isolated triangles walked through the quads until two meet and are
+                     ///< joined (tqFlipWalks.h), no point added; the rest as Conforming
 };
 
 /// Stage 2: the point a divided triangle's three quads meet at.
@@ -53,7 +55,8 @@ enum CellOrigin : unsigned char
   KeptTriangle = 1,    ///< an input triangle output as it is
   JoinedPair = 2,      ///< two input triangles joined across their common edge
   DividedTriangle = 3, ///< one of the 3 quads of a divided isolated triangle
-  SplitQuad = 4        ///< a piece of a joined pair split to resolve hanging nodes (or subdivided)
+  SplitQuad = 4,       ///< a piece of a joined pair split to resolve hanging nodes (or subdivided)
+  WalkedQuad = 5       ///< FlipWalks: a quad a walk made (not the union of two input triangles)
 };
 
 struct Options

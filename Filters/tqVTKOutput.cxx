@@ -218,6 +218,8 @@ void AddSummary(vtkPolyData* input, vtkIdType numberOfTriangles, const QuadMesh&
   AddFieldValue(fd, "InputTriangles", numberOfTriangles);
   AddFieldValue(fd, "JoinedPairs", mesh.NumberOfPairs);
   AddFieldValue(fd, "UndonePairs", mesh.NumberOfUndonePairs);
+  AddFieldValue(fd, "FlipWalks", mesh.NumberOfWalks);
+  AddFieldValue(fd, "WalkedQuads", mesh.NumberOfWalkedQuads);
   AddFieldValue(fd, "OutputQuads", counts.Quads);
   AddFieldValue(fd, "KeptTriangles", counts.KeptTriangles);
   AddFieldValue(fd, "DividedTriangles", mesh.NumberOfDividedTriangles);

@@ -32,7 +32,8 @@ static_assert(vtkTriangleToQuadFilter::KEEP_TRIANGLES ==
     vtkTriangleToQuadFilter::HANGING_NODES ==
       static_cast<int>(tritoquad::AllQuadMode::HangingNodes) &&
     vtkTriangleToQuadFilter::SUBDIVIDE_ALL ==
-      static_cast<int>(tritoquad::AllQuadMode::SubdivideAll),
+      static_cast<int>(tritoquad::AllQuadMode::SubdivideAll) &&
+    vtkTriangleToQuadFilter::FLIP_WALKS == static_cast<int>(tritoquad::AllQuadMode::FlipWalks),
   "AllQuadMode values");
 static_assert(
   vtkTriangleToQuadFilter::INCENTER == static_cast<int>(tritoquad::InteriorPoint::Incenter) &&

@@ -85,7 +85,8 @@ public:
     KEEP_TRIANGLES = 0, ///< stage 2 off: quad-dominant output
     CONFORMING = 1,     ///< all quads, no hanging nodes
     HANGING_NODES = 2,  ///< the paper's division, neighbours untouched
-    SUBDIVIDE_ALL = 3   ///< every quad into 4, every isolated triangle into 3
+    SUBDIVIDE_ALL = 3,  ///< every quad into 4, every isolated triangle into 3
+    FLIP_WALKS = 4      ///< isolated triangles walked by flips until two meet, no point added
   };
 
   enum InteriorPoints
@@ -164,9 +165,14 @@ public:
   ///@{
   /**
    * What stage 2 does with the isolated triangles: KEEP_TRIANGLES, CONFORMING (default),
-   * HANGING_NODES or SUBDIVIDE_ALL.
+   * HANGING_NODES, SUBDIVIDE_ALL or FLIP_WALKS. FLIP_WALKS moves isolated triangles through the
+   * quads (re-dividing the pentagon of a triangle and a quad into a quad and a triangle one step
+   * further) until two meet and are joined, so that the output is all quads on the input's own
+   * points where walks are found; triangles no walk reaches are divided as in CONFORMING. Its
+   * walked quads are not unions of two input triangles: TriToQuadOrigin 5, vtkOriginalCellIds the
+   * input triangle under the quad's centroid, vtkPairedCellIds -1 (see tqFlipWalks.h).
    */
-  vtkSetClampMacro(AllQuadMode, int, KEEP_TRIANGLES, SUBDIVIDE_ALL);
+  vtkSetClampMacro(AllQuadMode, int, KEEP_TRIANGLES, FLIP_WALKS);
   vtkGetMacro(AllQuadMode, int);
   ///@}
 

@@ -119,6 +119,7 @@ million). Off reproduces the paper's stage 1 exactly.
           <Entry value="1" text="Conforming"/>
           <Entry value="2" text="Hanging Nodes"/>
           <Entry value="3" text="Subdivide All"/>
+          <Entry value="4" text="Flip Walks"/>
           <Entry value="0" text="Keep Triangles"/>
         </EnumerationDomain>
         <Documentation>
@@ -127,7 +128,13 @@ into 3 quads each, with the fewest neighbouring quads split so that no
 hanging node remains (an all-quad, conforming mesh). *Hanging Nodes*: the
 paper's division, neighbours untouched; hanging nodes are marked in the
 HangingNode point array. *Subdivide All*: every quad into 4 and every
-isolated triangle into 3. *Keep Triangles*: a quad-dominant mesh.
+isolated triangle into 3. *Flip Walks*: isolated triangles move through
+the quads (a triangle and a quad re-divided into a quad and a triangle one
+step further) until two meet and are joined: all quads on the input's own
+points, no point added, never across a crease or region border; walked quads
+are convex with eta at least 0.2 (TriToQuadOrigin 5, vtkOriginalCellIds the
+input triangle under the quad's centroid). Triangles no walk reaches are
+divided as in Conforming. *Keep Triangles*: a quad-dominant mesh.
         </Documentation>
       </IntVectorProperty>
 

@@ -22,7 +22,8 @@ add_executable(TriToQuadTests
   Cxx/TestQuality.cxx
   Cxx/TestOptimal.cxx
   Cxx/TestSmoothing.cxx
-  Cxx/TestLocality.cxx)
+  Cxx/TestLocality.cxx
+  Cxx/TestFlipWalks.cxx)
 target_link_libraries(TriToQuadTests PRIVATE
   tritoquad_test_helpers GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore

@@ -66,7 +66,7 @@ void Usage()
        "  --RegionArray      cell array name; never join across different values\n"
        "  --RepairLeftovers  1 (default) | 0\n"
        "  --AllQuadMode      Conforming (default) | 'Keep Triangles' | 'Hanging Nodes' |\n"
-       "                     'Subdivide All'\n"
+       "                     'Subdivide All' | 'Flip Walks'\n"
        "  --InteriorPoint    Incenter (default) | Centroid\n"
        "  --Smoothing        Off | 'New Points' (default) | 'All Points'\n"
        "  --SmoothingIterations  passes of the quality stage, default 5\n"
@@ -183,7 +183,8 @@ int main(int argc, char* argv[])
                                                vtkTriangleToQuadFilter::KEEP_TRIANGLES },
     { "conforming", vtkTriangleToQuadFilter::CONFORMING },
     { "hangingnodes", vtkTriangleToQuadFilter::HANGING_NODES },
-    { "subdivideall", vtkTriangleToQuadFilter::SUBDIVIDE_ALL } };
+    { "subdivideall", vtkTriangleToQuadFilter::SUBDIVIDE_ALL },
+    { "flipwalks", vtkTriangleToQuadFilter::FLIP_WALKS } };
   const std::map<std::string, int> interiors = { { "incenter", vtkTriangleToQuadFilter::INCENTER },
     { "centroid", vtkTriangleToQuadFilter::CENTROID } };
   const std::map<std::string, int> smoothings = { { "off", vtkTriangleToQuadFilter::SMOOTHING_OFF },
@@ -352,6 +353,8 @@ int main(int argc, char* argv[])
             << "other cells:           " << others << "\n"
             << "quads per triangle:    "
             << (inputTriangles > 0 ? static_cast<double>(quads) / inputTriangles : 0.0) << "\n"
+            << "flip walks:            " << FieldValue(result, "FlipWalks") << " ("
+            << FieldValue(result, "WalkedQuads") << " walked quads)\n"
             << "divided triangles:     " << FieldValue(result, "DividedTriangles") << "\n"
             << "split quads:           " << FieldValue(result, "SplitQuads") << "\n"
             << "added points:          " << FieldValue(result, "AddedPoints") << "\n"

@@ -77,6 +77,19 @@ double MaxBoundaryDistance(vtkPolyData* mesh, vtkPolyData* input);
 double Diagonal(vtkPolyData* mesh);
 /// Faces whose normal points against the normal of their parent input triangle.
 vtkIdType CountFlippedFaces(vtkPolyData* output, vtkPolyData* input);
+/// A quad's shape from the definitions: eta from the acos of each corner (0 unless convex),
+/// convex when every corner turns positively about the Newell normal, and the fold: the smaller,
+/// over the two diagonals, of the angle between the normals of the two triangles it cuts
+/// (degrees).
+struct QuadShape
+{
+  double Eta = 0.0;
+  double Fold = 0.0;
+  bool Convex = false;
+};
+QuadShape Shape(vtkPolyData* mesh, vtkIdType cell);
+/// vtkMeshQuality's scaled Jacobian of every cell (quads; other cells as vtkMeshQuality gives).
+std::vector<double> ScaledJacobians(vtkPolyData* mesh);
 /// Smallest scaled Jacobian (vtkMeshQuality) over the quads, and their mean.
 void ScaledJacobian(vtkPolyData* mesh, double& minimum, double& mean);
 /// Smallest and mean Gmsh eta over the quads (-1 where a quad is not strictly convex).

@@ -29,73 +29,6 @@ using namespace tqtest;
 
 namespace
 {
-// A quad's shape, computed here from the definitions: eta from the acos of each corner, convex
-// when every corner turns positively about the Newell normal, and the fold: the smaller, over
-// the two diagonals, of the angle between the normals of the two triangles it cuts (degrees).
-struct QuadShape
-{
-  double Eta = 0.0;
-  double Fold = 0.0;
-  bool Convex = false;
-};
-
-QuadShape Shape(vtkPolyData* mesh, vtkIdType cell)
-{
-  vtkIdType npts;
-  const vtkIdType* pts;
-  mesh->GetCellPoints(cell, npts, pts);
-  double p[4][3];
-  for (int i = 0; i < 4; ++i)
-  {
-    mesh->GetPoint(pts[i], p[i]);
-  }
-  double n[3];
-  Newell(mesh, std::vector<vtkIdType>(pts, pts + 4), n);
-  QuadShape shape;
-  shape.Convex = true;
-  double worst = 0.0;
-  for (int i = 0; i < 4; ++i)
-  {
-    double u[3], v[3], c[3];
-    vtkMath::Subtract(p[(i + 1) % 4], p[i], u);
-    vtkMath::Subtract(p[(i + 3) % 4], p[i], v);
-    vtkMath::Cross(u, v, c);
-    shape.Convex = shape.Convex && vtkMath::Dot(c, n) > 0.0;
-    const double angle = vtkMath::DegreesFromRadians(std::acos(
-      std::max(-1.0, std::min(1.0, vtkMath::Dot(u, v) / (vtkMath::Norm(u) * vtkMath::Norm(v))))));
-    worst = std::max(worst, std::abs(angle - 90.0));
-  }
-  shape.Eta = shape.Convex ? std::max(0.0, 1.0 - worst / 90.0) : 0.0;
-  shape.Fold = 180.0;
-  for (int d = 0; d < 2; ++d)
-  {
-    double ab[3], ac[3], ae[3], n1[3], n2[3];
-    vtkMath::Subtract(p[d + 1], p[d], ab);
-    vtkMath::Subtract(p[d + 2], p[d], ac);
-    vtkMath::Subtract(p[(d + 3) % 4], p[d], ae);
-    vtkMath::Cross(ab, ac, n1);
-    vtkMath::Cross(ac, ae, n2);
-    shape.Fold =
-      std::min(shape.Fold, vtkMath::DegreesFromRadians(vtkMath::AngleBetweenVectors(n1, n2)));
-  }
-  return shape;
-}
-
-std::vector<double> ScaledJacobians(vtkPolyData* mesh)
-{
-  vtkNew<vtkMeshQuality> quality;
-  quality->SetInputData(mesh);
-  quality->SetQuadQualityMeasureToScaledJacobian();
-  quality->Update();
-  vtkDataArray* values = quality->GetOutput()->GetCellData()->GetArray("Quality");
-  std::vector<double> result(mesh->GetNumberOfCells());
-  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
-  {
-    result[c] = values->GetTuple1(c);
-  }
-  return result;
-}
-
 // The 10k-triangle Delaunay square of the comparison script, whose points are single precision
 // (as vtkPoints makes them by default): its slivers on the border have corners of almost 180
 // degrees.
@@ -216,7 +149,7 @@ TEST(Validity, NoInvertedDegenerateOrFoldedQuadInAnyAllQuadMode)
   for (const auto& named : UserMeshes())
   {
     for (int mode : { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::HANGING_NODES,
-           vtkTriangleToQuadFilter::SUBDIVIDE_ALL })
+           vtkTriangleToQuadFilter::SUBDIVIDE_ALL, vtkTriangleToQuadFilter::FLIP_WALKS })
     {
       for (int smoothing : SmoothingModes)
       {

@@ -39,7 +39,7 @@ for sample in ["hemisphere_uniform.vtp", "hemisphere_scattered.vtp", "torus.vtp"
     check(f.AllQuadMode == "Conforming", "default AllQuadMode")
     check(f.InteriorPoint == "Incenter", "default InteriorPoint")
     results = {}
-    for mode in ["Conforming", "Hanging Nodes", "Subdivide All", "Keep Triangles"]:
+    for mode in ["Conforming", "Hanging Nodes", "Subdivide All", "Flip Walks", "Keep Triangles"]:
         f.AllQuadMode = mode
         f.UpdatePipeline()
         out = servermanager.Fetch(f)
@@ -62,6 +62,9 @@ for sample in ["hemisphere_uniform.vtp", "hemisphere_scattered.vtp", "torus.vtp"
           sample + ": 3 quads per isolated triangle")
     check(results["Subdivide All"].get(QUAD, 0) ==
           4 * kept.get(QUAD, 0) + 3 * kept.get(TRIANGLE, 0), sample + ": subdivide all count")
+    # Flip Walks joins isolated triangles without new points: never more quads than Conforming.
+    check(results["Flip Walks"].get(QUAD, 0) <= results["Conforming"].get(QUAD, 0),
+          sample + ": flip walks no more quads than conforming")
 
 # Greedy strategy and the region array through the proxy.
 f.PairingStrategy = "Greedy"

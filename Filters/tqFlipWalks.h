@@ -1,0 +1,88 @@
+/**
+ * @file tqFlipWalks.h
+ * @brief Step 5 in FlipWalks mode (stage 2 with no new point): isolated triangles moved through
+ * the quads, one re-divided pentagon at a time, until two meet and are joined.
+ *
+ * The paper sets this way aside for simplicity ("the isolated triangles can also be treated by
+ * edge flips"); MeshLab's flip walks do it without checks. An isolated triangle L and the quad Q
+ * across one of its sides form a pentagon. Cutting an ear off the pentagon re-divides it into a
+ * quad Q' and a triangle L' (the ear): L has moved one step, and the quad it leaves behind is new.
+ * When the moving triangle reaches another isolated triangle, the two are joined into a quad.
+ * Every triangle of the walked region keeps its place in the triangle array (its slot) and takes
+ * one of the region's new triangles, so the rest of the method (stage 2's cells, stage 3) runs on
+ * the re-divided triangles unchanged, and no point is added.
+ *
+ * What a walk may do: it crosses only sides that a pair could be joined across (both triangles
+ * usable, a manifold edge traversed both ways, the same region label, normals at most FeatureAngle
+ * apart), so it never crosses a crease, a region border or the boundary, and the region's outline
+ * stays as it was. Every quad it makes, and the quad that joins it to the other triangle, is
+ * strictly convex, not folded beyond FeatureAngle along both diagonals (tqGeometry.h FaceScore),
+ * and no worse than the quads it replaced: its eta is at least that of the worst quad the walk
+ * entered so far, or WalkMinimumQuality (0.2) where those are better; each ear's normal is within
+ * FeatureAngle of the pentagon's.
+ *
+ * Which walks: from each isolated triangle, Dijkstra's search over the moving triangle's positions
+ * finds the cheapest walk to another isolated triangle; a step costs 1 + 2 (1 - eta) of the quad
+ * it makes and the join 2 (1 - eta), so short walks through good quads win. Searches are
+ * independent (run in parallel with vtkSMPTools); their walks are applied cheapest first, skipping
+ * those whose region a cheaper walk changed, which search again in the next round. A search that
+ * finds nothing within MaximumSteps quads and SearchLimit positions is not repeated: its triangle
+ * is left to the conforming division. The result does not depend on the backend or thread count.
+ */
+#ifndef tqFlipWalks_h
+#define tqFlipWalks_h
+
+#include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqMeshTopology.h"         // for MeshTopology
+#include "tqMonitor.h"              // for Monitor
+
+#include <vector> // for the triangles, mates and sources
+
+namespace tritoquad
+{
+
+/// The quality eta a walk's quads need not exceed: each quad a walk makes has at least the eta of
+/// the worst quad it replaced on the way up to there, or this, whichever is lower (and at least the
+/// user's MinimumQuality, and above 1/90: every corner within 1 and 179 degrees).
+constexpr double WalkMinimumQuality = 0.2;
+
+struct FlipWalkOptions
+{
+  double FeatureAngle = 30.0;
+  /// The user's MinimumQuality (tqCandidatePairs.h): no walk makes a quad below it.
+  double MinimumQuality = 0.0;
+  /// Optional per-triangle region labels: a walk stays within its start's label.
+  const double* RegionLabels = nullptr;
+  /// Optional per-triangle usable flags (tqGeometry.h): a walk never enters an unusable triangle.
+  const unsigned char* Usable = nullptr;
+  /// Most quads one walk passes through.
+  int MaximumSteps = 48;
+  /// Most positions of the moving triangle one search settles.
+  int SearchLimit = 4096;
+};
+
+struct FlipWalkReport
+{
+  vtkIdType IsolatedBefore = 0; ///< usable unpaired triangles before the walks
+  vtkIdType Walks = 0;          ///< walks applied: pairs of isolated triangles joined
+  vtkIdType WalkedQuads = 0;    ///< quads the walks made, the joining ones included
+  vtkIdType Rounds = 0;
+};
+
+/**
+ * Walk the isolated triangles (usable, mate -1) of the pairing mate over points (3 doubles each).
+ * tris (3 point ids per triangle) is re-divided in place where walks pass, topology's twins are
+ * kept up to date (its edge ids are not: rebuild them before stage 2), and mate pairs the new
+ * triangles. source gets one entry per triangle slot: -1 while the slot holds its input triangle,
+ * else the input triangle under the centroid of the quad the slot is now part of (found among the
+ * triangles the walk re-divided). Returns false when the monitor asked to stop (the mesh is then
+ * valid, with the walks applied so far).
+ */
+TRITOQUADFILTERS_EXPORT bool WalkIsolatedTriangles(const double* points,
+  std::vector<vtkIdType>& tris, MeshTopology& topology, std::vector<vtkIdType>& mate,
+  const FlipWalkOptions& options, std::vector<vtkIdType>& source, FlipWalkReport& report,
+  Monitor* monitor = nullptr);
+
+} // namespace tritoquad
+
+#endif
