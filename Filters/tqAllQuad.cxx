@@ -53,7 +53,8 @@ public:
     {
       TJoinResult paths;
       StepRange progress(this->Report.GetMonitor(), 0.0, 0.5);
-      const bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get());
+      const bool done = MakeSplitSidesEven(
+        this->Faces, this->Split, paths, progress.Get(), this->Options.PathsAlongStrips);
       this->Output.NumberOfUnresolvedQuads = paths.NumberOfUnresolvedQuads;
       this->Output.NumberOfStripPaths = paths.NumberOfStripPaths;
       if (!done)

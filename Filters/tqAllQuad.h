@@ -35,6 +35,9 @@ struct AllQuadOptions
   double FeatureAngle = 30.0;
   /// Optional per-triangle flags: triangles with a zero flag are kept as they are.
   const unsigned char* Usable = nullptr;
+  /// Conforming mode: lay the far T-join paths along quad strips (fast where divided triangles
+  /// are many), or give each its cheapest path (better where they are few: FlipWalks).
+  bool PathsAlongStrips = true;
 };
 
 struct AllQuadMesh

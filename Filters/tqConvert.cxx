@@ -189,6 +189,9 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
   {
     AllQuadOptions allQuad;
     allQuad.Mode = options.Mode == AllQuadMode::FlipWalks ? AllQuadMode::Conforming : options.Mode;
+    // The walks leave few divided triangles, far apart: their T-join paths are worth a search
+    // each rather than a walk along a quad strip to wherever it ends.
+    allQuad.PathsAlongStrips = options.Mode != AllQuadMode::FlipWalks;
     allQuad.Interior = options.Interior;
     allQuad.FeatureAngle = options.FeatureAngle;
     allQuad.Usable = usable.data();

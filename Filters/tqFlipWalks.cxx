@@ -19,6 +19,11 @@ namespace
 {
 // The second pass's walks may be this many times longer, its searches 4 times more so.
 constexpr int LongerWalks = 4;
+// What a hop to the nearest other isolated triangle adds to a position's priority (A*): a step
+// costs at least 1 and moves the triangle about a hop, so 1 would be about right; half of it
+// keeps the search near the cheapest walk (with 1, a jittered grid's last two triangles of 368
+// missed each other), and still halves its work on scattered meshes.
+constexpr double HopWeight = 0.5;
 
 // One position of the moving triangle: its corners (in the surface's orientation), which mesh
 // half-edge lies along each of its sides on the walked region's outline (-1 for a side inside the
@@ -146,17 +151,90 @@ std::array<vtkIdType, 3> SortedKey(const vtkIdType c[3])
   return k;
 }
 
+// Per point, one of the two nearest isolated triangles (by hops along the mesh's edges, two
+// different triangles), so that a search from one of them can tell the way to another.
+struct NearestIsolated
+{
+  std::int32_t Triangle = -1;
+  std::int32_t Hops = std::numeric_limits<std::int32_t>::max();
+};
+
+// The points' neighbours (each edge both ways) as offsets and ids: the graph the estimate of a
+// walk's remaining length runs on (the input's edges; the walks change it little).
+void PointNeighbours(const std::vector<vtkIdType>& tris, vtkIdType numberOfPoints,
+  std::vector<vtkIdType>& offsets, std::vector<std::int32_t>& neighbours)
+{
+  offsets.assign(numberOfPoints + 1, 0);
+  for (size_t h = 0; h < tris.size(); ++h)
+  {
+    offsets[tris[h] + 1] += 2;
+  }
+  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  {
+    offsets[p + 1] += offsets[p];
+  }
+  neighbours.resize(offsets[numberOfPoints]);
+  std::vector<vtkIdType> at(offsets.begin(), offsets.end() - 1);
+  for (size_t h = 0; h < tris.size(); ++h)
+  {
+    const vtkIdType a = tris[h], b = tris[h - h % 3 + (h + 1) % 3],
+                    c = tris[h - h % 3 + (h + 2) % 3];
+    neighbours[at[a]++] = static_cast<std::int32_t>(b);
+    neighbours[at[a]++] = static_cast<std::int32_t>(c);
+  }
+}
+
+// Breadth-first from the corners of every isolated triangle at once: for each point the two
+// nearest different isolated triangles and their hops (each point enters the queue at most
+// twice).
+void FindNearestIsolated(const std::vector<vtkIdType>& tris, const std::vector<vtkIdType>& offsets,
+  const std::vector<std::int32_t>& neighbours, const std::vector<vtkIdType>& isolated,
+  std::vector<NearestIsolated>& nearest)
+{
+  const vtkIdType numberOfPoints = static_cast<vtkIdType>(offsets.size()) - 1;
+  nearest.assign(2 * numberOfPoints, NearestIsolated());
+  std::vector<std::pair<std::int32_t, std::int32_t>> queue; // (point, triangle)
+  auto reach = [&](vtkIdType p, std::int32_t t, std::int32_t hops)
+  {
+    NearestIsolated* n = nearest.data() + 2 * p;
+    if (n[0].Triangle == t || n[1].Triangle == t || n[1].Triangle >= 0)
+    {
+      return;
+    }
+    n[n[0].Triangle < 0 ? 0 : 1] = NearestIsolated{ t, hops };
+    queue.emplace_back(static_cast<std::int32_t>(p), t);
+  };
+  for (vtkIdType t : isolated)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      reach(tris[3 * t + i], static_cast<std::int32_t>(t), 0);
+    }
+  }
+  for (size_t k = 0; k < queue.size(); ++k)
+  {
+    const std::int32_t p = queue[k].first, t = queue[k].second;
+    const NearestIsolated* n = nearest.data() + 2 * p;
+    const std::int32_t hops = (n[0].Triangle == t ? n[0].Hops : n[1].Hops) + 1;
+    for (vtkIdType j = offsets[p]; j < offsets[p + 1]; ++j)
+    {
+      reach(neighbours[j], t, hops);
+    }
+  }
+}
+
 // The searches: read the mesh, never change it.
 class Walker
 {
 public:
   Walker(const double* points, const std::vector<vtkIdType>& tris, const MeshTopology& topology,
-    const std::vector<unsigned char>& wall, const std::vector<vtkIdType>& mate,
-    const FlipWalkOptions& options, double cap)
+    const std::vector<unsigned char>& wall, const std::vector<NearestIsolated>& nearest,
+    const std::vector<vtkIdType>& mate, const FlipWalkOptions& options, double cap)
     : Points(points)
     , Tris(tris)
     , Topology(topology)
     , Wall(wall)
+    , Nearest(nearest)
     , Mate(mate)
     , Options(options)
     , CosFeature(std::cos(vtkMath::RadiansFromDegrees(options.FeatureAngle)))
@@ -224,28 +302,42 @@ private:
     return std::max(
       std::max(this->Options.MinimumQuality, 1.0 / 90.0 + 1e-9), std::min(this->Cap, replaced));
   }
-  void Push(double cost, std::int32_t index, bool join)
+  /// Queue a position (or a join) reached at cost, ordered by cost plus the estimate of what is
+  /// left (A*): the hops from the moving triangle to the nearest other isolated triangle.
+  void Push(double cost, double estimate, std::int32_t index, bool join)
   {
-    this->Queue.push(Entry{ cost, this->Sequence++, index, join });
+    this->Queue.push(Entry{ cost + HopWeight * estimate, cost, this->Sequence++, index, join });
+  }
+  double Estimate(const vtkIdType lone[3]) const
+  {
+    std::int32_t hops = std::numeric_limits<std::int32_t>::max();
+    for (int i = 0; i < 3; ++i)
+    {
+      const NearestIsolated* n = this->Nearest.data() + 2 * lone[i];
+      hops = std::min(hops, n[0].Triangle != this->Start ? n[0].Hops : n[1].Hops);
+    }
+    return static_cast<double>(hops);
   }
   void Expand(std::int32_t p, double cost);
 
   struct Entry
   {
-    double Cost;
+    double Priority, Cost;
     std::int64_t Sequence; // ties in the order pushed: the search is deterministic
     std::int32_t Index;
     bool Join;
     bool operator>(const Entry& o) const
     {
-      return this->Cost > o.Cost || (this->Cost == o.Cost && this->Sequence > o.Sequence);
+      return this->Priority > o.Priority ||
+        (this->Priority == o.Priority && this->Sequence > o.Sequence);
     }
   };
 
   const double* Points;
   const std::vector<vtkIdType>& Tris;
   const MeshTopology& Topology;
-  const std::vector<unsigned char>& Wall; // per half-edge: no walk crosses it
+  const std::vector<unsigned char>& Wall;      // per half-edge: no walk crosses it
+  const std::vector<NearestIsolated>& Nearest; // per point, the two nearest isolated triangles
   const std::vector<vtkIdType>& Mate;
   const FlipWalkOptions& Options;
   const double CosFeature;
@@ -290,7 +382,7 @@ bool Walker::Find(vtkIdType start, Walk& walk)
   this->Positions.push_back(first);
   this->Region.push_back(Step{ -1, -1, -1, Bit(start) });
   this->Best[SortedKey(first.Lone)] = 0.0;
-  this->Push(0.0, 0, false);
+  this->Push(0.0, this->Estimate(first.Lone), 0, false);
   int settled = 0;
   while (!this->Queue.empty())
   {
@@ -368,7 +460,7 @@ void Walker::Expand(std::int32_t p, double cost)
       {
         this->Joins.push_back(Join{ p, u, { a, d, b, c } });
         this->Push(
-          cost + 2.0 * (1.0 - eta), static_cast<std::int32_t>(this->Joins.size() - 1), true);
+          cost + 2.0 * (1.0 - eta), 0.0, static_cast<std::int32_t>(this->Joins.size() - 1), true);
       }
       continue;
     }
@@ -478,7 +570,8 @@ void Walker::Expand(std::int32_t p, double cost)
       this->Positions.push_back(next);
       this->Region.push_back(Step{ p, static_cast<std::int32_t>(u), static_cast<std::int32_t>(v),
         this->Region[p].Signature | Bit(u) | Bit(v) });
-      this->Push(reached, static_cast<std::int32_t>(this->Positions.size() - 1), false);
+      this->Push(reached, this->Estimate(next.Lone),
+        static_cast<std::int32_t>(this->Positions.size() - 1), false);
     }
   }
 }
@@ -716,6 +809,15 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
         }
       });
   }
+  vtkIdType numberOfPoints = 0;
+  for (vtkIdType p : tris)
+  {
+    numberOfPoints = std::max(numberOfPoints, p + 1);
+  }
+  std::vector<vtkIdType> offsets, isolatedNow;
+  std::vector<std::int32_t> neighbours;
+  std::vector<NearestIsolated> nearest;
+  PointNeighbours(tris, numberOfPoints, offsets, neighbours);
   ProgressReport progress(monitor);
   std::vector<Walk> walks;
   std::vector<unsigned char> touched(n, 0);
@@ -748,12 +850,22 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
     while (!pending.empty())
     {
       ++report.Rounds;
+      // Where the isolated triangles are, for the searches' estimates.
+      isolatedNow.clear();
+      for (vtkIdType t = 0; t < n; ++t)
+      {
+        if (isolated(t))
+        {
+          isolatedNow.push_back(t);
+        }
+      }
+      FindNearestIsolated(tris, offsets, neighbours, isolatedNow, nearest);
       // Each pending triangle's cheapest walk, searched in parallel on the unchanged mesh.
       walks.assign(pending.size(), Walk());
       vtkSMPTools::For(0, static_cast<vtkIdType>(pending.size()),
         [&](vtkIdType begin, vtkIdType end)
         {
-          Walker walker(points, tris, topology, wall, mate, limits, cap);
+          Walker walker(points, tris, topology, wall, nearest, mate, limits, cap);
           for (vtkIdType i = begin; i < end; ++i)
           {
             walker.Find(pending[i], walks[i]);

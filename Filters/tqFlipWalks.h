@@ -16,18 +16,28 @@
  * usable, a manifold edge traversed both ways, the same region label, normals at most FeatureAngle
  * apart), so it never crosses a crease, a region border or the boundary, and the region's outline
  * stays as it was. Every quad it makes, and the quad that joins it to the other triangle, is
- * strictly convex, not folded beyond FeatureAngle along both diagonals (tqGeometry.h FaceScore),
- * and no worse than the quads it replaced: its eta is at least that of the worst quad the walk
- * entered so far, or WalkMinimumQuality (0.2) where those are better; each ear's normal is within
- * FeatureAngle of the pentagon's.
+ * strictly convex (every corner turns by more than 1 degree about the quad's own normal, as an
+ * admissible pair's), not folded beyond FeatureAngle along both diagonals (tqGeometry.h
+ * FaceScore), and, in the first pass, no worse than the quads it replaced: its eta is at least
+ * that of the worst quad the walk entered so far, or WalkMinimumQuality (0.2) where those are
+ * better; each ear's normal is within FeatureAngle of the pentagon's.
  *
- * Which walks: from each isolated triangle, Dijkstra's search over the moving triangle's positions
- * finds the cheapest walk to another isolated triangle; a step costs 1 + 2 (1 - eta) of the quad
- * it makes and the join 2 (1 - eta), so short walks through good quads win. Searches are
- * independent (run in parallel with vtkSMPTools); their walks are applied cheapest first, skipping
- * those whose region a cheaper walk changed, which search again in the next round. A search that
- * finds nothing within MaximumSteps quads and SearchLimit positions is not repeated: its triangle
- * is left to the conforming division. The result does not depend on the backend or thread count.
+ * Which walks: from each isolated triangle, a best-first search over the moving triangle's
+ * positions finds a cheap walk to another isolated triangle; a step costs 1 + 2 (1 - eta) of the
+ * quad it makes and the join 2 (1 - eta), so short walks through good quads win. The search is
+ * Dijkstra's led towards the nearest other isolated triangle (A*: half a cost unit per hop along
+ * the mesh's edges, from one breadth-first pass per round). Searches are independent (run in
+ * parallel with vtkSMPTools); their walks are applied cheapest first, skipping those whose region
+ * a cheaper walk changed, which search again in the next round. Two passes: first walks whose
+ * quads are no worse than those they replace (below), then, for the triangles still isolated,
+ * any walk of valid quads, 4 times longer and with 16 times the positions. A search that finds
+ * nothing within MaximumSteps quads and SearchLimit positions is not repeated: its triangle is
+ * left to the conforming division (whose T-join paths are then searched one by one, not laid
+ * along quad strips: they are few). The result does not depend on the backend or thread count.
+ *
+ * What it cannot do: a component (the triangles walls enclose) with an odd count keeps one
+ * triangle; a sliver whose three pentagons give no valid quad (a corner of nearly 180 degrees)
+ * cannot move, though another triangle may walk to it.
  */
 #ifndef tqFlipWalks_h
 #define tqFlipWalks_h

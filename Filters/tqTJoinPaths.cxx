@@ -43,7 +43,7 @@ public:
   // First the pairs cheaper than LocalCost are matched, cheapest first (the quads around one
   // divided triangle mostly pair with each other); the rest along quad strips (JoinAlongChords);
   // any left after that search for the cheapest unmatched quad or the boundary one by one.
-  bool Run()
+  bool Run(bool alongStrips)
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
     std::vector<unsigned char> odd(n, 0);
@@ -118,7 +118,8 @@ public:
     }
 
     // The rest: the cheapest unmatched quad or the boundary, first within NearCost (a search
-    // costs the square of its reach), then along quad strips, then at any cost.
+    // costs the square of its reach), then along quad strips (unless asked not to), then at any
+    // cost.
     if (!this->Report(0.5))
     {
       return false;
@@ -127,7 +128,10 @@ public:
     {
       return false;
     }
-    this->JoinAlongChords(odd, oddQuads);
+    if (alongStrips)
+    {
+      this->JoinAlongChords(odd, oddQuads);
+    }
     const bool done = this->JoinNearest(odd, oddQuads, VTK_ID_MAX, 0.7, 1.0);
     std::vector<unsigned char>().swap(this->ParentSide); // not needed for the cells
     std::vector<vtkIdType>().swap(this->Settled);
@@ -529,11 +533,11 @@ private:
 } // namespace
 
 //------------------------------------------------------------------------------
-bool MakeSplitSidesEven(
-  const QuadFaces& faces, std::vector<unsigned char>& split, TJoinResult& result, Monitor* monitor)
+bool MakeSplitSidesEven(const QuadFaces& faces, std::vector<unsigned char>& split,
+  TJoinResult& result, Monitor* monitor, bool alongStrips)
 {
   result = TJoinResult();
-  return TJoinPathSearch(faces, split, result, monitor).Run();
+  return TJoinPathSearch(faces, split, result, monitor).Run(alongStrips);
 }
 
 } // namespace tritoquad

@@ -42,10 +42,15 @@ struct TJoinResult
 /**
  * Complete split (one flag per edge of the faces' topology, which must have edge ids) so that
  * every quad of faces has an even number of split sides, where a path can reach one. Returns
- * false when the monitor asked to stop (split is then partial).
+ * false when the monitor asked to stop (split is then partial). alongStrips false skips the
+ * strip walks: every far quad gets its cheapest path, which is worth its search where odd quads
+ * are few and far apart (the few triangles that Flip Walks leaves: on a scattered disk of 100
+ * thousand triangles, 13 divided triangles split 5 thousand quads along strips, some 300 by
+ * cheapest paths, in the same time).
  */
 TRITOQUADFILTERS_EXPORT bool MakeSplitSidesEven(const QuadFaces& faces,
-  std::vector<unsigned char>& split, TJoinResult& result, Monitor* monitor = nullptr);
+  std::vector<unsigned char>& split, TJoinResult& result, Monitor* monitor = nullptr,
+  bool alongStrips = true);
 
 } // namespace tritoquad
 

@@ -1,11 +1,12 @@
 // Speed and memory of vtkTriangleToQuadFilter against vtkPolyDataNormals on the same meshes.
 //
-//   tritoquad_speed [--all-points] [max triangles, default 4000000] [min triangles, default 0]
-//                   [backend ...]
-//   tritoquad_speed [--all-points] --files BACKEND MESH.vtp ...
+//   tritoquad_speed [--all-points] [--flip-walks] [max triangles, default 4000000]
+//                   [min triangles, default 0] [backend ...]
+//   tritoquad_speed [--all-points] [--flip-walks] --files BACKEND MESH.vtp ...
 //
-// (--all-points: a third row per mesh, conforming with Smoothing All Points, the quality mode;
-// best of 2 runs instead of 7, since it takes tens of seconds at 4 million triangles)
+// (--all-points: a row per mesh conforming with Smoothing All Points, the quality mode; best of
+// 2 runs instead of 7, since it takes tens of seconds at 4 million triangles; --flip-walks: a
+// row per mesh in Flip Walks mode, default smoothing)
 // (backends default to Sequential and STDThread; --files: the given meshes instead of the
 // generated ones, for instance those of make_user_meshes.py)
 // Generates planar and curved triangle meshes (a jittered grid, each cell split along its
@@ -115,8 +116,10 @@ double RunNormals(vtkPolyData* mesh)
   return best;
 }
 
-// With --all-points, a row conforming with Smoothing All Points too.
+// With --all-points, a row conforming with Smoothing All Points too; with --flip-walks, a row in
+// Flip Walks mode.
 bool AllPointsRows = false;
+bool FlipWalksRows = false;
 
 // The rows of one mesh: quad-dominant and conforming (default smoothing: New Points), and
 // vtkPolyDataNormals.
@@ -142,6 +145,11 @@ void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
   {
     rows.push_back({ vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS,
       false, 2, "conforming, All Points" });
+  }
+  if (FlipWalksRows)
+  {
+    rows.push_back({ vtkTriangleToQuadFilter::FLIP_WALKS, vtkTriangleToQuadFilter::NEW_POINTS,
+      false, Repeats, "flip walks" });
   }
   for (const Row& row : rows)
   {
@@ -171,11 +179,11 @@ void PrintHeader()
 
 int main(int argc, char* argv[])
 {
-  if (argc > 1 && std::string(argv[1]) == "--all-points")
+  for (; argc > 1 && std::string(argv[1]).rfind("--", 0) == 0 && std::string(argv[1]) != "--files";
+       --argc, ++argv)
   {
-    AllPointsRows = true;
-    --argc;
-    ++argv;
+    AllPointsRows = AllPointsRows || std::string(argv[1]) == "--all-points";
+    FlipWalksRows = FlipWalksRows || std::string(argv[1]) == "--flip-walks";
   }
   if (argc > 2 && std::string(argv[1]) == "--files")
   {

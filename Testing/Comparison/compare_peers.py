@@ -282,6 +282,8 @@ def main():
                 ("front + repair, conforming (defaults: New Points)", 0, 1, 1),
                 ("front + repair, conforming, All Points", 0, 1, 2),
                 ("optimal, conforming, All Points", 2, 1, 2),
+                ("front + repair, flip walks (default smoothing)", 0, 4, 1),
+                ("front + repair, flip walks, All Points", 0, 4, 2),
                 ("subdivide all (default smoothing)", 0, 3, 1)):
             if strategy == 2 and n > 20000:
                 continue  # Optimal's time on large meshes: see the speed section

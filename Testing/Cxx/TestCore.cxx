@@ -446,21 +446,33 @@ TEST(TJoinPaths, EveryQuadEndsWithAnEvenNumberOfSplitSides)
       : 0;
   }
   ASSERT_GT(oddBefore, 0);
-  tritoquad::TJoinResult result;
-  ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result));
-  EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
-  vtkIdType extra = 0;
-  for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
+  // Both ways of laying the far paths (along quad strips, or each by its cheapest path) leave
+  // every quad even.
+  const std::vector<unsigned char> marked = split;
+  for (bool alongStrips : { true, false })
   {
-    EXPECT_TRUE(split[e] || !forced[e]) << "a divided triangle's edge lost its midpoint";
-    extra += split[e] && !forced[e] ? 1 : 0;
-  }
-  EXPECT_GT(extra, 0); // the paths split edges of their own
-  for (vtkIdType t = 0; t < n; ++t)
-  {
-    if (faces.IsQuad(t) && faces.FaceOf(t) == t)
+    SCOPED_TRACE(alongStrips ? "along strips" : "cheapest paths");
+    split = marked;
+    tritoquad::TJoinResult result;
+    ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result, nullptr, alongStrips));
+    EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
+    if (!alongStrips)
     {
-      EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
+      EXPECT_EQ(result.NumberOfStripPaths, 0);
+    }
+    vtkIdType extra = 0;
+    for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
+    {
+      EXPECT_TRUE(split[e] || !forced[e]) << "a divided triangle's edge lost its midpoint";
+      extra += split[e] && !forced[e] ? 1 : 0;
+    }
+    EXPECT_GT(extra, 0); // the paths split edges of their own
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (faces.IsQuad(t) && faces.FaceOf(t) == t)
+      {
+        EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
+      }
     }
   }
 }

@@ -87,7 +87,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 
   // The method's steps, as the filter runs them.
   tritoquad::Options options;
-  options.Mode = static_cast<tritoquad::AllQuadMode>(flags & 3);
+  // Modes 0..3 by the low bits; Subdivide All with bit 16 set is Flip Walks instead.
+  const int mode = (flags & 3) == 3 && (flags & 16) ? 4 : (flags & 3);
+  options.Mode = static_cast<tritoquad::AllQuadMode>(mode);
   options.Strategy =
     (flags & 4) ? tritoquad::PairingStrategy::Greedy : tritoquad::PairingStrategy::AdvancingFront;
   options.RepairLeftovers = (flags & 8) != 0;
@@ -108,10 +110,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     inputArea += SignedArea(xyz, &tris[3 * t], 3);
   }
 
-  // Every triangle in exactly one face: the cells of a face share their (parent, partner).
+  // Every triangle in exactly one face: the cells of a face share their (parent, partner). The
+  // quads of flip walks (whole or split) are no pairs of input triangles: they cover two
+  // triangles each, whose ids they do not carry.
   std::vector<std::pair<vtkIdType, vtkIdType>> faceOf(n, { -2, -2 });
   for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
   {
+    if (mesh.Origin[c] == tritoquad::WalkedQuad ||
+      (mode == 4 && mesh.Origin[c] == tritoquad::SplitQuad && mesh.Partner[c] < 0))
+    {
+      continue;
+    }
     const std::pair<vtkIdType, vtkIdType> face(mesh.Parent[c], mesh.Partner[c]);
     if (face.second >= 0 && face.second <= face.first)
     {
@@ -129,12 +138,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
       }
     }
   }
+  vtkIdType uncovered = 0;
   for (vtkIdType t = 0; t < n; ++t)
   {
-    if (faceOf[t].first == -2)
-    {
-      Fail("a triangle is in no output cell");
-    }
+    uncovered += faceOf[t].first == -2 ? 1 : 0;
+  }
+  if (uncovered != 2 * mesh.NumberOfWalkedQuads)
+  {
+    Fail("a triangle is in no output cell");
   }
 
   // New points, then the output's signed area.
@@ -162,7 +173,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   {
     Fail("the output's area differs from the input's");
   }
-  if (options.Mode == tritoquad::AllQuadMode::Conforming && mesh.NumberOfUnresolvedQuads == 0)
+  if ((options.Mode == tritoquad::AllQuadMode::Conforming ||
+        options.Mode == tritoquad::AllQuadMode::FlipWalks) &&
+    mesh.NumberOfUnresolvedQuads == 0)
   {
     const bool keptTriangles = mesh.NumberOfUnusableTriangles > 0;
     for (size_t k = 0; k < mesh.NewPoints.size() && !keptTriangles; ++k)
@@ -241,7 +254,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   input->SetPolys(cells);
   vtkNew<vtkTriangleToQuadFilter> filter;
   filter->SetInputData(input);
-  filter->SetAllQuadMode(flags & 3);
+  filter->SetAllQuadMode(mode);
   filter->SetFeatureAngle(180.0);
   filter->SetMergePoints((flags & 32) != 0);
   filter->SetComputeQuality((flags & 64) != 0);
