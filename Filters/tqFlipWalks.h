@@ -12,10 +12,11 @@
  * one of the region's new triangles, so the rest of the method (stage 2's cells, stage 3) runs on
  * the re-divided triangles unchanged, and no point is added.
  *
- * What a walk may do: it crosses only sides that a pair could be joined across (both triangles
- * usable, a manifold edge traversed both ways, the same region label, normals at most FeatureAngle
- * apart), so it never crosses a crease, a region border or the boundary, and the region's outline
- * stays as it was. Every quad it makes, and the quad that joins it to the other triangle, is
+ * What a walk may do: it crosses only sides that a pair could be joined across, judged on the
+ * input triangles (both usable, a manifold edge traversed both ways, the same region label,
+ * normals at most FeatureAngle apart) and kept through the re-divisions (the walls), so it never
+ * crosses a crease, a region border or the boundary, and the walked region's outline stays as it
+ * was. Every quad it makes, and the quad that joins it to the other triangle, is
  * strictly convex (every corner turns by more than 1 degree about the quad's own normal, as an
  * admissible pair's), not folded beyond FeatureAngle along both diagonals (tqGeometry.h
  * FaceScore), and, in the first pass, no worse than the quads it replaced: its eta is at least
