@@ -10,10 +10,6 @@ namespace tritoquad
 {
 namespace
 {
-// A corner of a valid face turns by more than this (its sine about the face's normal): strictly
-// convex, however sharp; the score (eta) is what rates sharp corners.
-constexpr double ConvexCornerSine = 1e-9;
-
 inline void Sub(const double* a, const double* b, double out[3])
 {
   out[0] = a[0] - b[0];

@@ -25,6 +25,10 @@ namespace tritoquad
 /// sin(1 degree): a quad corner must turn by more than this to count as strictly convex.
 constexpr double MinimumCornerSine = 0.0174524064372835;
 
+/// A corner of a valid face (FaceScore) turns by more than this (its sine about the face's
+/// normal): strictly convex, however sharp; the score (eta) is what rates sharp corners.
+constexpr double ConvexCornerSine = 1e-9;
+
 /// Unit normal of triangle a b c; returns twice its area.
 TRITOQUADFILTERS_EXPORT double TriangleNormal(
   const double* a, const double* b, const double* c, double normal[3]);

@@ -52,15 +52,26 @@ double VerdictClamp(double value)
   return value > 0 ? std::min(value, VerdictMaximum) : std::max(value, -VerdictMaximum);
 }
 
-// Verdict's four quad measures in one pass over the corners: its scaled Jacobian, aspect ratio,
-// minimum and maximum angle (V_QuadMetric.cpp), with its very arithmetic, so that the values are
-// those vtkMeshQuality gives; the edges, their lengths, the corner normals and the corner angles
-// are computed once for the four instead of once per measure. A collapsed quad (last two corners
-// equal) is measured by Verdict as the triangle it is.
+// eta as the quality stage scores a face, without the input's normals nor the folds.
+double EtaOf(const double p[4][3])
+{
+  const double* corners[4] = { p[0], p[1], p[2], p[3] };
+  const double noReference[3] = { 0.0, 0.0, 0.0 };
+  return std::max(0.0, FaceScore(4, corners, noReference, -1.0));
+}
+
+// The five quad measures in one pass over the corners: eta (v[0]), then Verdict's scaled
+// Jacobian, aspect ratio, minimum and maximum angle (V_QuadMetric.cpp), with its very
+// arithmetic, so that the values are those vtkMeshQuality gives; the edges, their lengths, the
+// corner normals and the corner angles are computed once for all instead of once per measure
+// (eta from the two extreme angles: no trigonometry of its own). A collapsed quad (last two
+// corners equal) is measured by Verdict as the triangle it is.
+
 void QuadMeasures(const double p[4][3], double v[5])
 {
   if (p[3][0] == p[2][0] && p[3][1] == p[2][1] && p[3][2] == p[2][2])
   {
+    v[0] = EtaOf(p);
     v[1] = vtkverdict::quad_scaled_jacobian(4, p);
     v[2] = vtkverdict::quad_aspect_ratio(4, p);
     v[3] = vtkverdict::quad_minimum_angle(4, p);
@@ -144,6 +155,7 @@ void QuadMeasures(const double p[4][3], double v[5])
   {
     v[3] = 360.0;
     v[4] = 0.0;
+    v[0] = EtaOf(p);
     return;
   }
   // acos decreases: the smallest angle is that of the largest cosine, the largest that of the
@@ -158,6 +170,15 @@ void QuadMeasures(const double p[4][3], double v[5])
   }
   double smallest = std::min(std::acos(largestCosine), 360.0) * 180.0 / VerdictPi;
   double largest = std::max(std::acos(smallestCosine), 0.0) * 180.0 / VerdictPi;
+  // eta from the same two angles, as FaceScore rates a face (tqGeometry.h): valid when every
+  // corner turns about the normal by a sine above ConvexCornerSine, and then 1 - the largest
+  // deviation from 90 degrees / 90 (which is 90 - smallest or largest - 90).
+  bool valid = magnitude != 0.0;
+  for (int i = 0; i < 4 && valid; ++i)
+  {
+    valid = areas[i] > ConvexCornerSine * length[i] * length[(i + 3) % 4];
+  }
+  v[0] = valid ? std::max(0.0, 1.0 - std::max(90.0 - smallest, largest - 90.0) / 90.0) : 0.0;
   if (areas[0] < 0 || areas[1] < 0 || areas[2] < 0 || areas[3] < 0)
   {
     largest = 360 - largest;
@@ -172,10 +193,6 @@ void MeasureCell(const double p[4][3], vtkIdType size, double v[5])
 {
   if (size == 4)
   {
-    // eta as the quality stage scores it, without the input's normals nor the folds.
-    const double* corners[4] = { p[0], p[1], p[2], p[3] };
-    const double noReference[3] = { 0.0, 0.0, 0.0 };
-    v[0] = std::max(0.0, FaceScore(4, corners, noReference, -1.0));
     QuadMeasures(p, v);
   }
   else if (size == 3)
