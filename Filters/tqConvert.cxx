@@ -159,7 +159,12 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
   // triangles, whose edge ids are then built again); stage 2 then divides those left, as in
   // Conforming mode, and stage 3 smooths on the re-divided triangles.
   std::vector<vtkIdType> walked;
-  if (options.Mode == AllQuadMode::FlipWalks)
+  vtkIdType isolated = 0;
+  for (vtkIdType t = 0; t < n && options.Mode == AllQuadMode::FlipWalks && isolated < 2; ++t)
+  {
+    isolated += mate[t] < 0 && usable[t] ? 1 : 0;
+  }
+  if (isolated >= 2) // else nothing to walk, and no copy of the triangles
   {
     FlipWalkOptions walk;
     walk.FeatureAngle = options.FeatureAngle;
@@ -184,6 +189,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     else
     {
       result.WalkSource.clear();
+      std::vector<vtkIdType>().swap(walked);
     }
   }
   {

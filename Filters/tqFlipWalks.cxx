@@ -19,11 +19,12 @@ namespace
 {
 // The second pass's walks may be this many times longer, its searches 4 times more so.
 constexpr int LongerWalks = 4;
-// What a hop to the nearest other isolated triangle adds to a position's priority (A*): a step
-// costs at least 1 and moves the triangle about a hop, so 1 would be about right; half of it
-// keeps the search near the cheapest walk (with 1, a jittered grid's last two triangles of 368
-// missed each other), and still halves its work on scattered meshes.
-constexpr double HopWeight = 0.5;
+// What a hop (across a triangle's edge) to the nearest other isolated triangle adds to a
+// position's priority (A*): a step costs at least 1 and moves the triangle by about a quad, two
+// hops, so 0.5 would be about right; half of it keeps the search near the cheapest walk (with
+// more, a jittered grid's last two isolated triangles of 368 missed each other), and still halves
+// its work on scattered meshes.
+constexpr double HopWeight = 0.25;
 
 // One position of the moving triangle: its corners (in the surface's orientation), which mesh
 // half-edge lies along each of its sides on the walked region's outline (-1 for a side inside the
@@ -151,7 +152,7 @@ std::array<vtkIdType, 3> SortedKey(const vtkIdType c[3])
   return k;
 }
 
-// Per point, one of the two nearest isolated triangles (by hops along the mesh's edges, two
+// Per triangle, one of the two nearest isolated triangles (by hops across the mesh's edges, two
 // different triangles), so that a search from one of them can tell the way to another.
 struct NearestIsolated
 {
@@ -159,66 +160,49 @@ struct NearestIsolated
   std::int32_t Hops = std::numeric_limits<std::int32_t>::max();
 };
 
-// The points' neighbours (each edge both ways) as offsets and ids: the graph the estimate of a
-// walk's remaining length runs on (the input's edges; the walks change it little).
-void PointNeighbours(const std::vector<vtkIdType>& tris, vtkIdType numberOfPoints,
-  std::vector<vtkIdType>& offsets, std::vector<std::int32_t>& neighbours)
+// Breadth-first across the triangles' edges (the twins, as the walks keep them) from every
+// isolated triangle at once, up to maximumHops: for each triangle reached, the two nearest
+// different isolated triangles and their hops (each triangle enters the queue at most twice).
+// nearest is reset only where the previous call reached, so a round costs what it reaches.
+void FindNearestIsolated(const MeshTopology& topology, const std::vector<vtkIdType>& isolated,
+  std::int32_t maximumHops, std::vector<NearestIsolated>& nearest,
+  std::vector<std::pair<std::int32_t, std::int32_t>>& queue)
 {
-  offsets.assign(numberOfPoints + 1, 0);
-  for (size_t h = 0; h < tris.size(); ++h)
+  for (const auto& entry : queue)
   {
-    offsets[tris[h] + 1] += 2;
+    nearest[2 * entry.first] = nearest[2 * entry.first + 1] = NearestIsolated();
   }
-  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  queue.clear(); // (triangle, isolated triangle)
+  auto reach = [&](vtkIdType u, std::int32_t t, std::int32_t hops)
   {
-    offsets[p + 1] += offsets[p];
-  }
-  neighbours.resize(offsets[numberOfPoints]);
-  std::vector<vtkIdType> at(offsets.begin(), offsets.end() - 1);
-  for (size_t h = 0; h < tris.size(); ++h)
-  {
-    const vtkIdType a = tris[h], b = tris[h - h % 3 + (h + 1) % 3],
-                    c = tris[h - h % 3 + (h + 2) % 3];
-    neighbours[at[a]++] = static_cast<std::int32_t>(b);
-    neighbours[at[a]++] = static_cast<std::int32_t>(c);
-  }
-}
-
-// Breadth-first from the corners of every isolated triangle at once: for each point the two
-// nearest different isolated triangles and their hops (each point enters the queue at most
-// twice).
-void FindNearestIsolated(const std::vector<vtkIdType>& tris, const std::vector<vtkIdType>& offsets,
-  const std::vector<std::int32_t>& neighbours, const std::vector<vtkIdType>& isolated,
-  std::vector<NearestIsolated>& nearest)
-{
-  const vtkIdType numberOfPoints = static_cast<vtkIdType>(offsets.size()) - 1;
-  nearest.assign(2 * numberOfPoints, NearestIsolated());
-  std::vector<std::pair<std::int32_t, std::int32_t>> queue; // (point, triangle)
-  auto reach = [&](vtkIdType p, std::int32_t t, std::int32_t hops)
-  {
-    NearestIsolated* n = nearest.data() + 2 * p;
-    if (n[0].Triangle == t || n[1].Triangle == t || n[1].Triangle >= 0)
+    NearestIsolated* n = nearest.data() + 2 * u;
+    if (n[0].Triangle == t || n[1].Triangle >= 0)
     {
       return;
     }
     n[n[0].Triangle < 0 ? 0 : 1] = NearestIsolated{ t, hops };
-    queue.emplace_back(static_cast<std::int32_t>(p), t);
+    queue.emplace_back(static_cast<std::int32_t>(u), t);
   };
   for (vtkIdType t : isolated)
   {
-    for (int i = 0; i < 3; ++i)
-    {
-      reach(tris[3 * t + i], static_cast<std::int32_t>(t), 0);
-    }
+    reach(t, static_cast<std::int32_t>(t), 0);
   }
   for (size_t k = 0; k < queue.size(); ++k)
   {
-    const std::int32_t p = queue[k].first, t = queue[k].second;
-    const NearestIsolated* n = nearest.data() + 2 * p;
+    const std::int32_t u = queue[k].first, t = queue[k].second;
+    const NearestIsolated* n = nearest.data() + 2 * u;
     const std::int32_t hops = (n[0].Triangle == t ? n[0].Hops : n[1].Hops) + 1;
-    for (vtkIdType j = offsets[p]; j < offsets[p + 1]; ++j)
+    if (hops > maximumHops)
     {
-      reach(neighbours[j], t, hops);
+      continue;
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      const std::int32_t g = topology.Twin[3 * u + i];
+      if (g >= 0)
+      {
+        reach(TriangleOf(g), t, hops);
+      }
     }
   }
 }
@@ -308,15 +292,19 @@ private:
   {
     this->Queue.push(Entry{ cost + HopWeight * estimate, cost, this->Sequence++, index, join });
   }
-  double Estimate(const vtkIdType lone[3]) const
+  double Estimate(const std::int32_t side[3]) const
   {
+    // The triangles along the moving triangle's outline sides stand for where it is.
     std::int32_t hops = std::numeric_limits<std::int32_t>::max();
     for (int i = 0; i < 3; ++i)
     {
-      const NearestIsolated* n = this->Nearest.data() + 2 * lone[i];
-      hops = std::min(hops, n[0].Triangle != this->Start ? n[0].Hops : n[1].Hops);
+      if (side[i] >= 0)
+      {
+        const NearestIsolated* n = this->Nearest.data() + 2 * TriangleOf(side[i]);
+        hops = std::min(hops, n[0].Triangle != this->Start ? n[0].Hops : n[1].Hops);
+      }
     }
-    return static_cast<double>(hops);
+    return hops == std::numeric_limits<std::int32_t>::max() ? 1e9 : static_cast<double>(hops);
   }
   void Expand(std::int32_t p, double cost);
 
@@ -337,7 +325,7 @@ private:
   const std::vector<vtkIdType>& Tris;
   const MeshTopology& Topology;
   const std::vector<unsigned char>& Wall;      // per half-edge: no walk crosses it
-  const std::vector<NearestIsolated>& Nearest; // per point, the two nearest isolated triangles
+  const std::vector<NearestIsolated>& Nearest; // per triangle, the two nearest isolated ones
   const std::vector<vtkIdType>& Mate;
   const FlipWalkOptions& Options;
   const double CosFeature;
@@ -382,7 +370,7 @@ bool Walker::Find(vtkIdType start, Walk& walk)
   this->Positions.push_back(first);
   this->Region.push_back(Step{ -1, -1, -1, Bit(start) });
   this->Best[SortedKey(first.Lone)] = 0.0;
-  this->Push(0.0, this->Estimate(first.Lone), 0, false);
+  this->Push(0.0, this->Estimate(first.Side), 0, false);
   int settled = 0;
   while (!this->Queue.empty())
   {
@@ -570,7 +558,7 @@ void Walker::Expand(std::int32_t p, double cost)
       this->Positions.push_back(next);
       this->Region.push_back(Step{ p, static_cast<std::int32_t>(u), static_cast<std::int32_t>(v),
         this->Region[p].Signature | Bit(u) | Bit(v) });
-      this->Push(reached, this->Estimate(next.Lone),
+      this->Push(reached, this->Estimate(next.Side),
         static_cast<std::int32_t>(this->Positions.size() - 1), false);
     }
   }
@@ -761,7 +749,6 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
 {
   report = FlipWalkReport();
   const vtkIdType n = static_cast<vtkIdType>(mate.size());
-  source.assign(n, -1);
   auto isolated = [&](vtkIdType t)
   { return mate[t] < 0 && (!options.Usable || options.Usable[t]); };
   std::vector<vtkIdType> pending;
@@ -773,6 +760,12 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
     }
   }
   report.IsolatedBefore = static_cast<vtkIdType>(pending.size());
+  source.clear();
+  if (pending.size() < 2)
+  {
+    return true; // nothing to join (the frontal meshes' usual case): no work, no memory
+  }
+  source.assign(n, -1);
   // The walls, from the input: a half-edge no walk may cross (as no pair may be joined across
   // it whatever its shape): boundary, non-manifold or inconsistent, a crease, a region border,
   // an unusable triangle on either side. Walks keep them up to date (Apply), so that a walk
@@ -809,15 +802,9 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
         }
       });
   }
-  vtkIdType numberOfPoints = 0;
-  for (vtkIdType p : tris)
-  {
-    numberOfPoints = std::max(numberOfPoints, p + 1);
-  }
-  std::vector<vtkIdType> offsets, isolatedNow;
-  std::vector<std::int32_t> neighbours;
-  std::vector<NearestIsolated> nearest;
-  PointNeighbours(tris, numberOfPoints, offsets, neighbours);
+  std::vector<vtkIdType> isolatedNow;
+  std::vector<NearestIsolated> nearest(2 * n);
+  std::vector<std::pair<std::int32_t, std::int32_t>> reached;
   ProgressReport progress(monitor);
   std::vector<Walk> walks;
   std::vector<unsigned char> touched(n, 0);
@@ -859,7 +846,7 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
           isolatedNow.push_back(t);
         }
       }
-      FindNearestIsolated(tris, offsets, neighbours, isolatedNow, nearest);
+      FindNearestIsolated(topology, isolatedNow, 2 * limits.MaximumSteps + 8, nearest, reached);
       // Each pending triangle's cheapest walk, searched in parallel on the unchanged mesh.
       walks.assign(pending.size(), Walk());
       vtkSMPTools::For(0, static_cast<vtkIdType>(pending.size()),

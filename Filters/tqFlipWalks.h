@@ -86,8 +86,9 @@ struct FlipWalkReport
  * kept up to date (its edge ids are not: rebuild them before stage 2), and mate pairs the new
  * triangles. source gets one entry per triangle slot: -1 while the slot holds its input triangle,
  * else the input triangle under the centroid of the quad the slot is now part of (found among the
- * triangles the walk re-divided). Returns false when the monitor asked to stop (the mesh is then
- * valid, with the walks applied so far).
+ * triangles the walk re-divided), or stays empty when there are fewer than two isolated
+ * triangles (then nothing is read or allocated). Returns false when the monitor asked to stop
+ * (the mesh is then valid, with the walks applied so far).
  */
 TRITOQUADFILTERS_EXPORT bool WalkIsolatedTriangles(const double* points,
   std::vector<vtkIdType>& tris, MeshTopology& topology, std::vector<vtkIdType>& mate,
