@@ -37,8 +37,8 @@ struct Position
   vtkIdType Entered;    // a triangle of the quad the step entered (-1 at the start)
   std::int32_t Parent;  // the previous position (-1 at the start)
   int Depth;
-  double
-    Replaced; // the worst eta of the quads the walk replaced so far (WalkMinimumQuality if none)
+  // The worst eta of the quads the walk replaced so far (the pass's cap if none).
+  double Replaced;
 };
 
 // The join that ends a walk: the quad of the moving triangle and the isolated target.
@@ -226,7 +226,8 @@ public:
   {
   }
 
-  /// The cheapest walk from the isolated triangle start to another one, or false.
+  /// A cheap walk from the isolated triangle start to another one (the cheapest the estimate
+  /// leads to), or false.
   bool Find(vtkIdType start, Walk& walk);
 
 private:
@@ -740,6 +741,44 @@ bool Apply(const double* points, std::vector<vtkIdType>& tris, MeshTopology& top
   }
   return true;
 }
+// The walls, from the input: a half-edge no walk may cross (as no pair may be joined across it
+// whatever its shape): boundary, non-manifold or inconsistent, a crease, a region border, an
+// unusable triangle on either side. Walks keep them up to date (Apply), so that a walk never
+// leaves the part of the surface its start is in.
+void MarkWalls(const double* points, const vtkIdType* t3, const MeshTopology& topology,
+  const FlipWalkOptions& options, std::vector<unsigned char>& wall)
+{
+  const vtkIdType n = topology.NumberOfTriangles;
+  wall.assign(3 * n, 1);
+  const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(options.FeatureAngle));
+  auto usable = [&](vtkIdType t) { return !options.Usable || options.Usable[t]; };
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType t = begin; t < end; ++t)
+      {
+        double nt[3];
+        TriangleNormal(
+          points + 3 * t3[3 * t], points + 3 * t3[3 * t + 1], points + 3 * t3[3 * t + 2], nt);
+        for (int k = 0; k < 3; ++k)
+        {
+          const vtkIdType h = 3 * t + k;
+          const std::int32_t g = topology.Twin[h];
+          if (g < 0 || t3[g] != t3[NextHalfEdge(h)] || t3[NextHalfEdge(g)] != t3[h])
+          {
+            continue;
+          }
+          const vtkIdType u = TriangleOf(g);
+          double nu[3];
+          TriangleNormal(
+            points + 3 * t3[3 * u], points + 3 * t3[3 * u + 1], points + 3 * t3[3 * u + 2], nu);
+          wall[h] = !usable(t) || !usable(u) ||
+            (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u]) ||
+            vtkMath::Dot(nt, nu) < cosFeature;
+        }
+      }
+    });
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -766,42 +805,9 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
     return true; // nothing to join (the frontal meshes' usual case): no work, no memory
   }
   source.assign(n, -1);
-  // The walls, from the input: a half-edge no walk may cross (as no pair may be joined across
-  // it whatever its shape): boundary, non-manifold or inconsistent, a crease, a region border,
-  // an unusable triangle on either side. Walks keep them up to date (Apply), so that a walk
-  // never leaves the part of the surface its start is in.
-  std::vector<unsigned char> wall(3 * n, 1);
-  {
-    const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(options.FeatureAngle));
-    const vtkIdType* t3 = tris.data();
-    auto usable = [&](vtkIdType t) { return !options.Usable || options.Usable[t]; };
-    vtkSMPTools::For(0, n,
-      [&](vtkIdType begin, vtkIdType end)
-      {
-        for (vtkIdType t = begin; t < end; ++t)
-        {
-          double nt[3];
-          TriangleNormal(
-            points + 3 * t3[3 * t], points + 3 * t3[3 * t + 1], points + 3 * t3[3 * t + 2], nt);
-          for (int k = 0; k < 3; ++k)
-          {
-            const vtkIdType h = 3 * t + k;
-            const std::int32_t g = topology.Twin[h];
-            if (g < 0 || t3[g] != t3[NextHalfEdge(h)] || t3[NextHalfEdge(g)] != t3[h])
-            {
-              continue;
-            }
-            const vtkIdType u = TriangleOf(g);
-            double nu[3];
-            TriangleNormal(
-              points + 3 * t3[3 * u], points + 3 * t3[3 * u + 1], points + 3 * t3[3 * u + 2], nu);
-            wall[h] = !usable(t) || !usable(u) ||
-              (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u]) ||
-              vtkMath::Dot(nt, nu) < cosFeature;
-          }
-        }
-      });
-  }
+  // The walls, from the input: see MarkWalls.
+  std::vector<unsigned char> wall;
+  MarkWalls(points, tris.data(), topology, options, wall);
   std::vector<vtkIdType> isolatedNow;
   std::vector<NearestIsolated> nearest(2 * n);
   std::vector<std::pair<std::int32_t, std::int32_t>> reached;
@@ -821,9 +827,6 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
     {
       limits.MaximumSteps *= LongerWalks;
       limits.SearchLimit *= 4 * LongerWalks;
-    }
-    if (pass == 1)
-    {
       pending.clear();
       for (vtkIdType t : failed)
       {
