@@ -37,8 +37,9 @@
  * along quad strips: they are few). The result does not depend on the backend or thread count.
  *
  * What it cannot do: a component (the triangles walls enclose) with an odd count keeps one
- * triangle; a sliver whose three pentagons give no valid quad (a corner of nearly 180 degrees)
- * cannot move, though another triangle may walk to it.
+ * triangle; a sliver with a corner within about a degree of 180 is in no valid quad however it
+ * is joined (that corner stays a corner of the quad, nearly flat or reflex), so it neither moves
+ * nor is reached.
  */
 #ifndef tqFlipWalks_h
 #define tqFlipWalks_h
