@@ -158,6 +158,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
   // triangles are first walked through the quads until two meet (re-dividing a copy of the
   // triangles, whose edge ids are then built again); stage 2 then divides those left, as in
   // Conforming mode, and stage 3 smooths on the re-divided triangles.
+  StepRange stage2 = steps.Inside(); // the walks (when there are any) in its first half
   std::vector<vtkIdType> walked;
   vtkIdType isolated = 0;
   for (vtkIdType t = 0; t < n && options.Mode == AllQuadMode::FlipWalks && isolated < 2; ++t)
@@ -173,7 +174,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     walk.Usable = usable.data();
     walked.assign(tris, tris + 3 * n);
     FlipWalkReport report;
-    StepRange progress = steps.Inside();
+    StepRange progress(stage2.Get(), 0.0, 0.5);
     if (!WalkIsolatedTriangles(
           points, walked, topology, mate, walk, result.WalkSource, report, progress.Get()))
     {
@@ -201,7 +202,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     allQuad.Interior = options.Interior;
     allQuad.FeatureAngle = options.FeatureAngle;
     allQuad.Usable = usable.data();
-    StepRange progress = steps.Inside();
+    StepRange progress(stage2.Get(), isolated >= 2 ? 0.5 : 0.0, 1.0);
     // A pair that no template cuts into valid pieces (a sliver pair folded or bent so that
     // every cut gives a piece that is not convex) is undone, and stage 2 built again: its two
     // triangles are then divided, whose quads are convex by construction. A new round can only

@@ -812,6 +812,7 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
   std::vector<NearestIsolated> nearest(2 * n);
   std::vector<std::pair<std::int32_t, std::int32_t>> reached;
   ProgressReport progress(monitor);
+  double done = 0.0; // the progress reported, which never goes back
   std::vector<Walk> walks;
   std::vector<unsigned char> touched(n, 0);
   std::vector<vtkIdType> slots, again, order;
@@ -921,7 +922,8 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
       // Progress: the first pass to 0.8, the second the rest, each by the walks left to find.
       const double left =
         double(again.size()) / double(std::max<vtkIdType>(1, report.IsolatedBefore));
-      if (!progress(pass == 0 ? 0.8 * (1.0 - left) : 1.0 - 0.2 * left))
+      done = std::max(done, pass == 0 ? 0.8 * (1.0 - left) : 1.0 - 0.2 * left);
+      if (!progress(done))
       {
         return false;
       }

@@ -6,6 +6,7 @@
 #include "TestHelpers.h"
 
 #include "vtkCellData.h"
+#include "vtkCommand.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMath.h"
@@ -439,4 +440,69 @@ TEST(FlipWalks, SameOutputOnEveryBackend)
     outs[1]->GetPoint(p, b);
     ASSERT_EQ(vtkMath::Distance2BetweenPoints(a, b), 0.0);
   }
+}
+
+TEST(FlipWalks, NoWalkedQuadBelowTheMinimumQuality)
+{
+  // With a Minimum Quality the pairs must reach, the walks' quads reach it too (their own floor,
+  // eta 0.2 or the worst quad they replace, never goes below the user's).
+  vtkSmartPointer<vtkPolyData> input = ReadData("hemisphere_scattered.vtp");
+  vtkSmartPointer<vtkPolyData> out = Convert(input,
+    [](vtkTriangleToQuadFilter* f)
+    {
+      f->SetAllQuadMode(vtkTriangleToQuadFilter::FLIP_WALKS);
+      f->SetMinimumQuality(0.3);
+      f->SetSmoothing(vtkTriangleToQuadFilter::SMOOTHING_OFF);
+    });
+  ExpectValidFlipWalks(input, out);
+  vtkDataArray* origin = out->GetCellData()->GetArray("TriToQuadOrigin");
+  vtkIdType walked = 0;
+  for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+  {
+    if (origin->GetTuple1(c) == tritoquad::WalkedQuad)
+    {
+      ++walked;
+      EXPECT_GE(Shape(out, c).Eta, 0.3 - 1e-9) << "walked quad " << c;
+    }
+  }
+  EXPECT_GT(walked, 100);
+}
+
+TEST(FlipWalks, ProgressIncreasesAndAbortStopsTheWalks)
+{
+  // Progress goes on rising through the walks (stage 2 runs from 0.72 to 0.9 of the conversion),
+  // and an abort there stops the filter with an empty output.
+  vtkSmartPointer<vtkPolyData> input = ScatteredDisk(3000, 7, false);
+  struct Recorder : public vtkCommand
+  {
+    static Recorder* New() { return new Recorder; }
+    void Execute(vtkObject* caller, unsigned long, void* data) override
+    {
+      const double value = *static_cast<double*>(data);
+      this->Values.push_back(value);
+      if (this->AbortAt >= 0 && value >= this->AbortAt)
+      {
+        static_cast<vtkAlgorithm*>(caller)->AbortExecuteOn();
+      }
+    }
+    std::vector<double> Values;
+    double AbortAt = -1;
+  };
+  vtkNew<Recorder> progress;
+  vtkNew<vtkTriangleToQuadFilter> filter;
+  filter->AddObserver(vtkCommand::ProgressEvent, progress);
+  filter->SetInputData(input);
+  filter->SetAllQuadMode(vtkTriangleToQuadFilter::FLIP_WALKS);
+  filter->Update();
+  EXPECT_TRUE(std::is_sorted(progress->Values.begin(), progress->Values.end()));
+  EXPECT_TRUE(std::any_of(progress->Values.begin(), progress->Values.end(),
+    [](double v) { return v > 0.72 && v < 0.9; }));
+  EXPECT_GT(FieldValue(filter->GetOutput(), "FlipWalks"), 0);
+  progress->Values.clear();
+  progress->AbortAt = 0.73;
+  filter->SetFeatureAngle(31.0); // a change, so that the filter runs again
+  filter->Update();
+  EXPECT_FALSE(std::any_of(progress->Values.begin(), progress->Values.end(),
+    [](double v) { return v >= 0.9 && v < 1.0; }));
+  EXPECT_EQ(filter->GetOutput()->GetNumberOfCells(), 0);
 }
