@@ -70,8 +70,11 @@ endif ()
 
 # ParaView: the plugin in pvpython, and in the GUI under Xvfb. The tests that start an X server
 # hold the lock xvfb, one at a time: two `xvfb-run -a` started together can pick the same display,
-# and the second then fails with "bad X server connection".
+# and the second then fails with "bad X server connection". Under load a lone Xvfb can still be
+# unreachable when its command starts (seen twice in ExamplePictures): xvfb_retry.sh runs the
+# command again then, and only then.
 find_program(XVFB_RUN_EXECUTABLE NAMES xvfb-run)
+set(tritoquad_xvfb sh "${CMAKE_CURRENT_SOURCE_DIR}/xvfb_retry.sh")
 if (TRITOQUAD_USE_PARAVIEW)
   find_program(PVPYTHON_EXECUTABLE NAMES pvpython REQUIRED)
   set(tritoquad_plugin_file
@@ -103,7 +106,7 @@ if (TRITOQUAD_USE_PARAVIEW)
   endif ()
   if (PVBATCH_EXECUTABLE AND XVFB_RUN_EXECUTABLE)
     add_test(NAME ExamplePictures
-      COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24" "${PVBATCH_EXECUTABLE}"
+      COMMAND ${tritoquad_xvfb} "${PVBATCH_EXECUTABLE}"
         "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPictures.py"
         "${CMAKE_CURRENT_SOURCE_DIR}/Examples/render_pictures.py" "${tritoquad_plugin_file}"
         "${PROJECT_SOURCE_DIR}/Data" "${CMAKE_CURRENT_BINARY_DIR}/Pictures")
@@ -125,8 +128,7 @@ if (TRITOQUAD_USE_PARAVIEW AND XVFB_RUN_EXECUTABLE AND PARAVIEW_GUI_EXECUTABLE)
     set(workdir "${CMAKE_CURRENT_BINARY_DIR}/GUI/${name}")
     file(MAKE_DIRECTORY "${workdir}")
     add_test(NAME ${name}
-      COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24"
-        "${PARAVIEW_GUI_EXECUTABLE}" --dr
+      COMMAND ${tritoquad_xvfb} "${PARAVIEW_GUI_EXECUTABLE}" --dr
         "--plugin-search-paths=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/TriToQuadPlugin"
         --plugins=TriToQuadPlugin "--test-script=${script}" "--test-directory=${workdir}"
         "--test-baseline=${CMAKE_CURRENT_SOURCE_DIR}/GUI/Baseline/${baseline}"
