@@ -259,9 +259,8 @@ private:
     return t == this->Start;
   }
   /// The score of quad q: FaceScore about reference (eta, or negative when turned against
-  /// reference or folded), and -1 unless every corner turns by more than 1 degree about the
-  /// quad's own normal (the cross product of its diagonals), so that a walked quad is strictly
-  /// convex on its own, as an admissible pair must be.
+  /// reference or folded), and -1 unless every corner turns by more than 1 degree (strictly
+  /// convex, as an admissible pair must be) about the normal of the pass (below).
   double QuadScore(const vtkIdType q[4], const double reference[3]) const
   {
     const double* x[4] = { this->X(q[0]), this->X(q[1]), this->X(q[2]), this->X(q[3]) };
@@ -270,13 +269,36 @@ private:
     {
       return score;
     }
-    double d0[3], d1[3], normal[3];
-    for (int c = 0; c < 3; ++c)
+    double normal[3];
+    if (this->Cap > 0.0)
     {
-      d0[c] = x[2][c] - x[0][c];
-      d1[c] = x[3][c] - x[1][c];
+      // First pass: about the quad's own normal (the cross product of its diagonals), which
+      // keeps its scaled Jacobian clear of 0 where it is not flat.
+      double d0[3], d1[3];
+      for (int c = 0; c < 3; ++c)
+      {
+        d0[c] = x[2][c] - x[0][c];
+        d1[c] = x[3][c] - x[1][c];
+      }
+      vtkMath::Cross(d0, d1, normal);
     }
-    vtkMath::Cross(d0, d1, normal);
+    else
+    {
+      // Second pass: as for an admissible pair, about the mean of the unit normals of its two
+      // triangles (cut along the diagonal Apply cuts it along, the shorter), which lets walks
+      // along a curved boundary through (quads with three boundary corners).
+      const int o =
+        vtkMath::Distance2BetweenPoints(x[0], x[2]) <= vtkMath::Distance2BetweenPoints(x[1], x[3])
+        ? 0
+        : 1;
+      double n1[3], n2[3];
+      TriangleNormal(x[o], x[o + 1], x[o + 2], n1);
+      TriangleNormal(x[o], x[o + 2], x[(o + 3) % 4], n2);
+      for (int c = 0; c < 3; ++c)
+      {
+        normal[c] = n1[c] + n2[c];
+      }
+    }
     return QuadQuality(x[0], x[1], x[2], x[3], normal) < 0.0 ? -1.0 : score;
   }
   /// The least eta a quad the walk makes may have, when the worst quad it replaced has eta

@@ -236,18 +236,25 @@ TEST(FlipWalks, AllQuadsConformingOnTheInputPointsWithFewerQuadsThanTheDivision)
 
 TEST(FlipWalks, NoPointAddedWhereEveryIsolatedTriangleCanWalk)
 {
-  // Without the repair, the paper's front leaves isolated triangles all over a jittered grid
-  // (planar and curved); every component is even, and the walks join them all: exactly one quad
-  // per two triangles on the input's own points.
-  for (bool curved : { false, true })
+  // Every component even, and every isolated triangle joined: exactly one quad per two triangles
+  // on the input's own points. The bundled scattered hemisphere (170 isolated triangles after the
+  // repair, 6 of them on the rim, which only the second pass's walks along the rim join), and,
+  // without the repair, a jittered grid (planar and curved) on which the paper's front leaves
+  // isolated triangles all over.
+  const std::vector<std::pair<std::string, vtkSmartPointer<vtkPolyData>>> meshes = {
+    { "hemisphere_scattered", ReadData("hemisphere_scattered.vtp") },
+    { "planar grid", JitteredGrid(20000, false) }, { "curved grid", JitteredGrid(20000, true) }
+  };
+  for (const auto& named : meshes)
   {
-    SCOPED_TRACE(curved ? "curved grid" : "planar grid");
-    vtkSmartPointer<vtkPolyData> input = JitteredGrid(20000, curved);
+    SCOPED_TRACE(named.first);
+    const bool curved = named.first != "planar grid";
+    vtkPolyData* input = named.second;
     ASSERT_EQ(OddComponents(input, 30.0), 0);
-    vtkSmartPointer<vtkPolyData> out =
-      Convert(input, Mode(vtkTriangleToQuadFilter::FLIP_WALKS, false));
+    vtkSmartPointer<vtkPolyData> out = Convert(
+      input, Mode(vtkTriangleToQuadFilter::FLIP_WALKS, named.first == "hemisphere_scattered"));
     ExpectValidFlipWalks(input, out);
-    EXPECT_GT(FieldValue(out, "FlipWalks"), 100);
+    EXPECT_GT(FieldValue(out, "FlipWalks"), 80);
     EXPECT_EQ(FieldValue(out, "DividedTriangles"), 0);
     EXPECT_EQ(FieldValue(out, "AddedPoints"), 0);
     EXPECT_EQ(out->GetNumberOfPoints(), input->GetNumberOfPoints());
