@@ -17,11 +17,13 @@
  * normals at most FeatureAngle apart) and kept through the re-divisions (the walls), so it never
  * crosses a crease, a region border or the boundary, and the walked region's outline stays as it
  * was. Every quad it makes, and the quad that joins it to the other triangle, is
- * strictly convex (every corner turns by more than 1 degree about the quad's own normal, as an
- * admissible pair's), not folded beyond FeatureAngle along both diagonals (tqGeometry.h
- * FaceScore), and, in the first pass, no worse than the quads it replaced: its eta is at least
- * that of the worst quad the walk entered so far, or WalkMinimumQuality (0.2) where those are
- * better; each ear's normal is within FeatureAngle of the pentagon's.
+ * strictly convex (every corner turns by more than 1 degree: in the first pass about the quad's
+ * own normal, the cross product of its diagonals, which keeps its scaled Jacobian clear of 0; in
+ * the second about the mean normal of its two triangles, the rule of an admissible pair), not
+ * folded beyond FeatureAngle along both diagonals (tqGeometry.h FaceScore), and, in the first
+ * pass, no worse than the quads it replaced: its eta is at least that of the worst quad the walk
+ * entered so far, or WalkMinimumQuality (0.2) where those are better; each ear's normal is within
+ * FeatureAngle of the pentagon's.
  *
  * Which walks: from each isolated triangle, a best-first search over the moving triangle's
  * positions finds a cheap walk to another isolated triangle; a step costs 1 + 2 (1 - eta) of the
@@ -30,7 +32,7 @@
  * the mesh's edges, from one breadth-first pass per round). Searches are independent (run in
  * parallel with vtkSMPTools); their walks are applied cheapest first, skipping those whose region
  * a cheaper walk changed, which search again in the next round. Two passes: first walks whose
- * quads are no worse than those they replace (below), then, for the triangles still isolated,
+ * quads are no worse than those they replace (above), then, for the triangles still isolated,
  * any walk of valid quads, 4 times longer and with 16 times the positions. A search that finds
  * nothing within MaximumSteps quads and SearchLimit positions is not repeated: its triangle is
  * left to the conforming division (whose T-join paths are then searched one by one, not laid
