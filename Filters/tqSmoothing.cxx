@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 
 namespace tritoquad
 {
@@ -405,9 +406,18 @@ public:
         this->Changeable.push_back(f);
       }
     }
-    this->FaceScoreBefore.resize(cells);
-    this->FaceReference.resize(3 * cells);
+    // Per face around a movable point, its place among the changeable faces, whose reference
+    // normals and scores are stored compactly (not one per output cell).
+    this->FaceSlot.resize(this->FaceList.size());
+    for (size_t j = 0; j < this->FaceList.size(); ++j)
+    {
+      this->FaceSlot[j] = static_cast<std::int32_t>(
+        std::lower_bound(this->Changeable.begin(), this->Changeable.end(), this->FaceList[j]) -
+        this->Changeable.begin());
+    }
     const vtkIdType count = static_cast<vtkIdType>(this->Changeable.size());
+    this->FaceScoreBefore.resize(count);
+    this->FaceReference.resize(3 * count);
     vtkSMPTools::For(0, count,
       [this](vtkIdType begin, vtkIdType end)
       {
@@ -418,15 +428,15 @@ public:
           this->Reference(f, reference);
           for (int k = 0; k < 3; ++k)
           {
-            this->FaceReference[3 * f + k] = static_cast<float>(reference[k]);
+            this->FaceReference[3 * i + k] = static_cast<float>(reference[k]);
           }
-          const double score = this->Score(f);
+          const double score = this->Score(f, i);
           float rounded = static_cast<float>(score);
           if (rounded > score)
           {
             rounded = std::nextafter(rounded, -2.0f);
           }
-          this->FaceScoreBefore[f] = rounded;
+          this->FaceScoreBefore[i] = rounded;
         }
       });
   }
@@ -437,7 +447,7 @@ public:
     std::vector<float> before(this->Changeable.size());
     for (size_t i = 0; i < this->Changeable.size(); ++i)
     {
-      before[i] = this->FaceScoreBefore[this->Changeable[i]];
+      before[i] = this->FaceScoreBefore[i];
     }
     return before;
   }
@@ -446,7 +456,7 @@ public:
     std::vector<float> after(this->Changeable.size());
     for (size_t i = 0; i < this->Changeable.size(); ++i)
     {
-      after[i] = static_cast<float>(this->Score(this->Changeable[i]));
+      after[i] = static_cast<float>(this->Score(this->Changeable[i], i));
     }
     return after;
   }
@@ -868,12 +878,13 @@ private:
     return p;
   }
 
-  // The reference normal of face f as ScoreChangeableFaces stored it.
-  void CachedReference(vtkIdType f, double reference[3]) const
+  // The reference normal of the changeable face in place slot (FaceSlot) as
+  // ScoreChangeableFaces stored it.
+  void CachedReference(vtkIdType slot, double reference[3]) const
   {
     for (int k = 0; k < 3; ++k)
     {
-      reference[k] = this->FaceReference[3 * f + k];
+      reference[k] = this->FaceReference[3 * slot + k];
     }
   }
 
@@ -895,10 +906,11 @@ private:
     }
   }
 
-  double Score(vtkIdType f) const
+  // The score of face f, the changeable face in place slot.
+  double Score(vtkIdType f, vtkIdType slot) const
   {
     double reference[3];
-    this->CachedReference(f, reference);
+    this->CachedReference(slot, reference);
     return this->ScoreWith(f, reference);
   }
 
@@ -921,13 +933,13 @@ private:
     double sum = 0.0, cubed = 0.0;
     for (vtkIdType j = begin; j < end; ++j)
     {
-      const vtkIdType f = this->FaceList[j];
-      const double q = this->Score(f);
+      const vtkIdType f = this->FaceList[j], slot = this->FaceSlot[j];
+      const double q = this->Score(f, slot);
       s.Minimum = std::min(s.Minimum, q);
       sum += q;
       const double shortfall = 1.0 - q;
       cubed += q < 0.0 ? 1.0 - 100.0 * q : shortfall * shortfall * shortfall;
-      s.Floors = s.Floors && q >= std::min<double>(this->FaceScoreBefore[f], QualityFloor);
+      s.Floors = s.Floors && q >= std::min<double>(this->FaceScoreBefore[slot], QualityFloor);
     }
     s.Mean = end > begin ? sum / (end - begin) : 0.0;
     s.Shortfall = end > begin ? cubed / (end - begin) : 0.0;
@@ -969,7 +981,7 @@ private:
       {
         // The apex of the equilateral triangle on prev -> next, on the face's side.
         double reference[3], side[3], out[3];
-        this->CachedReference(f, reference);
+        this->CachedReference(this->FaceSlot[j], reference);
         Subtract(prev, next, side);
         Cross(reference, side, out);
         const double ol = std::sqrt(Dot(out, out));
@@ -985,7 +997,7 @@ private:
         laplace[k] += 0.5 * (next[k] + prev[k]);
       }
       double reference[3], side[3];
-      this->CachedReference(f, reference);
+      this->CachedReference(this->FaceSlot[j], reference);
       for (int k = 0; k < 3; ++k)
       {
         normal[k] += reference[k];
@@ -1130,6 +1142,7 @@ private:
   std::vector<double> NewX;
   // Per movable point, its faces.
   std::vector<vtkIdType> FaceStart, FaceList;
+  std::vector<std::int32_t> FaceSlot; // per FaceList entry: its place in Changeable
   // Per face, its score before the stage (a float rounded down, so that a face that did not
   // change always keeps its floor).
   std::vector<float> FaceScoreBefore;
