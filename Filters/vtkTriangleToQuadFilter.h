@@ -29,10 +29,11 @@
  * data. Every output cell copies the cell data of its parent triangle (the lower id of a pair) and
  * gets the arrays vtkOriginalCellIds (parent input cell), vtkPairedCellIds (the other cell of a
  * pair, or -1) and TriToQuadOrigin (see tritoquad::CellOrigin: 0 passed through, 1 kept triangle,
- * 2 joined pair, 3 piece of a divided triangle, 4 piece of a split quad). The point array
- * HangingNode marks the points that lie inside an edge of some output face. Field data holds a
- * summary, one single-value array per figure (InputTriangles, JoinedPairs, OutputQuads,
- * KeptTriangles, DividedTriangles, SplitQuads, AddedPoints, HangingNodes, BoundaryPointsAdded,
+ * 2 joined pair, 3 piece of a divided triangle, 4 piece of a split quad, 5 quad made by a flip
+ * walk). The point array HangingNode marks the points that lie inside an edge of some output
+ * face. Field data holds a summary, one single-value array per figure (InputTriangles,
+ * JoinedPairs, UndonePairs, FlipWalks, WalkedQuads, OutputQuads, KeptTriangles,
+ * DividedTriangles, SplitQuads, AddedPoints, HangingNodes, BoundaryPointsAdded,
  * PassedThroughCells), and TriToQuadStageSeconds: one tuple with the wall time in seconds of each
  * step of the last run, one named component per step (input, topology, candidates, pairing,
  * repair, stage2, smoothing, locality, points, cells, summary).

@@ -132,8 +132,9 @@ isolated triangle into 3. *Flip Walks*: isolated triangles move through
 the quads (a triangle and a quad re-divided into a quad and a triangle one
 step further) until two meet and are joined: all quads on the input's own
 points, no point added, never across a crease or region border; walked quads
-are convex with eta at least 0.2 (TriToQuadOrigin 5, vtkOriginalCellIds the
-input triangle under the quad's centroid). Triangles no walk reaches are
+are strictly convex as pairs must be and, where they can be, no worse than the
+quads they replace (TriToQuadOrigin 5, vtkOriginalCellIds the input triangle
+under the quad's centroid). Triangles no walk reaches are
 divided as in Conforming. *Keep Triangles*: a quad-dominant mesh.
         </Documentation>
       </IntVectorProperty>
