@@ -160,29 +160,23 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
   // Conforming mode, and stage 3 smooths on the re-divided triangles.
   StepRange stage2 = steps.Inside(); // the walks (when there are any) in its first half
   std::vector<vtkIdType> walked;
-  vtkIdType isolated = 0;
-  for (vtkIdType t = 0; t < n && options.Mode == AllQuadMode::FlipWalks && isolated < 2; ++t)
-  {
-    isolated += mate[t] < 0 && usable[t] ? 1 : 0;
-  }
-  if (isolated >= 2) // else nothing to walk, and no copy of the triangles
+  FlipWalkReport walks;
+  if (options.Mode == AllQuadMode::FlipWalks)
   {
     FlipWalkOptions walk;
     walk.FeatureAngle = options.FeatureAngle;
     walk.MinimumQuality = options.MinimumQuality;
     walk.RegionLabels = mesh.RegionLabels;
     walk.Usable = usable.data();
-    walked.assign(tris, tris + 3 * n);
-    FlipWalkReport report;
     StepRange progress(stage2.Get(), 0.0, 0.5);
     if (!WalkIsolatedTriangles(
-          points, walked, topology, mate, walk, result.WalkSource, report, progress.Get()))
+          points, tris, walked, topology, mate, walk, result.WalkSource, walks, progress.Get()))
     {
       result.Aborted = true;
       return result;
     }
-    result.NumberOfWalks = report.Walks;
-    if (report.Walks > 0)
+    result.NumberOfWalks = walks.Walks;
+    if (walks.Walks > 0)
     {
       BuildMeshTopology(walked.data(), n, topology, true);
       tris = walked.data();
@@ -202,7 +196,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     allQuad.Interior = options.Interior;
     allQuad.FeatureAngle = options.FeatureAngle;
     allQuad.Usable = usable.data();
-    StepRange progress(stage2.Get(), isolated >= 2 ? 0.5 : 0.0, 1.0);
+    StepRange progress(stage2.Get(), walks.IsolatedBefore >= 2 ? 0.5 : 0.0, 1.0);
     // A pair that no template cuts into valid pieces (a sliver pair folded or bent so that
     // every cut gives a piece that is not convex) is undone, and stage 2 built again: its two
     // triangles are then divided, whose quads are convex by construction. A new round can only
@@ -231,17 +225,6 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     const bool walkedQuad = mate[t] > t && !result.WalkSource.empty() && result.WalkSource[t] >= 0;
     result.NumberOfPairs += mate[t] > t && !walkedQuad ? 1 : 0;
     result.NumberOfWalkedQuads += walkedQuad ? 1 : 0;
-  }
-  if (!result.WalkSource.empty())
-  {
-    // The walks' quads are not unions of two input triangles: they say so in their origin.
-    for (vtkIdType c = 0; c < result.GetNumberOfCells(); ++c)
-    {
-      if (result.Origin[c] == JoinedPair && result.WalkSource[result.Parent[c]] >= 0)
-      {
-        result.Origin[c] = WalkedQuad;
-      }
-    }
   }
   if (!steps.Done())
   {
@@ -307,7 +290,8 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   NumberNewPointsByFirstUse(mesh.NumberOfPoints, result);
   if (!result.WalkSource.empty())
   {
-    // A cell of a re-divided triangle slot comes from the input triangle under its quad.
+    // A cell of a re-divided triangle slot comes from the input triangle under its quad, and a
+    // walked quad says that it is no union of two input triangles.
     for (vtkIdType c = 0; c < result.GetNumberOfCells(); ++c)
     {
       const vtkIdType source = result.WalkSource[result.Parent[c]];
@@ -315,6 +299,7 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
       {
         result.Parent[c] = source;
         result.Partner[c] = -1;
+        result.Origin[c] = result.Origin[c] == JoinedPair ? WalkedQuad : result.Origin[c];
       }
     }
     std::vector<vtkIdType>().swap(result.WalkSource);

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <queue>
 
 namespace tritoquad
@@ -648,11 +647,9 @@ bool Apply(const double* points, std::vector<vtkIdType>& tris, MeshTopology& top
   std::vector<vtkIdType> sorted(slots);
   std::sort(sorted.begin(), sorted.end());
   auto inRegion = [&](vtkIdType t) { return std::binary_search(sorted.begin(), sorted.end(), t); };
-  // The outline: each half-edge of the region whose twin is outside (or none), by its ends, with
-  // its twin and whether it is a wall.
+  // The outline: each half-edge of the region whose twin is outside (or none), by its ends.
   using Key = std::pair<vtkIdType, vtkIdType>;
   std::vector<std::pair<Key, std::int32_t>> outline;
-  std::map<Key, unsigned char> outlineWall;
   for (vtkIdType t : slots)
   {
     for (int k = 0; k < 3; ++k)
@@ -661,8 +658,7 @@ bool Apply(const double* points, std::vector<vtkIdType>& tris, MeshTopology& top
       const std::int32_t g = topology.Twin[h];
       if (g < 0 || !inRegion(TriangleOf(g)))
       {
-        outline.emplace_back(Key(tris[h], tris[NextHalfEdge(h)]), g);
-        outlineWall[Key(tris[h], tris[NextHalfEdge(h)])] = wall[h];
+        outline.emplace_back(Key(tris[h], tris[NextHalfEdge(h)]), static_cast<std::int32_t>(h));
       }
     }
   }
@@ -692,9 +688,11 @@ bool Apply(const double* points, std::vector<vtkIdType>& tris, MeshTopology& top
     const vtkIdType t = Under(points, tris.data(), slots, centroid);
     under[f] = source[t] >= 0 ? source[t] : t;
   }
-  // Their twins: inside the region each other, on the outline the outside half-edge.
+  // Their twins and walls: inside the region each other and none, on the outline the outline
+  // half-edge's (its outside twin, and whether it was a wall).
   std::vector<std::pair<Key, std::int32_t>> inner;
   std::vector<std::int32_t> twin(corners.size(), -2);
+  std::vector<unsigned char> newWall(corners.size(), 0);
   size_t usedOutline = 0;
   for (size_t i = 0; i < corners.size(); ++i)
   {
@@ -703,7 +701,8 @@ bool Apply(const double* points, std::vector<vtkIdType>& tris, MeshTopology& top
       std::make_pair(Key(from, to), std::numeric_limits<std::int32_t>::min()));
     if (o != outline.end() && o->first == Key(from, to))
     {
-      twin[i] = o->second;
+      twin[i] = topology.Twin[o->second];
+      newWall[i] = wall[o->second];
       ++usedOutline;
     }
     else
@@ -731,12 +730,7 @@ bool Apply(const double* points, std::vector<vtkIdType>& tris, MeshTopology& top
   for (size_t i = 0; i < corners.size(); ++i)
   {
     tris[halfEdgeOf(i)] = corners[i];
-  }
-  // Walls stay where they were: on the outline as before, none inside the region.
-  for (size_t i = 0; i < corners.size(); ++i)
-  {
-    const auto o = outlineWall.find(Key(corners[i], corners[i - i % 3 + (i + 1) % 3]));
-    wall[halfEdgeOf(i)] = o == outlineWall.end() ? 0 : o->second;
+    wall[halfEdgeOf(i)] = newWall[i];
   }
   for (size_t i = 0; i < corners.size(); ++i)
   {
@@ -804,9 +798,10 @@ void MarkWalls(const double* points, const vtkIdType* t3, const MeshTopology& to
 } // namespace
 
 //------------------------------------------------------------------------------
-bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
-  MeshTopology& topology, std::vector<vtkIdType>& mate, const FlipWalkOptions& options,
-  std::vector<vtkIdType>& source, FlipWalkReport& report, Monitor* monitor)
+bool WalkIsolatedTriangles(const double* points, const vtkIdType* input,
+  std::vector<vtkIdType>& tris, MeshTopology& topology, std::vector<vtkIdType>& mate,
+  const FlipWalkOptions& options, std::vector<vtkIdType>& source, FlipWalkReport& report,
+  Monitor* monitor)
 {
   report = FlipWalkReport();
   const vtkIdType n = static_cast<vtkIdType>(mate.size());
@@ -822,11 +817,16 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
   }
   report.IsolatedBefore = static_cast<vtkIdType>(pending.size());
   source.clear();
+  tris.clear();
   if (pending.size() < 2)
   {
     return true; // nothing to join (the frontal meshes' usual case): no work, no memory
   }
+  // The triangles the walks re-divide, and the isolated ones they may join (none becomes
+  // isolated on the way: a walk pairs every slot it re-divides).
+  tris.assign(input, input + 3 * n);
   source.assign(n, -1);
+  const std::vector<vtkIdType> isolatedBefore(pending);
   // The walls, from the input: see MarkWalls.
   std::vector<unsigned char> wall;
   MarkWalls(points, tris.data(), topology, options, wall);
@@ -862,10 +862,9 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
     }
     while (!pending.empty())
     {
-      ++report.Rounds;
       // Where the isolated triangles are, for the searches' estimates.
       isolatedNow.clear();
-      for (vtkIdType t = 0; t < n; ++t)
+      for (vtkIdType t : isolatedBefore)
       {
         if (isolated(t))
         {
@@ -935,7 +934,6 @@ bool WalkIsolatedTriangles(const double* points, std::vector<vtkIdType>& tris,
         }
         ++applied;
         ++report.Walks;
-        report.WalkedQuads += static_cast<vtkIdType>(walk.Quads.size() / 4);
       }
       for (vtkIdType t : changed)
       {

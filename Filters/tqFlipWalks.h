@@ -79,21 +79,20 @@ struct FlipWalkReport
 {
   vtkIdType IsolatedBefore = 0; ///< usable unpaired triangles before the walks
   vtkIdType Walks = 0;          ///< walks applied: pairs of isolated triangles joined
-  vtkIdType WalkedQuads = 0;    ///< quads the walks made, the joining ones included
-  vtkIdType Rounds = 0;
 };
 
 /**
- * Walk the isolated triangles (usable, mate -1) of the pairing mate over points (3 doubles each).
- * tris (3 point ids per triangle) is re-divided in place where walks pass, topology's twins are
- * kept up to date (its edge ids are not: rebuild them before stage 2), and mate pairs the new
+ * Walk the isolated triangles (usable, mate -1) of the pairing mate over points (3 doubles each)
+ * and the input triangles (3 point ids each). tris gets a copy of the input, re-divided where
+ * walks pass (it stays empty with fewer than two isolated triangles), topology's twins are kept
+ * up to date (its edge ids are not: rebuild them before stage 2), and mate pairs the new
  * triangles. source gets one entry per triangle slot: -1 while the slot holds its input triangle,
  * else the input triangle under the centroid of the quad the slot is now part of (found among the
  * triangles the walk re-divided), or stays empty when there are fewer than two isolated
  * triangles (then nothing is read or allocated). Returns false when the monitor asked to stop
  * (the mesh is then valid, with the walks applied so far).
  */
-TRITOQUADFILTERS_EXPORT bool WalkIsolatedTriangles(const double* points,
+TRITOQUADFILTERS_EXPORT bool WalkIsolatedTriangles(const double* points, const vtkIdType* input,
   std::vector<vtkIdType>& tris, MeshTopology& topology, std::vector<vtkIdType>& mate,
   const FlipWalkOptions& options, std::vector<vtkIdType>& source, FlipWalkReport& report,
   Monitor* monitor = nullptr);
