@@ -480,22 +480,7 @@ TEST(FlipWalks, ProgressIncreasesAndAbortStopsTheWalks)
   // Progress goes on rising through the walks (stage 2 runs from 0.72 to 0.9 of the conversion),
   // and an abort there stops the filter with an empty output.
   vtkSmartPointer<vtkPolyData> input = ScatteredDisk(3000, 7, false);
-  struct Recorder : public vtkCommand
-  {
-    static Recorder* New() { return new Recorder; }
-    void Execute(vtkObject* caller, unsigned long, void* data) override
-    {
-      const double value = *static_cast<double*>(data);
-      this->Values.push_back(value);
-      if (this->AbortAt >= 0 && value >= this->AbortAt)
-      {
-        static_cast<vtkAlgorithm*>(caller)->AbortExecuteOn();
-      }
-    }
-    std::vector<double> Values;
-    double AbortAt = -1;
-  };
-  vtkNew<Recorder> progress;
+  vtkNew<ProgressRecorder> progress;
   vtkNew<vtkTriangleToQuadFilter> filter;
   filter->AddObserver(vtkCommand::ProgressEvent, progress);
   filter->SetInputData(input);

@@ -2,6 +2,7 @@
 
 #include "tqGeometry.h"
 
+#include "vtkAlgorithm.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
@@ -876,6 +877,17 @@ vtkIdType FieldValue(vtkPolyData* mesh, const char* name)
 {
   vtkDataArray* a = mesh->GetFieldData()->GetArray(name);
   return a ? static_cast<vtkIdType>(a->GetTuple1(0)) : -1;
+}
+
+//------------------------------------------------------------------------------
+void ProgressRecorder::Execute(vtkObject* caller, unsigned long, void* data)
+{
+  const double value = *static_cast<double*>(data);
+  this->Values.push_back(value);
+  if (this->AbortAt >= 0 && value >= this->AbortAt)
+  {
+    static_cast<vtkAlgorithm*>(caller)->AbortExecuteOn();
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -4,6 +4,7 @@
 #define TestHelpers_h
 
 #include "tqConvert.h" // for TriangleMesh
+#include "vtkCommand.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkTriangleToQuadFilter.h"
@@ -45,6 +46,15 @@ vtkSmartPointer<vtkPolyData> Shuffled(vtkPolyData* mesh, int seed);
 vtkSmartPointer<vtkPolyData> SliveredCadPart(int resolution);
 
 // --- running the filter
+/// A ProgressEvent observer: records every value, and aborts the filter once a value reaches
+/// AbortAt (when it is not negative).
+struct ProgressRecorder : public vtkCommand
+{
+  static ProgressRecorder* New() { return new ProgressRecorder; }
+  void Execute(vtkObject* caller, unsigned long, void* data) override;
+  std::vector<double> Values;
+  double AbortAt = -1;
+};
 vtkSmartPointer<vtkPolyData> Convert(
   vtkPolyData* input, const std::function<void(vtkTriangleToQuadFilter*)>& configure = nullptr);
 

@@ -583,22 +583,7 @@ TEST(RealData, MultiblockIsConvertedBlockByBlock)
 TEST(Progress, IncreasesThroughTheStagesAndAbortStopsTheFilter)
 {
   vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(15000, 21);
-  struct Recorder : public vtkCommand
-  {
-    static Recorder* New() { return new Recorder; }
-    void Execute(vtkObject* caller, unsigned long, void* data) override
-    {
-      const double value = *static_cast<double*>(data);
-      this->Values.push_back(value);
-      if (this->AbortAt >= 0 && value >= this->AbortAt)
-      {
-        static_cast<vtkAlgorithm*>(caller)->AbortExecuteOn();
-      }
-    }
-    std::vector<double> Values;
-    double AbortAt = -1;
-  };
-  vtkNew<Recorder> progress;
+  vtkNew<ProgressRecorder> progress;
   vtkNew<vtkTriangleToQuadFilter> filter;
   filter->AddObserver(vtkCommand::ProgressEvent, progress);
   filter->SetInputData(mesh);
