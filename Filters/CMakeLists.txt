@@ -16,8 +16,10 @@
 #   tqTJoinPaths        which edges are split so that no hanging node is left
 #   tqQuadTemplates     how a quad with split sides is cut into quads
 #   tqPointPlacement    where the new points go
+#   tqSeams             distributed conversion: what the pieces agree on along their seams
 #   tqSmoothing         step 6: stage 3, the points moved on the surface for better quads
 #   tqVTKInput, tqVTKOutput, tqQualityArrays   the VTK face's input and output
+#   tqVTKSeams          the seams' collective calls over vtkMultiProcessController
 set(classes
   vtkTriangleToQuadFilter)
 
@@ -38,10 +40,12 @@ set(core
   tqQualityArrays
   tqQuadFaces
   tqQuadTemplates
+  tqSeams
   tqSmoothing
   tqTJoinPaths
   tqVTKInput
-  tqVTKOutput)
+  tqVTKOutput
+  tqVTKSeams)
 set(sources)
 set(private_headers
   tqMonitor.h

@@ -48,13 +48,26 @@ public:
 
     this->MarkDividedTriangles();
     this->MarkForcedSplits();
+    const SeamEdges& seams = this->Options.Seams;
+    const bool distributed = seams.Seams && this->Options.Mode != AllQuadMode::KeepTriangles;
+    if (distributed)
+    {
+      // A seam edge that either side splits is split on both.
+      ShareSeamSplits(seams, this->Split);
+    }
     // (c) No hanging node: the first half of the step's progress.
     if (this->Options.Mode == AllQuadMode::Conforming)
     {
+      if (distributed)
+      {
+        // No path may end on a seam: the groups of quads that could only end one there are
+        // joined across it instead.
+        this->Output.NumberOfSeamSplits = EvenSeamParity(seams, this->Faces, this->Split);
+      }
       TJoinResult paths;
       StepRange progress(this->Report.GetMonitor(), 0.0, 0.5);
-      const bool done = MakeSplitSidesEven(
-        this->Faces, this->Split, paths, progress.Get(), this->Options.PathsAlongStrips);
+      const bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
+        this->Options.PathsAlongStrips, distributed ? seams.SeamOf->data() : nullptr);
       this->Output.NumberOfUnresolvedQuads = paths.NumberOfUnresolvedQuads;
       this->Output.NumberOfStripPaths = paths.NumberOfStripPaths;
       if (!done)
@@ -66,6 +79,10 @@ public:
     {
       this->EmitCells();
       this->MarkHangingNodes();
+    }
+    if (distributed)
+    {
+      this->MarkSeamHangingNodes();
     }
   }
 
@@ -328,6 +345,34 @@ private:
         unsigned char& hanging = this->Output.Hanging[midpoint];
         this->Output.NumberOfHangingNodes += hanging ? 0 : 1;
         hanging = 1;
+      }
+    }
+  }
+
+  // (e) across the seams: a midpoint on a seam edge is a hanging node when the other side
+  // outputs no point there.
+  void MarkSeamHangingNodes()
+  {
+    const std::vector<std::int32_t>& seamOf = *this->Options.Seams.SeamOf;
+    std::vector<unsigned char> has(seamOf.size(), 0);
+    const vtkIdType numberOfHalfEdges = 3 * this->Topology.NumberOfTriangles;
+    for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
+    {
+      const vtkIdType e = this->Topology.EdgeOf[h];
+      if (seamOf[e] >= 0 && this->Midpoint[e] >= 0 &&
+        this->Consumed[this->Faces.FaceOf(TriangleOf(h))])
+      {
+        has[e] = 1;
+      }
+    }
+    const std::vector<unsigned char> missing = SeamPointsMissingElsewhere(this->Options.Seams, has);
+    this->Output.Hanging.resize(this->Output.NewPoints.size(), 0); // (an aborted build)
+    for (size_t e = 0; e < missing.size(); ++e)
+    {
+      if (missing[e] && !this->Output.Hanging[this->Midpoint[e]])
+      {
+        this->Output.Hanging[this->Midpoint[e]] = 1;
+        ++this->Output.NumberOfHangingNodes;
       }
     }
   }

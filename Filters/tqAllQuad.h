@@ -10,6 +10,8 @@
  * (d) every face is output: a quad whole or cut by its template (tqQuadTemplates.h), a divided
  * triangle as 3 quads, a kept triangle as it is, with the new points placed by
  * tqPointPlacement.h; (e) the midpoints some face was output without are marked as hanging nodes.
+ * On a piece of a distributed surface, (b), (c) and (e) agree with the other pieces along the
+ * seams (tqSeams.h).
  * What each AllQuadMode does: tqOptions.h.
  */
 #ifndef tqAllQuad_h
@@ -21,6 +23,7 @@
 #include "tqMeshTopology.h"         // for MeshTopology
 #include "tqMonitor.h"              // for Monitor
 #include "tqOptions.h"              // for AllQuadMode, InteriorPoint, CellOrigin
+#include "tqSeams.h"                // for SeamEdges
 
 #include <vector> // for the per-cell and per-point arrays
 
@@ -38,6 +41,9 @@ struct AllQuadOptions
   /// Conforming mode: lay the far T-join paths along quad strips (fast where divided triangles
   /// are many), or give each its cheapest path (better where they are few: FlipWalks).
   bool PathsAlongStrips = true;
+  /// A piece of a distributed surface: the seams its sides must agree on with the other pieces
+  /// (tqSeams.h). Building is then collective (unless the mode is KeepTriangles).
+  SeamEdges Seams;
 };
 
 struct AllQuadMesh
@@ -63,6 +69,7 @@ struct AllQuadMesh
   vtkIdType NumberOfBoundaryPoints = 0;  ///< new points put on boundary edges
   vtkIdType NumberOfUnresolvedQuads = 0; ///< conforming mode: quads left with a hanging node
   vtkIdType NumberOfStripPaths = 0;      ///< conforming mode: paths laid along quad strips
+  vtkIdType NumberOfSeamSplits = 0; ///< distributed conforming mode: seam edges split for parity
   /// The lower triangle of each pair that no template could cut into valid pieces (a piece not
   /// convex, turned or folded beyond the feature angle: tqPointPlacement.h). The driver undoes
   /// these pairs and builds stage 2 again, so that their triangles are divided instead.

@@ -9,8 +9,11 @@
 #include "tqLocality.h"       // RenumberForLocality, RestoreInputNumbering
 #include "tqMeshTopology.h"   // BuildMeshTopology
 #include "tqOptimalPairing.h" // PairOptimal
+#include "tqSeams.h"          // PieceSeams, Communicator
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 
 namespace tritoquad
 {
@@ -57,15 +60,46 @@ private:
   std::chrono::steady_clock::time_point Start;
 };
 
+// In a distributed conversion the ranks stop together: the steps' monitor notes a stop asked on
+// this rank without acting on it, and the ranks agree at the points where they meet anyway (a
+// rank leaving early would leave the others waiting for it).
+class SharedStop : public Monitor
+{
+public:
+  SharedStop(Monitor* monitor, Communicator& comm)
+    : Inner(monitor)
+    , Comm(comm)
+  {
+  }
+  bool Continue(double fraction) override
+  {
+    this->Asked |= this->Inner && !this->Inner->Continue(fraction);
+    return true;
+  }
+  /// Collective: whether a stop was asked on any rank.
+  bool Agreed(bool alsoStop = false) { return this->Comm.AnyRank(this->Asked || alsoStop); }
+
+private:
+  Monitor* Inner;
+  Communicator& Comm;
+  bool Asked = false;
+};
+
 double SecondsSince(std::chrono::steady_clock::time_point start)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Steps 0 to 6 on mesh, in its numbering.
-QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor* monitor)
+// Steps 0 to 6 on mesh, in its numbering (shared: a distributed conversion's stop).
+QuadMesh ConvertSteps(
+  const TriangleMesh& mesh, const Options& options, Monitor* monitor, SharedStop* shared)
 {
   QuadMesh result;
+  auto stopTogether = [shared, &result]()
+  {
+    result.Aborted = shared && shared->Agreed();
+    return result.Aborted;
+  };
   Steps steps(monitor, result.StepSeconds, result.Aborted);
   const vtkIdType n = mesh.NumberOfTriangles;
   const double* points = mesh.Points;
@@ -90,6 +124,19 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
   if (!steps.Done())
   {
     return result;
+  }
+  // A piece of a distributed surface: which of its boundary edges are seams with other pieces.
+  std::unique_ptr<PieceSeams> seams;
+  if (options.Distributed)
+  {
+    seams.reset(new PieceSeams(*options.Distributed));
+    seams->Identify(points, tris, topology);
+    result.NumberOfSeamEdges = seams->GetNumberOfLocalSeams();
+    result.PieceBoundaryPoints = seams->GetBoundaryPoints();
+    if (stopTogether())
+    {
+      return result;
+    }
   }
 
   // Step 2: the admissible pairs and their quality.
@@ -149,7 +196,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
       progress.Get());
   }
   std::vector<float>().swap(quality); // not needed any more: release before stage 2
-  if (!steps.Done())
+  if (!steps.Done() || stopTogether())
   {
     return result;
   }
@@ -187,8 +234,17 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
       std::vector<vtkIdType>().swap(walked);
     }
   }
+  // The seams, on the topology stage 2 builds on (re-divided where the walks walked).
+  std::vector<std::int32_t> seamOf;
+  const bool seamsInStage2 = seams && options.Mode != AllQuadMode::KeepTriangles;
+  if (seamsInStage2)
+  {
+    seamOf = seams->MapEdges(points, tris, topology);
+  }
   {
     AllQuadOptions allQuad;
+    allQuad.Seams.Seams = seamsInStage2 ? seams.get() : nullptr;
+    allQuad.Seams.SeamOf = &seamOf;
     allQuad.Mode = options.Mode == AllQuadMode::FlipWalks ? AllQuadMode::Conforming : options.Mode;
     // The walks leave few divided triangles, far apart: their T-join paths are worth a search
     // each rather than a walk along a quad strip to wherever it ends.
@@ -206,7 +262,10 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     {
       BuildAllQuadMesh(
         points, mesh.NumberOfPoints, tris, topology, mate, allQuad, result, progress.Get());
-      if (result.InvalidPairs.empty() || round == MaximumStage2Rounds - 1)
+      // (Every rank builds again when one does: the seams are agreed on again.)
+      const bool invalid = seams ? seams->GetCommunicator().AnyRank(!result.InvalidPairs.empty())
+                                 : !result.InvalidPairs.empty();
+      if (!invalid || round == MaximumStage2Rounds - 1)
       {
         break;
       }
@@ -226,7 +285,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     result.NumberOfPairs += mate[t] > t && !walkedQuad ? 1 : 0;
     result.NumberOfWalkedQuads += walkedQuad ? 1 : 0;
   }
-  if (!steps.Done())
+  if (!steps.Done() || stopTogether())
   {
     return result;
   }
@@ -240,6 +299,20 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     smoothing.RegionLabels = mesh.RegionLabels;
     smoothing.Usable = usable.data();
     smoothing.PinnedPoints = mesh.PinnedPoints;
+    // Seam points stay, so that both sides of a seam keep it where it is.
+    std::vector<unsigned char> seamPoints;
+    if (seamsInStage2)
+    {
+      seamPoints.assign(mesh.NumberOfPoints, 0);
+      for (vtkIdType h = 0; h < 3 * n; ++h)
+      {
+        if (seamOf[topology.EdgeOf[h]] >= 0)
+        {
+          seamPoints[HalfEdgeStart(tris, h)] = seamPoints[HalfEdgeEnd(tris, h)] = 1;
+        }
+      }
+      smoothing.SeamPoints = seamPoints.data();
+    }
     smoothing.SinglePrecision = options.SinglePrecisionOutput;
     StepRange progress = steps.Inside();
     if (!SmoothQuadMesh(points, mesh.NumberOfPoints, tris, topology, smoothing, result,
@@ -250,6 +323,7 @@ QuadMesh ConvertSteps(const TriangleMesh& mesh, const Options& options, Monitor*
     }
   }
   steps.Done();
+  stopTogether();
   return result;
 }
 } // namespace
@@ -260,10 +334,17 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   // Around the steps: on a mesh large enough for its numbering to matter, they convert a copy
   // renumbered for locality and the result is numbered back (tqLocality.h).
   const auto start = std::chrono::steady_clock::now();
-  if (mesh.NumberOfTriangles > MaximumNumberOfTriangles)
+  std::unique_ptr<SharedStop> shared;
+  if (options.Distributed)
+  {
+    shared.reset(new SharedStop(monitor, *options.Distributed));
+  }
+  const bool tooLarge = mesh.NumberOfTriangles > MaximumNumberOfTriangles;
+  if (shared ? shared->Agreed(tooLarge) : tooLarge)
   {
     QuadMesh result;
-    result.TooLarge = result.Aborted = true;
+    result.Aborted = true;
+    result.TooLarge = tooLarge;
     return result;
   }
   const bool renumber = CanRenumber(mesh) &&
@@ -276,7 +357,8 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
     RenumberForLocality(mesh, local);
   }
   double seconds = SecondsSince(start);
-  QuadMesh result = ConvertSteps(renumber ? local.Mesh : mesh, options, monitor);
+  QuadMesh result = ConvertSteps(renumber ? local.Mesh : mesh, options,
+    shared ? static_cast<Monitor*>(shared.get()) : monitor, shared.get());
   if (result.Aborted)
   {
     return result;
@@ -286,6 +368,11 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   {
     local.ReleaseMesh();
     RestoreInputNumbering(local, result);
+    for (vtkIdType& p : result.PieceBoundaryPoints)
+    {
+      p = local.InputPoint[p];
+    }
+    std::sort(result.PieceBoundaryPoints.begin(), result.PieceBoundaryPoints.end());
   }
   NumberNewPointsByFirstUse(mesh.NumberOfPoints, result);
   if (!result.WalkSource.empty())

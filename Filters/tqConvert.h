@@ -100,6 +100,11 @@ struct QuadMesh : AllQuadMesh
   /// Stage 3: input points it moved (AllPoints), and the quality before and after it.
   std::vector<MovedPoint> MovedInputPoints;
   SmoothingReport Smoothing;
+  /// Distributed conversion (Options::Distributed): the seam edges of this piece, the seam
+  /// edges split to even the parity across seams, and the ends of the piece's boundary edges
+  /// (the points another piece may hold too; input point ids, ascending).
+  vtkIdType NumberOfSeamEdges = 0;
+  std::vector<vtkIdType> PieceBoundaryPoints;
   /// Wall time of each step in seconds (indexed by Step).
   std::vector<double> StepSeconds;
 };
@@ -107,7 +112,9 @@ struct QuadMesh : AllQuadMesh
 /**
  * Convert mesh with options. monitor (optional) gets the progress of the whole conversion (0..1)
  * and may stop it (QuadMesh::Aborted). The result does not depend on the SMP backend or the
- * number of threads.
+ * number of threads. With Options::Distributed the call is collective: every rank of the
+ * communicator calls it with its own piece (possibly empty), and a stop asked on one rank stops
+ * all of them at the next step they share.
  */
 TRITOQUADFILTERS_EXPORT QuadMesh Convert(
   const TriangleMesh& mesh, const Options& options, Monitor* monitor = nullptr);

@@ -13,6 +13,7 @@
 
 namespace tritoquad
 {
+class Communicator;
 
 /// Stage 1: how triangles are paired.
 enum class PairingStrategy
@@ -91,6 +92,9 @@ struct Options
   int SmoothingIterations = 5;
   /// The output points are single precision (stage 3 scores faces as they will be stored).
   bool SinglePrecisionOutput = false;
+  /// The mesh is one piece of a distributed surface: the ranks of this communicator convert
+  /// their pieces together, seamlessly (tqSeams.h). Null: the mesh is the whole surface.
+  Communicator* Distributed = nullptr;
 };
 
 } // namespace tritoquad

@@ -111,7 +111,9 @@ public:
     for (vtkIdType k = 0; k < numberOfNew; ++k)
     {
       const NewPoint& np = this->Mesh.NewPoints[k];
-      if (this->Mesh.Hanging[k] || np.Triangle < 0)
+      const bool onSeam = this->Options.SeamPoints && np.NumberOfIds == 2 &&
+        this->Options.SeamPoints[np.Ids[0]] && this->Options.SeamPoints[np.Ids[1]];
+      if (this->Mesh.Hanging[k] || np.Triangle < 0 || onSeam)
       {
         pinned[this->NumberOfPoints + k] = 1;
         for (int j = 0; this->Mesh.Hanging[k] && j < np.NumberOfIds; ++j)
@@ -590,7 +592,8 @@ private:
     }
     for (vtkIdType v = 0; v < this->NumberOfPoints; ++v)
     {
-      if (this->Options.PinnedPoints && this->Options.PinnedPoints[v])
+      if ((this->Options.PinnedPoints && this->Options.PinnedPoints[v]) ||
+        (this->Options.SeamPoints && this->Options.SeamPoints[v]))
       {
         pinned[v] = 1;
       }

@@ -64,6 +64,9 @@ struct SmoothingOptions
   const unsigned char* Usable = nullptr;
   /// Optional per-input-point flags: points that other cells use too, never moved.
   const unsigned char* PinnedPoints = nullptr;
+  /// Optional per-input-point flags: points on a seam with another piece of a distributed
+  /// surface (tqSeams.h). They never move, nor do the new points between two of them.
+  const unsigned char* SeamPoints = nullptr;
   /// The output stores points in single precision: faces are scored with the points so rounded.
   bool SinglePrecision = false;
 };

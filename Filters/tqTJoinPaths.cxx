@@ -27,12 +27,13 @@ class TJoinPathSearch
 {
 public:
   TJoinPathSearch(const QuadFaces& faces, std::vector<unsigned char>& split, TJoinResult& result,
-    Monitor* monitor)
+    Monitor* monitor, const std::int32_t* seamOf)
     : Faces(faces)
     , Topology(faces.GetTopology())
     , Split(split)
     , Result(result)
     , Report(monitor)
+    , SeamOf(seamOf)
   {
   }
 
@@ -176,6 +177,10 @@ private:
       }
       const vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
       const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[sides[j]]);
+      if (uses == 1 && this->IsSeam(sides[j]))
+      {
+        continue; // the other piece's side of a seam: no path ends there
+      }
       if (uses == 1)
       {
         visit(step, sides[j], vtkIdType(-1), -1);
@@ -425,6 +430,10 @@ private:
           for (vtkIdType steps = 0; budget > 0; ++steps, --budget)
           {
             const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[side]);
+            if (uses == 1 && this->IsSeam(side))
+            {
+              break;
+            }
             if (uses == 1)
             {
               chords.push_back({ cost + BoundaryPenalty, s, j, steps, -1 });
@@ -519,11 +528,17 @@ private:
     return true;
   }
 
+  bool IsSeam(vtkIdType h) const
+  {
+    return this->SeamOf && this->SeamOf[this->Topology.EdgeOf[h]] >= 0;
+  }
+
   const QuadFaces& Faces;
   const MeshTopology& Topology;
   std::vector<unsigned char>& Split; // per edge: gets a midpoint
   TJoinResult& Result;
   ProgressReport Report;
+  const std::int32_t* SeamOf; // per edge: a seam with another piece (>= 0), or null
   // Search state, reused by every search: per state the entry side of its parent state
   // (Unsettled when no search since the last reset reached it), the states to reset, the queue.
   std::vector<unsigned char> ParentSide;
@@ -534,10 +549,10 @@ private:
 
 //------------------------------------------------------------------------------
 bool MakeSplitSidesEven(const QuadFaces& faces, std::vector<unsigned char>& split,
-  TJoinResult& result, Monitor* monitor, bool alongStrips)
+  TJoinResult& result, Monitor* monitor, bool alongStrips, const std::int32_t* seamOf)
 {
   result = TJoinResult();
-  return TJoinPathSearch(faces, split, result, monitor).Run(alongStrips);
+  return TJoinPathSearch(faces, split, result, monitor, seamOf).Run(alongStrips);
 }
 
 } // namespace tritoquad

@@ -28,7 +28,8 @@
 #include "tqMonitor.h"              // for Monitor
 #include "tqQuadFaces.h"            // for QuadFaces
 
-#include <vector> // for the split flags
+#include <cstdint> // for the seam numbers
+#include <vector>  // for the split flags
 
 namespace tritoquad
 {
@@ -46,11 +47,12 @@ struct TJoinResult
  * strip walks: every far quad gets its cheapest path, which is worth its search where odd quads
  * are few and far apart (the few triangles that Flip Walks leaves: on a scattered disk of 100
  * thousand triangles, 13 divided triangles split 5 thousand quads along strips, some 300 by
- * cheapest paths, in the same time).
+ * cheapest paths, in the same time). seamOf (distributed conversion, tqSeams.h), per edge: its
+ * seam number, or -1; no path ends on a seam edge.
  */
 TRITOQUADFILTERS_EXPORT bool MakeSplitSidesEven(const QuadFaces& faces,
   std::vector<unsigned char>& split, TJoinResult& result, Monitor* monitor = nullptr,
-  bool alongStrips = true);
+  bool alongStrips = true, const std::int32_t* seamOf = nullptr);
 
 } // namespace tritoquad
 

@@ -4,18 +4,22 @@
 #include "tqQualityArrays.h" // ComputeQuality
 #include "tqVTKInput.h"      // the input as plain arrays
 #include "tqVTKOutput.h"     // the result as vtkPolyData
+#include "tqVTKSeams.h"      // the distributed conversion
 
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 
+#include <memory>
 #include <vector>
 
 vtkStandardNewMacro(vtkTriangleToQuadFilter);
@@ -74,7 +78,19 @@ private:
 } // namespace
 
 //------------------------------------------------------------------------------
-vtkTriangleToQuadFilter::vtkTriangleToQuadFilter() = default;
+vtkTriangleToQuadFilter::vtkTriangleToQuadFilter()
+{
+  this->SetController(vtkMultiProcessController::GetGlobalController());
+}
+
+//------------------------------------------------------------------------------
+vtkTriangleToQuadFilter::~vtkTriangleToQuadFilter()
+{
+  this->SetController(nullptr);
+}
+
+//------------------------------------------------------------------------------
+vtkCxxSetObjectMacro(vtkTriangleToQuadFilter, Controller, vtkMultiProcessController);
 
 //------------------------------------------------------------------------------
 bool vtkTriangleToQuadFilter::ReachedStage(double progress)
@@ -230,19 +246,43 @@ int vtkTriangleToQuadFilter::RequestData(
                          "higher-order cells): they were skipped.");
     }
   }
+  // A piece of a distributed surface (more than one piece, more than one process): the ranks
+  // convert together, and every rank must go through the same collective steps, whatever its
+  // piece holds.
+  const int pieces = outputVector->GetInformationObject(0)->Get(
+    vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
+  std::unique_ptr<tritoquad::VTKCommunicator> comm;
+  if (this->Controller && this->Controller->GetNumberOfProcesses() > 1 && pieces > 1)
+  {
+    comm.reset(new tritoquad::VTKCommunicator(this->Controller));
+  }
   if (!input || !output)
   {
     vtkErrorMacro("The input must be vtkPolyData or vtkUnstructuredGrid.");
-    return 0;
+    if (!comm)
+    {
+      return 0;
+    }
+    input = vtkSmartPointer<vtkPolyData>::New(); // an empty piece, to take part
   }
   this->StageSeconds.clear();
   this->StageStart = vtkTimerLog::GetUniversalTime();
-  if (input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0)
+  // Ghost cells belong to another rank's piece: that rank converts them.
+  std::vector<vtkIdType> kept;
+  if (comm)
+  {
+    input = tritoquad::WithoutGhostCells(input, kept);
+  }
+  const bool empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
+  if (empty)
   {
     vtkWarningMacro("Empty input (" << input->GetNumberOfPoints() << " points, "
                                     << input->GetNumberOfCells()
                                     << " cells): the output is empty.");
-    return 1;
+    if (!comm)
+    {
+      return 1;
+    }
   }
 
   // The triangles (with coincident points merged on request), their coordinates as doubles, and
@@ -250,13 +290,18 @@ int vtkTriangleToQuadFilter::RequestData(
   tritoquad::VTKInput collected;
   const double mergeTolerance =
     this->MergePoints ? this->MergeTolerance * input->GetLength() : -1.0;
-  tritoquad::CollectInput(input, mergeTolerance, this->GetRegionArray(input), collected);
+  if (!empty)
+  {
+    tritoquad::CollectInput(input, mergeTolerance, this->GetRegionArray(input), collected);
+  }
   const double collectSeconds = vtkTimerLog::GetUniversalTime() - this->StageStart;
 
   // The method: stages 1 and 2 (80% of the progress), then the output.
   FilterProgress progress(this, 0.0, 0.8);
+  tritoquad::Options options = this->GetConversionOptions(input);
+  options.Distributed = comm.get();
   tritoquad::QuadMesh mesh =
-    tritoquad::Convert(collected.Mesh(), this->GetConversionOptions(input), &progress);
+    tritoquad::Convert(empty ? tritoquad::TriangleMesh() : collected.Mesh(), options, &progress);
   if (mesh.TooLarge)
   {
     vtkErrorMacro("The input has " << collected.Triangles.Size()
@@ -265,6 +310,14 @@ int vtkTriangleToQuadFilter::RequestData(
                                    << " in one piece (split it, for instance with "
                                       "RedistributeDataSet under MPI). The output is empty.");
     return 0;
+  }
+  if (empty)
+  {
+    if (!mesh.Aborted)
+    {
+      tritoquad::AddGlobalPointIds(*comm, input, 0, mesh, output); // (nothing, collectively)
+    }
+    return 1;
   }
   this->ReportInputProblems(input, collected.Triangles, mesh);
   if (mesh.Aborted)
@@ -287,11 +340,32 @@ int vtkTriangleToQuadFilter::RequestData(
                        "OutputPointsPrecision to double precision, or turn MergePoints on to "
                        "merge such points.");
   }
+  if (comm)
+  {
+    tritoquad::AddGlobalPointIds(*comm, input, input->GetNumberOfPoints(), mesh, output);
+  }
   this->ReachedStage(0.9);
   const tritoquad::OutputCellCounts counts =
     tritoquad::AddOutputCells(input, collected.Triangles, mesh, output);
+  if (!kept.empty())
+  {
+    // The ids of the input's cells, not of its cells without ghosts.
+    for (const char* name : { "vtkOriginalCellIds", "vtkPairedCellIds" })
+    {
+      vtkDataArray* ids = output->GetCellData()->GetArray(name);
+      for (vtkIdType c = 0; ids && c < ids->GetNumberOfTuples(); ++c)
+      {
+        const vtkIdType v = static_cast<vtkIdType>(ids->GetTuple1(c));
+        ids->SetTuple1(c, v >= 0 ? kept[v] : v);
+      }
+    }
+  }
   this->ReachedStage(0.95);
   tritoquad::AddSummary(input, collected.Triangles.Size(), mesh, counts, output);
+  if (comm)
+  {
+    tritoquad::AddSeamSummary(mesh, output);
+  }
   if (this->ComputeQuality)
   {
     tritoquad::AddQualityArrays(output);

@@ -38,6 +38,16 @@
  * step of the last run, one named component per step (input, topology, candidates, pairing,
  * repair, stage2, smoothing, locality, points, cells, summary).
  *
+ * Distributed: when the filter runs on more than one piece under MPI (pvbatch, pvserver), each
+ * rank converts its piece and the ranks agree along the seams between pieces (found by the
+ * exact coordinates of the seam edges' ends), so that the union is conforming: a seam edge is
+ * split on both sides or on neither, no T-join path ends on a seam, seam points have the same
+ * coordinates on every rank and are not moved by the smoothing. Pairs do not cross a seam. Ghost
+ * cells of the input are dropped (their owner converts them; the filter needs no ghost level);
+ * the output then carries global point ids (the input's for its points, when it has them; array
+ * GlobalPointIds otherwise) and vtkGhostType marks (DUPLICATEPOINT on the points a lower rank
+ * holds too), and the summary SeamEdges and SeamSplits. Every rank must execute the filter.
+ *
  * Input: vtkPolyData, or vtkUnstructuredGrid whose surface cells (vertices, lines, triangles,
  * quads, pixels, polygons, strips) are converted as above; its 3D and non-linear cells are
  * skipped with a warning. Composite data is processed block by block by the pipeline.
@@ -60,6 +70,7 @@
 #include <vector> // for StageSeconds
 
 class vtkDataArray;
+class vtkMultiProcessController;
 namespace tritoquad
 {
 struct InputTriangles;
@@ -255,9 +266,18 @@ public:
   vtkGetMacro(OutputPointsPrecision, int);
   ///@}
 
+  ///@{
+  /**
+   * The controller of a distributed conversion (see above); default: the global controller. With
+   * none, or one process, or one piece, every piece is converted alone.
+   */
+  virtual void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
 protected:
   vtkTriangleToQuadFilter();
-  ~vtkTriangleToQuadFilter() override = default;
+  ~vtkTriangleToQuadFilter() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -281,6 +301,7 @@ protected:
   bool ComputeQuality = false;
   bool MergePoints = false;
   double MergeTolerance = 1e-6;
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   // The properties as the core's options (tqOptions.h).

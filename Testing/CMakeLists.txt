@@ -23,7 +23,8 @@ add_executable(TriToQuadTests
   Cxx/TestOptimal.cxx
   Cxx/TestSmoothing.cxx
   Cxx/TestLocality.cxx
-  Cxx/TestFlipWalks.cxx)
+  Cxx/TestFlipWalks.cxx
+  Cxx/TestDistributed.cxx)
 target_link_libraries(TriToQuadTests PRIVATE
   tritoquad_test_helpers GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore

@@ -1,0 +1,547 @@
+#include "tqSeams.h"
+
+#include "tqQuadFaces.h"     // QuadFaces
+#include "tqQuadTemplates.h" // HasOddSplitSides
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <numeric>
+
+namespace tritoquad
+{
+namespace
+{
+using EdgeKey = std::array<std::int64_t, 6>;
+
+// The key of the edge from a to b: both ends' keys, the smaller first, so that the two sides of
+// a seam (which run it in opposite directions) give the same key.
+EdgeKey KeyOf(const double* points, vtkIdType a, vtkIdType b)
+{
+  std::array<std::int64_t, 3> ka, kb;
+  PointKey(points + 3 * a, ka.data());
+  PointKey(points + 3 * b, kb.data());
+  if (kb < ka)
+  {
+    std::swap(ka, kb);
+  }
+  return { ka[0], ka[1], ka[2], kb[0], kb[1], kb[2] };
+}
+
+EdgeKey KeyAt(const std::vector<std::int64_t>& keys, vtkIdType i)
+{
+  EdgeKey k;
+  std::copy(keys.begin() + 6 * i, keys.begin() + 6 * i + 6, k.begin());
+  return k;
+}
+
+// The seam edges of this side as (edge id, seam) pairs, in edge order.
+std::vector<std::pair<vtkIdType, std::int32_t>> SeamEdgeList(const SeamEdges& seams)
+{
+  std::vector<std::pair<vtkIdType, std::int32_t>> list;
+  const std::vector<std::int32_t>& seamOf = *seams.SeamOf;
+  for (vtkIdType e = 0; e < static_cast<vtkIdType>(seamOf.size()); ++e)
+  {
+    if (seamOf[e] >= 0)
+    {
+      list.emplace_back(e, seamOf[e]);
+    }
+  }
+  return list;
+}
+
+// Union-find with path halving, on face representatives.
+vtkIdType Find(std::vector<vtkIdType>& parent, vtkIdType x)
+{
+  while (parent[x] != x)
+  {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+bool Communicator::AnyRank(bool flag)
+{
+  std::vector<std::int64_t> value(1, flag ? 1 : 0);
+  this->AllSum(value);
+  return value[0] > 0;
+}
+
+//------------------------------------------------------------------------------
+void PointKey(const double x[3], std::int64_t key[3])
+{
+  for (int k = 0; k < 3; ++k)
+  {
+    const double v = x[k] == 0.0 ? 0.0 : x[k]; // -0 and +0 are the same point
+    std::memcpy(key + k, &v, sizeof(double));
+  }
+}
+
+//------------------------------------------------------------------------------
+void PieceSeams::Identify(const double* points, const vtkIdType* tris, const MeshTopology& topology)
+{
+  // This piece's boundary half-edges, by key.
+  std::vector<std::int64_t> mine;
+  this->BoundaryEnds.clear();
+  const vtkIdType numberOfHalfEdges = 3 * topology.NumberOfTriangles;
+  for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
+  {
+    if (topology.Twin[h] < 0)
+    {
+      const vtkIdType a = HalfEdgeStart(tris, h), b = HalfEdgeEnd(tris, h);
+      const EdgeKey key = KeyOf(points, a, b);
+      mine.insert(mine.end(), key.begin(), key.end());
+      this->BoundaryEnds.push_back(a);
+      this->BoundaryEnds.push_back(b);
+    }
+  }
+  std::sort(this->BoundaryEnds.begin(), this->BoundaryEnds.end());
+  this->BoundaryEnds.erase(
+    std::unique(this->BoundaryEnds.begin(), this->BoundaryEnds.end()), this->BoundaryEnds.end());
+
+  // Every piece's, in the same order on every rank: the keys given more than once by different
+  // ranks are the seams.
+  std::vector<std::int64_t> all, counts;
+  this->Comm.AllGather(mine, all, counts);
+  const vtkIdType total = static_cast<vtkIdType>(all.size() / 6);
+  std::vector<int> rankOf;
+  rankOf.reserve(total);
+  for (size_t r = 0; r < counts.size(); ++r)
+  {
+    rankOf.insert(rankOf.end(), static_cast<size_t>(counts[r] / 6), static_cast<int>(r));
+  }
+  std::vector<vtkIdType> order(total);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+    [&all](vtkIdType x, vtkIdType y)
+    {
+      return std::lexicographical_compare(
+        all.begin() + 6 * x, all.begin() + 6 * x + 6, all.begin() + 6 * y, all.begin() + 6 * y + 6);
+    });
+  this->Keys.clear();
+  this->Sides.clear();
+  this->TwoRanks.clear();
+  for (vtkIdType i = 0; i < total;)
+  {
+    const EdgeKey key = KeyAt(all, order[i]);
+    vtkIdType j = i + 1;
+    bool otherRank = false;
+    while (j < total && KeyAt(all, order[j]) == key)
+    {
+      otherRank |= rankOf[order[j]] != rankOf[order[i]];
+      ++j;
+    }
+    if (otherRank)
+    {
+      this->Keys.insert(this->Keys.end(), key.begin(), key.end());
+      this->Sides.push_back(static_cast<int>(j - i));
+      this->TwoRanks.push_back(j - i == 2 ? 1 : 0);
+    }
+    i = j;
+  }
+  this->LocalSeams = 0;
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(mine.size() / 6); ++i)
+  {
+    this->LocalSeams += this->Find(KeyAt(mine, i)) >= 0 ? 1 : 0;
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkIdType PieceSeams::Find(const std::array<std::int64_t, 6>& key) const
+{
+  const vtkIdType seams = this->GetNumberOfSeams();
+  vtkIdType low = 0, high = seams;
+  while (low < high) // the first seam not below key
+  {
+    const vtkIdType mid = (low + high) / 2;
+    if (KeyAt(this->Keys, mid) < key)
+    {
+      low = mid + 1;
+    }
+    else
+    {
+      high = mid;
+    }
+  }
+  return low < seams && KeyAt(this->Keys, low) == key ? low : -1;
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::int32_t> PieceSeams::MapEdges(
+  const double* points, const vtkIdType* tris, const MeshTopology& topology) const
+{
+  std::vector<std::int32_t> seamOf(topology.GetNumberOfEdges(), -1);
+  const vtkIdType seams = this->GetNumberOfSeams();
+  if (seams == 0)
+  {
+    return seamOf;
+  }
+  const vtkIdType numberOfHalfEdges = 3 * topology.NumberOfTriangles;
+  for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
+  {
+    if (topology.Twin[h] >= 0)
+    {
+      continue;
+    }
+    const vtkIdType seam = this->Find(KeyOf(points, HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)));
+    if (seam >= 0)
+    {
+      seamOf[topology.EdgeOf[h]] = static_cast<std::int32_t>(seam);
+    }
+  }
+  return seamOf;
+}
+
+//------------------------------------------------------------------------------
+void ShareSeamSplits(const SeamEdges& seams, std::vector<unsigned char>& split)
+{
+  const auto list = SeamEdgeList(seams);
+  std::vector<std::int64_t> flags(seams.Seams->GetNumberOfSeams(), 0);
+  for (const auto& es : list)
+  {
+    flags[es.second] |= split[es.first];
+  }
+  seams.Seams->GetCommunicator().AllSum(flags);
+  for (const auto& es : list)
+  {
+    split[es.first] = flags[es.second] > 0 ? 1 : split[es.first];
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkIdType EvenSeamParity(
+  const SeamEdges& seams, const QuadFaces& faces, std::vector<unsigned char>& split)
+{
+  Communicator& comm = seams.Seams->GetCommunicator();
+  const MeshTopology& topology = faces.GetTopology();
+  const std::vector<std::int32_t>& seamOf = *seams.SeamOf;
+  const vtkIdType n = topology.NumberOfTriangles;
+
+  // (1) The groups of quads a T-join path can go through (joined by manifold edges), each with
+  // the parity of its odd quads and whether it has a boundary edge of its own to end a path on.
+  std::vector<vtkIdType> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto isQuadFace = [&faces](vtkIdType t) { return faces.IsQuad(t) && faces.FaceOf(t) == t; };
+  for (vtkIdType f = 0; f < n; ++f)
+  {
+    if (!isQuadFace(f))
+    {
+      continue;
+    }
+    vtkIdType sides[4];
+    faces.Sides(f, sides);
+    for (vtkIdType h : sides)
+    {
+      if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 2 && topology.Twin[h] >= 0)
+      {
+        const vtkIdType g = faces.FaceOf(TriangleOf(topology.Twin[h]));
+        if (faces.IsQuad(g))
+        {
+          const vtkIdType a = Find(parent, f), b = Find(parent, g);
+          parent[std::max(a, b)] = std::min(a, b);
+        }
+      }
+    }
+  }
+  std::vector<std::int64_t> group(n, -1);
+  std::vector<std::int64_t> state; // per group: bit 0 odd, bit 1 has its own boundary
+  for (vtkIdType f = 0; f < n; ++f)
+  {
+    if (!isQuadFace(f))
+    {
+      continue;
+    }
+    const vtkIdType root = Find(parent, f);
+    if (group[root] < 0)
+    {
+      group[root] = static_cast<std::int64_t>(state.size());
+      state.push_back(0);
+    }
+    std::int64_t& s = state[group[root]];
+    s ^= HasOddSplitSides(faces.SplitMask(f, split)) ? 1 : 0;
+    vtkIdType sides[4];
+    faces.Sides(f, sides);
+    for (vtkIdType h : sides)
+    {
+      const vtkIdType e = topology.EdgeOf[h];
+      if (topology.GetNumberOfUses(e) == 1 && seamOf[e] < 0)
+      {
+        s |= 2;
+      }
+    }
+  }
+  std::vector<std::int64_t> states, groupCounts;
+  comm.AllGather(state, states, groupCounts);
+  std::int64_t offset = 0;
+  for (int r = 0; r < comm.GetRank(); ++r)
+  {
+    offset += groupCounts[r];
+  }
+
+  // (2) The seam edges a split can cross: manifold seams, unsplit, with a quad on this side; as
+  // (seam, group) pairs over all ranks.
+  const auto list = SeamEdgeList(seams);
+  std::vector<std::int64_t> mine, ends, endCounts;
+  for (const auto& es : list)
+  {
+    const vtkIdType e = es.first;
+    if (!seams.Seams->IsManifold(es.second) || split[e] || topology.GetNumberOfUses(e) != 1)
+    {
+      continue;
+    }
+    // The one half-edge of e: found from the face that uses it (its triangle has no twin there).
+    mine.push_back(es.second);
+    mine.push_back(-1);
+  }
+  // The group on this side of each listed seam edge.
+  {
+    std::vector<std::int64_t> seamGroup(seams.Seams->GetNumberOfSeams(), -1);
+    for (vtkIdType h = 0; h < 3 * n; ++h)
+    {
+      const vtkIdType e = topology.EdgeOf[h];
+      if (seamOf[e] >= 0 && faces.IsQuad(TriangleOf(h)))
+      {
+        seamGroup[seamOf[e]] = offset + group[Find(parent, faces.FaceOf(TriangleOf(h)))];
+      }
+    }
+    for (size_t k = 0; k < mine.size(); k += 2)
+    {
+      mine[k + 1] = seamGroup[mine[k]];
+    }
+    std::vector<std::int64_t> kept;
+    for (size_t k = 0; k < mine.size(); k += 2)
+    {
+      if (mine[k + 1] >= 0)
+      {
+        kept.push_back(mine[k]);
+        kept.push_back(mine[k + 1]);
+      }
+    }
+    mine.swap(kept);
+  }
+  comm.AllGather(mine, ends, endCounts);
+
+  // (3) The T-join on the graph of groups (the same on every rank): breadth-first trees grown
+  // from the groups with a boundary of their own, then from the others; walking each tree from
+  // its leaves, an odd group is joined to its parent by splitting the seam edge between them.
+  const vtkIdType numberOfGroups = static_cast<vtkIdType>(states.size());
+  std::vector<std::array<std::int64_t, 3>> links; // (seam, group, group)
+  {
+    std::vector<std::array<std::int64_t, 2>> bySeam;
+    for (size_t k = 0; k < ends.size(); k += 2)
+    {
+      bySeam.push_back({ ends[k], ends[k + 1] });
+    }
+    std::sort(bySeam.begin(), bySeam.end());
+    for (size_t k = 0; k + 1 < bySeam.size(); ++k)
+    {
+      if (bySeam[k][0] == bySeam[k + 1][0])
+      {
+        links.push_back({ bySeam[k][0], bySeam[k][1], bySeam[k + 1][1] });
+        ++k;
+      }
+    }
+  }
+  std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> adjacent(numberOfGroups);
+  for (const auto& l : links)
+  {
+    adjacent[l[1]].emplace_back(l[2], l[0]);
+    adjacent[l[2]].emplace_back(l[1], l[0]);
+  }
+  std::vector<std::int64_t> parentGroup(numberOfGroups, -2), parentSeam(numberOfGroups, -1);
+  std::vector<std::int64_t> order;
+  order.reserve(numberOfGroups);
+  auto grow = [&](size_t from)
+  {
+    for (size_t k = from; k < order.size(); ++k)
+    {
+      for (const auto& a : adjacent[order[k]])
+      {
+        if (parentGroup[a.first] == -2)
+        {
+          parentGroup[a.first] = order[k];
+          parentSeam[a.first] = a.second;
+          order.push_back(a.first);
+        }
+      }
+    }
+  };
+  for (vtkIdType g = 0; g < numberOfGroups; ++g)
+  {
+    if (states[g] & 2)
+    {
+      parentGroup[g] = -1;
+      order.push_back(g);
+    }
+  }
+  grow(0);
+  for (vtkIdType g = 0; g < numberOfGroups; ++g)
+  {
+    if (parentGroup[g] == -2)
+    {
+      parentGroup[g] = -1;
+      const size_t from = order.size();
+      order.push_back(g);
+      grow(from);
+    }
+  }
+  std::vector<unsigned char> chosen(seams.Seams->GetNumberOfSeams(), 0);
+  std::vector<unsigned char> odd(numberOfGroups);
+  for (vtkIdType g = 0; g < numberOfGroups; ++g)
+  {
+    odd[g] = states[g] & 1;
+  }
+  for (auto it = order.rbegin(); it != order.rend(); ++it)
+  {
+    const std::int64_t g = *it;
+    if (odd[g] && parentGroup[g] >= 0)
+    {
+      chosen[parentSeam[g]] = 1;
+      odd[g] = 0;
+      odd[parentGroup[g]] ^= 1;
+    }
+  }
+
+  // (4) This side's share of the chosen splits.
+  vtkIdType count = 0;
+  for (const auto& es : list)
+  {
+    if (chosen[es.second] && !split[es.first])
+    {
+      split[es.first] = 1;
+      ++count;
+    }
+  }
+  return count;
+}
+
+//------------------------------------------------------------------------------
+std::vector<unsigned char> SeamPointsMissingElsewhere(
+  const SeamEdges& seams, const std::vector<unsigned char>& has)
+{
+  const auto list = SeamEdgeList(seams);
+  std::vector<std::int64_t> count(seams.Seams->GetNumberOfSeams(), 0);
+  for (const auto& es : list)
+  {
+    count[es.second] += has[es.first];
+  }
+  seams.Seams->GetCommunicator().AllSum(count);
+  std::vector<unsigned char> missing(has.size(), 0);
+  for (const auto& es : list)
+  {
+    missing[es.first] =
+      has[es.first] && count[es.second] < seams.Seams->GetNumberOfSides(es.second);
+  }
+  return missing;
+}
+
+//------------------------------------------------------------------------------
+void AssignGlobalPointIds(Communicator& comm, const std::vector<std::int64_t>& keys,
+  const std::vector<vtkIdType>& candidate, const std::vector<vtkIdType>& inputIds,
+  std::vector<vtkIdType>& globalIds, std::vector<unsigned char>& owned)
+{
+  const int rank = comm.GetRank();
+  const vtkIdType numberOfPoints = static_cast<vtkIdType>(candidate.size());
+
+  // Every rank's candidates; the keys held by two ranks or more are shared, numbered in key
+  // order, and owned by the lowest rank holding them.
+  std::vector<std::int64_t> all, counts;
+  comm.AllGather(keys, all, counts);
+  const vtkIdType total = static_cast<vtkIdType>(all.size() / 3);
+  std::vector<int> rankOf;
+  rankOf.reserve(total);
+  vtkIdType first = 0; // this rank's first candidate in all
+  for (size_t r = 0; r < counts.size(); ++r)
+  {
+    first += static_cast<int>(r) < rank ? counts[r] / 3 : 0;
+    rankOf.insert(rankOf.end(), static_cast<size_t>(counts[r] / 3), static_cast<int>(r));
+  }
+  std::vector<vtkIdType> order(total);
+  std::iota(order.begin(), order.end(), 0);
+  auto less = [&all](vtkIdType x, vtkIdType y)
+  {
+    return std::lexicographical_compare(
+      all.begin() + 3 * x, all.begin() + 3 * x + 3, all.begin() + 3 * y, all.begin() + 3 * y + 3);
+  };
+  std::sort(order.begin(), order.end(),
+    [&](vtkIdType x, vtkIdType y) { return less(x, y) || (!less(y, x) && x < y); });
+  const vtkIdType numberOfMine = static_cast<vtkIdType>(keys.size() / 3);
+  std::vector<vtkIdType> sharedIndex(numberOfMine, -1);
+  std::vector<int> ownerOf(numberOfMine, rank);
+  vtkIdType shared = 0;
+  for (vtkIdType i = 0; i < total;)
+  {
+    vtkIdType j = i + 1;
+    int lowest = rankOf[order[i]];
+    bool several = false;
+    while (j < total && !less(order[i], order[j]))
+    {
+      several |= rankOf[order[j]] != rankOf[order[i]];
+      lowest = std::min(lowest, rankOf[order[j]]);
+      ++j;
+    }
+    if (several)
+    {
+      for (vtkIdType k = i; k < j; ++k)
+      {
+        if (rankOf[order[k]] == rank)
+        {
+          sharedIndex[order[k] - first] = shared;
+          ownerOf[order[k] - first] = lowest;
+        }
+      }
+      ++shared;
+    }
+    i = j;
+  }
+
+  // Ids above every kept one: the shared points first, then each rank's others in rank order.
+  std::int64_t kept = -1;
+  for (vtkIdType id : inputIds)
+  {
+    kept = std::max<std::int64_t>(kept, id);
+  }
+  std::vector<std::int64_t> mine(2), both, bothCounts;
+  mine[0] = kept;
+  mine[1] = 0;
+  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  {
+    const bool sharedPoint = candidate[p] >= 0 && sharedIndex[candidate[p]] >= 0;
+    mine[1] += inputIds[p] < 0 && !sharedPoint ? 1 : 0;
+  }
+  comm.AllGather(mine, both, bothCounts);
+  std::int64_t base = 0, next = 0;
+  for (int r = 0; r < comm.GetSize(); ++r)
+  {
+    base = std::max(base, both[2 * r] + 1);
+  }
+  next = base + shared;
+  for (int r = 0; r < rank; ++r)
+  {
+    next += both[2 * r + 1];
+  }
+  globalIds.resize(numberOfPoints);
+  owned.assign(numberOfPoints, 1);
+  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  {
+    const vtkIdType c = candidate[p];
+    const bool sharedPoint = c >= 0 && sharedIndex[c] >= 0;
+    if (sharedPoint)
+    {
+      owned[p] = ownerOf[c] == rank ? 1 : 0;
+    }
+    if (inputIds[p] >= 0)
+    {
+      globalIds[p] = inputIds[p];
+    }
+    else
+    {
+      globalIds[p] = sharedPoint ? base + sharedIndex[c] : next++;
+    }
+  }
+}
+
+} // namespace tritoquad

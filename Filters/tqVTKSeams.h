@@ -1,0 +1,61 @@
+/**
+ * @file tqVTKSeams.h
+ * @brief The VTK face of the distributed conversion (tqSeams.h): the seams' collective calls over
+ * a vtkMultiProcessController, and the output's global point ids and ghost marks.
+ */
+#ifndef tqVTKSeams_h
+#define tqVTKSeams_h
+
+#include "tqConvert.h" // for QuadMesh
+#include "tqSeams.h"   // for Communicator
+
+#include "vtkSmartPointer.h" // for the returned piece
+
+class vtkMultiProcessController;
+class vtkPolyData;
+
+namespace tritoquad
+{
+
+/// Communicator over a vtkMultiProcessController (MPI under pvbatch and pvserver).
+class VTKCommunicator : public Communicator
+{
+public:
+  explicit VTKCommunicator(vtkMultiProcessController* controller)
+    : Controller(controller)
+  {
+  }
+  int GetRank() const override;
+  int GetSize() const override;
+  void AllGather(const std::vector<std::int64_t>& mine, std::vector<std::int64_t>& all,
+    std::vector<std::int64_t>& counts) override;
+  void AllSum(std::vector<std::int64_t>& values) override;
+
+private:
+  vtkMultiProcessController* Controller;
+};
+
+/**
+ * The cells of input that are not ghost cells (vtkGhostType DUPLICATECELL or HIDDENCELL), with
+ * their points and data, and in kept the input id of each (empty and input returned as it is when
+ * it has no ghost cell). Ghost cells belong to another piece: the rank that owns them converts
+ * them.
+ */
+vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<vtkIdType>& kept);
+
+/**
+ * Collective: the output's global point ids (the input's, when it has them, for the input points;
+ * assigned for the others: AssignGlobalPointIds) and ghost marks (vtkGhostType DUPLICATEPOINT on
+ * the points that a lower rank holds too), so that the pieces merge without cracks.
+ * numberOfInputPoints: the input points, which come first in output.
+ */
+void AddGlobalPointIds(Communicator& comm, vtkPolyData* input, vtkIdType numberOfInputPoints,
+  const QuadMesh& mesh, vtkPolyData* output);
+
+/// The distributed summary in output's field data: SeamEdges (this piece's), SeamSplits (seam
+/// edges split to even the parity across seams).
+void AddSeamSummary(const QuadMesh& mesh, vtkPolyData* output);
+
+} // namespace tritoquad
+
+#endif

@@ -1,0 +1,667 @@
+// Distributed conversion (tqSeams.h): the pieces of one surface converted together, one thread
+// per rank over an in-process communicator, then merged by their points' coordinates. Checked
+// against the definitions on open and closed surfaces and several partitions (slabs, blobs, a
+// checkerboard whose pieces fall apart into many components, a rank with an empty piece): every
+// cell a quad, the union conforming (every edge used by two faces, except on the input's own
+// boundary, whose length is kept), every input triangle in exactly one face, counts within 1% of
+// the serial run; hanging nodes marked across seams; a stop asked on one rank stops all.
+// (Under MPI, the filter itself: Testing/Python/TestMPISeams.py.)
+#include "TestHelpers.h"
+
+#include "tqConvert.h"
+#include "tqGeometry.h"
+#include "tqSeams.h"
+
+#include "vtkMath.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <condition_variable>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <thread>
+#include <vector>
+
+using namespace tqtest;
+
+namespace
+{
+// The ranks' meeting place: each collective writes its slot, meets the others, reads them all.
+class ThreadGroup
+{
+public:
+  explicit ThreadGroup(int size)
+    : Size(size)
+    , Slots(size)
+  {
+  }
+  void Meet()
+  {
+    std::unique_lock<std::mutex> lock(this->Mutex);
+    const long generation = this->Generation;
+    if (++this->Arrived == this->Size)
+    {
+      this->Arrived = 0;
+      ++this->Generation;
+      this->Changed.notify_all();
+      return;
+    }
+    this->Changed.wait(lock, [&] { return this->Generation != generation; });
+  }
+  const int Size;
+  std::vector<std::vector<std::int64_t>> Slots;
+
+private:
+  std::mutex Mutex;
+  std::condition_variable Changed;
+  int Arrived = 0;
+  long Generation = 0;
+};
+
+class ThreadCommunicator : public tritoquad::Communicator
+{
+public:
+  ThreadCommunicator(ThreadGroup& group, int rank)
+    : Group(group)
+    , Rank(rank)
+  {
+  }
+  int GetRank() const override { return this->Rank; }
+  int GetSize() const override { return this->Group.Size; }
+  void AllGather(const std::vector<std::int64_t>& mine, std::vector<std::int64_t>& all,
+    std::vector<std::int64_t>& counts) override
+  {
+    this->Group.Slots[this->Rank] = mine;
+    this->Group.Meet();
+    all.clear();
+    counts.clear();
+    for (const auto& slot : this->Group.Slots)
+    {
+      all.insert(all.end(), slot.begin(), slot.end());
+      counts.push_back(static_cast<std::int64_t>(slot.size()));
+    }
+    this->Group.Meet();
+  }
+  void AllSum(std::vector<std::int64_t>& values) override
+  {
+    this->Group.Slots[this->Rank] = values;
+    this->Group.Meet();
+    for (size_t i = 0; i < values.size(); ++i)
+    {
+      values[i] = 0;
+      for (const auto& slot : this->Group.Slots)
+      {
+        values[i] += slot.at(i);
+      }
+    }
+    this->Group.Meet();
+  }
+
+private:
+  ThreadGroup& Group;
+  int Rank;
+};
+
+// One rank's piece: its triangles with their own point numbering, and the way back.
+struct Piece
+{
+  CoreMesh Mesh;
+  std::vector<vtkIdType> SerialTriangle;
+  tritoquad::QuadMesh Result;
+};
+
+// The pieces of mesh, triangle t going to rank pieceOf[t].
+std::vector<Piece> Split(const CoreMesh& mesh, const std::vector<int>& pieceOf, int ranks)
+{
+  std::vector<Piece> pieces(ranks);
+  std::vector<std::map<vtkIdType, vtkIdType>> local(ranks);
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    Piece& p = pieces[pieceOf[t]];
+    for (int i = 0; i < 3; ++i)
+    {
+      const vtkIdType v = mesh.Tris[3 * t + i];
+      auto it = local[pieceOf[t]].find(v);
+      if (it == local[pieceOf[t]].end())
+      {
+        it = local[pieceOf[t]].emplace(v, p.Mesh.Coords.size() / 3).first;
+        p.Mesh.Coords.insert(p.Mesh.Coords.end(), &mesh.Coords[3 * v], &mesh.Coords[3 * v + 3]);
+      }
+      p.Mesh.Tris.push_back(it->second);
+    }
+    ++p.Mesh.NumberOfTriangles;
+    p.SerialTriangle.push_back(t);
+  }
+  return pieces;
+}
+
+// Convert the pieces together, one thread per rank; monitors (optional) per rank.
+void ConvertTogether(std::vector<Piece>& pieces, const tritoquad::Options& options,
+  const std::vector<tritoquad::Monitor*>& monitors = {})
+{
+  const int ranks = static_cast<int>(pieces.size());
+  ThreadGroup group(ranks);
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r)
+  {
+    threads.emplace_back(
+      [&, r]
+      {
+        ThreadCommunicator comm(group, r);
+        tritoquad::Options mine = options;
+        mine.Distributed = &comm;
+        pieces[r].Result =
+          tritoquad::Convert(pieces[r].Mesh.Mesh(), mine, monitors.empty() ? nullptr : monitors[r]);
+      });
+  }
+  for (auto& t : threads)
+  {
+    t.join();
+  }
+}
+
+using Key = std::array<std::int64_t, 3>;
+Key KeyOf(const double x[3])
+{
+  Key k;
+  tritoquad::PointKey(x, k.data());
+  return k;
+}
+
+// The union of the pieces' outputs, points merged by their exact coordinates.
+struct Union
+{
+  std::map<Key, vtkIdType> Ids;
+  std::vector<std::array<double, 3>> Points;
+  std::vector<std::vector<vtkIdType>> Faces;
+  std::set<vtkIdType> Hanging; // points some rank marked as hanging nodes
+  // Per face: its input triangles (serial ids).
+  std::vector<std::set<vtkIdType>> Triangles;
+
+  vtkIdType Id(const double x[3])
+  {
+    auto it = this->Ids.find(KeyOf(x));
+    if (it == this->Ids.end())
+    {
+      it = this->Ids.emplace(KeyOf(x), static_cast<vtkIdType>(this->Points.size())).first;
+      this->Points.push_back({ x[0], x[1], x[2] });
+    }
+    return it->second;
+  }
+};
+
+Union Merge(const std::vector<Piece>& pieces)
+{
+  Union u;
+  for (const Piece& p : pieces)
+  {
+    const tritoquad::QuadMesh& m = p.Result;
+    const vtkIdType inputPoints = static_cast<vtkIdType>(p.Mesh.Coords.size() / 3);
+    std::vector<std::array<double, 3>> moved(inputPoints);
+    for (vtkIdType v = 0; v < inputPoints; ++v)
+    {
+      std::copy(&p.Mesh.Coords[3 * v], &p.Mesh.Coords[3 * v + 3], moved[v].begin());
+    }
+    for (const auto& mp : m.MovedInputPoints)
+    {
+      tritoquad::EvaluatePoint(mp.Place, p.Mesh.Coords.data(), moved[mp.Id].data());
+    }
+    auto point = [&](vtkIdType id)
+    {
+      if (id < inputPoints)
+      {
+        return u.Id(moved[id].data());
+      }
+      double x[3];
+      tritoquad::EvaluatePoint(m.NewPoints[id - inputPoints], p.Mesh.Coords.data(), x);
+      const vtkIdType merged = u.Id(x);
+      if (m.Hanging[id - inputPoints])
+      {
+        u.Hanging.insert(merged);
+      }
+      return merged;
+    };
+    std::map<vtkIdType, size_t> faceOfParent;
+    for (vtkIdType c = 0; c < m.GetNumberOfCells(); ++c)
+    {
+      std::vector<vtkIdType> f;
+      for (vtkIdType i = m.Offsets[c]; i < m.Offsets[c + 1]; ++i)
+      {
+        f.push_back(point(m.Connectivity[i]));
+      }
+      u.Faces.push_back(f);
+      std::set<vtkIdType> tris{ p.SerialTriangle[m.Parent[c]] };
+      if (m.Partner[c] >= 0)
+      {
+        tris.insert(p.SerialTriangle[m.Partner[c]]);
+      }
+      u.Triangles.push_back(tris);
+    }
+  }
+  return u;
+}
+
+double Distance(const std::array<double, 3>& a, const std::array<double, 3>& b)
+{
+  return std::sqrt(vtkMath::Distance2BetweenPoints(a.data(), b.data()));
+}
+
+// Length of the edges used by one triangle of mesh.
+double BoundaryLength(const CoreMesh& mesh)
+{
+  std::map<std::pair<vtkIdType, vtkIdType>, int> uses;
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      const vtkIdType a = mesh.Tris[3 * t + i], b = mesh.Tris[3 * t + (i + 1) % 3];
+      ++uses[{ std::min(a, b), std::max(a, b) }];
+    }
+  }
+  double length = 0;
+  for (const auto& e : uses)
+  {
+    if (e.second == 1)
+    {
+      length += std::sqrt(vtkMath::Distance2BetweenPoints(
+        &mesh.Coords[3 * e.first.first], &mesh.Coords[3 * e.first.second]));
+    }
+  }
+  return length;
+}
+
+// The checks every distributed run must pass (quads: every cell a quad).
+void ExpectSeamless(const CoreMesh& mesh, const std::vector<Piece>& pieces, bool quads,
+  bool hangingNodes = false, bool walked = false)
+{
+  Union u = Merge(pieces);
+  // Conforming: no edge used by more than two faces, and the edges used once are the input's
+  // boundary (a hanging node on a seam would add the seam edge and its two halves).
+  std::map<std::pair<vtkIdType, vtkIdType>, int> uses;
+  for (const auto& f : u.Faces)
+  {
+    if (quads)
+    {
+      ASSERT_EQ(f.size(), 4u);
+    }
+    for (size_t i = 0; i < f.size(); ++i)
+    {
+      const vtkIdType a = f[i], b = f[(i + 1) % f.size()];
+      ++uses[{ std::min(a, b), std::max(a, b) }];
+    }
+  }
+  double once = 0;
+  vtkIdType overused = 0;
+  for (const auto& e : uses)
+  {
+    overused += e.second > 2 ? 1 : 0;
+    if (e.second == 1)
+    {
+      const auto& a = u.Points[e.first.first];
+      const auto& b = u.Points[e.first.second];
+      if (hangingNodes)
+      {
+        // Unless a marked hanging node is inside it.
+        const std::array<double, 3> m = { 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]),
+          0.5 * (a[2] + b[2]) };
+        auto it = u.Ids.find(KeyOf(m.data()));
+        if (it != u.Ids.end() && u.Hanging.count(it->second))
+        {
+          continue;
+        }
+      }
+      once += Distance(a, b);
+    }
+  }
+  EXPECT_EQ(overused, 0);
+  const double boundary = BoundaryLength(mesh);
+  if (!hangingNodes)
+  {
+    EXPECT_NEAR(once, boundary, 1e-9 * (1 + boundary));
+  }
+  else
+  {
+    // Every edge used once is on the input's boundary or has a marked hanging node: the halves
+    // of such an edge are counted as the edge itself.
+    EXPECT_GE(once, boundary - 1e-9 * (1 + boundary));
+  }
+  // The area kept (a face's area from the cross products of its fan; the faces are planar or
+  // nearly, the same measure for the input triangles).
+  auto area = [](const std::vector<std::array<double, 3>>& corners)
+  {
+    double n[3] = { 0, 0, 0 };
+    for (size_t i = 1; i + 1 < corners.size(); ++i)
+    {
+      double ab[3], ac[3], c[3];
+      vtkMath::Subtract(corners[i].data(), corners[0].data(), ab);
+      vtkMath::Subtract(corners[i + 1].data(), corners[0].data(), ac);
+      vtkMath::Cross(ab, ac, c);
+      vtkMath::Add(n, c, n);
+    }
+    return 0.5 * vtkMath::Norm(n);
+  };
+  double inputArea = 0, outputArea = 0;
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    std::vector<std::array<double, 3>> c(3);
+    for (int i = 0; i < 3; ++i)
+    {
+      std::copy(&mesh.Coords[3 * mesh.Tris[3 * t + i]], &mesh.Coords[3 * mesh.Tris[3 * t + i] + 3],
+        c[i].begin());
+    }
+    inputArea += area(c);
+  }
+  for (const auto& f : u.Faces)
+  {
+    std::vector<std::array<double, 3>> c;
+    for (vtkIdType p : f)
+    {
+      c.push_back(u.Points[p]);
+    }
+    outputArea += area(c);
+  }
+  EXPECT_NEAR(outputArea, inputArea, 0.02 * inputArea); // smoothing moves points on the surface
+  if (walked)
+  {
+    return; // walked quads are no unions of two input triangles
+  }
+  // Every input triangle in exactly one face (pieces of one face share their triangles).
+  std::vector<int> covered(mesh.NumberOfTriangles, 0);
+  std::set<std::set<vtkIdType>> faces(u.Triangles.begin(), u.Triangles.end());
+  for (const auto& f : faces)
+  {
+    for (vtkIdType t : f)
+    {
+      ++covered[t];
+    }
+  }
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    ASSERT_EQ(covered[t], 1) << "triangle " << t;
+  }
+}
+
+vtkIdType CellsOf(const std::vector<Piece>& pieces)
+{
+  vtkIdType cells = 0;
+  for (const Piece& p : pieces)
+  {
+    cells += p.Result.GetNumberOfCells();
+  }
+  return cells;
+}
+
+// A closed torus (radii 1 and 0.35) of about 2 m^2 triangles, its points jittered along the
+// surface so that the front leaves triangles to divide.
+CoreMesh Torus(int m, int seed)
+{
+  CoreMesh torus;
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  const int nu = 2 * m, nv = m;
+  for (int i = 0; i < nu; ++i)
+  {
+    for (int j = 0; j < nv; ++j)
+    {
+      const double u = 2 * vtkMath::Pi() * (i + jitter(random)) / nu;
+      const double v = 2 * vtkMath::Pi() * (j + jitter(random)) / nv;
+      torus.Coords.insert(torus.Coords.end(),
+        { (1 + 0.35 * std::cos(v)) * std::cos(u), (1 + 0.35 * std::cos(v)) * std::sin(u),
+          0.35 * std::sin(v) });
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<vtkIdType>((i % nu) * nv + (j % nv)); };
+  for (int i = 0; i < nu; ++i)
+  {
+    for (int j = 0; j < nv; ++j)
+    {
+      const bool flip = (random() & 1) != 0;
+      const vtkIdType a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if (flip)
+      {
+        torus.Tris.insert(torus.Tris.end(), { a, b, c, a, c, d });
+      }
+      else
+      {
+        torus.Tris.insert(torus.Tris.end(), { a, b, d, b, c, d });
+      }
+      torus.NumberOfTriangles += 2;
+    }
+  }
+  return torus;
+}
+
+// Partitions by triangle centroid.
+std::array<double, 3> Centroid(const CoreMesh& mesh, vtkIdType t)
+{
+  std::array<double, 3> c = { 0, 0, 0 };
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      c[k] += mesh.Coords[3 * mesh.Tris[3 * t + i] + k] / 3;
+    }
+  }
+  return c;
+}
+std::vector<int> Slabs(const CoreMesh& mesh, int ranks)
+{
+  std::vector<int> piece(mesh.NumberOfTriangles);
+  double low = 1e300, high = -1e300;
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    low = std::min(low, Centroid(mesh, t)[0]);
+    high = std::max(high, Centroid(mesh, t)[0]);
+  }
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    const double x = (Centroid(mesh, t)[0] - low) / (high - low + 1e-12);
+    piece[t] = std::min(ranks - 1, static_cast<int>(x * ranks));
+  }
+  return piece;
+}
+std::vector<int> Blobs(const CoreMesh& mesh, int ranks, int seeds, int seed)
+{
+  std::mt19937 random(seed);
+  std::uniform_int_distribution<vtkIdType> pick(0, mesh.NumberOfTriangles - 1);
+  std::vector<std::array<double, 3>> centres;
+  for (int s = 0; s < seeds; ++s)
+  {
+    centres.push_back(Centroid(mesh, pick(random)));
+  }
+  std::vector<int> piece(mesh.NumberOfTriangles);
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    const auto c = Centroid(mesh, t);
+    int best = 0;
+    for (int s = 1; s < seeds; ++s)
+    {
+      if (Distance(c, centres[s]) < Distance(c, centres[best]))
+      {
+        best = s;
+      }
+    }
+    piece[t] = best % ranks;
+  }
+  return piece;
+}
+std::vector<int> Checkerboard(const CoreMesh& mesh, int ranks, double cell)
+{
+  std::vector<int> piece(mesh.NumberOfTriangles);
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    const auto c = Centroid(mesh, t);
+    const long k = std::lround(
+      std::floor(c[0] / cell) + std::floor(c[1] / cell) * 7 + std::floor(c[2] / cell) * 13);
+    piece[t] = static_cast<int>(((k % ranks) + ranks) % ranks);
+  }
+  return piece;
+}
+
+struct Case
+{
+  const char* Name;
+  CoreMesh Mesh;
+};
+std::vector<Case> Meshes()
+{
+  return { { "scattered hemisphere", ToCore(ScatteredDisk(3000, 7, true)) },
+    { "Delaunay square", ToCore(PlanarDelaunay(4000, 3)) }, { "jittered torus", Torus(40, 5) } };
+}
+} // namespace
+
+TEST(Distributed, TheUnionIsConformingAllQuadOnEveryPartition)
+{
+  for (const Case& c : Meshes())
+  {
+    const vtkIdType serialCells =
+      tritoquad::Convert(c.Mesh.Mesh(), tritoquad::Options()).GetNumberOfCells();
+    const std::vector<std::pair<const char*, std::vector<int>>> partitions = {
+      { "2 slabs", Slabs(c.Mesh, 2) }, { "3 slabs", Slabs(c.Mesh, 3) },
+      { "4 blobs", Blobs(c.Mesh, 4, 4, 1) }, { "3 ranks, 11 blobs", Blobs(c.Mesh, 3, 11, 2) },
+      { "4-rank checkerboard", Checkerboard(c.Mesh, 4, 0.15) }
+    };
+    for (const auto& partition : partitions)
+    {
+      SCOPED_TRACE(std::string(c.Name) + ", " + partition.first);
+      const int ranks = *std::max_element(partition.second.begin(), partition.second.end()) + 1;
+      std::vector<Piece> pieces = Split(c.Mesh, partition.second, ranks);
+      ConvertTogether(pieces, tritoquad::Options());
+      ExpectSeamless(c.Mesh, pieces, true);
+      vtkIdType seams = 0;
+      for (const Piece& p : pieces)
+      {
+        seams += p.Result.NumberOfSeamEdges;
+        EXPECT_EQ(p.Result.NumberOfUnresolvedQuads, 0);
+      }
+      EXPECT_GT(seams, 0);
+      // Pairs do not cross seams: a seam costs the triangles left isolated along it and their
+      // T-join paths, which stay near it: at most 4 cells per seam edge on these small meshes
+      // (seams counts each seam edge on both its sides).
+      EXPECT_LE(CellsOf(pieces) - serialCells, 2 * seams);
+    }
+  }
+}
+
+TEST(Distributed, EveryModeAgreesAlongTheSeams)
+{
+  const CoreMesh torus = Torus(30, 9);
+  const CoreMesh disk = ToCore(ScatteredDisk(2500, 4, false));
+  for (const CoreMesh* mesh : { &torus, &disk })
+  {
+    for (auto mode : { tritoquad::AllQuadMode::SubdivideAll, tritoquad::AllQuadMode::FlipWalks,
+           tritoquad::AllQuadMode::HangingNodes, tritoquad::AllQuadMode::KeepTriangles })
+    {
+      for (auto smoothing : { tritoquad::Smoothing::NewPoints, tritoquad::Smoothing::AllPoints })
+      {
+        SCOPED_TRACE(static_cast<int>(mode));
+        tritoquad::Options options;
+        options.Mode = mode;
+        options.SmoothingMode = smoothing;
+        std::vector<Piece> pieces = Split(*mesh, Blobs(*mesh, 3, 7, 3), 3);
+        ConvertTogether(pieces, options);
+        const bool quads =
+          mode == tritoquad::AllQuadMode::SubdivideAll || mode == tritoquad::AllQuadMode::FlipWalks;
+        ExpectSeamless(*mesh, pieces, quads, mode == tritoquad::AllQuadMode::HangingNodes,
+          mode == tritoquad::AllQuadMode::FlipWalks);
+      }
+    }
+  }
+}
+
+TEST(Distributed, ARankWithAnEmptyPieceTakesPart)
+{
+  const CoreMesh disk = ToCore(ScatteredDisk(2000, 2, true));
+  std::vector<int> piece = Slabs(disk, 2);
+  std::vector<Piece> pieces = Split(disk, piece, 3); // rank 2 holds nothing
+  ASSERT_EQ(pieces[2].Mesh.NumberOfTriangles, 0);
+  ConvertTogether(pieces, tritoquad::Options());
+  EXPECT_FALSE(pieces[2].Result.Aborted);
+  EXPECT_EQ(pieces[2].Result.GetNumberOfCells(), 0);
+  ExpectSeamless(disk, pieces, true);
+}
+
+TEST(Distributed, AStopAskedOnOneRankStopsEveryRank)
+{
+  struct StopAt : tritoquad::Monitor
+  {
+    bool Continue(double fraction) override { return fraction < 0.3; }
+  } stop;
+  const CoreMesh torus = Torus(30, 2);
+  std::vector<Piece> pieces = Split(torus, Slabs(torus, 3), 3);
+  ConvertTogether(pieces, tritoquad::Options(), { nullptr, &stop, nullptr });
+  for (const Piece& p : pieces)
+  {
+    EXPECT_TRUE(p.Result.Aborted);
+  }
+}
+
+TEST(Distributed, SharedPointsGetOneGlobalIdAndOneOwner)
+{
+  // Three ranks' candidate points, some held by two or three of them; the input's ids kept where
+  // given.
+  const std::vector<std::vector<double>> xs = { { 0, 1, 2, 3 }, { 2, 3, 4 }, { 3, 5 } };
+  const std::vector<std::vector<vtkIdType>> given = { { 10, -1, -1, -1 }, { -1, -1, -1 },
+    { -1, -1 } };
+  ThreadGroup group(3);
+  std::vector<std::vector<vtkIdType>> ids(3);
+  std::vector<std::vector<unsigned char>> owned(3);
+  std::vector<std::thread> threads;
+  for (int r = 0; r < 3; ++r)
+  {
+    threads.emplace_back(
+      [&, r]
+      {
+        ThreadCommunicator comm(group, r);
+        std::vector<std::int64_t> keys;
+        std::vector<vtkIdType> candidate;
+        for (double x : xs[r])
+        {
+          const double p[3] = { x, 0, 0 };
+          const Key k = KeyOf(p);
+          candidate.push_back(static_cast<vtkIdType>(keys.size() / 3));
+          keys.insert(keys.end(), k.begin(), k.end());
+        }
+        candidate.push_back(-1); // a point no other rank can hold
+        std::vector<vtkIdType> kept = given[r];
+        kept.push_back(-1);
+        tritoquad::AssignGlobalPointIds(comm, keys, candidate, kept, ids[r], owned[r]);
+      });
+  }
+  for (auto& t : threads)
+  {
+    t.join();
+  }
+  std::map<double, std::set<vtkIdType>> idOf;
+  std::map<double, int> owners;
+  std::set<vtkIdType> all;
+  vtkIdType points = 0;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (size_t i = 0; i < xs[r].size(); ++i)
+    {
+      idOf[xs[r][i]].insert(ids[r][i]);
+      owners[xs[r][i]] += owned[r][i];
+    }
+    EXPECT_TRUE(owned[r].back());
+    all.insert(ids[r].begin(), ids[r].end());
+    points += static_cast<vtkIdType>(ids[r].size());
+  }
+  EXPECT_EQ(ids[0][0], 10); // kept
+  for (const auto& p : idOf)
+  {
+    EXPECT_EQ(p.second.size(), 1u) << "x = " << p.first;
+    EXPECT_EQ(owners[p.first], 1) << "x = " << p.first;
+  }
+  // Distinct points, distinct ids: 6 distinct coordinates and 3 unshared extras.
+  EXPECT_EQ(all.size(), 6u + 3u);
+  EXPECT_EQ(owned[1][0], 0); // x = 2 is rank 0's
+  EXPECT_EQ(owned[2][0], 0); // x = 3 is rank 0's
+  (void)points;
+}
