@@ -90,6 +90,12 @@ vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<v
     }
   }
   vtkNew<vtkPolyData> piece;
+  vtkNew<vtkPoints> points;
+  points->SetDataType(input->GetPoints()->GetDataType());
+  piece->SetPoints(points);
+  piece->AllocateCopy(input);
+  piece->GetPointData()->CopyAllocate(input->GetPointData());
+  piece->GetCellData()->CopyAllocate(input->GetCellData());
   piece->CopyCells(input, ids);
   piece->GetCellData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());
   piece->GetPointData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());

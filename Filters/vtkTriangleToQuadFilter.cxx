@@ -122,7 +122,7 @@ tritoquad::Options vtkTriangleToQuadFilter::GetConversionOptions(vtkPolyData* in
   // The output's point precision (vtkAlgorithm::DesiredOutputPrecision), which the quality
   // stage scores faces in.
   options.SinglePrecisionOutput = this->OutputPointsPrecision == SINGLE_PRECISION ||
-    (this->OutputPointsPrecision == DEFAULT_PRECISION &&
+    (this->OutputPointsPrecision == DEFAULT_PRECISION && input->GetPoints() &&
       input->GetPoints()->GetDataType() == VTK_FLOAT);
   options.Strategy = static_cast<tritoquad::PairingStrategy>(this->PairingStrategy);
   options.FeatureAngle = this->FeatureAngle;
@@ -274,15 +274,12 @@ int vtkTriangleToQuadFilter::RequestData(
     input = tritoquad::WithoutGhostCells(input, kept);
   }
   const bool empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
-  if (empty)
+  if (empty && !comm) // (a rank of a distributed run may well have nothing)
   {
     vtkWarningMacro("Empty input (" << input->GetNumberOfPoints() << " points, "
                                     << input->GetNumberOfCells()
                                     << " cells): the output is empty.");
-    if (!comm)
-    {
-      return 1;
-    }
+    return 1;
   }
 
   // The triangles (with coincident points merged on request), their coordinates as doubles, and

@@ -96,14 +96,18 @@ if (TRITOQUAD_USE_PARAVIEW)
   find_program(PVBATCH_EXECUTABLE NAMES pvbatch)
   find_program(MPIRUN_EXECUTABLE NAMES mpirun)
   if (PVBATCH_EXECUTABLE AND MPIRUN_EXECUTABLE)
-    # Two ranks, each converting its own piece (mpirun as root needs the OMPI_* switches).
-    add_test(NAME ParaViewMPI
-      COMMAND "${MPIRUN_EXECUTABLE}" -np 2 "${PVBATCH_EXECUTABLE}"
-        "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestMPI.py" "${tritoquad_plugin_file}"
-        "${PROJECT_SOURCE_DIR}/Data" "${CMAKE_CURRENT_BINARY_DIR}/MPI")
-    set_tests_properties(ParaViewMPI PROPERTIES LABELS "paraview;mpi" TIMEOUT 300
-      PASS_REGULAR_EXPRESSION "ranks 2, input pieces"
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    # 2, 3 and 4 ranks converting together (oversubscribed on a 2-core machine; mpirun as root
+    # needs the OMPI_* switches): the union checked for seams (Python/TestMPI.py).
+    foreach (ranks IN ITEMS 2 3 4)
+      add_test(NAME ParaViewMPI${ranks}
+        COMMAND "${MPIRUN_EXECUTABLE}" --oversubscribe -np ${ranks} "${PVBATCH_EXECUTABLE}"
+          "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestMPI.py" "${tritoquad_plugin_file}"
+          "${PROJECT_SOURCE_DIR}/Data" "${CMAKE_CURRENT_BINARY_DIR}/MPI${ranks}")
+      set_tests_properties(ParaViewMPI${ranks} PROPERTIES LABELS "paraview;mpi" TIMEOUT 300
+        PASS_REGULAR_EXPRESSION "ranks ${ranks}: all checks passed"
+        FAIL_REGULAR_EXPRESSION "FAILED"
+        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    endforeach ()
   endif ()
   if (PVBATCH_EXECUTABLE AND XVFB_RUN_EXECUTABLE)
     add_test(NAME ExamplePictures
