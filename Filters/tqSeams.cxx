@@ -283,44 +283,16 @@ vtkIdType EvenSeamParity(
 
   // (2) The seam edges a split can cross: manifold seams, unsplit, with a quad on this side; as
   // (seam, group) pairs over all ranks.
-  const auto list = SeamEdgeList(seams);
   std::vector<std::int64_t> mine, ends, endCounts;
-  for (const auto& es : list)
+  for (vtkIdType h = 0; h < 3 * n; ++h)
   {
-    const vtkIdType e = es.first;
-    if (!seams.Seams->IsManifold(es.second) || split[e] || topology.GetNumberOfUses(e) != 1)
+    const vtkIdType e = topology.EdgeOf[h];
+    if (seamOf[e] >= 0 && seams.Seams->IsManifold(seamOf[e]) && !split[e] &&
+      topology.GetNumberOfUses(e) == 1 && faces.IsQuad(TriangleOf(h)))
     {
-      continue;
+      mine.push_back(seamOf[e]);
+      mine.push_back(offset + group[Find(parent, faces.FaceOf(TriangleOf(h)))]);
     }
-    // The one half-edge of e: found from the face that uses it (its triangle has no twin there).
-    mine.push_back(es.second);
-    mine.push_back(-1);
-  }
-  // The group on this side of each listed seam edge.
-  {
-    std::vector<std::int64_t> seamGroup(seams.Seams->GetNumberOfSeams(), -1);
-    for (vtkIdType h = 0; h < 3 * n; ++h)
-    {
-      const vtkIdType e = topology.EdgeOf[h];
-      if (seamOf[e] >= 0 && faces.IsQuad(TriangleOf(h)))
-      {
-        seamGroup[seamOf[e]] = offset + group[Find(parent, faces.FaceOf(TriangleOf(h)))];
-      }
-    }
-    for (size_t k = 0; k < mine.size(); k += 2)
-    {
-      mine[k + 1] = seamGroup[mine[k]];
-    }
-    std::vector<std::int64_t> kept;
-    for (size_t k = 0; k < mine.size(); k += 2)
-    {
-      if (mine[k + 1] >= 0)
-      {
-        kept.push_back(mine[k]);
-        kept.push_back(mine[k + 1]);
-      }
-    }
-    mine.swap(kept);
   }
   comm.AllGather(mine, ends, endCounts);
 
@@ -406,6 +378,7 @@ vtkIdType EvenSeamParity(
   }
 
   // (4) This side's share of the chosen splits.
+  const auto list = SeamEdgeList(seams);
   vtkIdType count = 0;
   for (const auto& es : list)
   {

@@ -26,6 +26,13 @@ isolated triangles (quad-dominant output).
 The output keeps every input point, interpolates point data onto new points,
 copies each cell's parent cell data and adds vtkOriginalCellIds,
 vtkPairedCellIds, TriToQuadOrigin (cells) and HangingNode (points).
+
+In parallel (pvserver, pvbatch under MPI) the ranks convert their pieces
+together: seam edges are split on both sides or on neither, so the union is
+conforming; seam points keep the same coordinates on every rank (smoothing
+does not move them), and the output carries global point ids and ghost point
+marks. Ghost cells of the input are dropped (their own rank converts them);
+pairs do not cross seams.
       </Documentation>
 
       <InputProperty name="Input" command="SetInputConnection">

@@ -5,8 +5,9 @@ Usage: mpirun -np N pvbatch TestMPI.py PLUGIN_SO DATA_DIR WORK_DIR
 Two surfaces (the bundled scattered hemisphere, open; a jittered torus, closed) are split into
 pieces and written as partitioned .pvtp files (slabs along x; Voronoi blobs of random seeds, whose
 pieces are jagged and may fall apart); each rank reads its piece and the ranks convert together.
-Also: one piece fewer than ranks (a rank with an empty piece), the whole mesh on rank 0 only (the
-serial reference), and ParaView's RedistributeDataSet. The ranks' outputs are fetched to rank 0 and
+Also: the slabs with a layer of ghost cells (GhostCellsGenerator), one piece fewer than ranks (a
+rank with an empty piece), the whole mesh on rank 0 only (the serial reference), and ParaView's
+RedistributeDataSet. The ranks' outputs are fetched to rank 0 and
 merged by their global point ids, then checked against the definitions:
 - every cell a quad, no hanging node marked;
 - conforming: every edge used by at most two faces, and the edges used once have the length of
@@ -23,8 +24,8 @@ import random
 import sys
 
 from paraview import servermanager
-from paraview.simple import (LoadPlugin, ProcessIdScalars, RedistributeDataSet,
-                             XMLPartitionedPolydataReader, XMLPolyDataReader)
+from paraview.simple import (GhostCellsGenerator, LoadPlugin, ProcessIdScalars,
+                             RedistributeDataSet, XMLPartitionedPolydataReader, XMLPolyDataReader)
 from vtkmodules.numpy_interface import dataset_adapter as dsa
 from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIdTypeArray, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
@@ -273,6 +274,17 @@ for name, mesh in meshes:
         piece_ids += [[]] * (ranks - count)
         result = convert(XMLPartitionedPolydataReader(FileName=[path]))
         check_union("%s, %s" % (name, label), mesh, result, piece_ids, serial_cells)
+        if label == "slabs" and name == "hemisphere":
+            # With a layer of ghost cells from the neighbours (they follow the piece's own
+            # cells): the filter converts only its own. (On the torus's slabs ParaView 5.11's
+            # generator makes no ghost cell.)
+            ghosts = GhostCellsGenerator(Input=XMLPartitionedPolydataReader(FileName=[path]),
+                                         BuildIfRequired=0, MinimumNumberOfGhosts=1)
+            ghosts.UpdatePipeline()
+            check(ghosts.GetDataInformation().GetNumberOfCells() > mesh.GetNumberOfCells(),
+                  name + ": no ghost cells generated")
+            check_union("%s, %s with ghost cells" % (name, label), mesh, convert(ghosts),
+                        piece_ids, serial_cells)
 
     # ParaView's own redistribution (a k-d tree of the cells).
     redistributed = RedistributeDataSet(Input=XMLPolyDataReader(FileName=[whole]))
