@@ -58,16 +58,22 @@ public:
     // (c) No hanging node: the first half of the step's progress.
     if (this->Options.Mode == AllQuadMode::Conforming)
     {
-      if (distributed)
-      {
-        // No path may end on a seam: the groups of quads that could only end one there are
-        // joined across it instead.
-        this->Output.NumberOfSeamSplits = EvenSeamParity(seams, this->Faces, this->Split);
-      }
       TJoinResult paths;
       StepRange progress(this->Report.GetMonitor(), 0.0, 0.5);
-      const bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
-        this->Options.PathsAlongStrips, distributed ? seams.SeamOf->data() : nullptr);
+      const std::int32_t* seamOf = distributed ? seams.SeamOf->data() : nullptr;
+      bool done = MakeSplitSidesEven(
+        this->Faces, this->Split, paths, progress.Get(), this->Options.PathsAlongStrips, seamOf);
+      // No path may end on a seam: where a group of quads is left with an odd quad (it has no
+      // boundary of its own), the groups are joined across seams, and the paths completed.
+      if (distributed && seams.Seams->GetCommunicator().AnyRank(paths.NumberOfUnresolvedQuads > 0))
+      {
+        this->Output.NumberOfSeamSplits = EvenSeamParity(seams, this->Faces, this->Split);
+        const vtkIdType strips = paths.NumberOfStripPaths;
+        done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
+                 this->Options.PathsAlongStrips, seamOf) &&
+          done;
+        paths.NumberOfStripPaths += strips;
+      }
       this->Output.NumberOfUnresolvedQuads = paths.NumberOfUnresolvedQuads;
       this->Output.NumberOfStripPaths = paths.NumberOfStripPaths;
       if (!done)

@@ -282,7 +282,62 @@ vtkIdType EvenSeamParity(
   }
 
   // (2) The seam edges a split can cross: manifold seams, unsplit, with a quad on this side; as
-  // (seam, group) pairs over all ranks.
+  // (seam, group, distance) over all ranks. The distance (in quads, from the nearest odd quad of
+  // this side, by a breadth-first pass over the quads of the odd groups) makes the split land
+  // near the odd quads whose parity it fixes, so that their T-join paths stay short.
+  std::vector<std::int32_t> distance;
+  std::vector<std::int32_t> via; // per quad reached: its side toward the quad it was reached from
+  bool anyOdd = false;
+  for (std::int64_t s : state)
+  {
+    anyOdd |= (s & 1) != 0;
+  }
+  if (anyOdd)
+  {
+    distance.assign(n, -1);
+    via.assign(n, -1);
+    std::vector<vtkIdType> queue;
+    for (vtkIdType f = 0; f < n; ++f)
+    {
+      if (isQuadFace(f) && HasOddSplitSides(faces.SplitMask(f, split)) &&
+        (state[group[Find(parent, f)]] & 1))
+      {
+        distance[f] = 0;
+        queue.push_back(f);
+      }
+    }
+    // A group's search stops a few quads beyond the first seam edge it reaches: the splits
+    // are chosen among the seam edges nearest its odd quads.
+    constexpr std::int32_t Beyond = 8;
+    std::vector<std::int32_t> seamAt(state.size(), -1);
+    for (size_t k = 0; k < queue.size(); ++k)
+    {
+      vtkIdType sides[4];
+      faces.Sides(queue[k], sides);
+      std::int32_t& reached = seamAt[group[Find(parent, queue[k])]];
+      for (vtkIdType h : sides)
+      {
+        reached = reached < 0 && seamOf[topology.EdgeOf[h]] >= 0 ? distance[queue[k]] : reached;
+      }
+      if (reached >= 0 && distance[queue[k]] > reached + Beyond)
+      {
+        continue;
+      }
+      for (vtkIdType h : sides)
+      {
+        if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 2 && topology.Twin[h] >= 0)
+        {
+          const vtkIdType g = faces.FaceOf(TriangleOf(topology.Twin[h]));
+          if (faces.IsQuad(g) && distance[g] < 0)
+          {
+            distance[g] = distance[queue[k]] + 1;
+            via[g] = topology.Twin[h];
+            queue.push_back(g);
+          }
+        }
+      }
+    }
+  }
   std::vector<std::int64_t> mine, ends, endCounts;
   for (vtkIdType h = 0; h < 3 * n; ++h)
   {
@@ -290,8 +345,10 @@ vtkIdType EvenSeamParity(
     if (seamOf[e] >= 0 && seams.Seams->IsManifold(seamOf[e]) && !split[e] &&
       topology.GetNumberOfUses(e) == 1 && faces.IsQuad(TriangleOf(h)))
     {
+      const vtkIdType f = faces.FaceOf(TriangleOf(h));
       mine.push_back(seamOf[e]);
-      mine.push_back(offset + group[Find(parent, faces.FaceOf(TriangleOf(h)))]);
+      mine.push_back(offset + group[Find(parent, f)]);
+      mine.push_back(distance.empty() ? 0 : distance[f] < 0 ? VTK_INT_MAX : distance[f]);
     }
   }
   comm.AllGather(mine, ends, endCounts);
@@ -300,28 +357,36 @@ vtkIdType EvenSeamParity(
   // from the groups with a boundary of their own, then from the others; walking each tree from
   // its leaves, an odd group is joined to its parent by splitting the seam edge between them.
   const vtkIdType numberOfGroups = static_cast<vtkIdType>(states.size());
-  std::vector<std::array<std::int64_t, 3>> links; // (seam, group, group)
+  // The links between groups: for each pair of groups, its seam edge of least distance.
+  std::vector<std::array<std::int64_t, 4>> links; // (group, group, distance, seam)
   {
-    std::vector<std::array<std::int64_t, 2>> bySeam;
-    for (size_t k = 0; k < ends.size(); k += 2)
+    std::vector<std::array<std::int64_t, 3>> bySeam;
+    for (size_t k = 0; k < ends.size(); k += 3)
     {
-      bySeam.push_back({ ends[k], ends[k + 1] });
+      bySeam.push_back({ ends[k], ends[k + 1], ends[k + 2] });
     }
     std::sort(bySeam.begin(), bySeam.end());
     for (size_t k = 0; k + 1 < bySeam.size(); ++k)
     {
       if (bySeam[k][0] == bySeam[k + 1][0])
       {
-        links.push_back({ bySeam[k][0], bySeam[k][1], bySeam[k + 1][1] });
+        const std::int64_t a = bySeam[k][1], b = bySeam[k + 1][1];
+        links.push_back(
+          { std::min(a, b), std::max(a, b), bySeam[k][2] + bySeam[k + 1][2], bySeam[k][0] });
         ++k;
       }
     }
+    std::sort(links.begin(), links.end());
+    links.erase(std::unique(links.begin(), links.end(),
+                  [](const std::array<std::int64_t, 4>& x, const std::array<std::int64_t, 4>& y)
+                  { return x[0] == y[0] && x[1] == y[1]; }),
+      links.end());
   }
   std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> adjacent(numberOfGroups);
   for (const auto& l : links)
   {
-    adjacent[l[1]].emplace_back(l[2], l[0]);
-    adjacent[l[2]].emplace_back(l[1], l[0]);
+    adjacent[l[0]].emplace_back(l[1], l[3]);
+    adjacent[l[1]].emplace_back(l[0], l[3]);
   }
   std::vector<std::int64_t> parentGroup(numberOfGroups, -2), parentSeam(numberOfGroups, -1);
   std::vector<std::int64_t> order;
@@ -377,15 +442,36 @@ vtkIdType EvenSeamParity(
     }
   }
 
-  // (4) This side's share of the chosen splits.
-  const auto list = SeamEdgeList(seams);
+  // (4) This side's share of the chosen splits. In a group whose parity they fix, the first one
+  // is joined to the nearest odd quad by the breadth-first path to it (every side it crosses
+  // toggled, a T-join path): the T-join step then has no far search left to make.
   vtkIdType count = 0;
-  for (const auto& es : list)
+  std::vector<unsigned char> joined(state.size(), 0);
+  for (vtkIdType h = 0; h < 3 * n; ++h)
   {
-    if (chosen[es.second] && !split[es.first])
+    const vtkIdType e = topology.EdgeOf[h];
+    if (seamOf[e] < 0 || !chosen[seamOf[e]] || split[e] || topology.GetNumberOfUses(e) != 1)
     {
-      split[es.first] = 1;
-      ++count;
+      continue;
+    }
+    split[e] = 1;
+    ++count;
+    vtkIdType f = faces.FaceOf(TriangleOf(h));
+    if (!faces.IsQuad(f))
+    {
+      continue;
+    }
+    const std::int64_t g = group[Find(parent, f)];
+    if ((state[g] & 1) == 0 || joined[g] || distance.empty() || distance[f] < 0)
+    {
+      continue;
+    }
+    joined[g] = 1;
+    while (distance[f] > 0)
+    {
+      const vtkIdType side = via[f];
+      split[topology.EdgeOf[side]] ^= 1;
+      f = faces.FaceOf(TriangleOf(topology.Twin[side]));
     }
   }
   return count;

@@ -134,6 +134,10 @@ public:
       this->JoinAlongChords(odd, oddQuads);
     }
     const bool done = this->JoinNearest(odd, oddQuads, VTK_ID_MAX, 0.7, 1.0);
+    for (vtkIdType q : oddQuads)
+    {
+      this->Result.NumberOfUnresolvedQuads += odd[q];
+    }
     std::vector<unsigned char>().swap(this->ParentSide); // not needed for the cells
     std::vector<vtkIdType>().swap(this->Settled);
     return done;
@@ -163,7 +167,9 @@ private:
 
   // The steps out of quad f entered by side `entry` (-1: f is where the path starts, and mask its
   // split sides, which are not crossed again): visit(step cost, side half-edge, neighbour quad or
-  // -1 for a boundary edge, the side of the neighbour it enters).
+  // -1 for a boundary edge, the side of the neighbour it enters). On a piece of a distributed
+  // surface a start may also leave through a split side (the path then takes that midpoint
+  // away): there a quad's unsplit sides may all be seams, where no path ends.
   template <typename Visit>
   void ForEachStep(vtkIdType f, int entry, int mask, Visit&& visit) const
   {
@@ -171,11 +177,16 @@ private:
     this->Faces.Sides(f, sides);
     for (int j = 0; j < 4; ++j)
     {
-      if (j == entry || (mask & (1 << j)))
+      const bool splitSide = (mask & (1 << j)) != 0;
+      if (j == entry || (splitSide && !this->SeamOf))
       {
         continue;
       }
-      const vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
+      vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
+      if (splitSide)
+      {
+        step = 2; // (a seam side is skipped below)
+      }
       const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[sides[j]]);
       if (uses == 1 && this->IsSeam(sides[j]))
       {
@@ -515,8 +526,7 @@ private:
       const PathEnd end = this->Search(s, -1, maxCost, odd, nullptr);
       if (end.Cost == VTK_ID_MAX)
       {
-        odd[s] = 1;
-        this->Result.NumberOfUnresolvedQuads += maxCost == VTK_ID_MAX ? 1 : 0;
+        odd[s] = 1; // (another search may still end on it)
         continue;
       }
       this->TogglePath(end);

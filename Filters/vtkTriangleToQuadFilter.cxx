@@ -267,12 +267,9 @@ int vtkTriangleToQuadFilter::RequestData(
   }
   this->StageSeconds.clear();
   this->StageStart = vtkTimerLog::GetUniversalTime();
-  // Ghost cells belong to another rank's piece: that rank converts them.
+  // Ghost cells belong to another piece: whoever holds that piece converts them.
   std::vector<vtkIdType> kept;
-  if (comm)
-  {
-    input = tritoquad::WithoutGhostCells(input, kept);
-  }
+  input = tritoquad::WithoutGhostCells(input, kept);
   const bool empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
   if (empty && !comm) // (a rank of a distributed run may well have nothing)
   {

@@ -12,7 +12,11 @@
 #include "tqGeometry.h"
 #include "tqSeams.h"
 
+#include "vtkCellData.h"
+#include "vtkDataSetAttributes.h"
+#include "vtkIdTypeArray.h"
 #include "vtkMath.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <gtest/gtest.h>
 
@@ -664,4 +668,51 @@ TEST(Distributed, SharedPointsGetOneGlobalIdAndOneOwner)
   EXPECT_EQ(owned[1][0], 0); // x = 2 is rank 0's
   EXPECT_EQ(owned[2][0], 0); // x = 3 is rank 0's
   (void)points;
+}
+
+TEST(Distributed, GhostCellsOfTheInputAreLeftToTheirOwner)
+{
+  // The cells right of x = 0.5 marked as ghosts (another piece's): the output covers the others
+  // exactly once, none of them, and its cell ids are the input's.
+  vtkSmartPointer<vtkPolyData> mesh = PlanarDelaunay(600, 4);
+  const vtkIdType n = mesh->GetNumberOfCells();
+  vtkNew<vtkUnsignedCharArray> ghosts;
+  ghosts->SetName(vtkDataSetAttributes::GhostArrayName());
+  ghosts->SetNumberOfValues(n);
+  std::vector<int> ghost(n);
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    double x = 0;
+    for (int i = 0; i < 3; ++i)
+    {
+      x += mesh->GetPoint(mesh->GetCell(c)->GetPointId(i))[0] / 3;
+    }
+    ghost[c] = x > 0.5 ? 1 : 0;
+    ghosts->SetValue(c, ghost[c] ? vtkDataSetAttributes::DUPLICATECELL : 0);
+  }
+  mesh->GetCellData()->AddArray(ghosts);
+  vtkSmartPointer<vtkPolyData> out = Convert(mesh);
+  ASSERT_GT(out->GetNumberOfCells(), 0);
+  EXPECT_EQ(out->GetCellData()->GetArray(vtkDataSetAttributes::GhostArrayName()), nullptr);
+  auto* parent = vtkIdTypeArray::SafeDownCast(out->GetCellData()->GetArray("vtkOriginalCellIds"));
+  auto* partner = vtkIdTypeArray::SafeDownCast(out->GetCellData()->GetArray("vtkPairedCellIds"));
+  ASSERT_TRUE(parent && partner);
+  std::set<std::pair<vtkIdType, vtkIdType>> faces;
+  for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+  {
+    faces.insert({ parent->GetValue(c), partner->GetValue(c) });
+  }
+  std::vector<int> covered(n, 0);
+  for (const auto& f : faces)
+  {
+    ++covered[f.first];
+    if (f.second >= 0)
+    {
+      ++covered[f.second];
+    }
+  }
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    EXPECT_EQ(covered[c], ghost[c] ? 0 : 1) << "cell " << c;
+  }
 }
