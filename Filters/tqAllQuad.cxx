@@ -61,10 +61,13 @@ public:
       TJoinResult paths;
       StepRange progress(this->Report.GetMonitor(), 0.0, 0.5);
       const std::int32_t* seamOf = distributed ? seams.SeamOf->data() : nullptr;
-      bool done = MakeSplitSidesEven(
-        this->Faces, this->Split, paths, progress.Get(), this->Options.PathsAlongStrips, seamOf);
-      // No path may end on a seam: where a group of quads is left with an odd quad (it has no
-      // boundary of its own), the groups are joined across seams, and the paths completed.
+      // On a piece, the far searches wait: a search for a partner that its group of quads does
+      // not have (it has no boundary of its own, and an odd number of odd quads) would cover the
+      // whole group before it failed.
+      bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
+        this->Options.PathsAlongStrips, seamOf, !distributed);
+      // No path may end on a seam: where groups of quads are left with odd quads, those with an
+      // odd number are joined across seams, then the paths completed.
       if (distributed && seams.Seams->GetCommunicator().AnyRank(paths.NumberOfUnresolvedQuads > 0))
       {
         this->Output.NumberOfSeamSplits = EvenSeamParity(seams, this->Faces, this->Split);

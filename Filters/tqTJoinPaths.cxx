@@ -44,7 +44,7 @@ public:
   // First the pairs cheaper than LocalCost are matched, cheapest first (the quads around one
   // divided triangle mostly pair with each other); the rest along quad strips (JoinAlongChords);
   // any left after that search for the cheapest unmatched quad or the boundary one by one.
-  bool Run(bool alongStrips)
+  bool Run(bool alongStrips, bool farSearches)
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
     std::vector<unsigned char> odd(n, 0);
@@ -133,7 +133,7 @@ public:
     {
       this->JoinAlongChords(odd, oddQuads);
     }
-    const bool done = this->JoinNearest(odd, oddQuads, VTK_ID_MAX, 0.7, 1.0);
+    const bool done = !farSearches || this->JoinNearest(odd, oddQuads, VTK_ID_MAX, 0.7, 1.0);
     for (vtkIdType q : oddQuads)
     {
       this->Result.NumberOfUnresolvedQuads += odd[q];
@@ -559,10 +559,11 @@ private:
 
 //------------------------------------------------------------------------------
 bool MakeSplitSidesEven(const QuadFaces& faces, std::vector<unsigned char>& split,
-  TJoinResult& result, Monitor* monitor, bool alongStrips, const std::int32_t* seamOf)
+  TJoinResult& result, Monitor* monitor, bool alongStrips, const std::int32_t* seamOf,
+  bool farSearches)
 {
   result = TJoinResult();
-  return TJoinPathSearch(faces, split, result, monitor, seamOf).Run(alongStrips);
+  return TJoinPathSearch(faces, split, result, monitor, seamOf).Run(alongStrips, farSearches);
 }
 
 } // namespace tritoquad

@@ -48,11 +48,12 @@ struct TJoinResult
  * are few and far apart (the few triangles that Flip Walks leaves: on a scattered disk of 100
  * thousand triangles, 13 divided triangles split 5 thousand quads along strips, some 300 by
  * cheapest paths, in the same time). seamOf (distributed conversion, tqSeams.h), per edge: its
- * seam number, or -1; no path ends on a seam edge.
+ * seam number, or -1; no path ends on a seam edge. farSearches false skips the last searches (at
+ * any cost): the odd quads left for them are counted as unresolved.
  */
 TRITOQUADFILTERS_EXPORT bool MakeSplitSidesEven(const QuadFaces& faces,
   std::vector<unsigned char>& split, TJoinResult& result, Monitor* monitor = nullptr,
-  bool alongStrips = true, const std::int32_t* seamOf = nullptr);
+  bool alongStrips = true, const std::int32_t* seamOf = nullptr, bool farSearches = true);
 
 } // namespace tritoquad
 

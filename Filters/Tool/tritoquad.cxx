@@ -157,8 +157,7 @@ bool WriteMesh(vtkPolyData* mesh, const std::string& path)
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(mesh);
   writer->SetFileName(path.c_str());
-  // Inline binary, not appended: ParaView 5.11's readers on Debian bookworm (with its patched
-  // expat) fail on appended data of more than a few kilobytes.
+  // Inline binary XML, as the samples are written.
   writer->SetDataModeToBinary();
   return writer->Write() == 1;
 }

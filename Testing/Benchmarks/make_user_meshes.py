@@ -51,7 +51,7 @@ def write(path, points, triangles):
     writer = vtkXMLPolyDataWriter()
     writer.SetFileName(path)
     writer.SetInputData(mesh)
-    writer.SetDataModeToBinary()  # inline binary: ParaView 5.11's readers fail on large appended
+    writer.SetDataModeToBinary()  # inline binary, as the samples
     writer.Write()
     print(path, len(triangles), "triangles", flush=True)
 

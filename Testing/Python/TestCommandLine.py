@@ -58,8 +58,7 @@ for i, (ext, (writer, dataset)) in enumerate(sorted(writers.items())):
     writer.SetFileName(path)
     writer.SetInputData(dataset)
     if ext in (".vtp", ".vtu"):
-        # Appended XML data of this size does not read back with ParaView 5.11 on Debian
-        # bookworm (patched expat); inline binary does.
+        # Inline binary, as the tool writes.
         writer.SetDataModeToBinary()
     writer.Write()
     out = os.path.join(work, "out_%s%s" % (ext[1:], outputs[i % len(outputs)]))
