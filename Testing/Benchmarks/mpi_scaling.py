@@ -20,10 +20,11 @@ from paraview import servermanager
 from paraview.simple import LoadPlugin, ProcessIdScalars, XMLPartitionedPolydataReader
 from vtkmodules.numpy_interface import dataset_adapter as dsa
 from vtkmodules.util.numpy_support import numpy_to_vtkIdTypeArray
-from vtkmodules.vtkCommonCore import vtkIdList, vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkPolyData
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 from vtkmodules.vtkParallelCore import vtkMultiProcessController
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+import tqpieces  # noqa: E402 (the pieces' writer, shared with the MPI test)
 
 plugin, path, work = sys.argv[1:4]
 repeats = int(sys.argv[4]) if len(sys.argv) > 4 else 3
@@ -56,37 +57,7 @@ def kd_split(cells, parts, axis=0):
 
 
 groups = kd_split(np.arange(n), ranks)
-sources = []
-for k, cells in enumerate(groups):
-    idlist = vtkIdList()
-    idlist.SetNumberOfIds(len(cells))
-    for i, c in enumerate(np.sort(cells)):
-        idlist.SetId(i, int(c))
-    piece = vtkPolyData()
-    points = vtkPoints()
-    points.SetDataType(mesh.GetPoints().GetDataType())
-    piece.SetPoints(points)
-    piece.AllocateCopy(mesh)
-    piece.GetPointData().CopyAllocate(mesh.GetPointData())
-    piece.GetCellData().CopyAllocate(mesh.GetCellData())
-    piece.CopyCells(mesh, idlist)
-    writer = vtkXMLPolyDataWriter()
-    writer.SetInputData(piece)
-    writer.SetDataModeToBinary()
-    source = "piece%d_of_%d.vtp" % (k, ranks)
-    writer.SetFileName(os.path.join(work, source))
-    writer.Write()
-    sources.append(source)
-pvtp = os.path.join(work, "pieces_%d.pvtp" % ranks)
-with open(pvtp, "w") as f:
-    f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="0.1" '
-            'byte_order="LittleEndian" header_type="UInt64">\n <PPolyData GhostLevel="0">\n'
-            '  <PCellData><PDataArray type="Int64" Name="SerialCellId"/></PCellData>\n'
-            '  <PPoints><PDataArray type="%s" NumberOfComponents="3"/></PPoints>\n'
-            % ("Float32" if mesh.GetPoints().GetDataType() == 10 else "Float64"))
-    for source in sources:
-        f.write('  <Piece Source="%s"/>\n' % source)
-    f.write(' </PPolyData>\n</VTKFile>\n')
+pvtp = tqpieces.write_pieces(mesh, [np.sort(g) for g in groups], work, "pieces_of_%d" % ranks)
 
 pieces = XMLPartitionedPolydataReader(FileName=[pvtp])
 pieces.UpdatePipeline()

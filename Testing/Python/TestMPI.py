@@ -32,6 +32,9 @@ from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
 from vtkmodules.vtkParallelCore import vtkMultiProcessController
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import tqpieces  # noqa: E402 (the pieces' writer, next to this script)
+
 plugin, data, work = sys.argv[1:4]
 os.makedirs(work, exist_ok=True)
 ranks = vtkMultiProcessController.GetGlobalController().GetNumberOfProcesses()
@@ -121,39 +124,8 @@ def blobs(mesh, count, seeds, seed):
 
 def write_pieces(mesh, piece_of, count, name):
     """A partitioned .pvtp: piece k holds the cells piece_of assigns to k (with their points)."""
-    from vtkmodules.vtkCommonCore import vtkIdList
-    sources = []
-    for k in range(count):
-        ids = vtkIdList()
-        for c, p in enumerate(piece_of):
-            if p == k:
-                ids.InsertNextId(c)
-        piece = vtkPolyData()
-        points = vtkPoints()
-        points.SetDataTypeToDouble()
-        piece.SetPoints(points)
-        piece.AllocateCopy(mesh)
-        piece.GetPointData().CopyAllocate(mesh.GetPointData())
-        piece.GetCellData().CopyAllocate(mesh.GetCellData())
-        piece.CopyCells(mesh, ids)
-        writer = vtkXMLPolyDataWriter()
-        writer.SetInputData(piece)
-        writer.SetDataModeToBinary()
-        source = "%s_%d.vtp" % (name, k)
-        writer.SetFileName(os.path.join(work, source))
-        writer.Write()
-        sources.append(source)
-    path = os.path.join(work, name + ".pvtp")
-    with open(path, "w") as f:
-        f.write('<?xml version="1.0"?>\n<VTKFile type="PPolyData" version="0.1" '
-                'byte_order="LittleEndian" header_type="UInt32">\n <PPolyData GhostLevel="0">\n'
-                '  <PPointData><PDataArray type="Float64" Name="Height"/></PPointData>\n'
-                '  <PCellData><PDataArray type="Int64" Name="SerialCellId"/></PCellData>\n'
-                '  <PPoints><PDataArray type="Float64" NumberOfComponents="3"/></PPoints>\n')
-        for source in sources:
-            f.write('  <Piece Source="%s"/>\n' % source)
-        f.write(' </PPolyData>\n</VTKFile>\n')
-    return path
+    pieces = [[c for c, p in enumerate(piece_of) if p == k] for k in range(count)]
+    return tqpieces.write_pieces(mesh, pieces, work, name)
 
 
 def boundary_length(mesh):
