@@ -51,7 +51,7 @@ std::vector<std::pair<vtkIdType, std::int32_t>> SeamEdgeList(const SeamEdges& se
 }
 
 // Union-find with path halving, on face representatives.
-vtkIdType Find(std::vector<vtkIdType>& parent, vtkIdType x)
+std::int32_t Find(std::vector<std::int32_t>& parent, std::int32_t x)
 {
   while (parent[x] != x)
   {
@@ -222,7 +222,7 @@ vtkIdType EvenSeamParity(
 
   // (1) The groups of quads a T-join path can go through (joined by manifold edges), each with
   // the parity of its odd quads and whether it has a boundary edge of its own to end a path on.
-  std::vector<vtkIdType> parent(n);
+  std::vector<std::int32_t> parent(n); // (triangle ids fit 32 bits: MaximumNumberOfTriangles)
   std::iota(parent.begin(), parent.end(), 0);
   auto isQuadFace = [&faces](vtkIdType t) { return faces.IsQuad(t) && faces.FaceOf(t) == t; };
   for (vtkIdType f = 0; f < n; ++f)
@@ -240,13 +240,14 @@ vtkIdType EvenSeamParity(
         const vtkIdType g = faces.FaceOf(TriangleOf(topology.Twin[h]));
         if (faces.IsQuad(g))
         {
-          const vtkIdType a = Find(parent, f), b = Find(parent, g);
+          const std::int32_t a = Find(parent, static_cast<std::int32_t>(f));
+          const std::int32_t b = Find(parent, static_cast<std::int32_t>(g));
           parent[std::max(a, b)] = std::min(a, b);
         }
       }
     }
   }
-  std::vector<std::int64_t> group(n, -1);
+  std::vector<std::int32_t> group(n, -1);
   std::vector<std::int64_t> state; // per group: bit 0 odd, bit 1 has its own boundary
   for (vtkIdType f = 0; f < n; ++f)
   {
@@ -254,10 +255,10 @@ vtkIdType EvenSeamParity(
     {
       continue;
     }
-    const vtkIdType root = Find(parent, f);
+    const std::int32_t root = Find(parent, static_cast<std::int32_t>(f));
     if (group[root] < 0)
     {
-      group[root] = static_cast<std::int64_t>(state.size());
+      group[root] = static_cast<std::int32_t>(state.size());
       state.push_back(0);
     }
     std::int64_t& s = state[group[root]];
@@ -285,12 +286,13 @@ vtkIdType EvenSeamParity(
   // (seam, group, distance) over all ranks. The distance (in quads, from the nearest odd quad of
   // this side, by a breadth-first pass over the quads of the odd groups) makes the split land
   // near the odd quads whose parity it fixes, so that their T-join paths stay short.
+  // (Only the odd groups without a boundary of their own need it: the others end a path there.)
   std::vector<std::int32_t> distance;
   std::vector<std::int32_t> via; // per quad reached: its side toward the quad it was reached from
   bool anyOdd = false;
   for (std::int64_t s : state)
   {
-    anyOdd |= (s & 1) != 0;
+    anyOdd |= (s & 3) == 1;
   }
   if (anyOdd)
   {
@@ -300,7 +302,7 @@ vtkIdType EvenSeamParity(
     for (vtkIdType f = 0; f < n; ++f)
     {
       if (isQuadFace(f) && HasOddSplitSides(faces.SplitMask(f, split)) &&
-        (state[group[Find(parent, f)]] & 1))
+        (state[group[Find(parent, static_cast<std::int32_t>(f))]] & 3) == 1)
       {
         distance[f] = 0;
         queue.push_back(f);
@@ -314,7 +316,7 @@ vtkIdType EvenSeamParity(
     {
       vtkIdType sides[4];
       faces.Sides(queue[k], sides);
-      std::int32_t& reached = seamAt[group[Find(parent, queue[k])]];
+      std::int32_t& reached = seamAt[group[Find(parent, static_cast<std::int32_t>(queue[k]))]];
       for (vtkIdType h : sides)
       {
         reached = reached < 0 && seamOf[topology.EdgeOf[h]] >= 0 ? distance[queue[k]] : reached;
@@ -347,7 +349,7 @@ vtkIdType EvenSeamParity(
     {
       const vtkIdType f = faces.FaceOf(TriangleOf(h));
       mine.push_back(seamOf[e]);
-      mine.push_back(offset + group[Find(parent, f)]);
+      mine.push_back(offset + group[Find(parent, static_cast<std::int32_t>(f))]);
       mine.push_back(distance.empty() ? 0 : distance[f] < 0 ? VTK_INT_MAX : distance[f]);
     }
   }
@@ -461,7 +463,7 @@ vtkIdType EvenSeamParity(
     {
       continue;
     }
-    const std::int64_t g = group[Find(parent, f)];
+    const std::int64_t g = group[Find(parent, static_cast<std::int32_t>(f))];
     if ((state[g] & 1) == 0 || joined[g] || distance.empty() || distance[f] < 0)
     {
       continue;
