@@ -132,6 +132,7 @@ QuadMesh ConvertSteps(
     seams.reset(new PieceSeams(*options.Distributed));
     seams->Identify(points, tris, topology);
     result.NumberOfSeamEdges = seams->GetNumberOfLocalSeams();
+    result.NumberOfCoincidentBoundaryEdges = seams->GetNumberOfCoincidentBoundaryEdges();
     result.PieceBoundaryPoints = seams->GetBoundaryPoints();
     if (stopTogether())
     {

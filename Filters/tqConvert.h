@@ -104,6 +104,7 @@ struct QuadMesh : AllQuadMesh
   /// edges split to even the parity across seams, and the ends of the piece's boundary edges
   /// (the points another piece may hold too; input point ids, ascending).
   vtkIdType NumberOfSeamEdges = 0;
+  vtkIdType NumberOfCoincidentBoundaryEdges = 0; ///< see PieceSeams (tqSeams.h)
   std::vector<vtkIdType> PieceBoundaryPoints;
   /// Wall time of each step in seconds (indexed by Step).
   std::vector<double> StepSeconds;

@@ -124,6 +124,7 @@ void PieceSeams::Identify(const double* points, const vtkIdType* tris, const Mes
   this->Keys.clear();
   this->Sides.clear();
   this->TwoRanks.clear();
+  this->LocalCoincident = 0;
   for (vtkIdType i = 0; i < total;)
   {
     const EdgeKey key = KeyAt(all, order[i]);
@@ -139,6 +140,10 @@ void PieceSeams::Identify(const double* points, const vtkIdType* tris, const Mes
       this->Keys.insert(this->Keys.end(), key.begin(), key.end());
       this->Sides.push_back(static_cast<int>(j - i));
       this->TwoRanks.push_back(j - i == 2 ? 1 : 0);
+    }
+    else if (j - i >= 2 && rankOf[order[i]] == this->Comm.GetRank())
+    {
+      ++this->LocalCoincident; // this piece's own boundary, twice: duplicated points
     }
     i = j;
   }

@@ -94,6 +94,9 @@ public:
   const std::vector<vtkIdType>& GetBoundaryPoints() const { return this->BoundaryEnds; }
   /// How many of this piece's boundary half-edges are seams.
   vtkIdType GetNumberOfLocalSeams() const { return this->LocalSeams; }
+  /// Boundary edges of this piece that it has twice (between two pieces read by one rank, whose
+  /// shared points are duplicated): boundary for the conversion, not seams.
+  vtkIdType GetNumberOfCoincidentBoundaryEdges() const { return this->LocalCoincident; }
 
 private:
   vtkIdType Find(const std::array<std::int64_t, 6>& key) const; // seam number or -1
@@ -104,6 +107,7 @@ private:
   std::vector<unsigned char> TwoRanks;
   std::vector<vtkIdType> BoundaryEnds; // this piece's boundary points (ids)
   vtkIdType LocalSeams = 0;
+  vtkIdType LocalCoincident = 0;
 };
 
 /// Stage 2's view of the seams of its piece (AllQuadOptions::Seams).

@@ -219,6 +219,14 @@ void vtkTriangleToQuadFilter::ReportInputProblems(
     vtkWarningMacro("The Optimal strategy needs LEMON, which this build lacks: the advancing "
                     "front is used instead.");
   }
+  if (mesh.NumberOfCoincidentBoundaryEdges > 0)
+  {
+    vtkWarningMacro(<< mesh.NumberOfCoincidentBoundaryEdges
+                    << " boundary edges of this rank's piece coincide with others of the same "
+                       "piece (several pieces read by one rank, their shared points duplicated): "
+                       "they are converted as boundary, and the union may have hanging nodes "
+                       "there. Turn MergePoints on, or give each rank one piece.");
+  }
   if (mesh.NumberOfUnresolvedQuads > 0)
   {
     vtkWarningMacro(<< mesh.NumberOfUnresolvedQuads

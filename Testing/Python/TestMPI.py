@@ -6,7 +6,7 @@ Two surfaces (the bundled scattered hemisphere, open; a jittered torus, closed) 
 pieces and written as partitioned .pvtp files (slabs along x; Voronoi blobs of random seeds, whose
 pieces are jagged and may fall apart); each rank reads its piece and the ranks convert together.
 Also: the slabs with a layer of ghost cells (GhostCellsGenerator), one piece fewer than ranks (a
-rank with an empty piece), the whole mesh on rank 0 only (the serial reference), and ParaView's
+rank with an empty piece), two pieces per rank (with MergePoints), the whole mesh on rank 0 only (the serial reference), and ParaView's
 RedistributeDataSet. The ranks' outputs are fetched to rank 0 and
 merged by their global point ids, then checked against the definitions:
 - every cell a quad, no hanging node marked;
@@ -214,8 +214,8 @@ def check_union(label, mesh, output, piece_ids=None, serial_cells=None):
         check(cells <= 1.5 * serial_cells, label + ": far more cells than the serial run")
 
 
-def convert(source):
-    quads = TrianglesToQuads(Input=source)  # noqa: F821 (defined by LoadPlugin)
+def convert(source, merge=0):
+    quads = TrianglesToQuads(Input=source, MergePoints=merge)  # noqa: F821 (from LoadPlugin)
     ids = ProcessIdScalars(Input=quads)
     ids.UpdatePipeline()
     return servermanager.Fetch(ids)
@@ -258,6 +258,16 @@ for name, mesh in meshes:
                 print("note: GhostCellsGenerator made no ghost cell here")
             check_union("%s, %s with ghost cells" % (name, label), mesh, convert(ghosts),
                         piece_ids, serial_cells)
+
+    # Two pieces per rank (read one after the other, their shared points duplicated within the
+    # rank: MergePoints merges them, and the seams between ranks are agreed on as before).
+    piece_of = slabs(mesh, 2 * ranks)
+    path = write_pieces(mesh, piece_of, 2 * ranks, name + "_two_per_rank")
+    piece_ids = [[c for k in (2 * r, 2 * r + 1) for c, p in enumerate(piece_of) if p == k]
+                 for r in range(ranks)]
+    result = convert(XMLPartitionedPolydataReader(FileName=[path]), merge=1)
+    check_union(name + ", two pieces per rank, MergePoints", mesh, result, piece_ids,
+                serial_cells)
 
     # ParaView's own redistribution (a k-d tree of the cells).
     redistributed = RedistributeDataSet(Input=XMLPolyDataReader(FileName=[whole]))
