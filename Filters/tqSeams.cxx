@@ -50,6 +50,61 @@ std::vector<std::pair<vtkIdType, std::int32_t>> SeamEdgeList(const SeamEdges& se
   return list;
 }
 
+// Every rank's keys (width int64 each), gathered in rank order and sorted (ties by position, so
+// that every rank sees the same order): the runs of equal keys, and which rank gave each entry.
+struct GatheredKeys
+{
+  GatheredKeys(Communicator& comm, const std::vector<std::int64_t>& mine, int width)
+    : Width(width)
+  {
+    std::vector<std::int64_t> counts;
+    comm.AllGather(mine, this->All, counts);
+    const vtkIdType total = static_cast<vtkIdType>(this->All.size()) / width;
+    this->RankOf.reserve(total);
+    for (size_t r = 0; r < counts.size(); ++r)
+    {
+      this->First += static_cast<int>(r) < comm.GetRank() ? counts[r] / width : 0;
+      this->RankOf.insert(this->RankOf.end(), static_cast<size_t>(counts[r] / width), int(r));
+    }
+    this->Order.resize(total);
+    std::iota(this->Order.begin(), this->Order.end(), 0);
+    std::sort(this->Order.begin(), this->Order.end(),
+      [this](vtkIdType x, vtkIdType y)
+      { return this->Less(x, y) || (!this->Less(y, x) && x < y); });
+  }
+  bool Less(vtkIdType x, vtkIdType y) const
+  {
+    return std::lexicographical_compare(this->All.begin() + this->Width * x,
+      this->All.begin() + this->Width * (x + 1), this->All.begin() + this->Width * y,
+      this->All.begin() + this->Width * (y + 1));
+  }
+  /// visit(i, j, otherRank) for each run Order[i..j) of equal keys; otherRank: given by two
+  /// ranks or more.
+  template <typename Visit>
+  void ForEachRun(Visit&& visit) const
+  {
+    const vtkIdType total = static_cast<vtkIdType>(this->Order.size());
+    for (vtkIdType i = 0; i < total;)
+    {
+      vtkIdType j = i + 1;
+      bool otherRank = false;
+      while (j < total && !this->Less(this->Order[i], this->Order[j]))
+      {
+        otherRank |= this->RankOf[this->Order[j]] != this->RankOf[this->Order[i]];
+        ++j;
+      }
+      visit(i, j, otherRank);
+      i = j;
+    }
+  }
+
+  const int Width;
+  std::vector<std::int64_t> All;
+  std::vector<int> RankOf;
+  std::vector<vtkIdType> Order;
+  vtkIdType First = 0; // this rank's first entry in All
+};
+
 // Union-find with path halving, on face representatives.
 std::int32_t Find(std::vector<std::int32_t>& parent, std::int32_t x)
 {
@@ -104,54 +159,34 @@ void PieceSeams::Identify(const double* points, const vtkIdType* tris, const Mes
 
   // Every piece's, in the same order on every rank: the keys given more than once by different
   // ranks are the seams.
-  std::vector<std::int64_t> all, counts;
-  this->Comm.AllGather(mine, all, counts);
-  const vtkIdType total = static_cast<vtkIdType>(all.size() / 6);
-  std::vector<int> rankOf;
-  rankOf.reserve(total);
-  for (size_t r = 0; r < counts.size(); ++r)
-  {
-    rankOf.insert(rankOf.end(), static_cast<size_t>(counts[r] / 6), static_cast<int>(r));
-  }
-  std::vector<vtkIdType> order(total);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-    [&all](vtkIdType x, vtkIdType y)
-    {
-      return std::lexicographical_compare(
-        all.begin() + 6 * x, all.begin() + 6 * x + 6, all.begin() + 6 * y, all.begin() + 6 * y + 6);
-    });
+  const GatheredKeys gathered(this->Comm, mine, 6);
+  const int rank = this->Comm.GetRank();
   this->Keys.clear();
   this->Sides.clear();
   this->TwoRanks.clear();
-  this->LocalCoincident = 0;
-  for (vtkIdType i = 0; i < total;)
-  {
-    const EdgeKey key = KeyAt(all, order[i]);
-    vtkIdType j = i + 1;
-    bool otherRank = false;
-    while (j < total && KeyAt(all, order[j]) == key)
+  this->LocalSeams = this->LocalCoincident = 0;
+  gathered.ForEachRun(
+    [&](vtkIdType i, vtkIdType j, bool otherRank)
     {
-      otherRank |= rankOf[order[j]] != rankOf[order[i]];
-      ++j;
-    }
-    if (otherRank)
-    {
-      this->Keys.insert(this->Keys.end(), key.begin(), key.end());
-      this->Sides.push_back(static_cast<int>(j - i));
-      this->TwoRanks.push_back(j - i == 2 ? 1 : 0);
-    }
-    else if (j - i >= 2 && rankOf[order[i]] == this->Comm.GetRank())
-    {
-      ++this->LocalCoincident; // this piece's own boundary, twice: duplicated points
-    }
-    i = j;
-  }
-  this->LocalSeams = 0;
-  for (vtkIdType i = 0; i < static_cast<vtkIdType>(mine.size() / 6); ++i)
-  {
-    this->LocalSeams += this->Find(KeyAt(mine, i)) >= 0 ? 1 : 0;
-  }
+      vtkIdType here = 0; // this piece's entries in the run
+      for (vtkIdType k = i; k < j; ++k)
+      {
+        here += gathered.RankOf[gathered.Order[k]] == rank ? 1 : 0;
+      }
+      if (otherRank)
+      {
+        const vtkIdType at = 6 * gathered.Order[i];
+        this->Keys.insert(
+          this->Keys.end(), gathered.All.begin() + at, gathered.All.begin() + at + 6);
+        this->Sides.push_back(static_cast<int>(j - i));
+        this->TwoRanks.push_back(j - i == 2 ? 1 : 0);
+        this->LocalSeams += here;
+      }
+      else if (here >= 2)
+      {
+        ++this->LocalCoincident; // this piece's own boundary, twice: duplicated points
+      }
+    });
 }
 
 //------------------------------------------------------------------------------
@@ -514,55 +549,33 @@ void AssignGlobalPointIds(Communicator& comm, const std::vector<std::int64_t>& k
 
   // Every rank's candidates; the keys held by two ranks or more are shared, numbered in key
   // order, and owned by the lowest rank holding them.
-  std::vector<std::int64_t> all, counts;
-  comm.AllGather(keys, all, counts);
-  const vtkIdType total = static_cast<vtkIdType>(all.size() / 3);
-  std::vector<int> rankOf;
-  rankOf.reserve(total);
-  vtkIdType first = 0; // this rank's first candidate in all
-  for (size_t r = 0; r < counts.size(); ++r)
-  {
-    first += static_cast<int>(r) < rank ? counts[r] / 3 : 0;
-    rankOf.insert(rankOf.end(), static_cast<size_t>(counts[r] / 3), static_cast<int>(r));
-  }
-  std::vector<vtkIdType> order(total);
-  std::iota(order.begin(), order.end(), 0);
-  auto less = [&all](vtkIdType x, vtkIdType y)
-  {
-    return std::lexicographical_compare(
-      all.begin() + 3 * x, all.begin() + 3 * x + 3, all.begin() + 3 * y, all.begin() + 3 * y + 3);
-  };
-  std::sort(order.begin(), order.end(),
-    [&](vtkIdType x, vtkIdType y) { return less(x, y) || (!less(y, x) && x < y); });
+  const GatheredKeys gathered(comm, keys, 3);
   const vtkIdType numberOfMine = static_cast<vtkIdType>(keys.size() / 3);
   std::vector<vtkIdType> sharedIndex(numberOfMine, -1);
   std::vector<int> ownerOf(numberOfMine, rank);
   vtkIdType shared = 0;
-  for (vtkIdType i = 0; i < total;)
-  {
-    vtkIdType j = i + 1;
-    int lowest = rankOf[order[i]];
-    bool several = false;
-    while (j < total && !less(order[i], order[j]))
+  gathered.ForEachRun(
+    [&](vtkIdType i, vtkIdType j, bool otherRank)
     {
-      several |= rankOf[order[j]] != rankOf[order[i]];
-      lowest = std::min(lowest, rankOf[order[j]]);
-      ++j;
-    }
-    if (several)
-    {
+      if (!otherRank)
+      {
+        return;
+      }
+      int lowest = gathered.RankOf[gathered.Order[i]];
       for (vtkIdType k = i; k < j; ++k)
       {
-        if (rankOf[order[k]] == rank)
+        lowest = std::min(lowest, gathered.RankOf[gathered.Order[k]]);
+      }
+      for (vtkIdType k = i; k < j; ++k)
+      {
+        if (gathered.RankOf[gathered.Order[k]] == rank)
         {
-          sharedIndex[order[k] - first] = shared;
-          ownerOf[order[k] - first] = lowest;
+          sharedIndex[gathered.Order[k] - gathered.First] = shared;
+          ownerOf[gathered.Order[k] - gathered.First] = lowest;
         }
       }
       ++shared;
-    }
-    i = j;
-  }
+    });
 
   // Ids above every kept one: the shared points first, then each rank's others in rank order.
   std::int64_t kept = -1;

@@ -182,11 +182,7 @@ private:
       {
         continue;
       }
-      vtkIdType step = entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j);
-      if (splitSide)
-      {
-        step = 2; // (a seam side is skipped below)
-      }
+      const vtkIdType step = splitSide ? 2 : (entry < 0 ? EndCost(mask, j) : ThroughCost(entry, j));
       const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[sides[j]]);
       if (uses == 1 && this->IsSeam(sides[j]))
       {

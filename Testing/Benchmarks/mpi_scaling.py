@@ -19,7 +19,6 @@ import numpy as np
 from paraview import servermanager
 from paraview.simple import LoadPlugin, ProcessIdScalars, XMLPartitionedPolydataReader
 from vtkmodules.numpy_interface import dataset_adapter as dsa
-from vtkmodules.util.numpy_support import numpy_to_vtkIdTypeArray
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 from vtkmodules.vtkParallelCore import vtkMultiProcessController
 
@@ -37,9 +36,6 @@ reader.SetFileName(path)
 reader.Update()
 mesh = reader.GetOutput()
 n = mesh.GetNumberOfCells()
-ids = numpy_to_vtkIdTypeArray(np.arange(n, dtype=np.int64), deep=True)
-ids.SetName("SerialCellId")
-mesh.GetCellData().AddArray(ids)
 conn = dsa.WrapDataObject(mesh).Polygons.reshape(-1, 4)[:, 1:]
 xyz = dsa.WrapDataObject(mesh).Points
 centroids = xyz[conn].mean(axis=1)
