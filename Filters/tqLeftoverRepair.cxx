@@ -31,6 +31,12 @@ namespace
 // is half the cache misses.
 using Id = std::int32_t;
 
+// With this many trees left or fewer, a phase regrows into the trees of the paths it found and
+// runs to its end: each path then costs at most a pass of the mesh, where a phase that does not
+// regrow (and so finds about one path among so few trees) costs a pass per path. (Measured on
+// the half of Gmsh's million-triangle frontal square: 4 phases and 0.145 s, 2 phases and 0.12 s.)
+constexpr size_t FewRoots = 8;
+
 class AugmentingPathSearch
 {
 public:
@@ -70,10 +76,18 @@ public:
       this->Queue.push_back(r);
     }
     vtkIdType paths = 0;
+    // An augmenting path joins two unpaired triangles: once at most one tree is left, none is
+    // left to find (Berge), however far that last tree could still grow.
+    size_t alive = roots.size();
     size_t head = 0;
     for (; head < this->Queue.size(); ++head)
     {
-      if (head >= reach)
+      if (alive <= 1)
+      {
+        finished = true;
+        return paths;
+      }
+      if (head >= reach && alive > FewRoots)
       {
         return paths; // spent: the driver starts afresh from the roots left
       }
@@ -138,6 +152,7 @@ public:
           this->Dissolve(root);
           this->Dissolve(otherRoot);
           ++paths;
+          alive -= 2;
           break;
         }
         this->Node[to].Parent = v;
@@ -147,6 +162,7 @@ public:
           this->Flip(to); // an unpaired triangle that is no root (none here, kept for safety)
           this->Dissolve(root);
           ++paths;
+          alive -= 1;
           break;
         }
         this->Node[to].Label = Inner;
@@ -437,8 +453,9 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   // first phase the trees grow into those of the paths found; if that has not ended within
   // FirstPhaseReach passes of the mesh (on a large mesh the last trees, grown over most of it,
   // would regrow over what each path frees), phases follow in which they do not (as
-  // Hopcroft-Karp's: a phase costs at most a pass), until a phase finds no path. Either way the
-  // pairing is then a maximum matching.
+  // Hopcroft-Karp's: a phase costs at most a pass), until a phase finds no path; once FewRoots
+  // trees are left, the phase regrows again and runs to its end. A phase also ends when at most
+  // one tree is left. Either way the pairing is then a maximum matching.
   if (longPaths && !stopped)
   {
     std::vector<Id> roots;
@@ -452,8 +469,9 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
     for (bool finished = false, first = true; !finished && roots.size() >= 2 && !stopped;
          first = false)
     {
-      const size_t reach = first ? static_cast<size_t>(FirstPhaseReach * n) : size_t(-1);
-      paths += search.AugmentAll(roots, reach, first, finished, monitor);
+      const bool regrow = first || roots.size() <= FewRoots;
+      const size_t reach = regrow ? static_cast<size_t>(FirstPhaseReach * n) : size_t(-1);
+      paths += search.AugmentAll(roots, reach, regrow, finished, monitor);
       stopped = search.WasStopped();
       roots.erase(std::remove_if(roots.begin(), roots.end(), [&](Id r) { return mate[r] >= 0; }),
         roots.end());
