@@ -164,6 +164,7 @@ void PieceSeams::Identify(const double* points, const vtkIdType* tris, const Mes
   this->Keys.clear();
   this->Sides.clear();
   this->TwoRanks.clear();
+  this->OtherRank.clear();
   this->LocalSeams = this->LocalCoincident = 0;
   gathered.ForEachRun(
     [&](vtkIdType i, vtkIdType j, bool otherRank)
@@ -180,6 +181,13 @@ void PieceSeams::Identify(const double* points, const vtkIdType* tris, const Mes
           this->Keys.end(), gathered.All.begin() + at, gathered.All.begin() + at + 6);
         this->Sides.push_back(static_cast<int>(j - i));
         this->TwoRanks.push_back(j - i == 2 ? 1 : 0);
+        int other = -1;
+        for (vtkIdType k = i; k < j && other < 0; ++k)
+        {
+          const int r = gathered.RankOf[gathered.Order[k]];
+          other = r != rank ? r : -1;
+        }
+        this->OtherRank.push_back(other);
         this->LocalSeams += here;
       }
       else if (here >= 2)
@@ -207,6 +215,96 @@ vtkIdType PieceSeams::Find(const std::array<std::int64_t, 6>& key) const
     }
   }
   return low < seams && KeyAt(this->Keys, low) == key ? low : -1;
+}
+
+//------------------------------------------------------------------------------
+vtkIdType PieceSeams::SeamOf(const double* points, vtkIdType a, vtkIdType b) const
+{
+  return this->Find(KeyOf(points, a, b));
+}
+
+//------------------------------------------------------------------------------
+std::vector<int> SeamEarDestinations(
+  Communicator& comm, const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles)
+{
+  // The piece's seams (the twins are enough).
+  MeshTopology topology;
+  BuildMeshTopology(tris, numberOfTriangles, topology, false);
+  PieceSeams seams(comm);
+  seams.Identify(points, tris, topology);
+  const int rank = comm.GetRank();
+
+  // The ears: triangles whose seam edges, two or three, are all with one other rank. Their seam
+  // edges are gathered, so that each side knows the ears facing it.
+  std::vector<int> toward(numberOfTriangles, -1);
+  std::vector<std::int64_t> earSeams;
+  auto forEachSeamEdge = [&](vtkIdType t, auto&& visit)
+  {
+    for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+    {
+      if (topology.Twin[h] < 0)
+      {
+        const vtkIdType seam = seams.SeamOf(points, HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h));
+        if (seam >= 0)
+        {
+          visit(seam);
+        }
+      }
+    }
+  };
+  for (vtkIdType t = 0; t < numberOfTriangles && seams.GetNumberOfSeams() > 0; ++t)
+  {
+    if ((topology.Twin[3 * t] < 0) + (topology.Twin[3 * t + 1] < 0) +
+        (topology.Twin[3 * t + 2] < 0) <
+      2)
+    {
+      continue; // (two inner edges: no ear)
+    }
+    int other = -1, count = 0;
+    bool ear = true;
+    forEachSeamEdge(t,
+      [&](vtkIdType seam)
+      {
+        const int r = seams.GetOtherRank(seam);
+        ear = ear && r >= 0 && (other < 0 || r == other);
+        other = r;
+        ++count;
+      });
+    if (ear && count >= 2)
+    {
+      toward[t] = other;
+      forEachSeamEdge(t, [&](vtkIdType seam) { earSeams.push_back(seam); });
+    }
+  }
+  std::vector<std::int64_t> all, counts;
+  comm.AllGather(earSeams, all, counts);
+
+  // An ear facing an ear of its destination across a seam stays if its rank is the lower.
+  std::vector<std::pair<std::int64_t, int>> facing; // (seam, rank of the ear on it)
+  for (size_t r = 0, at = 0; r < counts.size(); at += static_cast<size_t>(counts[r]), ++r)
+  {
+    for (size_t k = at; k < at + static_cast<size_t>(counts[r]); ++k)
+    {
+      facing.emplace_back(all[k], static_cast<int>(r));
+    }
+  }
+  std::sort(facing.begin(), facing.end());
+  for (vtkIdType t = 0; t < numberOfTriangles; ++t)
+  {
+    if (toward[t] >= 0 && rank < toward[t])
+    {
+      bool faced = false;
+      forEachSeamEdge(t,
+        [&](vtkIdType seam)
+        {
+          faced = faced ||
+            std::binary_search(facing.begin(), facing.end(),
+              std::make_pair(static_cast<std::int64_t>(seam), toward[t]));
+        });
+      toward[t] = faced ? -1 : toward[t];
+    }
+  }
+  return toward;
 }
 
 //------------------------------------------------------------------------------

@@ -81,6 +81,13 @@ public:
   /// Whether seam joins exactly two pieces through one manifold edge each (those are the seams
   /// whose parity can be exchanged).
   bool IsManifold(vtkIdType seam) const { return this->Sides[seam] == 2 && this->TwoRanks[seam]; }
+  /// The other piece's rank of a manifold seam, or -1 for another seam.
+  int GetOtherRank(vtkIdType seam) const
+  {
+    return this->IsManifold(seam) ? this->OtherRank[seam] : -1;
+  }
+  /// The seam number of the edge from point a to point b (either way), or -1 if it is no seam.
+  vtkIdType SeamOf(const double* points, vtkIdType a, vtkIdType b) const;
 
   /**
    * Per edge of topology (which must have edge ids, and may be rebuilt since Identify, for the
@@ -105,6 +112,7 @@ private:
   std::vector<std::int64_t> Keys; // 6 per seam: both ends' coordinates as bits, ordered
   std::vector<int> Sides;         // per seam
   std::vector<unsigned char> TwoRanks;
+  std::vector<int> OtherRank;          // per seam: a rank holding it other than this one, or -1
   std::vector<vtkIdType> BoundaryEnds; // this piece's boundary points (ids)
   vtkIdType LocalSeams = 0;
   vtkIdType LocalCoincident = 0;
@@ -117,6 +125,19 @@ struct SeamEdges
   /// Per edge of stage 2's topology: its seam number or -1 (PieceSeams::MapEdges).
   const std::vector<std::int32_t>* SeamOf = nullptr;
 };
+
+/**
+ * Collective, before the conversion: which triangles of this piece to hand to another rank, so
+ * that a jagged cut does not leave isolated triangles. An ear is a triangle with two or three
+ * seam edges, all with the same other piece: here it can pair only through its one inner edge,
+ * and the ears of a cut compete for few partners (a quarter of Gmsh's million-triangle frontal
+ * square, cut by a k-d tree of the centroids, has some 180 ears and kept 123 isolated triangles);
+ * on the other side it fills a notch, between two neighbours. Where two ears face each other
+ * across a seam, only the one of the higher rank moves. Returns per triangle the rank to hand it
+ * to, or -1 where it stays. points, tris, numberOfTriangles: the piece (as TriangleMesh).
+ */
+TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(
+  Communicator& comm, const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles);
 
 /**
  * Collective, stage 2 (b): split on this side every seam edge that some side splits.

@@ -1,10 +1,14 @@
 #include "tqVTKSeams.h"
 
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
+#include "vtkCellType.h"
 #include "vtkDataSetAttributes.h"
 #include "vtkFieldData.h"
 #include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
+#include "vtkIntArray.h"
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
@@ -13,6 +17,8 @@
 #include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <utility>
 
 namespace tritoquad
@@ -91,7 +97,7 @@ vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<v
   }
   vtkNew<vtkPolyData> piece;
   vtkNew<vtkPoints> points;
-  points->SetDataType(input->GetPoints()->GetDataType());
+  points->SetDataType(input->GetPoints() ? input->GetPoints()->GetDataType() : VTK_FLOAT);
   piece->SetPoints(points);
   piece->AllocateCopy(input);
   piece->GetPointData()->CopyAllocate(input->GetPointData());
@@ -100,6 +106,287 @@ vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<v
   piece->GetCellData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());
   piece->GetPointData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());
   return piece;
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// The cells of from (one of a polydata's four cell arrays), their points renumbered by map, into
+// to, but those for which skip(cell id) holds; visit(cell id) for each cell copied.
+template <typename Skip, typename Visit>
+void CopyCellArray(vtkCellArray* from, vtkIdType firstCellId, const std::vector<vtkIdType>& map,
+  vtkCellArray* to, Skip&& skip, Visit&& visit)
+{
+  std::vector<vtkIdType> ids;
+  auto it = vtk::TakeSmartPointer(from->NewIterator());
+  vtkIdType c = firstCellId;
+  for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell(), ++c)
+  {
+    if (skip(c))
+    {
+      continue;
+    }
+    vtkIdType size;
+    const vtkIdType* points;
+    it->GetCurrentCell(size, points);
+    ids.resize(size);
+    for (vtkIdType k = 0; k < size; ++k)
+    {
+      ids[k] = map[points[k]];
+    }
+    to->InsertNextCell(size, ids.data());
+    visit(c);
+  }
+}
+
+const char* const DestinationName = "TriToQuadDestination";
+const char* const OriginIdName = "TriToQuadOriginId";
+const char* const OriginRankName = "TriToQuadOriginRank";
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller, vtkPolyData* input,
+  const InputTriangles& triangles, const std::vector<int>& destination,
+  std::vector<vtkIdType>& originId, std::vector<int>& originRank)
+{
+  const int rank = controller->GetLocalProcessId();
+  const vtkIdType numberOfCells = input->GetNumberOfCells();
+  // 1. What this rank hands away: whole triangle cells (not the triangles of a strip).
+  std::vector<int> handed(numberOfCells, -1);
+  vtkNew<vtkIdList> away;
+  for (size_t t = 0; t < destination.size(); ++t)
+  {
+    const vtkIdType c = triangles.CellOf(static_cast<vtkIdType>(t));
+    if (destination[t] >= 0 && destination[t] != rank && input->GetCellType(c) == VTK_TRIANGLE)
+    {
+      handed[c] = destination[t];
+      away->InsertNextId(c);
+    }
+  }
+  // 2. Every rank's handed cells, with their points and data, their destination and origin.
+  vtkNew<vtkPolyData> parcel;
+  {
+    vtkNew<vtkPoints> points;
+    points->SetDataType(input->GetPoints() ? input->GetPoints()->GetDataType() : VTK_FLOAT);
+    parcel->SetPoints(points);
+    parcel->AllocateEstimate(away->GetNumberOfIds(), 3);
+    parcel->GetPointData()->CopyAllocate(input->GetPointData());
+    parcel->GetCellData()->CopyAllocate(input->GetCellData());
+    if (away->GetNumberOfIds() > 0)
+    {
+      parcel->CopyCells(input, away);
+    }
+    vtkNew<vtkIntArray> to, fromRank;
+    vtkNew<vtkIdTypeArray> fromId;
+    to->SetName(DestinationName);
+    fromRank->SetName(OriginRankName);
+    fromId->SetName(OriginIdName);
+    for (vtkIdType k = 0; k < away->GetNumberOfIds(); ++k)
+    {
+      const vtkIdType c = away->GetId(k);
+      to->InsertNextValue(handed[c]);
+      fromId->InsertNextValue(originId[c]);
+      fromRank->InsertNextValue(originRank[c]);
+    }
+    parcel->GetCellData()->AddArray(to);
+    parcel->GetCellData()->AddArray(fromId);
+    parcel->GetCellData()->AddArray(fromRank);
+  }
+  std::vector<vtkSmartPointer<vtkDataObject>> parcels;
+  controller->AllGather(parcel, parcels);
+
+  // 3. The triangles handed to this rank, and their points: those the piece has (same
+  // coordinates, bit for bit) or new ones.
+  struct Arrival
+  {
+    vtkPolyData* From;
+    vtkIdType Cell;
+  };
+  std::vector<Arrival> arrivals;
+  std::vector<vtkPolyData*> senders;
+  std::map<std::array<std::int64_t, 3>, vtkIdType> arrivingPoints; // key -> new point id
+  for (size_t r = 0; r < parcels.size(); ++r)
+  {
+    vtkPolyData* from = vtkPolyData::SafeDownCast(parcels[r]);
+    vtkDataArray* to = from ? from->GetCellData()->GetArray(DestinationName) : nullptr;
+    bool sends = false;
+    for (vtkIdType c = 0; to && static_cast<int>(r) != rank && c < from->GetNumberOfCells(); ++c)
+    {
+      if (static_cast<int>(to->GetTuple1(c)) != rank)
+      {
+        continue;
+      }
+      arrivals.push_back({ from, c });
+      sends = true;
+      vtkIdType size;
+      const vtkIdType* points;
+      from->GetCellPoints(c, size, points);
+      for (vtkIdType k = 0; k < size; ++k)
+      {
+        double x[3];
+        from->GetPoint(points[k], x);
+        std::array<std::int64_t, 3> key;
+        PointKey(x, key.data());
+        arrivingPoints.emplace(key, -1);
+      }
+    }
+    if (sends)
+    {
+      senders.push_back(from);
+    }
+  }
+  if (away->GetNumberOfIds() == 0 && arrivals.empty())
+  {
+    return input;
+  }
+
+  // 4. The points: the piece's, but those only handed-away cells used, then the new ones.
+  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
+  std::vector<unsigned char> use(numberOfPoints, 0); // 1: by a kept cell, 2: handed only
+  for (int pass = 1; pass <= 2; ++pass)
+  {
+    for (vtkIdType c = 0; c < numberOfCells; ++c)
+    {
+      if ((handed[c] < 0) == (pass == 1))
+      {
+        vtkIdType size;
+        const vtkIdType* ids;
+        input->GetCellPoints(c, size, ids);
+        for (vtkIdType k = 0; k < size; ++k)
+        {
+          use[ids[k]] = use[ids[k]] == 0 ? static_cast<unsigned char>(pass) : use[ids[k]];
+        }
+      }
+    }
+  }
+  vtkDataSetAttributes::FieldList pointFields(1 + static_cast<int>(senders.size()));
+  vtkDataSetAttributes::FieldList cellFields(1 + static_cast<int>(senders.size()));
+  pointFields.InitializeFieldList(input->GetPointData());
+  cellFields.InitializeFieldList(input->GetCellData());
+  for (vtkPolyData* from : senders)
+  {
+    pointFields.IntersectFieldList(from->GetPointData());
+    cellFields.IntersectFieldList(from->GetCellData());
+  }
+  vtkNew<vtkPolyData> piece;
+  vtkNew<vtkPoints> points;
+  points->SetDataType(input->GetPoints() ? input->GetPoints()->GetDataType() : VTK_FLOAT);
+  piece->SetPoints(points);
+  vtkPointData* pd = piece->GetPointData();
+  pd->CopyAllocate(pointFields, numberOfPoints + static_cast<vtkIdType>(arrivingPoints.size()));
+  std::vector<vtkIdType> map(numberOfPoints, -1);
+  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  {
+    if (use[p] == 2)
+    {
+      continue;
+    }
+    double x[3];
+    input->GetPoint(p, x);
+    map[p] = points->InsertNextPoint(x);
+    pd->CopyData(pointFields, input->GetPointData(), 0, p, map[p]);
+    if (use[p] == 1 && !arrivingPoints.empty())
+    {
+      std::array<std::int64_t, 3> key;
+      PointKey(x, key.data());
+      auto found = arrivingPoints.find(key);
+      if (found != arrivingPoints.end() && found->second < 0)
+      {
+        found->second = map[p];
+      }
+    }
+  }
+
+  // 5. The cells, in polydata's order (verts, lines, polys, strips), the arrivals after the
+  // piece's polygons; their data and origins.
+  vtkCellData* cd = piece->GetCellData();
+  cd->CopyAllocate(cellFields, numberOfCells + static_cast<vtkIdType>(arrivals.size()));
+  std::vector<vtkIdType> newOriginId;
+  std::vector<int> newOriginRank;
+  auto keep = [&](vtkIdType c)
+  {
+    cd->CopyData(
+      cellFields, input->GetCellData(), 0, c, static_cast<vtkIdType>(newOriginId.size()));
+    newOriginId.push_back(originId[c]);
+    newOriginRank.push_back(originRank[c]);
+  };
+  auto isHanded = [&](vtkIdType c) { return handed[c] >= 0; };
+  auto never = [](vtkIdType) { return false; };
+  vtkIdType first = 0;
+  vtkNew<vtkCellArray> verts, lines, polys, strips;
+  CopyCellArray(input->GetVerts(), first, map, verts, never, keep);
+  first += input->GetNumberOfVerts();
+  CopyCellArray(input->GetLines(), first, map, lines, never, keep);
+  first += input->GetNumberOfLines();
+  CopyCellArray(input->GetPolys(), first, map, polys, isHanded, keep);
+  for (const Arrival& a : arrivals)
+  {
+    vtkIdType size;
+    const vtkIdType* ids;
+    a.From->GetCellPoints(a.Cell, size, ids);
+    vtkIdType corners[3];
+    for (vtkIdType k = 0; k < 3; ++k)
+    {
+      double x[3];
+      a.From->GetPoint(ids[k], x);
+      std::array<std::int64_t, 3> key;
+      PointKey(x, key.data());
+      vtkIdType& p = arrivingPoints[key];
+      if (p < 0)
+      {
+        p = points->InsertNextPoint(x);
+        const int from =
+          static_cast<int>(std::find(senders.begin(), senders.end(), a.From) - senders.begin());
+        pd->CopyData(pointFields, a.From->GetPointData(), 1 + from, ids[k], p);
+      }
+      corners[k] = p;
+    }
+    polys->InsertNextCell(3, corners);
+    const int from =
+      static_cast<int>(std::find(senders.begin(), senders.end(), a.From) - senders.begin());
+    cd->CopyData(cellFields, a.From->GetCellData(), 1 + from, a.Cell,
+      static_cast<vtkIdType>(newOriginId.size()));
+    newOriginId.push_back(
+      static_cast<vtkIdType>(a.From->GetCellData()->GetArray(OriginIdName)->GetTuple1(a.Cell)));
+    newOriginRank.push_back(
+      static_cast<int>(a.From->GetCellData()->GetArray(OriginRankName)->GetTuple1(a.Cell)));
+  }
+  first += input->GetNumberOfPolys();
+  CopyCellArray(input->GetStrips(), first, map, strips, never, keep);
+  piece->SetVerts(verts);
+  piece->SetLines(lines);
+  piece->SetPolys(polys);
+  piece->SetStrips(strips);
+  originId.swap(newOriginId);
+  originRank.swap(newOriginRank);
+  return piece;
+}
+
+//------------------------------------------------------------------------------
+void AddOriginRanks(
+  const std::vector<vtkIdType>& originId, const std::vector<int>& originRank, vtkPolyData* output)
+{
+  const std::pair<const char*, const char*> names[] = {
+    { "vtkOriginalCellIds", "vtkOriginalProcessIds" }, { "vtkPairedCellIds", "vtkPairedProcessIds" }
+  };
+  for (const auto& name : names)
+  {
+    vtkDataArray* ids = output->GetCellData()->GetArray(name.first);
+    if (!ids)
+    {
+      continue;
+    }
+    vtkNew<vtkIntArray> ranks;
+    ranks->SetName(name.second);
+    ranks->SetNumberOfValues(ids->GetNumberOfTuples());
+    for (vtkIdType c = 0; c < ids->GetNumberOfTuples(); ++c)
+    {
+      const vtkIdType v = static_cast<vtkIdType>(ids->GetTuple1(c));
+      ids->SetTuple1(c, v >= 0 ? originId[v] : v);
+      ranks->SetValue(c, v >= 0 ? originRank[v] : -1);
+    }
+    output->GetCellData()->AddArray(ranks);
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -6,8 +6,9 @@
 #ifndef tqVTKSeams_h
 #define tqVTKSeams_h
 
-#include "tqConvert.h" // for QuadMesh
-#include "tqSeams.h"   // for Communicator
+#include "tqConvert.h"  // for QuadMesh
+#include "tqSeams.h"    // for Communicator
+#include "tqVTKInput.h" // for InputTriangles
 
 #include "vtkSmartPointer.h" // for the returned piece
 
@@ -42,6 +43,26 @@ private:
  * them.
  */
 vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<vtkIdType>& kept);
+
+/**
+ * Collective: hands each triangle with a destination (per triangle of triangles, the collected
+ * input; SeamEarDestinations) to that rank, and takes those handed to this one. Returns the new
+ * piece: input's cells but those handed away, in their order, then the triangles received (their
+ * points merged with the piece's by exact coordinates, their point and cell data as the sending
+ * rank had them). Points that only handed-away cells used are dropped. originId, originRank: per
+ * cell of input, the input id and rank it stands for; rewritten for the new piece's cells.
+ */
+vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller, vtkPolyData* input,
+  const InputTriangles& triangles, const std::vector<int>& destination,
+  std::vector<vtkIdType>& originId, std::vector<int>& originRank);
+
+/**
+ * The output's vtkOriginalCellIds and vtkPairedCellIds, given as cells of the piece, rewritten
+ * as the input cells they stand for (originId), and the ranks whose inputs those are
+ * (originRank) added as vtkOriginalProcessIds and vtkPairedProcessIds (-1 where the id is).
+ */
+void AddOriginRanks(
+  const std::vector<vtkIdType>& originId, const std::vector<int>& originRank, vtkPolyData* output);
 
 /**
  * Collective: the output's global point ids (the input's, when it has them, for the input points;

@@ -19,6 +19,7 @@
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -278,7 +279,7 @@ int vtkTriangleToQuadFilter::RequestData(
   // Ghost cells belong to another piece: whoever holds that piece converts them.
   std::vector<vtkIdType> kept;
   input = tritoquad::WithoutGhostCells(input, kept);
-  const bool empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
+  bool empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
   if (empty && !comm) // (a rank of a distributed run may well have nothing)
   {
     vtkWarningMacro("Empty input (" << input->GetNumberOfPoints() << " points, "
@@ -295,6 +296,33 @@ int vtkTriangleToQuadFilter::RequestData(
   if (!empty)
   {
     tritoquad::CollectInput(input, mergeTolerance, this->GetRegionArray(input), collected);
+  }
+  // A piece of a distributed surface: the ears of a jagged cut (triangles with two seam edges)
+  // pair better on the other side of their seams, so they are handed over first. originId and
+  // originRank: per cell of the piece, the input cell (and rank) it stands for.
+  std::vector<vtkIdType> originId;
+  std::vector<int> originRank;
+  if (comm)
+  {
+    for (vtkIdType c = 0; c < input->GetNumberOfCells(); ++c)
+    {
+      originId.push_back(kept.empty() ? c : kept[c]);
+    }
+    originRank.assign(originId.size(), comm->GetRank());
+    const tritoquad::TriangleMesh piece = empty ? tritoquad::TriangleMesh() : collected.Mesh();
+    const std::vector<int> toward =
+      tritoquad::SeamEarDestinations(*comm, piece.Points, piece.Triangles, piece.NumberOfTriangles);
+    if (comm->AnyRank(std::any_of(toward.begin(), toward.end(), [](int r) { return r >= 0; })))
+    {
+      input = tritoquad::MoveSeamEars(
+        this->Controller, input, collected.Triangles, toward, originId, originRank);
+      empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
+      collected = tritoquad::VTKInput();
+      if (!empty)
+      {
+        tritoquad::CollectInput(input, mergeTolerance, this->GetRegionArray(input), collected);
+      }
+    }
   }
   const double collectSeconds = vtkTimerLog::GetUniversalTime() - this->StageStart;
 
@@ -349,7 +377,13 @@ int vtkTriangleToQuadFilter::RequestData(
   this->ReachedStage(0.9);
   const tritoquad::OutputCellCounts counts =
     tritoquad::AddOutputCells(input, collected.Triangles, mesh, output);
-  if (!kept.empty())
+  if (comm)
+  {
+    // The ids of the input's cells (not of the piece's: without ghosts, with the ears received),
+    // and the rank whose input that is.
+    tritoquad::AddOriginRanks(originId, originRank, output);
+  }
+  else if (!kept.empty())
   {
     // The ids of the input's cells, not of its cells without ghosts.
     for (const char* name : { "vtkOriginalCellIds", "vtkPairedCellIds" })

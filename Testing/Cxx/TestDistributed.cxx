@@ -716,3 +716,145 @@ TEST(Distributed, GhostCellsOfTheInputAreLeftToTheirOwner)
     EXPECT_EQ(covered[c], ghost[c] ? 0 : 1) << "cell " << c;
   }
 }
+
+TEST(Distributed, EarsOfAJaggedCutChangeSidesAndPairThere)
+{
+  for (const Case& c : Meshes())
+  {
+    vtkIdType ears = 0, moves = 0;
+    for (int ranks : { 2, 3, 4 })
+    {
+      SCOPED_TRACE(std::string(c.Name) + ", " + std::to_string(ranks) + " slabs");
+      // Slabs by the triangles' centroids: jagged cuts, with ears on both sides.
+      const std::vector<int> pieceOf = Slabs(c.Mesh, ranks);
+      std::vector<Piece> pieces = Split(c.Mesh, pieceOf, ranks);
+      std::vector<std::vector<int>> toward(ranks);
+      {
+        ThreadGroup group(ranks);
+        std::vector<std::thread> threads;
+        for (int r = 0; r < ranks; ++r)
+        {
+          threads.emplace_back(
+            [&, r]
+            {
+              ThreadCommunicator comm(group, r);
+              const tritoquad::TriangleMesh m = pieces[r].Mesh.Mesh();
+              toward[r] =
+                tritoquad::SeamEarDestinations(comm, m.Points, m.Triangles, m.NumberOfTriangles);
+            });
+        }
+        for (auto& t : threads)
+        {
+          t.join();
+        }
+      }
+      // The test's own view of the seams: per edge (by its ends' coordinates), the serial
+      // triangles using it; an edge whose triangles are on two ranks is a seam.
+      std::map<std::pair<Key, Key>, std::vector<vtkIdType>> users;
+      auto edgeOf = [&](vtkIdType t, int k)
+      {
+        const Key a = KeyOf(&c.Mesh.Coords[3 * c.Mesh.Tris[3 * t + k]]);
+        const Key b = KeyOf(&c.Mesh.Coords[3 * c.Mesh.Tris[3 * t + (k + 1) % 3]]);
+        return std::make_pair(std::min(a, b), std::max(a, b));
+      };
+      for (vtkIdType t = 0; t < c.Mesh.NumberOfTriangles; ++t)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          users[edgeOf(t, k)].push_back(t);
+        }
+      }
+      // Per serial triangle: the rank across each seam edge, and whether it is an ear (two
+      // seam edges or three, all with one rank) and toward which rank.
+      std::vector<int> ear(c.Mesh.NumberOfTriangles, -1), moved(c.Mesh.NumberOfTriangles, -1);
+      for (vtkIdType t = 0; t < c.Mesh.NumberOfTriangles; ++t)
+      {
+        std::set<int> across;
+        int seamEdges = 0;
+        for (int k = 0; k < 3; ++k)
+        {
+          const std::vector<vtkIdType>& u = users[edgeOf(t, k)];
+          for (vtkIdType o : u)
+          {
+            if (pieceOf[o] != pieceOf[t])
+            {
+              across.insert(pieceOf[o]);
+              ++seamEdges;
+            }
+          }
+        }
+        ear[t] = seamEdges >= 2 && across.size() == 1 ? *across.begin() : -1;
+      }
+      for (int r = 0; r < ranks; ++r)
+      {
+        ASSERT_EQ(toward[r].size(), pieces[r].SerialTriangle.size());
+        for (size_t i = 0; i < toward[r].size(); ++i)
+        {
+          moved[pieces[r].SerialTriangle[i]] = toward[r][i];
+        }
+      }
+      std::vector<int> newPieceOf = pieceOf;
+      for (vtkIdType t = 0; t < c.Mesh.NumberOfTriangles; ++t)
+      {
+        ears += ear[t] >= 0 ? 1 : 0;
+        if (moved[t] >= 0)
+        {
+          ++moves;
+          // Only ears move, to the rank across their seams.
+          EXPECT_EQ(moved[t], ear[t]) << "triangle " << t;
+          newPieceOf[t] = moved[t];
+        }
+        // An ear stays only when it faces an ear of that rank, which moves to it, and its own
+        // rank is the lower one.
+        if (ear[t] >= 0 && moved[t] < 0)
+        {
+          EXPECT_LT(pieceOf[t], ear[t]) << "triangle " << t;
+          bool facesAMovingEar = false;
+          for (int k = 0; k < 3; ++k)
+          {
+            for (vtkIdType o : users[edgeOf(t, k)])
+            {
+              facesAMovingEar |= pieceOf[o] == ear[t] && moved[o] == pieceOf[t];
+            }
+          }
+          EXPECT_TRUE(facesAMovingEar) << "triangle " << t;
+        }
+        // Two ears facing each other never both move (they would swap and stay ears).
+        for (int k = 0; k < 3 && moved[t] >= 0; ++k)
+        {
+          for (vtkIdType o : users[edgeOf(t, k)])
+          {
+            EXPECT_FALSE(moved[o] == pieceOf[t] && moved[t] == pieceOf[o]) << t << " " << o;
+          }
+        }
+      }
+      // Handed over, they pair: on a mesh that the front pairs well (where the isolated
+      // triangles of a distributed run are those of the cuts) fewer triangles are left to divide;
+      // on the scattered hemisphere, whose serial run already divides some 130, about as many.
+      // The union stays seamless.
+      auto divided = [](const std::vector<Piece>& p)
+      {
+        vtkIdType d = 0;
+        for (const Piece& piece : p)
+        {
+          d += piece.Result.NumberOfDividedTriangles;
+        }
+        return d;
+      };
+      ConvertTogether(pieces, tritoquad::Options());
+      std::vector<Piece> after = Split(c.Mesh, newPieceOf, ranks);
+      ConvertTogether(after, tritoquad::Options());
+      ExpectSeamless(c.Mesh, after, true);
+      std::cout << c.Name << ", " << ranks << " slabs: " << ears << " ears, " << moves
+                << " moved; divided triangles " << divided(pieces) << " -> " << divided(after)
+                << ", cells " << CellsOf(pieces) << " -> " << CellsOf(after) << "\n";
+      if (std::string(c.Name) != "scattered hemisphere" && ranks > 2)
+      {
+        EXPECT_LT(divided(after), divided(pieces));
+      }
+      EXPECT_LE(CellsOf(after), 1.02 * CellsOf(pieces));
+    }
+    EXPECT_GT(ears, 0);
+    EXPECT_GT(moves, 0);
+  }
+}

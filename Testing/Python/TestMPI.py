@@ -194,15 +194,17 @@ def check_union(label, mesh, output, piece_ids=None, serial_cells=None):
                      for c in range(mesh.GetNumberOfCells()))
     check(abs(total_area - input_area) <= 0.02 * input_area, label + ": area not kept")
     if piece_ids is not None:
-        rank = out.PointData["ProcessId"] # (per point: a cell's is its first point's)
+        # (The ids are of the input of the rank in vtkOriginalProcessIds: an ear of a jagged cut
+        # may be converted by the rank across its seams.)
         parent = out.CellData["vtkOriginalCellIds"]
+        parent_rank = out.CellData["vtkOriginalProcessIds"]
         partner = out.CellData["vtkPairedCellIds"]
+        partner_rank = out.CellData["vtkPairedProcessIds"]
         faces = set()
         for c in range(cells):
-            r = int(rank[output.GetCell(c).GetPointId(0)])
-            face = [int(piece_ids[r][int(parent[c])])]
+            face = [int(piece_ids[int(parent_rank[c])][int(parent[c])])]
             if partner[c] >= 0:
-                face.append(int(piece_ids[r][int(partner[c])]))
+                face.append(int(piece_ids[int(partner_rank[c])][int(partner[c])]))
             faces.add(tuple(sorted(face)))
         covered = [0] * mesh.GetNumberOfCells()
         for face in faces:
