@@ -224,8 +224,8 @@ vtkIdType PieceSeams::SeamOf(const double* points, vtkIdType a, vtkIdType b) con
 }
 
 //------------------------------------------------------------------------------
-std::vector<int> SeamEarDestinations(
-  Communicator& comm, const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles)
+std::vector<int> SeamEarDestinations(Communicator& comm, const double* points,
+  const vtkIdType* tris, vtkIdType numberOfTriangles, std::vector<vtkIdType>* boundaryPoints)
 {
   // The piece's seams (the twins are enough).
   MeshTopology topology;
@@ -233,6 +233,10 @@ std::vector<int> SeamEarDestinations(
   PieceSeams seams(comm);
   seams.Identify(points, tris, topology);
   const int rank = comm.GetRank();
+  if (boundaryPoints)
+  {
+    *boundaryPoints = seams.GetBoundaryPoints();
+  }
 
   // The ears: triangles whose seam edges, two or three, are all with one other rank. Their seam
   // edges are gathered, so that each side knows the ears facing it.

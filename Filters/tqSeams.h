@@ -19,7 +19,9 @@
  *  - which seam midpoints are hanging nodes: those that the other side outputs no point on.
  * A seam point has the same coordinates on both sides (a seam midpoint is the mean of the edge's
  * two ends, which does not depend on their order), and the smoothing does not move seam points.
- * Pairs do not cross a seam: each input triangle is converted by the rank that holds it.
+ * Before the conversion, the ears of a jagged cut (triangles with two or three seam edges, all
+ * with one other piece) are handed to the piece across (SeamEarDestinations), where they can
+ * pair; apart from those, pairs do not cross a seam.
  *
  * The collective calls go through Communicator, implemented over vtkMultiProcessController by
  * the VTK face (tqVTKSeams.h) and over threads by the tests; every rank makes the same calls in
@@ -134,10 +136,12 @@ struct SeamEdges
  * square, cut by a k-d tree of the centroids, has some 180 ears and kept 123 isolated triangles);
  * on the other side it fills a notch, between two neighbours. Where two ears face each other
  * across a seam, only the one of the higher rank moves. Returns per triangle the rank to hand it
- * to, or -1 where it stays. points, tris, numberOfTriangles: the piece (as TriangleMesh).
+ * to, or -1 where it stays. points, tris, numberOfTriangles: the piece (as TriangleMesh);
+ * boundaryPoints (optional): set to the piece's boundary points (PieceSeams::GetBoundaryPoints).
  */
-TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(
-  Communicator& comm, const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles);
+TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(Communicator& comm,
+  const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles,
+  std::vector<vtkIdType>* boundaryPoints = nullptr);
 
 /**
  * Collective, stage 2 (b): split on this side every seam edge that some side splits.

@@ -147,7 +147,8 @@ const char* const OriginRankName = "TriToQuadOriginRank";
 //------------------------------------------------------------------------------
 vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller, vtkPolyData* input,
   const InputTriangles& triangles, const std::vector<int>& destination,
-  std::vector<vtkIdType>& originId, std::vector<int>& originRank)
+  const std::vector<vtkIdType>& boundaryPoints, std::vector<vtkIdType>& originId,
+  std::vector<int>& originRank)
 {
   const int rank = controller->GetLocalProcessId();
   const vtkIdType numberOfCells = input->GetNumberOfCells();
@@ -203,13 +204,11 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
     vtkIdType Cell;
   };
   std::vector<Arrival> arrivals;
-  std::vector<vtkPolyData*> senders;
-  std::map<std::array<std::int64_t, 3>, vtkIdType> arrivingPoints; // key -> new point id
+  std::map<std::array<std::int64_t, 3>, vtkIdType> arrivingPoints; // key -> point id here
   for (size_t r = 0; r < parcels.size(); ++r)
   {
     vtkPolyData* from = vtkPolyData::SafeDownCast(parcels[r]);
     vtkDataArray* to = from ? from->GetCellData()->GetArray(DestinationName) : nullptr;
-    bool sends = false;
     for (vtkIdType c = 0; to && static_cast<int>(r) != rank && c < from->GetNumberOfCells(); ++c)
     {
       if (static_cast<int>(to->GetTuple1(c)) != rank)
@@ -217,7 +216,6 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
         continue;
       }
       arrivals.push_back({ from, c });
-      sends = true;
       vtkIdType size;
       const vtkIdType* points;
       from->GetCellPoints(c, size, points);
@@ -230,83 +228,110 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
         arrivingPoints.emplace(key, -1);
       }
     }
-    if (sends)
-    {
-      senders.push_back(from);
-    }
   }
   if (away->GetNumberOfIds() == 0 && arrivals.empty())
   {
     return input;
   }
 
-  // 4. The points: the piece's, but those only handed-away cells used, then the new ones.
+  // 4. The points: the piece's, but those only handed-away cells used, then the new ones. Which
+  // cells use which points: from the cell arrays themselves (cells of polydata are numbered
+  // verts, lines, polys, strips).
   const vtkIdType numberOfPoints = input->GetNumberOfPoints();
   std::vector<unsigned char> use(numberOfPoints, 0); // 1: by a kept cell, 2: handed only
-  for (int pass = 1; pass <= 2; ++pass)
   {
-    for (vtkIdType c = 0; c < numberOfCells; ++c)
+    std::vector<vtkIdType> none(0);
+    auto mark = [&](vtkCellArray* cells, vtkIdType firstCellId, int pass)
     {
-      if ((handed[c] < 0) == (pass == 1))
+      auto it = vtk::TakeSmartPointer(cells->NewIterator());
+      vtkIdType c = firstCellId;
+      for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell(), ++c)
       {
+        if ((handed[c] < 0) != (pass == 1))
+        {
+          continue;
+        }
         vtkIdType size;
         const vtkIdType* ids;
-        input->GetCellPoints(c, size, ids);
+        it->GetCurrentCell(size, ids);
         for (vtkIdType k = 0; k < size; ++k)
         {
           use[ids[k]] = use[ids[k]] == 0 ? static_cast<unsigned char>(pass) : use[ids[k]];
         }
       }
+    };
+    for (int pass = 1; pass <= 2; ++pass)
+    {
+      vtkIdType first = 0;
+      for (vtkCellArray* cells :
+        { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
+      {
+        mark(cells, first, pass);
+        first += cells->GetNumberOfCells();
+      }
     }
   }
-  vtkDataSetAttributes::FieldList pointFields(1 + static_cast<int>(senders.size()));
-  vtkDataSetAttributes::FieldList cellFields(1 + static_cast<int>(senders.size()));
-  pointFields.InitializeFieldList(input->GetPointData());
-  cellFields.InitializeFieldList(input->GetCellData());
-  for (vtkPolyData* from : senders)
+  vtkNew<vtkIdList> keptPoints;
+  std::vector<vtkIdType> map(numberOfPoints, -1);
+  for (vtkIdType p = 0; p < numberOfPoints; ++p)
   {
-    pointFields.IntersectFieldList(from->GetPointData());
-    cellFields.IntersectFieldList(from->GetCellData());
+    if (use[p] != 2)
+    {
+      map[p] = keptPoints->GetNumberOfIds();
+      keptPoints->InsertNextId(p);
+    }
+  }
+  // The arriving corners that this piece has: on its boundary, where the seams are.
+  for (vtkIdType p : boundaryPoints)
+  {
+    double x[3];
+    input->GetPoint(p, x);
+    std::array<std::int64_t, 3> key;
+    PointKey(x, key.data());
+    auto found = arrivingPoints.find(key);
+    if (found != arrivingPoints.end() && found->second < 0 && map[p] >= 0)
+    {
+      found->second = map[p];
+    }
   }
   vtkNew<vtkPolyData> piece;
   vtkNew<vtkPoints> points;
   points->SetDataType(input->GetPoints() ? input->GetPoints()->GetDataType() : VTK_FLOAT);
+  points->SetNumberOfPoints(keptPoints->GetNumberOfIds());
+  input->GetPoints()->GetData()->GetTuples(keptPoints, points->GetData());
   piece->SetPoints(points);
   vtkPointData* pd = piece->GetPointData();
-  pd->CopyAllocate(pointFields, numberOfPoints + static_cast<vtkIdType>(arrivingPoints.size()));
-  std::vector<vtkIdType> map(numberOfPoints, -1);
-  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  pd->CopyAllocate(input->GetPointData(), numberOfPoints);
+  pd->CopyData(input->GetPointData(), keptPoints, vtkIdType(0));
+  // A tuple of a sender's data, array by array (by name; zeros where the sender lacks one).
+  auto copyTuple =
+    [](vtkDataSetAttributes* from, vtkIdType fromId, vtkDataSetAttributes* to, vtkIdType toId)
   {
-    if (use[p] == 2)
+    for (int i = 0; i < to->GetNumberOfArrays(); ++i)
     {
-      continue;
-    }
-    double x[3];
-    input->GetPoint(p, x);
-    map[p] = points->InsertNextPoint(x);
-    pd->CopyData(pointFields, input->GetPointData(), 0, p, map[p]);
-    if (use[p] == 1 && !arrivingPoints.empty())
-    {
-      std::array<std::int64_t, 3> key;
-      PointKey(x, key.data());
-      auto found = arrivingPoints.find(key);
-      if (found != arrivingPoints.end() && found->second < 0)
+      vtkAbstractArray* target = to->GetAbstractArray(i);
+      vtkAbstractArray* source =
+        target->GetName() ? from->GetAbstractArray(target->GetName()) : nullptr;
+      if (source && source->GetNumberOfComponents() == target->GetNumberOfComponents() &&
+        source->GetDataType() == target->GetDataType())
       {
-        found->second = map[p];
+        target->InsertTuple(toId, fromId, source);
+      }
+      else if (auto* numbers = vtkDataArray::SafeDownCast(target))
+      {
+        numbers->InsertTuple(toId, std::vector<double>(numbers->GetNumberOfComponents()).data());
       }
     }
-  }
+  };
 
   // 5. The cells, in polydata's order (verts, lines, polys, strips), the arrivals after the
   // piece's polygons; their data and origins.
-  vtkCellData* cd = piece->GetCellData();
-  cd->CopyAllocate(cellFields, numberOfCells + static_cast<vtkIdType>(arrivals.size()));
+  vtkNew<vtkIdList> keptCells;
   std::vector<vtkIdType> newOriginId;
   std::vector<int> newOriginRank;
   auto keep = [&](vtkIdType c)
   {
-    cd->CopyData(
-      cellFields, input->GetCellData(), 0, c, static_cast<vtkIdType>(newOriginId.size()));
+    keptCells->InsertNextId(c);
     newOriginId.push_back(originId[c]);
     newOriginRank.push_back(originRank[c]);
   };
@@ -319,6 +344,7 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
   CopyCellArray(input->GetLines(), first, map, lines, never, keep);
   first += input->GetNumberOfLines();
   CopyCellArray(input->GetPolys(), first, map, polys, isHanded, keep);
+  const vtkIdType arrivalsStart = keptCells->GetNumberOfIds();
   for (const Arrival& a : arrivals)
   {
     vtkIdType size;
@@ -335,24 +361,35 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
       if (p < 0)
       {
         p = points->InsertNextPoint(x);
-        const int from =
-          static_cast<int>(std::find(senders.begin(), senders.end(), a.From) - senders.begin());
-        pd->CopyData(pointFields, a.From->GetPointData(), 1 + from, ids[k], p);
+        copyTuple(a.From->GetPointData(), ids[k], pd, p);
       }
       corners[k] = p;
     }
     polys->InsertNextCell(3, corners);
-    const int from =
-      static_cast<int>(std::find(senders.begin(), senders.end(), a.From) - senders.begin());
-    cd->CopyData(cellFields, a.From->GetCellData(), 1 + from, a.Cell,
-      static_cast<vtkIdType>(newOriginId.size()));
     newOriginId.push_back(
       static_cast<vtkIdType>(a.From->GetCellData()->GetArray(OriginIdName)->GetTuple1(a.Cell)));
     newOriginRank.push_back(
       static_cast<int>(a.From->GetCellData()->GetArray(OriginRankName)->GetTuple1(a.Cell)));
   }
   first += input->GetNumberOfPolys();
-  CopyCellArray(input->GetStrips(), first, map, strips, never, keep);
+  vtkNew<vtkIdList> laterCells; // the strips, after the arrivals
+  CopyCellArray(input->GetStrips(), first, map, strips, never,
+    [&](vtkIdType c)
+    {
+      laterCells->InsertNextId(c);
+      newOriginId.push_back(originId[c]);
+      newOriginRank.push_back(originRank[c]);
+    });
+  vtkCellData* cd = piece->GetCellData();
+  cd->CopyAllocate(input->GetCellData(), static_cast<vtkIdType>(newOriginId.size()));
+  cd->CopyData(input->GetCellData(), keptCells, vtkIdType(0));
+  for (size_t k = 0; k < arrivals.size(); ++k)
+  {
+    copyTuple(arrivals[k].From->GetCellData(), arrivals[k].Cell, cd,
+      arrivalsStart + static_cast<vtkIdType>(k));
+  }
+  cd->CopyData(
+    input->GetCellData(), laterCells, arrivalsStart + static_cast<vtkIdType>(arrivals.size()));
   piece->SetVerts(verts);
   piece->SetLines(lines);
   piece->SetPolys(polys);

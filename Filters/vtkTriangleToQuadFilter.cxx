@@ -310,12 +310,13 @@ int vtkTriangleToQuadFilter::RequestData(
     }
     originRank.assign(originId.size(), comm->GetRank());
     const tritoquad::TriangleMesh piece = empty ? tritoquad::TriangleMesh() : collected.Mesh();
-    const std::vector<int> toward =
-      tritoquad::SeamEarDestinations(*comm, piece.Points, piece.Triangles, piece.NumberOfTriangles);
+    std::vector<vtkIdType> boundary;
+    const std::vector<int> toward = tritoquad::SeamEarDestinations(
+      *comm, piece.Points, piece.Triangles, piece.NumberOfTriangles, &boundary);
     if (comm->AnyRank(std::any_of(toward.begin(), toward.end(), [](int r) { return r >= 0; })))
     {
       input = tritoquad::MoveSeamEars(
-        this->Controller, input, collected.Triangles, toward, originId, originRank);
+        this->Controller, input, collected.Triangles, toward, boundary, originId, originRank);
       empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
       collected = tritoquad::VTKInput();
       if (!empty)

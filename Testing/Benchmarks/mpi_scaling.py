@@ -92,14 +92,18 @@ idx[gids] = np.arange(len(gids))
 once = unique[counts == 1]
 once_length = np.linalg.norm(pts[idx[once[:, 0]]] - pts[idx[once[:, 1]]], axis=1).sum()
 # Coverage: every input triangle in exactly one face (parent and paired ids map through the
-# rank's piece).
-rank_of_cell = np.asarray(o.PointData["ProcessId"])[cell_points[:, 0]]
-parent = np.asarray(o.CellData["vtkOriginalCellIds"])
-partner = np.asarray(o.CellData["vtkPairedCellIds"])
+# piece of the rank that read them: vtkOriginalProcessIds, vtkPairedProcessIds).
 maps = np.concatenate([np.sort(cells_k) for cells_k in groups])
 start_of = np.concatenate([[0], np.cumsum([len(cells_k) for cells_k in groups])])
-serial_parent = maps[start_of[rank_of_cell] + parent]
-serial_partner = np.where(partner >= 0, maps[start_of[rank_of_cell] + np.maximum(partner, 0)], -1)
+parent = np.asarray(o.CellData["vtkOriginalCellIds"])
+partner = np.asarray(o.CellData["vtkPairedCellIds"])
+if ranks > 1:
+    parent_rank = np.asarray(o.CellData["vtkOriginalProcessIds"])
+    partner_rank = np.maximum(np.asarray(o.CellData["vtkPairedProcessIds"]), 0)
+else:
+    parent_rank = partner_rank = np.zeros(len(parent), dtype=np.int64)
+serial_parent = maps[start_of[parent_rank] + parent]
+serial_partner = np.where(partner >= 0, maps[start_of[partner_rank] + np.maximum(partner, 0)], -1)
 face_keys = np.unique(np.stack([serial_parent, serial_partner], axis=1), axis=0)
 covered = np.bincount(face_keys[:, 0], minlength=n) + np.bincount(
     face_keys[face_keys[:, 1] >= 0, 1], minlength=n)
