@@ -187,6 +187,8 @@ QuadMesh ConvertSteps(
 
   // Step 4: stage 1, the repair of the isolated triangles (an optimal pairing has none to
   // repair). It needs only which pairs are admissible: the qualities are released first.
+  // pairable: per triangle, whether it has an admissible neighbour (for the seams, below).
+  std::vector<unsigned char> pairable;
   if (options.RepairLeftovers && !optimal)
   {
     StepRange progress = steps.Inside();
@@ -195,10 +197,23 @@ QuadMesh ConvertSteps(
     std::vector<float>().swap(quality);
     RepairLeftovers(topology, admissible, mate, options.RepairSearchLimit, options.RepairLongPaths,
       progress.Get());
+    pairable.swap(admissible);
   }
   std::vector<float>().swap(quality); // not needed any more: release before stage 2
   if (!steps.Done() || stopTogether())
   {
+    return result;
+  }
+  // A distributed piece: if the pieces are left with more isolated triangles that had partners
+  // than the one an odd piece must keep (the ears of a jagged cut compete for the few
+  // neighbours they have), the ears are handed to the ranks across and the pieces converted
+  // again (a half of Gmsh's million-triangle frontal square keeps 1, a quarter 123).
+  if (seams && options.HandOverSeamEars &&
+    CountIsolated(*options.Distributed, mate, pairable.empty() ? usable : pairable) >
+      options.Distributed->GetSize())
+  {
+    result.EarDestinations = SeamEarDestinations(*seams, points, tris, topology);
+    result.HandOverEars = true;
     return result;
   }
 
@@ -362,6 +377,26 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
     shared ? static_cast<Monitor*>(shared.get()) : monitor, shared.get());
   if (result.Aborted)
   {
+    return result;
+  }
+  if (result.HandOverEars)
+  {
+    // (In the input's numbering, for the caller to hand the ears over.)
+    if (renumber)
+    {
+      std::vector<int> destination(mesh.NumberOfTriangles, -1);
+      for (size_t t = 0; t < result.EarDestinations.size(); ++t)
+      {
+        destination[local.InputTriangle[t]] = result.EarDestinations[t];
+      }
+      result.EarDestinations.swap(destination);
+      for (vtkIdType& p : result.PieceBoundaryPoints)
+      {
+        p = local.InputPoint[p];
+      }
+      std::sort(result.PieceBoundaryPoints.begin(), result.PieceBoundaryPoints.end());
+    }
+    result.StepSeconds.push_back(seconds); // (the renumbering)
     return result;
   }
   const auto back = std::chrono::steady_clock::now();

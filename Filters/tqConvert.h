@@ -92,6 +92,11 @@ struct QuadMesh : AllQuadMesh
   /// FlipWalks mode, inside the conversion: per triangle slot, -1 while it holds its input
   /// triangle, else the input triangle under its walked quad (empty when nothing was walked).
   std::vector<vtkIdType> WalkSource;
+  /// Distributed with HandOverSeamEars: the ranks stopped after stage 1, to hand the ears of the
+  /// cuts over and convert the pieces again; EarDestinations: per input triangle, the rank to
+  /// hand it to (-1: it stays). Nothing else is set then but PieceBoundaryPoints and the seconds.
+  bool HandOverEars = false;
+  std::vector<int> EarDestinations;
   /// The topology (step 1).
   vtkIdType NumberOfEdges = 0;
   vtkIdType NumberOfBoundaryEdges = 0;

@@ -232,11 +232,20 @@ std::vector<int> SeamEarDestinations(Communicator& comm, const double* points,
   BuildMeshTopology(tris, numberOfTriangles, topology, false);
   PieceSeams seams(comm);
   seams.Identify(points, tris, topology);
-  const int rank = comm.GetRank();
   if (boundaryPoints)
   {
     *boundaryPoints = seams.GetBoundaryPoints();
   }
+  return SeamEarDestinations(seams, points, tris, topology);
+}
+
+//------------------------------------------------------------------------------
+std::vector<int> SeamEarDestinations(const PieceSeams& seams, const double* points,
+  const vtkIdType* tris, const MeshTopology& topology)
+{
+  Communicator& comm = seams.GetCommunicator();
+  const int rank = comm.GetRank();
+  const vtkIdType numberOfTriangles = topology.NumberOfTriangles;
 
   // The ears: triangles whose seam edges, two or three, are all with one other rank. Their seam
   // edges are gathered, so that each side knows the ears facing it.
@@ -309,6 +318,20 @@ std::vector<int> SeamEarDestinations(Communicator& comm, const double* points,
     }
   }
   return toward;
+}
+
+//------------------------------------------------------------------------------
+vtkIdType CountIsolated(Communicator& comm, const std::vector<vtkIdType>& mate,
+  const std::vector<unsigned char>& pairable)
+{
+  vtkIdType isolated = 0;
+  for (size_t t = 0; t < mate.size(); ++t)
+  {
+    isolated += mate[t] < 0 && pairable[t] ? 1 : 0;
+  }
+  std::vector<std::int64_t> total(1, isolated);
+  comm.AllSum(total);
+  return static_cast<vtkIdType>(total[0]);
 }
 
 //------------------------------------------------------------------------------

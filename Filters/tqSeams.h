@@ -19,9 +19,10 @@
  *  - which seam midpoints are hanging nodes: those that the other side outputs no point on.
  * A seam point has the same coordinates on both sides (a seam midpoint is the mean of the edge's
  * two ends, which does not depend on their order), and the smoothing does not move seam points.
- * Before the conversion, the ears of a jagged cut (triangles with two or three seam edges, all
- * with one other piece) are handed to the piece across (SeamEarDestinations), where they can
- * pair; apart from those, pairs do not cross a seam.
+ * When stage 1 leaves isolated triangles beyond parity (CountIsolated), the ears of the jagged
+ * cuts (triangles with two or three seam edges, all with one other piece) are handed to the
+ * piece across (SeamEarDestinations), where they can pair, and the pieces converted again; apart
+ * from those, pairs do not cross a seam.
  *
  * The collective calls go through Communicator, implemented over vtkMultiProcessController by
  * the VTK face (tqVTKSeams.h) and over threads by the tests; every rank makes the same calls in
@@ -142,6 +143,17 @@ struct SeamEdges
 TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(Communicator& comm,
   const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles,
   std::vector<vtkIdType>* boundaryPoints = nullptr);
+
+/// Collective, the same on a piece whose topology (twins) and seams are known.
+TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(const PieceSeams& seams,
+  const double* points, const vtkIdType* tris, const MeshTopology& topology);
+
+/**
+ * Collective: how many triangles of all the pieces are left unpaired (mate -1) though they could
+ * pair (pairable non-zero: an admissible neighbour, or at least usable).
+ */
+TRITOQUADFILTERS_EXPORT vtkIdType CountIsolated(Communicator& comm,
+  const std::vector<vtkIdType>& mate, const std::vector<unsigned char>& pairable);
 
 /**
  * Collective, stage 2 (b): split on this side every seam edge that some side splits.

@@ -1,7 +1,8 @@
 #include "tqVTKSeams.h"
 
+#include "tqMemory.h" // AdviseHugePages
+
 #include "vtkCellArray.h"
-#include "vtkCellArrayIterator.h"
 #include "vtkCellData.h"
 #include "vtkCellType.h"
 #include "vtkDataSetAttributes.h"
@@ -111,32 +112,77 @@ vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<v
 //------------------------------------------------------------------------------
 namespace
 {
-// The cells of from (one of a polydata's four cell arrays), their points renumbered by map, into
-// to, but those for which skip(cell id) holds; visit(cell id) for each cell copied.
-template <typename Skip, typename Visit>
-void CopyCellArray(vtkCellArray* from, vtkIdType firstCellId, const std::vector<vtkIdType>& map,
-  vtkCellArray* to, Skip&& skip, Visit&& visit)
+// visit(cell id, size, point ids) for each cell of cells (one of a polydata's four cell arrays,
+// whose first cell has id firstCellId), straight from its offsets and connectivity.
+template <typename Visit>
+void ForEachCell(vtkCellArray* cells, vtkIdType firstCellId, Visit&& visit)
 {
   std::vector<vtkIdType> ids;
-  auto it = vtk::TakeSmartPointer(from->NewIterator());
-  vtkIdType c = firstCellId;
-  for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell(), ++c)
+  auto walk = [&](auto* offsets, auto* connectivity)
   {
-    if (skip(c))
+    const auto* offset = offsets->GetPointer(0);
+    const auto* point = connectivity->GetPointer(0);
+    const vtkIdType n = std::max<vtkIdType>(offsets->GetNumberOfValues() - 1, 0);
+    for (vtkIdType c = 0; c < n; ++c)
     {
-      continue;
+      ids.assign(point + offset[c], point + offset[c + 1]);
+      visit(firstCellId + c, static_cast<vtkIdType>(ids.size()), ids.data());
     }
-    vtkIdType size;
-    const vtkIdType* points;
-    it->GetCurrentCell(size, points);
-    ids.resize(size);
-    for (vtkIdType k = 0; k < size; ++k)
-    {
-      ids[k] = map[points[k]];
-    }
-    to->InsertNextCell(size, ids.data());
-    visit(c);
+  };
+  if (cells->IsStorage64Bit())
+  {
+    walk(cells->GetOffsetsArray64(), cells->GetConnectivityArray64());
   }
+  else
+  {
+    walk(cells->GetOffsetsArray32(), cells->GetConnectivityArray32());
+  }
+}
+
+// A cell array built as plain offsets and connectivity.
+struct CellArrayBuilder
+{
+  std::vector<vtkIdType> Offsets{ 0 };
+  std::vector<vtkIdType> Connectivity;
+  void Add(vtkIdType size, const vtkIdType* ids)
+  {
+    this->Connectivity.insert(this->Connectivity.end(), ids, ids + size);
+    this->Offsets.push_back(static_cast<vtkIdType>(this->Connectivity.size()));
+  }
+  vtkSmartPointer<vtkCellArray> Make() const
+  {
+    vtkNew<vtkIdTypeArray> offsets, connectivity;
+    offsets->SetNumberOfValues(static_cast<vtkIdType>(this->Offsets.size()));
+    std::copy(this->Offsets.begin(), this->Offsets.end(), offsets->GetPointer(0));
+    connectivity->SetNumberOfValues(static_cast<vtkIdType>(this->Connectivity.size()));
+    std::copy(this->Connectivity.begin(), this->Connectivity.end(), connectivity->GetPointer(0));
+    vtkNew<vtkCellArray> cells;
+    cells->SetData(offsets, connectivity);
+    return cells;
+  }
+};
+
+// The cells of from, their points renumbered by map, into to, but those for which skip(cell id)
+// holds; visit(cell id) for each cell copied.
+template <typename Skip, typename Visit>
+void CopyCellArray(vtkCellArray* from, vtkIdType firstCellId, const std::vector<vtkIdType>& map,
+  CellArrayBuilder& to, Skip&& skip, Visit&& visit)
+{
+  std::vector<vtkIdType> ids;
+  ForEachCell(from, firstCellId,
+    [&](vtkIdType c, vtkIdType size, const vtkIdType* points)
+    {
+      if (!skip(c))
+      {
+        ids.resize(size);
+        for (vtkIdType k = 0; k < size; ++k)
+        {
+          ids[k] = map[points[k]];
+        }
+        to.Add(size, ids.data());
+        visit(c);
+      }
+    });
 }
 
 const char* const DestinationName = "TriToQuadDestination";
@@ -240,25 +286,16 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
   const vtkIdType numberOfPoints = input->GetNumberOfPoints();
   std::vector<unsigned char> use(numberOfPoints, 0); // 1: by a kept cell, 2: handed only
   {
-    std::vector<vtkIdType> none(0);
     auto mark = [&](vtkCellArray* cells, vtkIdType firstCellId, int pass)
     {
-      auto it = vtk::TakeSmartPointer(cells->NewIterator());
-      vtkIdType c = firstCellId;
-      for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell(), ++c)
-      {
-        if ((handed[c] < 0) != (pass == 1))
+      ForEachCell(cells, firstCellId,
+        [&](vtkIdType c, vtkIdType size, const vtkIdType* ids)
         {
-          continue;
-        }
-        vtkIdType size;
-        const vtkIdType* ids;
-        it->GetCurrentCell(size, ids);
-        for (vtkIdType k = 0; k < size; ++k)
-        {
-          use[ids[k]] = use[ids[k]] == 0 ? static_cast<unsigned char>(pass) : use[ids[k]];
-        }
-      }
+          for (vtkIdType k = 0; k < size && (handed[c] < 0) == (pass == 1); ++k)
+          {
+            use[ids[k]] = use[ids[k]] == 0 ? static_cast<unsigned char>(pass) : use[ids[k]];
+          }
+        });
     };
     for (int pass = 1; pass <= 2; ++pass)
     {
@@ -338,19 +375,50 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
   auto isHanded = [&](vtkIdType c) { return handed[c] >= 0; };
   auto never = [](vtkIdType) { return false; };
   vtkIdType first = 0;
-  vtkNew<vtkCellArray> verts, lines, polys, strips;
+  CellArrayBuilder verts, lines, strips;
   CopyCellArray(input->GetVerts(), first, map, verts, never, keep);
   first += input->GetNumberOfVerts();
   CopyCellArray(input->GetLines(), first, map, lines, never, keep);
   first += input->GetNumberOfLines();
-  CopyCellArray(input->GetPolys(), first, map, polys, isHanded, keep);
+  // The polygons straight into arrays of their final size (on this kind of machine the page
+  // faults of growing buffers cost more than the copy itself).
+  vtkIdType keptPolys = 0, keptSize = 0;
+  ForEachCell(input->GetPolys(), first,
+    [&](vtkIdType c, vtkIdType size, const vtkIdType*)
+    {
+      keptPolys += isHanded(c) ? 0 : 1;
+      keptSize += isHanded(c) ? 0 : size;
+    });
+  const vtkIdType numberOfArrivals = static_cast<vtkIdType>(arrivals.size());
+  vtkNew<vtkIdTypeArray> polyOffsets, polyConnectivity;
+  polyOffsets->SetNumberOfValues(keptPolys + numberOfArrivals + 1);
+  polyConnectivity->SetNumberOfValues(keptSize + 3 * numberOfArrivals);
+  AdviseHugePages(polyOffsets->GetPointer(0), polyOffsets->GetNumberOfValues() * sizeof(vtkIdType));
+  AdviseHugePages(
+    polyConnectivity->GetPointer(0), polyConnectivity->GetNumberOfValues() * sizeof(vtkIdType));
+  vtkIdType* offset = polyOffsets->GetPointer(0);
+  vtkIdType* connected = polyConnectivity->GetPointer(0);
+  *offset = 0;
+  ForEachCell(input->GetPolys(), first,
+    [&](vtkIdType c, vtkIdType size, const vtkIdType* ids)
+    {
+      if (!isHanded(c))
+      {
+        for (vtkIdType k = 0; k < size; ++k)
+        {
+          *connected++ = map[ids[k]];
+        }
+        offset[1] = offset[0] + size;
+        ++offset;
+        keep(c);
+      }
+    });
   const vtkIdType arrivalsStart = keptCells->GetNumberOfIds();
   for (const Arrival& a : arrivals)
   {
     vtkIdType size;
     const vtkIdType* ids;
     a.From->GetCellPoints(a.Cell, size, ids);
-    vtkIdType corners[3];
     for (vtkIdType k = 0; k < 3; ++k)
     {
       double x[3];
@@ -363,14 +431,17 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
         p = points->InsertNextPoint(x);
         copyTuple(a.From->GetPointData(), ids[k], pd, p);
       }
-      corners[k] = p;
+      *connected++ = p;
     }
-    polys->InsertNextCell(3, corners);
+    offset[1] = offset[0] + 3;
+    ++offset;
     newOriginId.push_back(
       static_cast<vtkIdType>(a.From->GetCellData()->GetArray(OriginIdName)->GetTuple1(a.Cell)));
     newOriginRank.push_back(
       static_cast<int>(a.From->GetCellData()->GetArray(OriginRankName)->GetTuple1(a.Cell)));
   }
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(polyOffsets, polyConnectivity);
   first += input->GetNumberOfPolys();
   vtkNew<vtkIdList> laterCells; // the strips, after the arrivals
   CopyCellArray(input->GetStrips(), first, map, strips, never,
@@ -390,10 +461,10 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
   }
   cd->CopyData(
     input->GetCellData(), laterCells, arrivalsStart + static_cast<vtkIdType>(arrivals.size()));
-  piece->SetVerts(verts);
-  piece->SetLines(lines);
+  piece->SetVerts(verts.Make());
+  piece->SetLines(lines.Make());
   piece->SetPolys(polys);
-  piece->SetStrips(strips);
+  piece->SetStrips(strips.Make());
   originId.swap(newOriginId);
   originRank.swap(newOriginRank);
   return piece;

@@ -297,9 +297,8 @@ int vtkTriangleToQuadFilter::RequestData(
   {
     tritoquad::CollectInput(input, mergeTolerance, this->GetRegionArray(input), collected);
   }
-  // A piece of a distributed surface: the ears of a jagged cut (triangles with two seam edges)
-  // pair better on the other side of their seams, so they are handed over first. originId and
-  // originRank: per cell of the piece, the input cell (and rank) it stands for.
+  // A piece of a distributed surface: originId and originRank, per cell of the piece, the input
+  // cell (and rank) it stands for (cells may be handed over between ranks, below).
   std::vector<vtkIdType> originId;
   std::vector<int> originRank;
   if (comm)
@@ -309,21 +308,6 @@ int vtkTriangleToQuadFilter::RequestData(
       originId.push_back(kept.empty() ? c : kept[c]);
     }
     originRank.assign(originId.size(), comm->GetRank());
-    const tritoquad::TriangleMesh piece = empty ? tritoquad::TriangleMesh() : collected.Mesh();
-    std::vector<vtkIdType> boundary;
-    const std::vector<int> toward = tritoquad::SeamEarDestinations(
-      *comm, piece.Points, piece.Triangles, piece.NumberOfTriangles, &boundary);
-    if (comm->AnyRank(std::any_of(toward.begin(), toward.end(), [](int r) { return r >= 0; })))
-    {
-      input = tritoquad::MoveSeamEars(
-        this->Controller, input, collected.Triangles, toward, boundary, originId, originRank);
-      empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
-      collected = tritoquad::VTKInput();
-      if (!empty)
-      {
-        tritoquad::CollectInput(input, mergeTolerance, this->GetRegionArray(input), collected);
-      }
-    }
   }
   const double collectSeconds = vtkTimerLog::GetUniversalTime() - this->StageStart;
 
@@ -331,8 +315,33 @@ int vtkTriangleToQuadFilter::RequestData(
   FilterProgress progress(this, 0.0, 0.8);
   tritoquad::Options options = this->GetConversionOptions(input);
   options.Distributed = comm.get();
+  options.HandOverSeamEars = comm != nullptr;
   tritoquad::QuadMesh mesh =
     tritoquad::Convert(empty ? tritoquad::TriangleMesh() : collected.Mesh(), options, &progress);
+  double handOverSeconds = 0.0;
+  if (mesh.HandOverEars)
+  {
+    // The cuts left isolated triangles along the seams: the ears of the cuts are handed to the
+    // ranks across, where they pair, and the pieces converted again (every rank takes part).
+    const double start = vtkTimerLog::GetUniversalTime();
+    input = tritoquad::MoveSeamEars(this->Controller, input, collected.Triangles,
+      mesh.EarDestinations, mesh.PieceBoundaryPoints, originId, originRank);
+    empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
+    collected = tritoquad::VTKInput();
+    if (!empty)
+    {
+      tritoquad::CollectInput(input, mergeTolerance, this->GetRegionArray(input), collected);
+    }
+    options = this->GetConversionOptions(input);
+    options.Distributed = comm.get();
+    handOverSeconds = vtkTimerLog::GetUniversalTime() - start;
+    for (double step : mesh.StepSeconds)
+    {
+      handOverSeconds += step;
+    }
+    mesh =
+      tritoquad::Convert(empty ? tritoquad::TriangleMesh() : collected.Mesh(), options, &progress);
+  }
   if (mesh.TooLarge)
   {
     vtkErrorMacro("The input has " << collected.Triangles.Size()
@@ -356,7 +365,7 @@ int vtkTriangleToQuadFilter::RequestData(
     return 1; // the output stays empty
   }
   this->StageSeconds = mesh.StepSeconds;
-  this->StageSeconds[0] += collectSeconds;
+  this->StageSeconds[0] += collectSeconds + handOverSeconds;
   this->StageStart = vtkTimerLog::GetUniversalTime();
 
   tritoquad::AddOutputPoints(input, collected.Points, mesh, this->OutputPointsPrecision, output);

@@ -853,6 +853,27 @@ TEST(Distributed, EarsOfAJaggedCutChangeSidesAndPairThere)
         EXPECT_LT(divided(after), divided(pieces));
       }
       EXPECT_LE(CellsOf(after), 1.02 * CellsOf(pieces));
+      // The driver hands the ears over itself (HandOverSeamEars): when the pieces keep more
+      // isolated triangles than there are ranks, every rank stops after stage 1 with the same
+      // destinations; otherwise none does.
+      tritoquad::Options handOver;
+      handOver.HandOverSeamEars = true;
+      ConvertTogether(pieces, handOver);
+      vtkIdType isolated = 0;
+      for (const Piece& p : pieces)
+      {
+        EXPECT_EQ(p.Result.HandOverEars, pieces[0].Result.HandOverEars);
+        isolated += p.Result.HandOverEars ? 0 : p.Result.NumberOfDividedTriangles;
+      }
+      for (int r = 0; r < ranks && pieces[0].Result.HandOverEars; ++r)
+      {
+        EXPECT_EQ(pieces[r].Result.EarDestinations, toward[r]);
+        EXPECT_EQ(pieces[r].Result.GetNumberOfCells(), 0);
+      }
+      if (!pieces[0].Result.HandOverEars)
+      {
+        EXPECT_LE(isolated, ranks); // (an odd piece keeps one)
+      }
     }
     EXPECT_GT(ears, 0);
     EXPECT_GT(moves, 0);

@@ -200,6 +200,10 @@ def check_union(label, mesh, output, piece_ids=None, serial_cells=None):
         parent_rank = out.CellData["vtkOriginalProcessIds"]
         partner = out.CellData["vtkPairedCellIds"]
         partner_rank = out.CellData["vtkPairedProcessIds"]
+        rank = out.PointData["ProcessId"]  # (per point: a cell's is its first point's)
+        global handed_over
+        handed_over += sum(1 for c in range(cells)
+                           if int(parent_rank[c]) != int(rank[output.GetCell(c).GetPointId(0)]))
         faces = set()
         for c in range(cells):
             face = [int(piece_ids[int(parent_rank[c])][int(parent[c])])]
@@ -223,6 +227,7 @@ def convert(source, merge=0):
     return servermanager.Fetch(ids)
 
 
+handed_over = 0  # output cells made from a triangle of another rank's input (an ear of a cut)
 meshes = [("hemisphere", annotate(read("hemisphere_scattered.vtp"))),
           ("torus", annotate(torus(24, 3)))]
 for name, mesh in meshes:
@@ -279,6 +284,10 @@ for name, mesh in meshes:
           "%s: RedistributeDataSet gives %d cells of %d" % (name, cells, mesh.GetNumberOfCells()))
     check_union(name + ", RedistributeDataSet", mesh, convert(redistributed), None, serial_cells)
 
+# The slabs and blobs of the scattered hemisphere leave isolated triangles beyond parity: the
+# ranks hand the ears of their cuts over.
+print("cells made on another rank than their triangle's: %d" % handed_over)
+check(handed_over > 0, "no ear of a cut was handed over")
 if failures:
     raise RuntimeError("%d checks failed" % len(failures))
 print("ranks %d: all checks passed" % ranks)
