@@ -31,8 +31,11 @@ In parallel (pvserver, pvbatch under MPI) the ranks convert their pieces
 together: seam edges are split on both sides or on neither, so the union is
 conforming; seam points keep the same coordinates on every rank (smoothing
 does not move them), and the output carries global point ids and ghost point
-marks. Ghost cells of the input are dropped (their own rank converts them);
-pairs do not cross seams.
+marks. Ghost cells of the input are dropped (their own rank converts them).
+When the cuts leave isolated triangles, their ears (triangles with two seam
+edges) move to the rank across, where they pair, and the pieces are
+converted again; vtkOriginalProcessIds and vtkPairedProcessIds give the rank
+whose input the cell ids refer to.
       </Documentation>
 
       <InputProperty name="Input" command="SetInputConnection">
