@@ -145,11 +145,10 @@ std::vector<Piece> Split(const CoreMesh& mesh, const std::vector<int>& pieceOf, 
   return pieces;
 }
 
-// Convert the pieces together, one thread per rank; monitors (optional) per rank.
-void ConvertTogether(std::vector<Piece>& pieces, const tritoquad::Options& options,
-  const std::vector<tritoquad::Monitor*>& monitors = {})
+// work(comm, rank) on one thread per rank, the ranks meeting through comm.
+template <typename Work>
+void RunTogether(int ranks, Work&& work)
 {
-  const int ranks = static_cast<int>(pieces.size());
   ThreadGroup group(ranks);
   std::vector<std::thread> threads;
   for (int r = 0; r < ranks; ++r)
@@ -158,16 +157,27 @@ void ConvertTogether(std::vector<Piece>& pieces, const tritoquad::Options& optio
       [&, r]
       {
         ThreadCommunicator comm(group, r);
-        tritoquad::Options mine = options;
-        mine.Distributed = &comm;
-        pieces[r].Result =
-          tritoquad::Convert(pieces[r].Mesh.Mesh(), mine, monitors.empty() ? nullptr : monitors[r]);
+        work(comm, r);
       });
   }
   for (auto& t : threads)
   {
     t.join();
   }
+}
+
+// Convert the pieces together, one thread per rank; monitors (optional) per rank.
+void ConvertTogether(std::vector<Piece>& pieces, const tritoquad::Options& options,
+  const std::vector<tritoquad::Monitor*>& monitors = {})
+{
+  RunTogether(static_cast<int>(pieces.size()),
+    [&](ThreadCommunicator& comm, int r)
+    {
+      tritoquad::Options mine = options;
+      mine.Distributed = &comm;
+      pieces[r].Result =
+        tritoquad::Convert(pieces[r].Mesh.Mesh(), mine, monitors.empty() ? nullptr : monitors[r]);
+    });
 }
 
 using Key = std::array<std::int64_t, 3>;
@@ -613,35 +623,25 @@ TEST(Distributed, SharedPointsGetOneGlobalIdAndOneOwner)
   const std::vector<std::vector<double>> xs = { { 0, 1, 2, 3 }, { 2, 3, 4 }, { 3, 5 } };
   const std::vector<std::vector<vtkIdType>> given = { { 10, -1, -1, -1 }, { -1, -1, -1 },
     { -1, -1 } };
-  ThreadGroup group(3);
   std::vector<std::vector<vtkIdType>> ids(3);
   std::vector<std::vector<unsigned char>> owned(3);
-  std::vector<std::thread> threads;
-  for (int r = 0; r < 3; ++r)
-  {
-    threads.emplace_back(
-      [&, r]
+  RunTogether(3,
+    [&](ThreadCommunicator& comm, int r)
+    {
+      std::vector<std::int64_t> keys;
+      std::vector<vtkIdType> candidate;
+      for (double x : xs[r])
       {
-        ThreadCommunicator comm(group, r);
-        std::vector<std::int64_t> keys;
-        std::vector<vtkIdType> candidate;
-        for (double x : xs[r])
-        {
-          const double p[3] = { x, 0, 0 };
-          const Key k = KeyOf(p);
-          candidate.push_back(static_cast<vtkIdType>(keys.size() / 3));
-          keys.insert(keys.end(), k.begin(), k.end());
-        }
-        candidate.push_back(-1); // a point no other rank can hold
-        std::vector<vtkIdType> kept = given[r];
-        kept.push_back(-1);
-        tritoquad::AssignGlobalPointIds(comm, keys, candidate, kept, ids[r], owned[r]);
-      });
-  }
-  for (auto& t : threads)
-  {
-    t.join();
-  }
+        const double p[3] = { x, 0, 0 };
+        const Key k = KeyOf(p);
+        candidate.push_back(static_cast<vtkIdType>(keys.size() / 3));
+        keys.insert(keys.end(), k.begin(), k.end());
+      }
+      candidate.push_back(-1); // a point no other rank can hold
+      std::vector<vtkIdType> kept = given[r];
+      kept.push_back(-1);
+      tritoquad::AssignGlobalPointIds(comm, keys, candidate, kept, ids[r], owned[r]);
+    });
   std::map<double, std::set<vtkIdType>> idOf;
   std::map<double, int> owners;
   std::set<vtkIdType> all;
@@ -729,25 +729,13 @@ TEST(Distributed, EarsOfAJaggedCutChangeSidesAndPairThere)
       const std::vector<int> pieceOf = Slabs(c.Mesh, ranks);
       std::vector<Piece> pieces = Split(c.Mesh, pieceOf, ranks);
       std::vector<std::vector<int>> toward(ranks);
-      {
-        ThreadGroup group(ranks);
-        std::vector<std::thread> threads;
-        for (int r = 0; r < ranks; ++r)
+      RunTogether(ranks,
+        [&](ThreadCommunicator& comm, int r)
         {
-          threads.emplace_back(
-            [&, r]
-            {
-              ThreadCommunicator comm(group, r);
-              const tritoquad::TriangleMesh m = pieces[r].Mesh.Mesh();
-              toward[r] =
-                tritoquad::SeamEarDestinations(comm, m.Points, m.Triangles, m.NumberOfTriangles);
-            });
-        }
-        for (auto& t : threads)
-        {
-          t.join();
-        }
-      }
+          const tritoquad::TriangleMesh m = pieces[r].Mesh.Mesh();
+          toward[r] =
+            tritoquad::SeamEarDestinations(comm, m.Points, m.Triangles, m.NumberOfTriangles);
+        });
       // The test's own view of the seams: per edge (by its ends' coordinates), the serial
       // triangles using it; an edge whose triangles are on two ranks is a seam.
       std::map<std::pair<Key, Key>, std::vector<vtkIdType>> users;
