@@ -224,18 +224,14 @@ vtkIdType PieceSeams::SeamOf(const double* points, vtkIdType a, vtkIdType b) con
 }
 
 //------------------------------------------------------------------------------
-std::vector<int> SeamEarDestinations(Communicator& comm, const double* points,
-  const vtkIdType* tris, vtkIdType numberOfTriangles, std::vector<vtkIdType>* boundaryPoints)
+std::vector<int> SeamEarDestinations(
+  Communicator& comm, const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles)
 {
   // The piece's seams (the twins are enough).
   MeshTopology topology;
   BuildMeshTopology(tris, numberOfTriangles, topology, false);
   PieceSeams seams(comm);
   seams.Identify(points, tris, topology);
-  if (boundaryPoints)
-  {
-    *boundaryPoints = seams.GetBoundaryPoints();
-  }
   return SeamEarDestinations(seams, points, tris, topology);
 }
 

@@ -130,19 +130,18 @@ struct SeamEdges
 };
 
 /**
- * Collective, before the conversion: which triangles of this piece to hand to another rank, so
- * that a jagged cut does not leave isolated triangles. An ear is a triangle with two or three
- * seam edges, all with the same other piece: here it can pair only through its one inner edge,
- * and the ears of a cut compete for few partners (a quarter of Gmsh's million-triangle frontal
- * square, cut by a k-d tree of the centroids, has some 180 ears and kept 123 isolated triangles);
- * on the other side it fills a notch, between two neighbours. Where two ears face each other
- * across a seam, only the one of the higher rank moves. Returns per triangle the rank to hand it
- * to, or -1 where it stays. points, tris, numberOfTriangles: the piece (as TriangleMesh);
- * boundaryPoints (optional): set to the piece's boundary points (PieceSeams::GetBoundaryPoints).
+ * Collective: which triangles of this piece to hand to another rank, so that a jagged cut does
+ * not leave isolated triangles (the driver asks after stage 1, when CountIsolated finds more than
+ * parity explains, and the caller converts the pieces again). An ear is a triangle with two or
+ * three seam edges, all with the same other piece: here it can pair only through its one inner
+ * edge, and the ears of a cut compete for few partners (a quarter of Gmsh's million-triangle
+ * frontal square, cut by a k-d tree of the centroids, has some 180 ears and kept 123 isolated
+ * triangles); on the other side it fills a notch, between two neighbours. Where two ears face each
+ * other across a seam, only the one of the higher rank moves. Returns per triangle the rank to hand
+ * it to, or -1 where it stays. points, tris, numberOfTriangles: the piece (as TriangleMesh).
  */
-TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(Communicator& comm,
-  const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles,
-  std::vector<vtkIdType>* boundaryPoints = nullptr);
+TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(
+  Communicator& comm, const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles);
 
 /// Collective, the same on a piece whose topology (twins) and seams are known.
 TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(const PieceSeams& seams,

@@ -46,13 +46,13 @@ vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<v
 
 /**
  * Collective: hands each triangle with a destination (per triangle of triangles, the collected
- * input; SeamEarDestinations) to that rank, and takes those handed to this one. Returns the new
- * piece: input's cells but those handed away, in their order, then the triangles received (their
- * points merged with the piece's by exact coordinates, their point and cell data as the sending
- * rank had them). Points that only handed-away cells used are dropped. boundaryPoints: the
- * piece's boundary points (SeamEarDestinations), the only ones an arrival can share. originId,
- * originRank: per cell of input, the input id and rank it stands for; rewritten for the new piece's
- * cells.
+ * input; QuadMesh::EarDestinations) to that rank, and takes those handed to this one. Returns the
+ * new piece: input's cells but those handed away, in their order, the triangles received after
+ * its polygons (their points merged with the piece's by exact coordinates, their point and cell
+ * data as the sending rank had them). Points that only handed-away cells used are dropped.
+ * boundaryPoints: the piece's boundary points (QuadMesh::PieceBoundaryPoints), the only ones an
+ * arrival can share. originId, originRank: per cell of input, the input id and rank it stands for;
+ * rewritten for the new piece's cells.
  */
 vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller, vtkPolyData* input,
   const InputTriangles& triangles, const std::vector<int>& destination,

@@ -19,7 +19,6 @@
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
 
-#include <algorithm>
 #include <memory>
 #include <vector>
 
