@@ -40,10 +40,13 @@ TRITOQUADFILTERS_EXPORT void AdmissibleSides(const MeshTopology& topology,
  * triangles are free again for the other trees, and the outer triangles of other trees that had
  * met them as inner are searched from again, until no tree can grow or 1.5 passes of the mesh
  * are spent; the phases after it leave the dissolved trees alone (as Hopcroft and Karp's
- * phases, each costs at most one pass) until one finds no path. Either end proves the pairing a
- * maximum matching of the admissible pairs (Berge's theorem): the number of pairs the Optimal
- * strategy finds. Measured on Gmsh's frontal-Delaunay squares: at a million triangles the first
- * phase ends (1.2 queue entries per triangle, 0.2 s); at 4 million, 5.5 s in some 25 phases.
+ * phases, each costs at most one pass) until one finds no path, except that once 8 trees or fewer
+ * are left a phase regrows again and runs to its end (one path per pass would otherwise be all
+ * such a phase finds). A phase also ends as soon as at most one tree is left: a path needs two
+ * unpaired ends. Any of these ends proves the pairing a maximum matching of the admissible pairs
+ * (Berge's theorem): the number of pairs the Optimal strategy finds. Measured on Gmsh's
+ * frontal-Delaunay squares: at a million triangles the first phase ends (1.2 queue entries per
+ * triangle, 0.2 s); at 4 million, 5.5 s in some 25 phases.
  *
  * Returns the number of paths.
  */
