@@ -42,7 +42,10 @@
  * rank converts its piece and the ranks agree along the seams between pieces (found by the
  * exact coordinates of the seam edges' ends), so that the union is conforming: a seam edge is
  * split on both sides or on neither, no T-join path ends on a seam, seam points have the same
- * coordinates on every rank and are not moved by the smoothing. Pairs do not cross a seam. Ghost
+ * coordinates on every rank and are not moved by the smoothing. Pairs do not cross a seam, but
+ * when the pieces keep more isolated triangles than ranks, the ears of the cuts (triangles with
+ * two seam edges) are handed to the rank across and the pieces converted again (output cell
+ * arrays vtkOriginalProcessIds and vtkPairedProcessIds name the rank of the ids). Ghost
  * cells of the input are dropped (their owner converts them; the filter needs no ghost level);
  * the output then carries global point ids (the input's for its points, when it has them; array
  * GlobalPointIds otherwise) and vtkGhostType marks (DUPLICATEPOINT on the points a lower rank
