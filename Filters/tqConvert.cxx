@@ -379,6 +379,15 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   {
     return result;
   }
+  if (renumber)
+  {
+    // The piece's boundary points in the input's numbering (whichever way the steps ended).
+    for (vtkIdType& p : result.PieceBoundaryPoints)
+    {
+      p = local.InputPoint[p];
+    }
+    std::sort(result.PieceBoundaryPoints.begin(), result.PieceBoundaryPoints.end());
+  }
   if (result.HandOverEars)
   {
     // (In the input's numbering, for the caller to hand the ears over.)
@@ -390,11 +399,6 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
         destination[local.InputTriangle[t]] = result.EarDestinations[t];
       }
       result.EarDestinations.swap(destination);
-      for (vtkIdType& p : result.PieceBoundaryPoints)
-      {
-        p = local.InputPoint[p];
-      }
-      std::sort(result.PieceBoundaryPoints.begin(), result.PieceBoundaryPoints.end());
     }
     result.StepSeconds.push_back(seconds); // (the renumbering)
     return result;
@@ -404,11 +408,6 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   {
     local.ReleaseMesh();
     RestoreInputNumbering(local, result);
-    for (vtkIdType& p : result.PieceBoundaryPoints)
-    {
-      p = local.InputPoint[p];
-    }
-    std::sort(result.PieceBoundaryPoints.begin(), result.PieceBoundaryPoints.end());
   }
   NumberNewPointsByFirstUse(mesh.NumberOfPoints, result);
   if (!result.WalkSource.empty())

@@ -96,8 +96,9 @@ struct Options
   /// their pieces together, seamlessly (tqSeams.h). Null: the mesh is the whole surface.
   Communicator* Distributed = nullptr;
   /// Distributed only: when the pieces together are left by stage 1 with more isolated
-  /// triangles on seams than there are ranks, stop after stage 1 and return the ears of the cuts
-  /// to hand over (QuadMesh::EarDestinations), for the caller to convert the pieces again.
+  /// triangles that could pair than there are ranks (CountIsolated), stop after stage 1 and
+  /// return the ears of the cuts to hand over (QuadMesh::EarDestinations), for the caller to
+  /// convert the pieces again.
   bool HandOverSeamEars = false;
 };
 

@@ -139,27 +139,35 @@ void ForEachCell(vtkCellArray* cells, vtkIdType firstCellId, Visit&& visit)
   }
 }
 
-// A cell array built as plain offsets and connectivity.
+// A cell array written straight into offsets and connectivity of their final size (on this kind
+// of machine the page faults of growing buffers cost more than the copy itself).
 struct CellArrayBuilder
 {
-  std::vector<vtkIdType> Offsets{ 0 };
-  std::vector<vtkIdType> Connectivity;
+  CellArrayBuilder(vtkIdType cells, vtkIdType connectivity)
+  {
+    this->Offsets->SetNumberOfValues(cells + 1);
+    this->Connectivity->SetNumberOfValues(connectivity);
+    AdviseHugePages(this->Offsets->GetPointer(0), (cells + 1) * sizeof(vtkIdType));
+    AdviseHugePages(this->Connectivity->GetPointer(0), connectivity * sizeof(vtkIdType));
+    this->Offset = this->Offsets->GetPointer(0);
+    *this->Offset = 0;
+    this->Next = this->Connectivity->GetPointer(0);
+  }
   void Add(vtkIdType size, const vtkIdType* ids)
   {
-    this->Connectivity.insert(this->Connectivity.end(), ids, ids + size);
-    this->Offsets.push_back(static_cast<vtkIdType>(this->Connectivity.size()));
+    this->Next = std::copy(ids, ids + size, this->Next);
+    this->Offset[1] = this->Offset[0] + size;
+    ++this->Offset;
   }
   vtkSmartPointer<vtkCellArray> Make() const
   {
-    vtkNew<vtkIdTypeArray> offsets, connectivity;
-    offsets->SetNumberOfValues(static_cast<vtkIdType>(this->Offsets.size()));
-    std::copy(this->Offsets.begin(), this->Offsets.end(), offsets->GetPointer(0));
-    connectivity->SetNumberOfValues(static_cast<vtkIdType>(this->Connectivity.size()));
-    std::copy(this->Connectivity.begin(), this->Connectivity.end(), connectivity->GetPointer(0));
     vtkNew<vtkCellArray> cells;
-    cells->SetData(offsets, connectivity);
+    cells->SetData(this->Offsets, this->Connectivity);
     return cells;
   }
+  vtkNew<vtkIdTypeArray> Offsets, Connectivity;
+  vtkIdType* Offset;
+  vtkIdType* Next;
 };
 
 // The cells of from, their points renumbered by map, into to, but those for which skip(cell id)
@@ -374,51 +382,27 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
   };
   auto isHanded = [&](vtkIdType c) { return handed[c] >= 0; };
   auto never = [](vtkIdType) { return false; };
+  auto sameSize = [](vtkCellArray* cells)
+  { return CellArrayBuilder(cells->GetNumberOfCells(), cells->GetNumberOfConnectivityIds()); };
+  CellArrayBuilder verts = sameSize(input->GetVerts()), lines = sameSize(input->GetLines()),
+                   strips = sameSize(input->GetStrips());
   vtkIdType first = 0;
-  CellArrayBuilder verts, lines, strips;
   CopyCellArray(input->GetVerts(), first, map, verts, never, keep);
   first += input->GetNumberOfVerts();
   CopyCellArray(input->GetLines(), first, map, lines, never, keep);
   first += input->GetNumberOfLines();
-  // The polygons straight into arrays of their final size (on this kind of machine the page
-  // faults of growing buffers cost more than the copy itself).
-  vtkIdType keptPolys = 0, keptSize = 0;
-  ForEachCell(input->GetPolys(), first,
-    [&](vtkIdType c, vtkIdType size, const vtkIdType*)
-    {
-      keptPolys += isHanded(c) ? 0 : 1;
-      keptSize += isHanded(c) ? 0 : size;
-    });
-  const vtkIdType numberOfArrivals = static_cast<vtkIdType>(arrivals.size());
-  vtkNew<vtkIdTypeArray> polyOffsets, polyConnectivity;
-  polyOffsets->SetNumberOfValues(keptPolys + numberOfArrivals + 1);
-  polyConnectivity->SetNumberOfValues(keptSize + 3 * numberOfArrivals);
-  AdviseHugePages(polyOffsets->GetPointer(0), polyOffsets->GetNumberOfValues() * sizeof(vtkIdType));
-  AdviseHugePages(
-    polyConnectivity->GetPointer(0), polyConnectivity->GetNumberOfValues() * sizeof(vtkIdType));
-  vtkIdType* offset = polyOffsets->GetPointer(0);
-  vtkIdType* connected = polyConnectivity->GetPointer(0);
-  *offset = 0;
-  ForEachCell(input->GetPolys(), first,
-    [&](vtkIdType c, vtkIdType size, const vtkIdType* ids)
-    {
-      if (!isHanded(c))
-      {
-        for (vtkIdType k = 0; k < size; ++k)
-        {
-          *connected++ = map[ids[k]];
-        }
-        offset[1] = offset[0] + size;
-        ++offset;
-        keep(c);
-      }
-    });
+  // (Every cell handed away or arriving is a triangle.)
+  const vtkIdType moved = static_cast<vtkIdType>(arrivals.size()) - away->GetNumberOfIds();
+  CellArrayBuilder polys(input->GetPolys()->GetNumberOfCells() + moved,
+    input->GetPolys()->GetNumberOfConnectivityIds() + 3 * moved);
+  CopyCellArray(input->GetPolys(), first, map, polys, isHanded, keep);
   const vtkIdType arrivalsStart = keptCells->GetNumberOfIds();
   for (const Arrival& a : arrivals)
   {
     vtkIdType size;
     const vtkIdType* ids;
     a.From->GetCellPoints(a.Cell, size, ids);
+    vtkIdType corners[3];
     for (vtkIdType k = 0; k < 3; ++k)
     {
       double x[3];
@@ -431,17 +415,14 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
         p = points->InsertNextPoint(x);
         copyTuple(a.From->GetPointData(), ids[k], pd, p);
       }
-      *connected++ = p;
+      corners[k] = p;
     }
-    offset[1] = offset[0] + 3;
-    ++offset;
+    polys.Add(3, corners);
     newOriginId.push_back(
       static_cast<vtkIdType>(a.From->GetCellData()->GetArray(OriginIdName)->GetTuple1(a.Cell)));
     newOriginRank.push_back(
       static_cast<int>(a.From->GetCellData()->GetArray(OriginRankName)->GetTuple1(a.Cell)));
   }
-  vtkNew<vtkCellArray> polys;
-  polys->SetData(polyOffsets, polyConnectivity);
   first += input->GetNumberOfPolys();
   vtkNew<vtkIdList> laterCells; // the strips, after the arrivals
   CopyCellArray(input->GetStrips(), first, map, strips, never,
@@ -463,7 +444,7 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
     input->GetCellData(), laterCells, arrivalsStart + static_cast<vtkIdType>(arrivals.size()));
   piece->SetVerts(verts.Make());
   piece->SetLines(lines.Make());
-  piece->SetPolys(polys);
+  piece->SetPolys(polys.Make());
   piece->SetStrips(strips.Make());
   originId.swap(newOriginId);
   originRank.swap(newOriginRank);
@@ -471,8 +452,8 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
 }
 
 //------------------------------------------------------------------------------
-void AddOriginRanks(
-  const std::vector<vtkIdType>& originId, const std::vector<int>& originRank, vtkPolyData* output)
+void RestoreInputCellIds(
+  const std::vector<vtkIdType>& originId, const std::vector<int>* originRank, vtkPolyData* output)
 {
   const std::pair<const char*, const char*> names[] = {
     { "vtkOriginalCellIds", "vtkOriginalProcessIds" }, { "vtkPairedCellIds", "vtkPairedProcessIds" }
@@ -486,14 +467,20 @@ void AddOriginRanks(
     }
     vtkNew<vtkIntArray> ranks;
     ranks->SetName(name.second);
-    ranks->SetNumberOfValues(ids->GetNumberOfTuples());
+    ranks->SetNumberOfValues(originRank ? ids->GetNumberOfTuples() : 0);
     for (vtkIdType c = 0; c < ids->GetNumberOfTuples(); ++c)
     {
       const vtkIdType v = static_cast<vtkIdType>(ids->GetTuple1(c));
       ids->SetTuple1(c, v >= 0 ? originId[v] : v);
-      ranks->SetValue(c, v >= 0 ? originRank[v] : -1);
+      if (originRank)
+      {
+        ranks->SetValue(c, v >= 0 ? (*originRank)[v] : -1);
+      }
     }
-    output->GetCellData()->AddArray(ranks);
+    if (originRank)
+    {
+      output->GetCellData()->AddArray(ranks);
+    }
   }
 }
 

@@ -61,11 +61,11 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
 
 /**
  * The output's vtkOriginalCellIds and vtkPairedCellIds, given as cells of the piece, rewritten
- * as the input cells they stand for (originId), and the ranks whose inputs those are
- * (originRank) added as vtkOriginalProcessIds and vtkPairedProcessIds (-1 where the id is).
+ * as the input cells they stand for (originId); with originRank, the ranks whose inputs those
+ * are added as vtkOriginalProcessIds and vtkPairedProcessIds (-1 where the id is).
  */
-void AddOriginRanks(
-  const std::vector<vtkIdType>& originId, const std::vector<int>& originRank, vtkPolyData* output);
+void RestoreInputCellIds(
+  const std::vector<vtkIdType>& originId, const std::vector<int>* originRank, vtkPolyData* output);
 
 /**
  * Collective: the output's global point ids (the input's, when it has them, for the input points;

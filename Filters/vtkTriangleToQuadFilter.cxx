@@ -386,24 +386,15 @@ int vtkTriangleToQuadFilter::RequestData(
   this->ReachedStage(0.9);
   const tritoquad::OutputCellCounts counts =
     tritoquad::AddOutputCells(input, collected.Triangles, mesh, output);
+  // The ids of the input's cells (not of the piece's: without ghosts, with the ears received),
+  // and in a distributed run the rank whose input that is.
   if (comm)
   {
-    // The ids of the input's cells (not of the piece's: without ghosts, with the ears received),
-    // and the rank whose input that is.
-    tritoquad::AddOriginRanks(originId, originRank, output);
+    tritoquad::RestoreInputCellIds(originId, &originRank, output);
   }
   else if (!kept.empty())
   {
-    // The ids of the input's cells, not of its cells without ghosts.
-    for (const char* name : { "vtkOriginalCellIds", "vtkPairedCellIds" })
-    {
-      vtkDataArray* ids = output->GetCellData()->GetArray(name);
-      for (vtkIdType c = 0; ids && c < ids->GetNumberOfTuples(); ++c)
-      {
-        const vtkIdType v = static_cast<vtkIdType>(ids->GetTuple1(c));
-        ids->SetTuple1(c, v >= 0 ? kept[v] : v);
-      }
-    }
+    tritoquad::RestoreInputCellIds(kept, nullptr, output);
   }
   this->ReachedStage(0.95);
   tritoquad::AddSummary(input, collected.Triangles.Size(), mesh, counts, output);
