@@ -15,6 +15,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSMPTools.h"
 #include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
@@ -460,23 +461,34 @@ void RestoreInputCellIds(
   };
   for (const auto& name : names)
   {
-    vtkDataArray* ids = output->GetCellData()->GetArray(name.first);
+    // (AddOutputCells makes both arrays vtkIdTypeArray; read through their pointers, not the
+    // virtual tuple interface, which cost as much as writing the cells.)
+    vtkIdTypeArray* ids =
+      vtkIdTypeArray::SafeDownCast(output->GetCellData()->GetAbstractArray(name.first));
     if (!ids)
     {
       continue;
     }
+    const vtkIdType n = ids->GetNumberOfValues();
+    vtkIdType* id = ids->GetPointer(0);
     vtkNew<vtkIntArray> ranks;
     ranks->SetName(name.second);
-    ranks->SetNumberOfValues(originRank ? ids->GetNumberOfTuples() : 0);
-    for (vtkIdType c = 0; c < ids->GetNumberOfTuples(); ++c)
-    {
-      const vtkIdType v = static_cast<vtkIdType>(ids->GetTuple1(c));
-      ids->SetTuple1(c, v >= 0 ? originId[v] : v);
-      if (originRank)
+    ranks->SetNumberOfValues(originRank ? n : 0);
+    int* rank = ranks->GetPointer(0);
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType begin, vtkIdType end)
       {
-        ranks->SetValue(c, v >= 0 ? (*originRank)[v] : -1);
-      }
-    }
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          const vtkIdType v = id[c];
+          id[c] = v >= 0 ? originId[v] : v;
+          if (originRank)
+          {
+            rank[c] = v >= 0 ? (*originRank)[v] : -1;
+          }
+        }
+      });
+    ids->Modified();
     if (originRank)
     {
       output->GetCellData()->AddArray(ranks);

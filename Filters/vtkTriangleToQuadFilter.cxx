@@ -20,6 +20,7 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <memory>
+#include <numeric>
 #include <vector>
 
 vtkStandardNewMacro(vtkTriangleToQuadFilter);
@@ -302,9 +303,14 @@ int vtkTriangleToQuadFilter::RequestData(
   std::vector<int> originRank;
   if (comm)
   {
-    for (vtkIdType c = 0; c < input->GetNumberOfCells(); ++c)
+    if (kept.empty())
     {
-      originId.push_back(kept.empty() ? c : kept[c]);
+      originId.resize(input->GetNumberOfCells());
+      std::iota(originId.begin(), originId.end(), vtkIdType(0));
+    }
+    else
+    {
+      originId = kept;
     }
     originRank.assign(originId.size(), comm->GetRank());
   }
