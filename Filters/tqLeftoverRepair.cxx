@@ -6,6 +6,7 @@
 #include "vtkSMPTools.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 
@@ -98,6 +99,7 @@ public:
         this->Stopped = true;
         return paths;
       }
+      ++this->Taken;
       const Id v = this->Queue[head];
       if (this->Node[v].Label != Outer || this->IsDead(this->Node[v].Root))
       {
@@ -142,6 +144,7 @@ public:
           // Two trees meet: root(to) ... to - v ... root(v). First the path from to to its
           // root, then, entering to from v, the rest.
           const Id otherRoot = this->Node[to].Root;
+          this->PathPairs = 0;
           if (this->Mate[to] >= 0)
           {
             this->Flip(this->Mate[to]);
@@ -149,6 +152,7 @@ public:
           this->Node[to].Parent = v;
           const Id root = this->Node[v].Root;
           this->Flip(to);
+          this->PathDone();
           this->Dissolve(root);
           this->Dissolve(otherRoot);
           ++paths;
@@ -159,7 +163,9 @@ public:
         if (this->Mate[to] < 0)
         {
           const Id root = this->Node[v].Root;
+          this->PathPairs = 0;
           this->Flip(to); // an unpaired triangle that is no root (none here, kept for safety)
+          this->PathDone();
           this->Dissolve(root);
           ++paths;
           alive -= 1;
@@ -182,6 +188,18 @@ public:
 
   bool WasStopped() const { return this->Stopped; }
 
+  /// For a RepairReport: since the last call, the queue entries taken, the longest path and the
+  /// pairs swapped.
+  void TakeFigures(RepairReport::Step& step)
+  {
+    step.QueueEntries = this->Taken;
+    step.LongestPath = this->LongestPath;
+    step.PairsSwapped = this->Swapped;
+    this->Taken = 0;
+    this->LongestPath = 0;
+    this->Swapped = 0;
+  }
+
   /// Augment from the unpaired triangle root; true when a path was found and applied.
   bool Augment(Id root, vtkIdType limit)
   {
@@ -191,6 +209,7 @@ public:
     this->Queue.push_back(root);
     for (size_t head = 0; head < this->Queue.size(); ++head)
     {
+      ++this->Taken;
       const Id v = this->Queue[head];
       for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
@@ -215,7 +234,9 @@ public:
         this->Node[to].Parent = v;
         if (this->Mate[to] < 0)
         {
+          this->PathPairs = 0;
           this->Flip(to);
+          this->PathDone();
           return true;
         }
         // Grow the tree by the pair of `to`: `to` is inner, its mate outer.
@@ -374,11 +395,19 @@ private:
     }
   }
 
+  // A path applied: its figures.
+  void PathDone()
+  {
+    this->LongestPath = std::max(this->LongestPath, this->PathPairs);
+    this->Swapped += this->PathPairs;
+  }
+
   // Swap the pairs along the path that ends at the unpaired triangle v.
   void Flip(Id v)
   {
     while (v >= 0)
     {
+      ++this->PathPairs;
       const Id pv = this->Node[v].Parent;
       const Id next = this->Mate[pv];
       this->Mate[v] = pv;
@@ -393,6 +422,11 @@ private:
   std::uint32_t Search = 0;
   std::uint32_t Mark = 0;
   vtkIdType Touched = 0;
+  // The figures of a RepairReport (see TakeFigures), and the pairs of the path being applied.
+  size_t Taken = 0;
+  vtkIdType LongestPath = 0;
+  vtkIdType Swapped = 0;
+  vtkIdType PathPairs = 0;
   // Per triangle: the last search that touched it; and its state in that search, together so that
   // a step reads one cache line: its tree parent, its blossom set, in AugmentAll the root of its
   // tree (by index in the roots), the last common-ancestor walk that passed it, its label.
@@ -430,8 +464,20 @@ constexpr double FirstPhaseReach = 1.5;
 
 //------------------------------------------------------------------------------
 vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
-  std::vector<vtkIdType>& mateOut, vtkIdType searchLimit, bool longPaths, Monitor* monitor)
+  std::vector<vtkIdType>& mateOut, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
+  RepairReport* report)
 {
+  auto start = std::chrono::steady_clock::now();
+  // A step's figures, when asked for.
+  auto record = [&](RepairReport::Step& step, size_t roots, bool regrow, vtkIdType paths)
+  {
+    const auto now = std::chrono::steady_clock::now();
+    step.Roots = roots;
+    step.Regrow = regrow;
+    step.Paths = paths;
+    step.Seconds = std::chrono::duration<double>(now - start).count();
+    start = now;
+  };
   std::vector<Id> mate;
   CopyMates(mateOut, mate);
   AugmentingPathSearch search(topology, admissible, mate);
@@ -441,13 +487,21 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   auto canPair = [&admissible](vtkIdType s) { return admissible[s] != 0; };
   // First a search from each unpaired triangle in turn, within the bound (most paths are short).
   bool stopped = false;
+  size_t searches = 0;
   for (vtkIdType s = 0; s < n && !stopped; ++s)
   {
     stopped = !KeepGoing(monitor, s, 2 * n);
-    if (!stopped && mate[s] < 0 && canPair(s) && search.Augment(static_cast<Id>(s), searchLimit))
+    if (!stopped && mate[s] < 0 && canPair(s))
     {
-      ++paths;
+      ++searches;
+      paths += search.Augment(static_cast<Id>(s), searchLimit);
     }
+  }
+  if (report)
+  {
+    *report = RepairReport();
+    search.TakeFigures(report->Bounded);
+    record(report->Bounded, searches, false, paths);
   }
   // Then the long paths: the search grown from all the triangles still unpaired at once. In the
   // first phase the trees grow into those of the paths found; if that has not ended within
@@ -471,8 +525,15 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
     {
       const bool regrow = first || roots.size() <= FewRoots;
       const size_t reach = regrow ? static_cast<size_t>(FirstPhaseReach * n) : size_t(-1);
-      paths += search.AugmentAll(roots, reach, regrow, finished, monitor);
+      const vtkIdType found = search.AugmentAll(roots, reach, regrow, finished, monitor);
+      paths += found;
       stopped = search.WasStopped();
+      if (report)
+      {
+        report->Phases.emplace_back();
+        search.TakeFigures(report->Phases.back());
+        record(report->Phases.back(), roots.size(), regrow, found);
+      }
       roots.erase(std::remove_if(roots.begin(), roots.end(), [&](Id r) { return mate[r] >= 0; }),
         roots.end());
     }
@@ -504,18 +565,19 @@ void AdmissibleSides(const MeshTopology& topology, const std::vector<float>& qua
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate, vtkIdType searchLimit,
-  bool longPaths, Monitor* monitor)
+  bool longPaths, Monitor* monitor, RepairReport* report)
 {
-  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor);
+  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor, report);
 }
 
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<vtkIdType>& mate, vtkIdType searchLimit, bool longPaths, Monitor* monitor)
+  std::vector<vtkIdType>& mate, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
+  RepairReport* report)
 {
   std::vector<unsigned char> admissible;
   AdmissibleSides(topology, quality, admissible);
-  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor);
+  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor, report);
 }
 
 } // namespace tritoquad

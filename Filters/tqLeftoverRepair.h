@@ -15,7 +15,8 @@
 #include "tqMeshTopology.h"         // for MeshTopology
 #include "tqMonitor.h"              // for Monitor
 
-#include <vector> // for the qualities and mates
+#include <cstddef> // for std::size_t
+#include <vector>  // for the qualities and mates
 
 namespace tritoquad
 {
@@ -27,6 +28,30 @@ namespace tritoquad
  */
 TRITOQUADFILTERS_EXPORT void AdmissibleSides(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<unsigned char>& sides);
+
+/**
+ * What the repair did, for the benchmark that studies it (tritoquad_repair): the bounded searches
+ * first, then one entry per phase of the forest. A path's length is the number of pairs it
+ * swapped.
+ */
+struct RepairReport
+{
+  struct Step
+  {
+    /// Triangles it started from (bounded searches: one search each).
+    std::size_t Roots = 0;
+    /// Whether the trees grew into those of the paths found (phases only).
+    bool Regrow = false;
+    vtkIdType Paths = 0;
+    /// Triangles taken from the queue (all the searches together).
+    std::size_t QueueEntries = 0;
+    vtkIdType LongestPath = 0;
+    vtkIdType PairsSwapped = 0;
+    double Seconds = 0.0;
+  };
+  Step Bounded;
+  std::vector<Step> Phases;
+};
 
 /**
  * Leftover repair. First, for every unpaired triangle in turn, Edmonds' search (breadth-first over
@@ -48,16 +73,17 @@ TRITOQUADFILTERS_EXPORT void AdmissibleSides(const MeshTopology& topology,
  * frontal-Delaunay squares: at a million triangles the first phase ends (1.2 queue entries per
  * triangle, 0.2 s); at 4 million, 5.5 s in some 25 phases.
  *
- * Returns the number of paths.
+ * Returns the number of paths; report (optional) gets the figures of each step.
  */
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate,
-  vtkIdType searchLimit = 4096, bool longPaths = true, Monitor* monitor = nullptr);
+  vtkIdType searchLimit = 4096, bool longPaths = true, Monitor* monitor = nullptr,
+  RepairReport* report = nullptr);
 
 /// The same, from the qualities of the candidate pairs.
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
-  bool longPaths = true, Monitor* monitor = nullptr);
+  bool longPaths = true, Monitor* monitor = nullptr, RepairReport* report = nullptr);
 
 } // namespace tritoquad
 

@@ -157,6 +157,10 @@ target_link_libraries(tritoquad_benchmark PRIVATE tritoquad_test_helpers VTK::Co
 # The outputs' digests, for identity_check.sh (the same outputs before and after a change).
 add_executable(tritoquad_identity Benchmarks/TriToQuadIdentity.cxx)
 target_link_libraries(tritoquad_identity PRIVATE tritoquad_test_helpers)
+# The leftover repair's steps on given meshes (tqLeftoverRepair.h's RepairReport).
+add_executable(tritoquad_repair Benchmarks/TriToQuadRepair.cxx)
+target_link_libraries(tritoquad_repair PRIVATE TriToQuad::Filters VTK::CommonCore
+  VTK::CommonDataModel VTK::IOXML VTK::vtksys)
 add_executable(tritoquad_speed Benchmarks/TriToQuadSpeed.cxx)
 target_link_libraries(tritoquad_speed PRIVATE tritoquad_test_helpers TriToQuad::Filters VTK::CommonCore
   VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore VTK::IOXML)

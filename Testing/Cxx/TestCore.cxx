@@ -375,8 +375,29 @@ TEST(Repair, PhasesReachAMaximumMatchingWherePathsAreLong)
   EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, bounded, 256, false), leftBefore / 2 - 1);
   EXPECT_EQ(bounded.front(), -1);
   EXPECT_EQ(bounded.back(), -1);
-  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, 256, true), leftBefore / 2);
+  tritoquad::RepairReport report;
+  EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, 256, true, nullptr, &report),
+    leftBefore / 2);
   EXPECT_EQ(std::count(mate.begin(), mate.end(), -1), 0);
+  // The report tells the steps apart: the bounded searches joined neighbouring segments' ends,
+  // which touch (a path of one pair each); a phase then found the one path left, through the
+  // whole strip (n / 2 pairs swapped), taking at least as many triangles from its queue.
+  EXPECT_EQ(report.Bounded.Paths, leftBefore / 2 - 1);
+  EXPECT_EQ(report.Bounded.LongestPath, 1);
+  EXPECT_EQ(report.Bounded.PairsSwapped, report.Bounded.Paths);
+  ASSERT_FALSE(report.Phases.empty());
+  vtkIdType phasePaths = 0, longest = 0;
+  size_t entries = 0;
+  for (const tritoquad::RepairReport::Step& phase : report.Phases)
+  {
+    phasePaths += phase.Paths;
+    longest = std::max(longest, phase.LongestPath);
+    entries += phase.QueueEntries;
+  }
+  EXPECT_EQ(report.Phases.front().Roots, 2u);
+  EXPECT_EQ(phasePaths, 1);
+  EXPECT_EQ(longest, n / 2);
+  EXPECT_GE(entries, static_cast<size_t>(n / 2));
   for (vtkIdType t = 0; t < n; ++t)
   {
     ASSERT_GE(mate[t], 0);

@@ -1,0 +1,159 @@
+// What the leftover repair (step 4 of the method) does on given meshes: the figures of each of its
+// steps, for the work on its cost (README, "Speed and memory").
+//
+//   tritoquad_repair MESH.vtp ...
+//
+// Runs the steps before the repair as the driver does (tqConvert.cxx, default options: the
+// renumbering for locality when the driver would do it, usable triangles, topology, scoring, the
+// advancing front), then the repair three times from the front's pairing, and prints for the
+// fastest run one row per step of the repair: the bounded searches from each unpaired triangle,
+// then each phase of the forest of alternating trees. Per step: the triangles it started from,
+// the paths found, the queue entries taken (per triangle of the mesh: the passes it made), the
+// longest and the mean path (pairs swapped) and its time. The counts do not depend on the run;
+// the times do. Not a test: it only prints figures.
+#include "tqAdvancingFront.h"
+#include "tqCandidatePairs.h"
+#include "tqGeometry.h"
+#include "tqLeftoverRepair.h"
+#include "tqLocality.h"
+#include "tqMeshTopology.h"
+#include "tqOptions.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+#include "vtkXMLPolyDataReader.h"
+#include "vtksys/SystemTools.hxx"
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+using namespace tritoquad;
+
+namespace
+{
+// Runs of the repair per mesh; the fastest one is printed.
+constexpr int Runs = 3;
+
+vtkIdType CountUnpaired(const std::vector<vtkIdType>& mate)
+{
+  return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), vtkIdType(-1)));
+}
+
+void PrintStep(const char* mesh, vtkIdType triangles, const char* step,
+  const RepairReport::Step& figures, bool phase)
+{
+  const double mean = figures.Paths > 0 ? double(figures.PairsSwapped) / figures.Paths : 0.0;
+  std::printf("| %s | %lld | %s | %zu | %s | %lld | %.2f | %lld | %.0f | %.3f |\n", mesh,
+    static_cast<long long>(triangles), step, figures.Roots,
+    phase ? (figures.Regrow ? "yes" : "no") : "", static_cast<long long>(figures.Paths),
+    double(figures.QueueEntries) / triangles, static_cast<long long>(figures.LongestPath), mean,
+    figures.Seconds);
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  if (argc < 2)
+  {
+    std::fprintf(stderr, "usage: tritoquad_repair MESH.vtp ...\n");
+    return 1;
+  }
+  std::printf("| mesh | triangles | step | roots | regrow | paths | queue entries per triangle | "
+              "longest path (pairs) | mean path (pairs) | time (s) |\n");
+  std::printf("|---|---:|---|---:|---|---:|---:|---:|---:|---:|\n");
+  for (int a = 1; a < argc; ++a)
+  {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(argv[a]);
+    reader->Update();
+    vtkPolyData* input = reader->GetOutput();
+    // The triangles and the points as the driver takes them (other polygons are left out here).
+    std::vector<vtkIdType> triangles;
+    auto cells = vtk::TakeSmartPointer(input->GetPolys()->NewIterator());
+    for (cells->GoToFirstCell(); !cells->IsDoneWithTraversal(); cells->GoToNextCell())
+    {
+      vtkIdType size;
+      const vtkIdType* ids;
+      cells->GetCurrentCell(size, ids);
+      if (size == 3)
+      {
+        triangles.insert(triangles.end(), ids, ids + 3);
+      }
+    }
+    std::vector<double> points(3 * input->GetNumberOfPoints());
+    for (vtkIdType p = 0; p < input->GetNumberOfPoints(); ++p)
+    {
+      input->GetPoint(p, &points[3 * p]);
+    }
+    TriangleMesh mesh;
+    mesh.Points = points.data();
+    mesh.NumberOfPoints = input->GetNumberOfPoints();
+    mesh.Triangles = triangles.data();
+    mesh.NumberOfTriangles = static_cast<vtkIdType>(triangles.size() / 3);
+    const vtkIdType n = mesh.NumberOfTriangles;
+    // The steps before the repair, as tqConvert.cxx runs them with the default options.
+    LocalMesh local;
+    if (CanRenumber(mesh) && n >= MinimumTrianglesToRenumber && !IsNumberedLocally(mesh))
+    {
+      RenumberForLocality(mesh, local);
+      mesh = local.Mesh;
+    }
+    std::vector<unsigned char> usable;
+    MarkUsableTriangles(mesh.Points, mesh.Triangles, n, usable);
+    MeshTopology topology;
+    BuildMeshTopology(mesh.Triangles, n, topology, false);
+    PairingOptions scoring;
+    scoring.Usable = usable.data();
+    std::vector<float> quality;
+    ScoreCandidatePairs(mesh.Points, mesh.Triangles, topology, scoring, quality);
+    std::vector<vtkIdType> front;
+    PairByAdvancingFront(topology, quality, front);
+    std::vector<unsigned char> admissible;
+    AdmissibleSides(topology, quality, admissible);
+
+    RepairReport best;
+    double bestSeconds = -1.0;
+    vtkIdType left = 0;
+    for (int run = 0; run < Runs; ++run)
+    {
+      std::vector<vtkIdType> mate = front;
+      RepairReport report;
+      RepairLeftovers(
+        topology, admissible, mate, Options().RepairSearchLimit, true, nullptr, &report);
+      double seconds = report.Bounded.Seconds;
+      for (const RepairReport::Step& phase : report.Phases)
+      {
+        seconds += phase.Seconds;
+      }
+      if (bestSeconds < 0.0 || seconds < bestSeconds)
+      {
+        best = report;
+        bestSeconds = seconds;
+        left = CountUnpaired(mate);
+      }
+    }
+    const std::string name = vtksys::SystemTools::GetFilenameWithoutLastExtension(argv[a]);
+    std::printf("| %s | %lld | front (leaves %lld unpaired) | | | | | | | |\n", name.c_str(),
+      static_cast<long long>(n), static_cast<long long>(CountUnpaired(front)));
+    PrintStep(name.c_str(), n, "bounded searches", best.Bounded, false);
+    for (size_t k = 0; k < best.Phases.size(); ++k)
+    {
+      const std::string step = "phase " + std::to_string(k + 1);
+      PrintStep(name.c_str(), n, step.c_str(), best.Phases[k], true);
+    }
+    size_t entries = best.Bounded.QueueEntries;
+    for (const RepairReport::Step& phase : best.Phases)
+    {
+      entries += phase.QueueEntries;
+    }
+    std::printf("| %s | %lld | repair (leaves %lld unpaired) | | | | %.2f | | | %.3f |\n",
+      name.c_str(), static_cast<long long>(n), static_cast<long long>(left), double(entries) / n,
+      bestSeconds);
+  }
+  return 0;
+}
