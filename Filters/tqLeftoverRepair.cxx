@@ -144,15 +144,10 @@ public:
           // Two trees meet: root(to) ... to - v ... root(v). First the path from to to its
           // root, then, entering to from v, the rest.
           const Id otherRoot = this->Node[to].Root;
-          this->PathPairs = 0;
-          if (this->Mate[to] >= 0)
-          {
-            this->Flip(this->Mate[to]);
-          }
+          const vtkIdType pairs = this->Mate[to] >= 0 ? this->Flip(this->Mate[to]) : 0;
           this->Node[to].Parent = v;
           const Id root = this->Node[v].Root;
-          this->Flip(to);
-          this->PathDone();
+          this->PathDone(pairs + this->Flip(to));
           this->Dissolve(root);
           this->Dissolve(otherRoot);
           ++paths;
@@ -163,9 +158,8 @@ public:
         if (this->Mate[to] < 0)
         {
           const Id root = this->Node[v].Root;
-          this->PathPairs = 0;
-          this->Flip(to); // an unpaired triangle that is no root (none here, kept for safety)
-          this->PathDone();
+          // An unpaired triangle that is no root (none here, kept for safety).
+          this->PathDone(this->Flip(to));
           this->Dissolve(root);
           ++paths;
           alive -= 1;
@@ -234,9 +228,7 @@ public:
         this->Node[to].Parent = v;
         if (this->Mate[to] < 0)
         {
-          this->PathPairs = 0;
-          this->Flip(to);
-          this->PathDone();
+          this->PathDone(this->Flip(to));
           return true;
         }
         // Grow the tree by the pair of `to`: `to` is inner, its mate outer.
@@ -395,25 +387,26 @@ private:
     }
   }
 
-  // A path applied: its figures.
-  void PathDone()
+  // A path of that many pairs applied: its figures.
+  void PathDone(vtkIdType pairs)
   {
-    this->LongestPath = std::max(this->LongestPath, this->PathPairs);
-    this->Swapped += this->PathPairs;
+    this->LongestPath = std::max(this->LongestPath, pairs);
+    this->Swapped += pairs;
   }
 
-  // Swap the pairs along the path that ends at the unpaired triangle v.
-  void Flip(Id v)
+  // Swap the pairs along the path that ends at the unpaired triangle v; returns the pairs made.
+  vtkIdType Flip(Id v)
   {
-    while (v >= 0)
+    vtkIdType pairs = 0;
+    for (; v >= 0; ++pairs)
     {
-      ++this->PathPairs;
       const Id pv = this->Node[v].Parent;
       const Id next = this->Mate[pv];
       this->Mate[v] = pv;
       this->Mate[pv] = v;
       v = next;
     }
+    return pairs;
   }
 
   const std::vector<std::int32_t>& Twin;
@@ -422,11 +415,10 @@ private:
   std::uint32_t Search = 0;
   std::uint32_t Mark = 0;
   vtkIdType Touched = 0;
-  // The figures of a RepairReport (see TakeFigures), and the pairs of the path being applied.
+  // The figures of a RepairReport (see TakeFigures).
   size_t Taken = 0;
   vtkIdType LongestPath = 0;
   vtkIdType Swapped = 0;
-  vtkIdType PathPairs = 0;
   // Per triangle: the last search that touched it; and its state in that search, together so that
   // a step reads one cache line: its tree parent, its blossom set, in AugmentAll the root of its
   // tree (by index in the roots), the last common-ancestor walk that passed it, its label.

@@ -159,7 +159,7 @@ add_executable(tritoquad_identity Benchmarks/TriToQuadIdentity.cxx)
 target_link_libraries(tritoquad_identity PRIVATE tritoquad_test_helpers)
 # The leftover repair's steps on given meshes (tqLeftoverRepair.h's RepairReport).
 add_executable(tritoquad_repair Benchmarks/TriToQuadRepair.cxx)
-target_link_libraries(tritoquad_repair PRIVATE TriToQuad::Filters VTK::CommonCore
+target_link_libraries(tritoquad_repair PRIVATE tritoquad_test_helpers TriToQuad::Filters VTK::CommonCore
   VTK::CommonDataModel VTK::IOXML VTK::vtksys)
 add_executable(tritoquad_speed Benchmarks/TriToQuadSpeed.cxx)
 target_link_libraries(tritoquad_speed PRIVATE tritoquad_test_helpers TriToQuad::Filters VTK::CommonCore

@@ -1,7 +1,7 @@
 // What the leftover repair (step 4 of the method) does on given meshes: the figures of each of its
 // steps, for the work on its cost (README, "Speed and memory").
 //
-//   tritoquad_repair MESH.vtp ...
+//   tritoquad_repair MESH.vtp ...   (pure triangle meshes)
 //
 // Runs the steps before the repair as the driver does (tqConvert.cxx, default options: the
 // renumbering for locality when the driver would do it, usable triangles, topology, scoring, the
@@ -11,6 +11,7 @@
 // the paths found, the queue entries taken (per triangle of the mesh: the passes it made), the
 // longest and the mean path (pairs swapped) and its time. The counts do not depend on the run;
 // the times do. Not a test: it only prints figures.
+#include "TestHelpers.h" // ToCore
 #include "tqAdvancingFront.h"
 #include "tqCandidatePairs.h"
 #include "tqGeometry.h"
@@ -19,11 +20,7 @@
 #include "tqMeshTopology.h"
 #include "tqOptions.h"
 
-#include "vtkCellArray.h"
-#include "vtkCellArrayIterator.h"
 #include "vtkNew.h"
-#include "vtkPolyData.h"
-#include "vtkSmartPointer.h"
 #include "vtkXMLPolyDataReader.h"
 #include "vtksys/SystemTools.hxx"
 
@@ -71,30 +68,9 @@ int main(int argc, char* argv[])
     vtkNew<vtkXMLPolyDataReader> reader;
     reader->SetFileName(argv[a]);
     reader->Update();
-    vtkPolyData* input = reader->GetOutput();
-    // The triangles and the points as the driver takes them (other polygons are left out here).
-    std::vector<vtkIdType> triangles;
-    auto cells = vtk::TakeSmartPointer(input->GetPolys()->NewIterator());
-    for (cells->GoToFirstCell(); !cells->IsDoneWithTraversal(); cells->GoToNextCell())
-    {
-      vtkIdType size;
-      const vtkIdType* ids;
-      cells->GetCurrentCell(size, ids);
-      if (size == 3)
-      {
-        triangles.insert(triangles.end(), ids, ids + 3);
-      }
-    }
-    std::vector<double> points(3 * input->GetNumberOfPoints());
-    for (vtkIdType p = 0; p < input->GetNumberOfPoints(); ++p)
-    {
-      input->GetPoint(p, &points[3 * p]);
-    }
-    TriangleMesh mesh;
-    mesh.Points = points.data();
-    mesh.NumberOfPoints = input->GetNumberOfPoints();
-    mesh.Triangles = triangles.data();
-    mesh.NumberOfTriangles = static_cast<vtkIdType>(triangles.size() / 3);
+    // The triangles and the points as the core steps take them (a pure triangle mesh).
+    const tqtest::CoreMesh core = tqtest::ToCore(reader->GetOutput());
+    TriangleMesh mesh = core.Mesh();
     const vtkIdType n = mesh.NumberOfTriangles;
     // The steps before the repair, as tqConvert.cxx runs them with the default options.
     LocalMesh local;
