@@ -4,6 +4,7 @@
 #include "tqQuadTemplates.h" // HasOddSplitSides
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <tuple>
 
@@ -18,6 +19,12 @@ constexpr vtkIdType BoundaryPenalty = 2;
 constexpr vtkIdType LocalCost = 8;
 // The odd quads left are joined by a search within this cost first, then along quad strips.
 constexpr vtkIdType NearCost = 32;
+// A strip walk gives up beyond this many times the square root of the number of triangles (some
+// three widths of a square mesh): a strip that long winds around the surface (on a torus a strip
+// can turn helically and wrap around it many times), and splitting all of it would add far more
+// quads than the cheapest path, which the last searches find instead (on a torus of 4 million
+// triangles: a walk of 69 thousand quads against a path of 1,300).
+constexpr double MaximumWalkPerRootOfTriangles = 2.0;
 // Largest cost of one search step (a turn plus a 4-piece end, or a boundary end), and the number
 // of buckets the search's queue needs for it.
 constexpr vtkIdType MaxStep = 2 + 3 + BoundaryPenalty;
@@ -410,8 +417,10 @@ private:
         return std::tie(this->Cost, this->Start, this->Side) < std::tie(o.Cost, o.Start, o.Side);
       }
     };
-    // All walks together visit at most a few times the number of states.
+    // All walks together visit at most a few times the number of states, each at most maxSteps.
     vtkIdType budget = 4 * this->Topology.NumberOfTriangles;
+    const vtkIdType maxSteps = static_cast<vtkIdType>(
+      MaximumWalkPerRootOfTriangles * std::sqrt(double(this->Topology.NumberOfTriangles)));
     std::vector<Chord> chords;
     for (bool progress = true; progress && budget > 0;)
     {
@@ -434,7 +443,7 @@ private:
           this->ResetSearch(); // the states of one walk, to see it close on itself
           vtkIdType cost = EndCost(mask, j);
           vtkIdType side = sides[j];
-          for (vtkIdType steps = 0; budget > 0; ++steps, --budget)
+          for (vtkIdType steps = 0; budget > 0 && steps <= maxSteps; ++steps, --budget)
           {
             const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[side]);
             if (uses == 1 && this->IsSeam(side))

@@ -18,7 +18,9 @@
  * side) with a bucket queue (Dial's Dijkstra): the pairs cheaper than 8 first, cheapest first;
  * then each odd quad left to the cheapest partner within a cost of 32; the far ones after that
  * along their quad strips (straight through opposite sides, a walk that costs only its length,
- * where a search would cover an area growing with the square of it); any still left at any cost.
+ * where a search would cover an area growing with the square of it; a walk gives up after twice
+ * the square root of the number of triangles, beyond which a strip winds around the surface);
+ * any still left at any cost.
  * Paths cross quads only; non-manifold edges are never split by a path. Reads no coordinate.
  */
 #ifndef tqTJoinPaths_h

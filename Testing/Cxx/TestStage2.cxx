@@ -295,3 +295,101 @@ TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
   EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-9 * SurfaceArea(input));
   EXPECT_LE(MaxBoundaryDistance(output, input), 1e-9 * Diagonal(input));
 }
+
+// A quad strip may wind around a closed surface: then the strip walk gives up, and the far odd
+// quads are joined by their cheapest path instead of along the whole winding strip. A torus of
+// 40 x 80 cells twisted by one cell, so that the strip around the tube turns helically through
+// every cell (3,200 quads), each cell split along one diagonal and paired back, except that in
+// the cells' column 0 the pairs of rows 0..40 are shifted across the horizontal edges: the lower
+// triangle of row 0 and the upper one of row 40 are isolated, 40 quads apart along the strip.
+TEST(AllQuadStrips, WindingStripIsNotSplitAllAround)
+{
+  const int mu = 40, mv = 80, shifted = 40;
+  std::vector<double> xyz;
+  for (int j = 0; j < mv; ++j)
+  {
+    for (int i = 0; i < mu; ++i)
+    {
+      const double u = 2.0 * vtkMath::Pi() * (i + double(j) / mv) / mu;
+      const double v = 2.0 * vtkMath::Pi() * j / mv;
+      xyz.insert(xyz.end(),
+        { (1.0 + 0.3 * std::cos(v)) * std::cos(u), (1.0 + 0.3 * std::cos(v)) * std::sin(u),
+          0.3 * std::sin(v) });
+    }
+  }
+  // Point (i, mv), once around the tube, is point (i + 1, 0): the twist.
+  auto point = [&](int i, int j) -> vtkIdType
+  {
+    if (j == mv)
+    {
+      j = 0;
+      ++i;
+    }
+    return vtkIdType(j) * mu + i % mu;
+  };
+  // Cell (i, j): lower-right triangle (a, b, c), then upper-left (a, c, d).
+  std::vector<std::vector<vtkIdType>> cells;
+  for (int j = 0; j < mv; ++j)
+  {
+    for (int i = 0; i < mu; ++i)
+    {
+      const vtkIdType a = point(i, j), b = point(i + 1, j), c = point(i + 1, j + 1),
+                      d = point(i, j + 1);
+      cells.push_back({ a, b, c });
+      cells.push_back({ a, c, d });
+    }
+  }
+  vtkSmartPointer<vtkPolyData> input = MakeMesh(xyz, cells);
+  const CoreMesh core = ToCore(input);
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
+  ASSERT_EQ(topology.NumberOfBoundaryEdges, 0);
+  std::vector<vtkIdType> mate(core.NumberOfTriangles);
+  for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
+  {
+    mate[t] = t ^ 1;
+  }
+  auto lowerOfRow = [mu](int j) { return 2 * vtkIdType(j) * mu; }; // in column 0
+  mate[lowerOfRow(0)] = -1;
+  mate[lowerOfRow(shifted) + 1] = -1;
+  for (int j = 1; j <= shifted; ++j)
+  {
+    mate[lowerOfRow(j - 1) + 1] = lowerOfRow(j);
+    mate[lowerOfRow(j)] = lowerOfRow(j - 1) + 1;
+  }
+  tritoquad::AllQuadMesh mesh;
+  tritoquad::BuildAllQuadMesh(
+    core.Coords.data(), input->GetNumberOfPoints(), core.Tris.data(), topology, mate, {}, mesh);
+  EXPECT_EQ(mesh.NumberOfDividedTriangles, 2);
+  EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
+  // The path between the two runs along the 40 quads between them, not around the torus
+  // (walked to its end, the strip split 3,161 of the 3,200 quads).
+  EXPECT_LE(mesh.NumberOfSplitQuads, 2 * shifted);
+
+  // The cells as a mesh: only quads, conforming, the same area.
+  vtkNew<vtkPoints> points;
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    points->InsertNextPoint(&core.Coords[3 * i]);
+  }
+  for (const tritoquad::NewPoint& p : mesh.NewPoints)
+  {
+    double x[3];
+    tritoquad::EvaluatePoint(p, core.Coords.data(), x);
+    points->InsertNextPoint(x);
+  }
+  std::vector<std::vector<vtkIdType>> faces;
+  for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
+  {
+    faces.emplace_back(
+      mesh.Connectivity.begin() + mesh.Offsets[c], mesh.Connectivity.begin() + mesh.Offsets[c + 1]);
+  }
+  std::vector<double> outXYZ(3 * points->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+  {
+    points->GetPoint(i, &outXYZ[3 * i]);
+  }
+  vtkSmartPointer<vtkPolyData> output = MakeMesh(outXYZ, faces);
+  ExpectConformingQuads(output);
+  EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-6 * SurfaceArea(input));
+}
