@@ -23,6 +23,27 @@ struct Case
   bool Planar;
 };
 
+// The cells stage 2 built on core (whose first numberOfPoints points are the input's), as a mesh:
+// the input points, then the new points where they lie.
+vtkSmartPointer<vtkPolyData> CellsAsMesh(
+  const CoreMesh& core, vtkIdType numberOfPoints, const tritoquad::AllQuadMesh& mesh)
+{
+  std::vector<double> xyz(core.Coords.begin(), core.Coords.begin() + 3 * numberOfPoints);
+  for (const tritoquad::NewPoint& p : mesh.NewPoints)
+  {
+    double x[3];
+    tritoquad::EvaluatePoint(p, core.Coords.data(), x);
+    xyz.insert(xyz.end(), x, x + 3);
+  }
+  std::vector<std::vector<vtkIdType>> faces;
+  for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
+  {
+    faces.emplace_back(
+      mesh.Connectivity.begin() + mesh.Offsets[c], mesh.Connectivity.begin() + mesh.Offsets[c + 1]);
+  }
+  return MakeMesh(xyz, faces);
+}
+
 // A regular polygon wheel: `sides` triangles around a centre (odd sides: odd triangles and odd
 // boundary edges).
 vtkSmartPointer<vtkPolyData> Wheel(int sides)
@@ -268,29 +289,7 @@ TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
   EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
 
   // The cells as a mesh: only quads, conforming, the same area and boundary.
-  vtkNew<vtkPoints> points;
-  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
-  {
-    points->InsertNextPoint(&core.Coords[3 * i]);
-  }
-  for (const tritoquad::NewPoint& p : mesh.NewPoints)
-  {
-    double x[3];
-    tritoquad::EvaluatePoint(p, core.Coords.data(), x);
-    points->InsertNextPoint(x);
-  }
-  std::vector<std::vector<vtkIdType>> faces;
-  for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
-  {
-    faces.emplace_back(
-      mesh.Connectivity.begin() + mesh.Offsets[c], mesh.Connectivity.begin() + mesh.Offsets[c + 1]);
-  }
-  std::vector<double> outXYZ(3 * points->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
-  {
-    points->GetPoint(i, &outXYZ[3 * i]);
-  }
-  vtkSmartPointer<vtkPolyData> output = MakeMesh(outXYZ, faces);
+  vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
   ExpectConformingQuads(output);
   EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-9 * SurfaceArea(input));
   EXPECT_LE(MaxBoundaryDistance(output, input), 1e-9 * Diagonal(input));
@@ -367,29 +366,7 @@ TEST(AllQuadStrips, WindingStripIsNotSplitAllAround)
   EXPECT_LE(mesh.NumberOfSplitQuads, 2 * shifted);
 
   // The cells as a mesh: only quads, conforming, the same area.
-  vtkNew<vtkPoints> points;
-  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
-  {
-    points->InsertNextPoint(&core.Coords[3 * i]);
-  }
-  for (const tritoquad::NewPoint& p : mesh.NewPoints)
-  {
-    double x[3];
-    tritoquad::EvaluatePoint(p, core.Coords.data(), x);
-    points->InsertNextPoint(x);
-  }
-  std::vector<std::vector<vtkIdType>> faces;
-  for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
-  {
-    faces.emplace_back(
-      mesh.Connectivity.begin() + mesh.Offsets[c], mesh.Connectivity.begin() + mesh.Offsets[c + 1]);
-  }
-  std::vector<double> outXYZ(3 * points->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
-  {
-    points->GetPoint(i, &outXYZ[3 * i]);
-  }
-  vtkSmartPointer<vtkPolyData> output = MakeMesh(outXYZ, faces);
+  vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
   ExpectConformingQuads(output);
   EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-6 * SurfaceArea(input));
 }
