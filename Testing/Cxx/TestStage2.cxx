@@ -23,6 +23,27 @@ struct Case
   bool Planar;
 };
 
+// The triangles of a grid of mu x mv cells whose corner (i, j) is point(i, j): cell (i, j) (number
+// c = j * mu + i) gives its lower-right triangle 2c = (a, b, c), then its upper-left 2c + 1 =
+// (a, c, d), with a = point(i, j), b = point(i + 1, j), c = point(i + 1, j + 1), d = point(i, j +
+// 1).
+std::vector<std::vector<vtkIdType>> GridCells(
+  int mu, int mv, const std::function<vtkIdType(int, int)>& point)
+{
+  std::vector<std::vector<vtkIdType>> cells;
+  for (int j = 0; j < mv; ++j)
+  {
+    for (int i = 0; i < mu; ++i)
+    {
+      const vtkIdType a = point(i, j), b = point(i + 1, j), c = point(i + 1, j + 1),
+                      d = point(i, j + 1);
+      cells.push_back({ a, b, c });
+      cells.push_back({ a, c, d });
+    }
+  }
+  return cells;
+}
+
 // The cells stage 2 built on core (whose first numberOfPoints points are the input's), as a mesh:
 // the input points, then the new points where they lie.
 vtkSmartPointer<vtkPolyData> CellsAsMesh(
@@ -252,18 +273,8 @@ TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
       xyz.insert(xyz.end(), { double(i), double(j), 0.0 });
     }
   }
-  // Cell (i, j): lower-right triangle 2c = (a, b, c), upper-left 2c + 1 = (a, c, d).
-  std::vector<std::vector<vtkIdType>> cells;
-  for (int j = 0; j < m; ++j)
-  {
-    for (int i = 0; i < m; ++i)
-    {
-      const vtkIdType a = j * (m + 1) + i, b = a + 1, c = a + m + 2, d = a + m + 1;
-      cells.push_back({ a, b, c });
-      cells.push_back({ a, c, d });
-    }
-  }
-  vtkSmartPointer<vtkPolyData> input = MakeMesh(xyz, cells);
+  vtkSmartPointer<vtkPolyData> input =
+    MakeMesh(xyz, GridCells(m, m, [m](int i, int j) { return vtkIdType(j) * (m + 1) + i; }));
   const CoreMesh core = ToCore(input);
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
@@ -326,19 +337,7 @@ TEST(AllQuadStrips, WindingStripIsNotSplitAllAround)
     }
     return vtkIdType(j) * mu + i % mu;
   };
-  // Cell (i, j): lower-right triangle (a, b, c), then upper-left (a, c, d).
-  std::vector<std::vector<vtkIdType>> cells;
-  for (int j = 0; j < mv; ++j)
-  {
-    for (int i = 0; i < mu; ++i)
-    {
-      const vtkIdType a = point(i, j), b = point(i + 1, j), c = point(i + 1, j + 1),
-                      d = point(i, j + 1);
-      cells.push_back({ a, b, c });
-      cells.push_back({ a, c, d });
-    }
-  }
-  vtkSmartPointer<vtkPolyData> input = MakeMesh(xyz, cells);
+  vtkSmartPointer<vtkPolyData> input = MakeMesh(xyz, GridCells(mu, mv, point));
   const CoreMesh core = ToCore(input);
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
