@@ -247,7 +247,7 @@ private:
 
   // A queued search entry. State: Item is a state. OddEnd: Item is the half-edge through which
   // the path enters an odd quad. BoundaryEnd: Item is a boundary half-edge. Parent is the state
-  // the step was taken from (-1: the start quad), Owner the start (for the joint search).
+  // the step was taken from (-1: the start quad).
   enum EntryKind : unsigned char
   {
     State = 0,
@@ -258,14 +258,13 @@ private:
   {
     vtkIdType Item;
     vtkIdType Parent;
-    std::int32_t Owner;
     EntryKind Kind;
   };
 
   // Dial's bucket queue: every step costs at most MaxStep, so buckets cost..cost+MaxStep suffice.
-  void Push(vtkIdType cost, EntryKind kind, vtkIdType item, vtkIdType parent, std::int32_t owner)
+  void Push(vtkIdType cost, EntryKind kind, vtkIdType item, vtkIdType parent)
   {
-    this->Buckets[cost % NumberOfBuckets].push_back({ item, parent, owner, kind });
+    this->Buckets[cost % NumberOfBuckets].push_back({ item, parent, kind });
   }
 
   struct PathEnd
@@ -296,7 +295,7 @@ private:
         {
           if (g < 0)
           {
-            this->Push(cost + step + BoundaryPenalty, BoundaryEnd, side, state, 0);
+            this->Push(cost + step + BoundaryPenalty, BoundaryEnd, side, state);
             return;
           }
           if (g == s)
@@ -305,12 +304,12 @@ private:
           }
           if (g == target || (target < 0 && odd[g]))
           {
-            this->Push(cost + step + EndCost(this->Faces.SplitMask(g, this->Split), i), OddEnd,
-              side, state, 0);
+            this->Push(
+              cost + step + EndCost(this->Faces.SplitMask(g, this->Split), i), OddEnd, side, state);
           }
           if (target < 0 || g != target)
           {
-            this->Push(cost + step, State, 4 * g + i, state, 0);
+            this->Push(cost + step, State, 4 * g + i, state);
           }
         });
     };
