@@ -1,6 +1,6 @@
 #include "tqLocality.h"
 
-#include "tqMemory.h" // AssignLarge, ReserveLarge
+#include "tqMemory.h" // AssignLarge, ReserveLarge, Prefetch
 
 #include "vtkSMPTools.h"
 
@@ -100,6 +100,14 @@ void MortonCodes(const TriangleMesh& mesh, std::vector<std::uint32_t>& pointCode
     {
       for (vtkIdType t = begin; t < end; ++t)
       {
+        // (The corners' cells are read in the input's order: at 4 million triangles, far apart.)
+        if (t + PrefetchDistance < end)
+        {
+          for (int k = 0; k < 3; ++k)
+          {
+            Prefetch(&cells[3 * tris[3 * (t + PrefetchDistance) + k]]);
+          }
+        }
         std::uint32_t centroid[3];
         for (int c = 0; c < 3; ++c)
         {
@@ -144,6 +152,10 @@ void SortByCode(const std::vector<std::uint32_t>& code, std::vector<std::int32_t
     }
     for (vtkIdType i = 0; i < n; ++i)
     {
+      if (shift > 0 && i + PrefetchDistance < n) // after the first pass, the codes in sort order
+      {
+        Prefetch(&code[order[i + PrefetchDistance]]);
+      }
       next[start[digit(order[i])]++] = order[i];
     }
     order.swap(next);
@@ -216,6 +228,20 @@ void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local)
     {
       for (vtkIdType t = begin; t < end; ++t)
       {
+        // Both reads are through the permutation: the input triangle two steps ahead, then the
+        // ranks of the corners of the one a step ahead.
+        if (t + 2 * PrefetchDistance < end)
+        {
+          Prefetch(tris + 3 * local.InputTriangle[t + 2 * PrefetchDistance]);
+        }
+        if (t + PrefetchDistance < end)
+        {
+          const vtkIdType* ahead = tris + 3 * local.InputTriangle[t + PrefetchDistance];
+          for (int j = 0; j < 3; ++j)
+          {
+            Prefetch(&rank[ahead[j]]);
+          }
+        }
         const vtkIdType* corners = tris + 3 * local.InputTriangle[t];
         for (int j = 0; j < 3; ++j)
         {
@@ -231,6 +257,10 @@ void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local)
     {
       for (vtkIdType p = begin; p < end; ++p)
       {
+        if (p + PrefetchDistance < end)
+        {
+          Prefetch(mesh.Points + 3 * local.InputPoint[p + PrefetchDistance]);
+        }
         std::copy_n(mesh.Points + 3 * local.InputPoint[p], 3, local.Points.data() + 3 * p);
       }
     });
@@ -312,6 +342,10 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   AssignLarge<vtkIdType>(faceOfParent, n, -1);
   for (vtkIdType c = 0, previous = -1; c < numberOfCells; ++c)
   {
+    if (c + PrefetchDistance < numberOfCells) // (written in the input's order: far apart)
+    {
+      Prefetch(&faceOfParent[inputTriangle[result.Parent[c + PrefetchDistance]]]);
+    }
     const vtkIdType face = result.Parent[c];
     vtkIdType parent = inputTriangle[face];
     vtkIdType partner = result.Partner[c] < 0 ? -1 : inputTriangle[result.Partner[c]];
@@ -341,6 +375,18 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   offsets.push_back(0);
   for (vtkIdType parent = 0, cell = 0; parent < n; ++parent)
   {
+    // (The faces are read in their parents' order: far apart. Two steps ahead where a face
+    // starts, a step ahead its cells' offsets.)
+    if (parent + 2 * PrefetchDistance < n && faceOfParent[parent + 2 * PrefetchDistance] >= 0)
+    {
+      Prefetch(&faceFirstCell[faceOfParent[parent + 2 * PrefetchDistance]]);
+    }
+    if (parent + PrefetchDistance < n && faceOfParent[parent + PrefetchDistance] >= 0)
+    {
+      const vtkIdType ahead = faceOfParent[parent + PrefetchDistance];
+      Prefetch(&faceTo[ahead]);
+      Prefetch(&result.Offsets[faceFirstCell[ahead]]);
+    }
     const vtkIdType f = faceOfParent[parent];
     if (f < 0)
     {
@@ -368,6 +414,20 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
     {
       for (vtkIdType f = begin; f < end; ++f)
       {
+        // (Written in the parents' order: far apart. Two steps ahead the offsets, a step ahead
+        // where the cells go.)
+        if (f + 2 * PrefetchDistance < end)
+        {
+          Prefetch(&offsets[faceTo[f + 2 * PrefetchDistance]]);
+        }
+        if (f + PrefetchDistance < end)
+        {
+          const vtkIdType ahead = faceTo[f + PrefetchDistance];
+          Prefetch(&connectivity[offsets[ahead]]);
+          Prefetch(&parents[ahead]);
+          Prefetch(&partners[ahead]);
+          Prefetch(&origins[ahead]);
+        }
         vtkIdType to = faceTo[f];
         for (vtkIdType c = faceFirstCell[f]; c < faceFirstCell[f + 1]; ++c, ++to)
         {

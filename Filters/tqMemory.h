@@ -27,6 +27,23 @@ namespace tritoquad
 TRITOQUADFILTERS_EXPORT void AdviseHugePages(void* data, std::size_t bytes);
 TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
 
+/**
+ * Ask for the cache line at p ahead of its use (GCC and Clang; elsewhere nothing). For gathers
+ * through a permutation of a large array: a load that misses every cache costs hundreds of
+ * nanoseconds in a virtual machine, and a loop that waits for each in turn is bound by them;
+ * asked for PrefetchDistance iterations ahead, several are under way at once.
+ */
+inline void Prefetch(const void* p)
+{
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
+}
+/// How many iterations ahead a gather asks for its data (see Prefetch).
+constexpr int PrefetchDistance = 16;
+
 /// Room for n values in v, mapped at once; the values v holds are kept.
 template <typename T>
 void ReserveLarge(std::vector<T>& v, std::size_t n)
