@@ -377,13 +377,16 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   {
     // (The faces are read in their parents' order: far apart. Two steps ahead where a face
     // starts, a step ahead its cells' offsets.)
-    if (parent + 2 * PrefetchDistance < n && faceOfParent[parent + 2 * PrefetchDistance] >= 0)
+    const vtkIdType farAhead =
+      parent + 2 * PrefetchDistance < n ? faceOfParent[parent + 2 * PrefetchDistance] : -1;
+    if (farAhead >= 0)
     {
-      Prefetch(&faceFirstCell[faceOfParent[parent + 2 * PrefetchDistance]]);
+      Prefetch(&faceFirstCell[farAhead]);
     }
-    if (parent + PrefetchDistance < n && faceOfParent[parent + PrefetchDistance] >= 0)
+    const vtkIdType ahead =
+      parent + PrefetchDistance < n ? faceOfParent[parent + PrefetchDistance] : -1;
+    if (ahead >= 0)
     {
-      const vtkIdType ahead = faceOfParent[parent + PrefetchDistance];
       Prefetch(&faceTo[ahead]);
       Prefetch(&result.Offsets[faceFirstCell[ahead]]);
     }

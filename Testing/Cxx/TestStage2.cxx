@@ -23,10 +23,10 @@ struct Case
   bool Planar;
 };
 
-// The triangles of a grid of mu x mv cells whose corner (i, j) is point(i, j): cell (i, j) (number
-// c = j * mu + i) gives its lower-right triangle 2c = (a, b, c), then its upper-left 2c + 1 =
-// (a, c, d), with a = point(i, j), b = point(i + 1, j), c = point(i + 1, j + 1), d = point(i, j +
-// 1).
+// The triangles of a grid of mu x mv cells whose corner (i, j) is point(i, j). Cell (i, j), number
+// c = j * mu + i, gives its lower-right triangle 2c = (a, b, c), then its upper-left one
+// 2c + 1 = (a, c, d), where a, b, c, d are its corners (i, j), (i + 1, j), (i + 1, j + 1) and
+// (i, j + 1).
 std::vector<std::vector<vtkIdType>> GridCells(
   int mu, int mv, const std::function<vtkIdType(int, int)>& point)
 {
