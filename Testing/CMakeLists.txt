@@ -122,7 +122,9 @@ endif ()
 
 # GUI: a recorded pqevents script applies the filter from the Filters menu, changes a property,
 # applies again; ParaView compares the view with the baseline. Two negative twins check that the
-# test can fail: a wrong filter name, and a different baseline image.
+# test can fail: a wrong filter name, and a different baseline image (the baseline's sphere
+# painted over in the surface's grey, as if drawn without its edges: an image distance of about
+# 3700 where the threshold is 1; a picture of another mesh of edges differs by only 0.3 to 1.4).
 find_program(PARAVIEW_GUI_EXECUTABLE NAMES paraview)
 if (TRITOQUAD_USE_PARAVIEW AND XVFB_RUN_EXECUTABLE AND PARAVIEW_GUI_EXECUTABLE)
   function (tritoquad_gui_test name filter baseline)
