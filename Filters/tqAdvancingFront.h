@@ -26,7 +26,8 @@ namespace tritoquad
  * (a closed surface), or a part fenced off by non-admissible edges, is seeded with its unpaired
  * triangle of lowest id that has an admissible neighbour. Each wave takes the front triangles with
  * the fewest unpaired admissible neighbours first (ties in front order) and pairs each with its
- * best neighbour (highest quality, ties by lowest id).
+ * best neighbour (highest quality, ties by lowest id). A triangle that a pairing leaves with one
+ * unpaired admissible neighbour is paired with it at once (a forced move), before the wave goes on.
  */
 TRITOQUADFILTERS_EXPORT void PairByAdvancingFront(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<vtkIdType>& mate, Monitor* monitor = nullptr);

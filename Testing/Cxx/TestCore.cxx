@@ -314,6 +314,48 @@ struct Strip
 };
 } // namespace
 
+TEST(AdvancingFront, ForcedMovesPairAStripWhateverTheOrderAndTheQualities)
+{
+  // A strip's only perfect pairing is (0, 1), (2, 3), ... along it, but the qualities favour the
+  // pairs across the other edges (1, 2), (3, 4), ..., and the triangles are numbered in a shuffled
+  // order, so the front meets them in no particular order. Pairing a middle triangle with its
+  // best neighbour would leave triangles isolated on both sides; the forced moves (a triangle
+  // left with one unpaired neighbour is joined with it at once) zip the strip from its ends.
+  const int m = 200;
+  const Strip strip(m);
+  const vtkIdType n = 2 * m;
+  std::vector<vtkIdType> position(n); // the shuffled triangle t lies at position[t] on the strip
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    position[t] = (t * 151) % n; // 151 is prime to 400: a permutation
+  }
+  std::vector<vtkIdType> tris(3 * n);
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    std::copy_n(strip.Tris.begin() + 3 * position[t], 3, tris.begin() + 3 * t);
+  }
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(tris.data(), n, topology);
+  std::vector<float> quality(3 * n, -1.0f);
+  for (vtkIdType h = 0; h < 3 * n; ++h)
+  {
+    const vtkIdType twin = topology.Twin[h];
+    if (twin >= 0)
+    {
+      const vtkIdType first = std::min(position[h / 3], position[twin / 3]);
+      quality[h] = first % 2 == 0 ? 0.5f : 0.9f;
+    }
+  }
+  std::vector<vtkIdType> mate;
+  tritoquad::PairByAdvancingFront(topology, quality, mate);
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    ASSERT_GE(mate[t], 0) << "triangle " << t << " at " << position[t] << " left unpaired";
+    EXPECT_EQ(mate[mate[t]], t);
+    EXPECT_EQ(position[mate[t]], position[t] ^ 1) << t;
+  }
+}
+
 TEST(Repair, SearchLimitBoundsTheSearchesAndThePhasesReachFurther)
 {
   // Paired (1,2), (3,4), ...: triangles 0 and 2m-1 are left, joined only by the alternating path

@@ -237,10 +237,11 @@ TEST(FlipWalks, AllQuadsConformingOnTheInputPointsWithFewerQuadsThanTheDivision)
 TEST(FlipWalks, NoPointAddedWhereEveryIsolatedTriangleCanWalk)
 {
   // Every component even, and every isolated triangle joined: exactly one quad per two triangles
-  // on the input's own points. The bundled scattered hemisphere (170 isolated triangles after the
-  // repair, 6 of them on the rim, which only the second pass's walks along the rim join), and,
-  // without the repair, a jittered grid (planar and curved) on which the paper's front leaves
-  // isolated triangles all over.
+  // on the input's own points. The pairing is the greedy one, as in MeshLab, whose flip walks
+  // follow its greedy recombination: it leaves isolated triangles all over, near each other (the
+  // front's forced moves leave few, far apart). The bundled scattered hemisphere with the repair
+  // (170 isolated triangles, some on the rim, which only walks along the rim join), and, without
+  // the repair, a jittered grid (planar and curved).
   const std::vector<std::pair<std::string, vtkSmartPointer<vtkPolyData>>> meshes = {
     { "hemisphere_scattered", ReadData("hemisphere_scattered.vtp") },
     { "planar grid", JitteredGrid(20000, false) }, { "curved grid", JitteredGrid(20000, true) }
@@ -251,8 +252,12 @@ TEST(FlipWalks, NoPointAddedWhereEveryIsolatedTriangleCanWalk)
     const bool curved = named.first != "planar grid";
     vtkPolyData* input = named.second;
     ASSERT_EQ(OddComponents(input, 30.0), 0);
-    vtkSmartPointer<vtkPolyData> out = Convert(
-      input, Mode(vtkTriangleToQuadFilter::FLIP_WALKS, named.first == "hemisphere_scattered"));
+    vtkSmartPointer<vtkPolyData> out = Convert(input,
+      [&](vtkTriangleToQuadFilter* f)
+      {
+        Mode(vtkTriangleToQuadFilter::FLIP_WALKS, named.first == "hemisphere_scattered")(f);
+        f->SetPairingStrategy(vtkTriangleToQuadFilter::GREEDY);
+      });
     ExpectValidFlipWalks(input, out);
     EXPECT_GT(FieldValue(out, "FlipWalks"), 80);
     EXPECT_EQ(FieldValue(out, "DividedTriangles"), 0);
@@ -279,11 +284,16 @@ TEST(FlipWalks, NeverAcrossACreaseOrARegionBorder)
     vtkSmartPointer<vtkPolyData> Mesh;
     const char* Region;
     bool Repair;
+    int Pairing;
   };
-  const std::vector<Case> cases = { { "slivered CAD part", SliveredCadPart(95), nullptr, false },
-    { "curved scattered", ScatteredDisk(400, 3, true), nullptr, true },
-    { "regions", WithRegions(PlanarDelaunay(2000, 5)), "Region", false },
-    { "regions, repaired", WithRegions(PlanarDelaunay(2000, 5)), "Region", true } };
+  // The slivered part with the greedy pairing: the front's forced moves leave it no isolated
+  // triangle to walk.
+  const int front = vtkTriangleToQuadFilter::ADVANCING_FRONT;
+  const std::vector<Case> cases = { { "slivered CAD part", SliveredCadPart(95), nullptr, false,
+                                      vtkTriangleToQuadFilter::GREEDY },
+    { "curved scattered", ScatteredDisk(400, 3, true), nullptr, true, front },
+    { "regions", WithRegions(PlanarDelaunay(2000, 5)), "Region", false, front },
+    { "regions, repaired", WithRegions(PlanarDelaunay(2000, 5)), "Region", true, front } };
   for (const Case& c : cases)
   {
     SCOPED_TRACE(c.Name);
@@ -292,6 +302,7 @@ TEST(FlipWalks, NeverAcrossACreaseOrARegionBorder)
       {
         f->SetAllQuadMode(vtkTriangleToQuadFilter::FLIP_WALKS);
         f->SetRepairLeftovers(c.Repair);
+        f->SetPairingStrategy(c.Pairing);
         if (c.Region)
         {
           f->SetRegionArrayName(c.Region);
