@@ -1,6 +1,6 @@
 #include "tqLeftoverRepair.h"
 
-#include "tqMemory.h"    // AssignLarge, AdviseHugePages
+#include "tqMemory.h"    // AssignLarge, AdviseHugePages, Prefetch
 #include "tqPairGraph.h" // CopyMates
 
 #include "vtkSMPTools.h"
@@ -98,6 +98,33 @@ public:
       {
         this->Stopped = true;
         return paths;
+      }
+      // Ask for what later entries will read (tqMemory.h Prefetch): the trees of a phase spread
+      // over the whole mesh, and at 4 million triangles a phase waited for each entry's data.
+      // PrefetchDistance entries ahead, the entry's own half-edges, state and sides; half as far
+      // ahead (its half-edges have arrived by then), its neighbours' state, stamp and mate. On
+      // Gmsh's frontal square the repair takes 0.46 s with, 0.73 s without at 4 million
+      // triangles. (Written here, not in a function of its own: see Prefetch.)
+      if (head + PrefetchDistance < this->Queue.size())
+      {
+        const Id ahead = this->Queue[head + PrefetchDistance];
+        Prefetch(&this->Twin[3 * vtkIdType(ahead)]);
+        Prefetch(&this->Node[ahead]);
+        Prefetch(&this->Admissible[ahead]);
+      }
+      if (head + PrefetchDistance / 2 < this->Queue.size())
+      {
+        const Id ahead = this->Queue[head + PrefetchDistance / 2];
+        for (vtkIdType h = 3 * vtkIdType(ahead); h < 3 * vtkIdType(ahead) + 3; ++h)
+        {
+          const Id twin = this->Twin[h];
+          if (twin >= 0)
+          {
+            Prefetch(&this->Node[twin / 3]);
+            Prefetch(&this->Stamp[twin / 3]);
+            Prefetch(&this->Mate[twin / 3]);
+          }
+        }
       }
       ++this->Taken;
       const Id v = this->Queue[head];

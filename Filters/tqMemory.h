@@ -31,7 +31,9 @@ TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
  * Ask for the cache line at p ahead of its use (GCC and Clang; elsewhere nothing). For gathers
  * through a permutation of a large array: a load that misses every cache costs hundreds of
  * nanoseconds in a virtual machine, and a loop that waits for each in turn is bound by them;
- * asked for PrefetchDistance iterations ahead, several are under way at once.
+ * asked for PrefetchDistance iterations ahead, several are under way at once. Call it in the loop
+ * itself: GCC 12 takes a function that does nothing but prefetch for a pure function, and drops
+ * the calls to it as unused (a helper like that in the repair's queue loop compiled to nothing).
  */
 inline void Prefetch(const void* p)
 {
