@@ -289,6 +289,13 @@ def main():
                 continue  # Optimal's time on large meshes: see the speed section
             out, seconds = ours(mesh, strategy, mode, smoothing)
             row(name, n, "TriToQuad", label, *measure_polydata(out), seconds)
+            if mode == 4 and smoothing == 1:
+                # For the README's Flip Walks table: the walks and the triangles left to divide
+                # (isolated before the walks: twice the walks plus those left).
+                fields = out.GetFieldData()
+                print("flip walks on %s: %d walks, %d divided triangles" % (
+                    name, fields.GetArray("FlipWalks").GetValue(0),
+                    fields.GetArray("DividedTriangles").GetValue(0)), file=sys.stderr, flush=True)
         stl = os.path.join(work, name + ".stl")
         obj = os.path.join(work, name + ".obj")
         write_mesh(mesh, stl)
