@@ -2,6 +2,10 @@
 
 Usage: mpirun -np N pvbatch mpi_scaling.py PLUGIN_SO MESH.vtp WORK_DIR [REPEATS]
 
+Plain pvbatch, not --symmetric: the script runs on rank 0 and drives the others through the
+proxies. Under --symmetric every rank runs it and writes the same piece files at once, and a rank
+can read a piece another is still writing (a "not well-formed" XML error).
+
 Rank 0 splits MESH into N pieces along a k-d tree of the cell centroids (x, then y, ...: the
 partition RedistributeDataSet makes, without shipping the data as XML), writes them as a
 partitioned .pvtp, and each rank reads its piece. The filter (default options) runs REPEATS times
