@@ -1,7 +1,7 @@
 // Core-level tests of the method's steps, driven directly on plain arrays: the edge topology,
 // the quality thresholds, the admissible pairs against an independent definition, each quad
-// template, the repair's search limit, the faces of a pairing and the T-join paths, and the
-// driver against the filter.
+// template, the front's forced moves, the repair's search limit, the faces of a pairing and the
+// T-join paths, and the driver against the filter.
 #include "TestHelpers.h"
 #include "tqAdvancingFront.h"
 #include "tqCandidatePairs.h"
