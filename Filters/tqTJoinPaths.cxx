@@ -25,10 +25,14 @@ constexpr vtkIdType NearCost = 32;
 // quads than the cheapest path, which the last searches find instead (on a torus of 4 million
 // triangles: a walk of 69 thousand quads against a path of 1,300).
 constexpr double MaximumWalkPerRootOfTriangles = 2.0;
+// The last searches (at any cost) are guided towards their targets when at most this many odd
+// quads are left and the surface has no boundary edge: each guided search first measures the
+// distance of every quad to the targets, a pass over the quads.
+constexpr vtkIdType MaximumGuidedTargets = 16;
 // Largest cost of one search step (a turn plus a 4-piece end, or a boundary end), and the number
-// of buckets the search's queue needs for it.
+// of buckets the search's queue needs for it (a guided step can add 1 more to the rank).
 constexpr vtkIdType MaxStep = 2 + 3 + BoundaryPenalty;
-constexpr vtkIdType NumberOfBuckets = MaxStep + 1;
+constexpr vtkIdType NumberOfBuckets = MaxStep + 2;
 
 class TJoinPathSearch
 {
@@ -258,13 +262,84 @@ private:
   {
     vtkIdType Item;
     vtkIdType Parent;
+    vtkIdType Cost; // of the path so far
     EntryKind Kind;
   };
 
-  // Dial's bucket queue: every step costs at most MaxStep, so buckets cost..cost+MaxStep suffice.
-  void Push(vtkIdType cost, EntryKind kind, vtkIdType item, vtkIdType parent)
+  // Dial's bucket queue, by rank: the cost, plus in a guided search the estimate of what is left
+  // (0 at an end). A step adds 1 to MaxStep + 1 to the rank (the estimate never drops by more
+  // than a step costs, nor grows by more than 1), so buckets rank..rank+MaxStep+1 suffice.
+  void Push(vtkIdType cost, EntryKind kind, vtkIdType item, vtkIdType parent, vtkIdType estimate)
   {
-    this->Buckets[cost % NumberOfBuckets].push_back({ item, parent, kind });
+    this->Buckets[(cost + estimate) % NumberOfBuckets].push_back({ item, parent, cost, kind });
+  }
+
+  // Guided searches (A*). On a closed surface the last odd quads can lie far apart, and the
+  // search for the cheapest partner covers a ball that wraps around the surface: on a torus of
+  // 4 million triangles, 6 of its 16 million states for one path of cost 1,069. A guided search
+  // first numbers the quads by their distance in quads to the nearest target, breadth-first from
+  // the targets until the start is reached (D away) and every quad up to D is numbered (a
+  // quarter of the states, each cheaper), the others counting as D + 1; then it ranks each state
+  // by its cost plus that distance. Every step costs at least 1 and moves at most one quad
+  // nearer, so the distance never overestimates what is left and drops by at most the step's
+  // cost: the search still finds a cheapest path, but settles only the states that can lie on
+  // one (0.27 million there). A start that the numbering does not reach has no path.
+  bool MeasureDistances(
+    vtkIdType s, const std::vector<unsigned char>& odd, const std::vector<vtkIdType>& oddQuads)
+  {
+    if (this->Distance.empty())
+    {
+      AssignLarge<std::int32_t>(this->Distance, this->Topology.NumberOfTriangles, -1);
+    }
+    std::vector<std::int32_t>& queue = this->DistanceQueue;
+    for (std::int32_t q : queue) // forget the last numbering
+    {
+      this->Distance[q] = -1;
+    }
+    queue.clear();
+    for (vtkIdType q : oddQuads)
+    {
+      if (odd[q])
+      {
+        this->Distance[q] = 0;
+        queue.push_back(static_cast<std::int32_t>(q));
+      }
+    }
+    for (size_t next = 0; next < queue.size(); ++next)
+    {
+      const vtkIdType f = queue[next];
+      if (this->Distance[s] >= 0 && this->Distance[f] >= this->Distance[s])
+      {
+        break; // every quad up to the start's distance is numbered
+      }
+      vtkIdType sides[4];
+      this->Faces.Sides(f, sides);
+      for (const vtkIdType side : sides)
+      {
+        if (this->Topology.GetNumberOfUses(this->Topology.EdgeOf[side]) != 2)
+        {
+          continue;
+        }
+        const vtkIdType g = this->Faces.QuadAcross(side);
+        if (this->Faces.IsQuad(g) && this->Distance[g] < 0)
+        {
+          this->Distance[g] = this->Distance[f] + 1;
+          queue.push_back(static_cast<std::int32_t>(g));
+        }
+      }
+    }
+    this->Horizon = this->Distance[s] + 1;
+    return this->Distance[s] >= 0;
+  }
+
+  // What a guided search estimates is left from quad g (0 when it is not guided).
+  vtkIdType Estimate(vtkIdType g) const
+  {
+    if (!this->Guided)
+    {
+      return 0;
+    }
+    return this->Distance[g] >= 0 ? this->Distance[g] : this->Horizon;
   }
 
   struct PathEnd
@@ -295,7 +370,7 @@ private:
         {
           if (g < 0)
           {
-            this->Push(cost + step + BoundaryPenalty, BoundaryEnd, side, state);
+            this->Push(cost + step + BoundaryPenalty, BoundaryEnd, side, state, 0);
             return;
           }
           if (g == s)
@@ -304,30 +379,32 @@ private:
           }
           if (g == target || (target < 0 && odd[g]))
           {
-            this->Push(
-              cost + step + EndCost(this->Faces.SplitMask(g, this->Split), i), OddEnd, side, state);
+            this->Push(cost + step + EndCost(this->Faces.SplitMask(g, this->Split), i), OddEnd,
+              side, state, 0);
           }
           if (target < 0 || g != target)
           {
-            this->Push(cost + step, State, 4 * g + i, state);
+            this->Push(cost + step, State, 4 * g + i, state, this->Estimate(g));
           }
         });
     };
+    const vtkIdType startRank = this->Estimate(s);
     expand(s, -1, 0, -1, this->Faces.SplitMask(s, this->Split));
     const size_t numberOfFound = collect ? collect->size() : 0;
-    for (vtkIdType cost = 0, idle = 0; idle < NumberOfBuckets; ++cost)
+    for (vtkIdType rank = startRank, idle = 0; idle < NumberOfBuckets; ++rank)
     {
-      std::vector<QueueEntry>& bucket = this->Buckets[cost % NumberOfBuckets];
+      std::vector<QueueEntry>& bucket = this->Buckets[rank % NumberOfBuckets];
       idle = bucket.empty() ? idle + 1 : 0;
-      if (cost > maxCost || cost >= best.Cost)
+      if (rank > maxCost || rank >= best.Cost)
       {
         break;
       }
-      // Entries of this cost may be appended while it is read (steps cost at least 1, so they
-      // go to later buckets; the loop still reads by index).
-      for (size_t next = 0; next < bucket.size() && cost < best.Cost; ++next)
+      // Entries of this rank may be appended while it is read (a guided step may keep the
+      // rank); the loop reads by index.
+      for (size_t next = 0; next < bucket.size() && rank < best.Cost; ++next)
       {
         const QueueEntry top = bucket[next];
+        const vtkIdType cost = top.Cost;
         if (top.Kind == BoundaryEnd)
         {
           if (boundaryCost && *boundaryCost == VTK_ID_MAX)
@@ -514,6 +591,13 @@ private:
     vtkIdType maxCost, double fromProgress, double toProgress)
   {
     const vtkIdType numberOfOdd = static_cast<vtkIdType>(oddQuads.size());
+    vtkIdType left = 0;
+    for (vtkIdType q : oddQuads)
+    {
+      left += odd[q];
+    }
+    const bool guided = maxCost == VTK_ID_MAX && left <= MaximumGuidedTargets &&
+      this->Topology.NumberOfBoundaryEdges == 0;
     for (vtkIdType k = 0; k < numberOfOdd; ++k)
     {
       const vtkIdType s = oddQuads[k];
@@ -527,7 +611,21 @@ private:
         continue;
       }
       odd[s] = 0; // not a target of its own search
-      const PathEnd end = this->Search(s, -1, maxCost, odd, nullptr);
+      PathEnd end;
+      if (guided)
+      {
+        ++this->Result.NumberOfGuidedSearches;
+        this->Guided = this->MeasureDistances(s, odd, oddQuads);
+        if (this->Guided)
+        {
+          end = this->Search(s, -1, maxCost, odd, nullptr);
+        }
+        this->Guided = false;
+      }
+      else
+      {
+        end = this->Search(s, -1, maxCost, odd, nullptr);
+      }
       if (end.Cost == VTK_ID_MAX)
       {
         odd[s] = 1; // (another search may still end on it)
@@ -539,6 +637,8 @@ private:
         odd[end.Target] = 0;
       }
     }
+    std::vector<std::int32_t>().swap(this->Distance); // the next searches are not guided
+    std::vector<std::int32_t>().swap(this->DistanceQueue);
     return true;
   }
 
@@ -558,6 +658,13 @@ private:
   std::vector<unsigned char> ParentSide;
   std::vector<vtkIdType> Settled;
   std::vector<QueueEntry> Buckets[NumberOfBuckets];
+  // Guided searches: whether the search is, per triangle its quad's distance in quads to the
+  // nearest target (-1: beyond the horizon, or not a quad), the quads numbered, and the estimate
+  // beyond them.
+  bool Guided = false;
+  std::vector<std::int32_t> Distance;
+  std::vector<std::int32_t> DistanceQueue;
+  vtkIdType Horizon = 0;
 };
 } // namespace
 

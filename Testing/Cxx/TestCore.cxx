@@ -540,6 +540,91 @@ TEST(TJoinPaths, EveryQuadEndsWithAnEvenNumberOfSplitSides)
   }
 }
 
+TEST(TJoinPaths, FarOddQuadsOnAClosedSurfaceGetACheapestPath)
+{
+  // A structured torus of 100 x 10 cells, each cell's two triangles paired, except along k cells
+  // of ring 0, where each lower triangle is paired with the next cell's upper one: a strip of
+  // k - 1 parallelograms, each joined to the next through a cell diagonal (opposite sides), with
+  // an unpaired triangle at each end. One edge of each end triangle is split, the diagonal it
+  // shares with the strip, so the strip's two end quads are the only odd quads, k - 2 quads
+  // apart: farther than the near searches reach, on a closed surface, so the last search is a
+  // guided one. The cheapest path leaves the first end quad opposite its split side (cost 1),
+  // crosses the k - 2 quads between straight (1 each) and enters the last one opposite its split
+  // side (1): cost k, splitting the k - 1 diagonals between the ends. Any other path turns
+  // (2 a turn) or goes the long way round the ring.
+  const vtkIdType m = 100, rows = 10, k = 45;
+  auto point = [](vtkIdType i, vtkIdType j) { return (j % rows) * m + i % m; };
+  std::vector<vtkIdType> tris;
+  for (vtkIdType j = 0; j < rows; ++j)
+  {
+    for (vtkIdType i = 0; i < m; ++i)
+    {
+      // Cell (i, j): lower triangle 2c (i,j) (i+1,j) (i+1,j+1), upper 2c+1 (i,j) (i+1,j+1) (i,j+1).
+      const vtkIdType cell[6] = { point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j),
+        point(i + 1, j + 1), point(i, j + 1) };
+      tris.insert(tris.end(), cell, cell + 6);
+    }
+  }
+  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(tris.data(), n, topology);
+  ASSERT_EQ(topology.NumberOfBoundaryEdges, 0);
+  std::vector<vtkIdType> mate(n);
+  for (vtkIdType c = 0; c < n / 2; ++c)
+  {
+    mate[2 * c] = 2 * c + 1;
+    mate[2 * c + 1] = 2 * c;
+  }
+  for (vtkIdType i = 0; i < k; ++i) // the lower triangle of cell i borders cell i + 1's upper one
+  {
+    mate[2 * i] = 2 * (i + 1) + 1;
+    mate[2 * (i + 1) + 1] = 2 * i;
+  }
+  mate[1] = mate[2 * k] = -1; // the upper triangle of cell 0 and the lower one of cell k
+  const tritoquad::QuadFaces faces(topology, mate);
+  std::vector<unsigned char> marked(topology.GetNumberOfEdges(), 0);
+  auto diagonal = [&topology](vtkIdType t) { return topology.EdgeOf[t % 2 ? 3 * t : 3 * t + 2]; };
+  marked[diagonal(1)] = marked[diagonal(2 * k)] = 1;
+  std::vector<vtkIdType> oddQuads;
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    if (faces.IsQuad(t) && faces.FaceOf(t) == t &&
+      tritoquad::HasOddSplitSides(faces.SplitMask(t, marked)))
+    {
+      oddQuads.push_back(t);
+    }
+  }
+  ASSERT_EQ(oddQuads.size(), 2u);
+  for (bool alongStrips : { false, true })
+  {
+    SCOPED_TRACE(alongStrips ? "along strips" : "cheapest paths");
+    std::vector<unsigned char> split = marked;
+    tritoquad::TJoinResult result;
+    ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result, nullptr, alongStrips));
+    EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
+    EXPECT_EQ(result.NumberOfStripPaths, alongStrips ? 1 : 0);
+    EXPECT_EQ(result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
+    vtkIdType added = 0;
+    for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
+    {
+      EXPECT_TRUE(split[e] || !marked[e]);
+      added += split[e] && !marked[e] ? 1 : 0;
+    }
+    EXPECT_EQ(added, k - 1);
+    for (vtkIdType i = 1; i < k; ++i) // the diagonals between the ends, the strip's
+    {
+      EXPECT_TRUE(split[diagonal(2 * i)]) << "cell " << i;
+    }
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (faces.IsQuad(t) && faces.FaceOf(t) == t)
+      {
+        EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
+      }
+    }
+  }
+}
+
 TEST(Driver, GivesTheFiltersCellsAndPoints)
 {
   // The driver on plain arrays and the filter on the same mesh: the same cells, parents and
