@@ -220,7 +220,7 @@ QuadMesh ConvertSteps(
   // Step 5: stage 2, the output cells and new points. In FlipWalks mode the isolated
   // triangles are first walked through the quads until two meet (re-dividing a copy of the
   // triangles, whose edge ids are then built again); stage 2 then divides those left, as in
-  // Conforming mode, and stage 3 smooths on the re-divided triangles.
+  // Conforming mode, and stage 3 smooths on the input triangles (below).
   StepRange stage2 = steps.Inside(); // the walks (when there are any) in its first half
   std::vector<vtkIdType> walked;
   FlipWalkReport walks;
@@ -294,6 +294,20 @@ QuadMesh ConvertSteps(
     }
     result.NumberOfUndonePairs = undone;
   }
+  // FlipWalks with the quality stage: the new points that stage 2 placed in re-divided triangles
+  // go back onto the input triangles, on which stage 3 then moves the points (the walks'
+  // triangles are not the input surface where it is curved). A point put back can fold or bend
+  // its faces (on a strongly curved scattered mesh, a piece folded by 45 degrees): stage 3
+  // untangles them. With the stage off they stay on the walks' triangles, where the faces are
+  // valid.
+  MeshTopology inputTopology;
+  const bool walkedInput = !result.WalkSource.empty() && options.SmoothingMode != Smoothing::Off;
+  if (walkedInput)
+  {
+    BuildMeshTopology(mesh.Triangles, n, inputTopology, false);
+    PlaceOnInputTriangles(
+      points, mesh.Triangles, inputTopology, tris, result.WalkSource, result.NewPoints);
+  }
   // Joined pairs of input triangles, and (FlipWalks) the walks' quads that stage 2 kept.
   for (vtkIdType t = 0; t < n; ++t)
   {
@@ -331,8 +345,9 @@ QuadMesh ConvertSteps(
     }
     smoothing.SinglePrecision = options.SinglePrecisionOutput;
     StepRange progress = steps.Inside();
-    if (!SmoothQuadMesh(points, mesh.NumberOfPoints, tris, topology, smoothing, result,
-          result.MovedInputPoints, result.Smoothing, progress.Get()))
+    if (!SmoothQuadMesh(points, mesh.NumberOfPoints, walkedInput ? mesh.Triangles : tris,
+          walkedInput ? inputTopology : topology, smoothing, result, result.MovedInputPoints,
+          result.Smoothing, progress.Get()))
     {
       result.Aborted = true;
       return result;

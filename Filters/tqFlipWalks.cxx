@@ -958,4 +958,97 @@ bool WalkIsolatedTriangles(const double* points, const vtkIdType* input,
   return true;
 }
 
+//------------------------------------------------------------------------------
+void PlaceOnInputTriangles(const double* points, const vtkIdType* input,
+  const MeshTopology& inputTopology, const vtkIdType* walked, const std::vector<vtkIdType>& source,
+  std::vector<NewPoint>& newPoints)
+{
+  const vtkIdType n = inputTopology.NumberOfTriangles;
+  // The input triangles of the re-divided slots, by corner.
+  std::vector<std::pair<vtkIdType, vtkIdType>> byCorner;
+  for (vtkIdType s = 0; s < n; ++s)
+  {
+    for (int j = 0; source[s] >= 0 && j < 3; ++j)
+    {
+      byCorner.emplace_back(input[3 * s + j], s);
+    }
+  }
+  std::sort(byCorner.begin(), byCorner.end());
+  auto around = [&byCorner](vtkIdType p, std::vector<vtkIdType>& out)
+  {
+    auto it = std::lower_bound(byCorner.begin(), byCorner.end(), std::make_pair(p, vtkIdType(-1)));
+    for (; it != byCorner.end() && it->first == p; ++it)
+    {
+      out.push_back(it->second);
+    }
+  };
+  std::vector<vtkIdType> candidates;
+  for (NewPoint& np : newPoints)
+  {
+    const vtkIdType s = np.Triangle;
+    if (s < 0 || source[s] < 0)
+    {
+      continue; // placed in a slot that holds its input triangle: on it already
+    }
+    candidates.clear();
+    if (np.NumberOfIds == 2)
+    {
+      // The midpoint of an input edge: stored on an input triangle of that edge.
+      around(np.Ids[0], candidates);
+      const auto edge = std::find_if(candidates.begin(), candidates.end(),
+        [&](vtkIdType u)
+        {
+          const vtkIdType* c = input + 3 * u;
+          return c[0] == np.Ids[1] || c[1] == np.Ids[1] || c[2] == np.Ids[1];
+        });
+      if (edge != candidates.end())
+      {
+        np.Triangle = *edge;
+        continue;
+      }
+      candidates.clear();
+    }
+    // The input triangles around: at the corners of the re-divided triangle, and next to those.
+    for (int j = 0; j < 3; ++j)
+    {
+      around(walked[3 * s + j], candidates);
+    }
+    const size_t atCorners = candidates.size();
+    for (size_t k = 0; k < atCorners; ++k)
+    {
+      for (vtkIdType h = 3 * candidates[k]; h < 3 * candidates[k] + 3; ++h)
+      {
+        const vtkIdType twin = inputTopology.Twin[h];
+        if (twin >= 0 && source[TriangleOf(twin)] >= 0)
+        {
+          candidates.push_back(TriangleOf(twin));
+        }
+      }
+    }
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    double x[3];
+    EvaluatePoint(np, points, x);
+    double nearest = VTK_DOUBLE_MAX;
+    for (vtkIdType u : candidates)
+    {
+      const vtkIdType* c = input + 3 * u;
+      double weights[3];
+      const double d2 =
+        ClosestPointWeights(points + 3 * c[0], points + 3 * c[1], points + 3 * c[2], x, weights);
+      if (d2 < nearest)
+      {
+        nearest = d2;
+        np.NumberOfIds = 3;
+        np.Triangle = u;
+        for (int j = 0; j < 3; ++j)
+        {
+          np.Ids[j] = c[j];
+          np.Weights[j] = weights[j];
+        }
+      }
+    }
+  }
+}
+
 } // namespace tritoquad

@@ -9,8 +9,9 @@
  * quad Q' and a triangle L' (the ear): L has moved one step, and the quad it leaves behind is new.
  * When the moving triangle reaches another isolated triangle, the two are joined into a quad.
  * Every triangle of the walked region keeps its place in the triangle array (its slot) and takes
- * one of the region's new triangles, so the rest of the method (stage 2's cells, stage 3) runs on
- * the re-divided triangles unchanged, and no point is added.
+ * one of the region's new triangles, so stage 2 runs on the re-divided triangles unchanged, and
+ * no point is added; the points stage 2 adds there, and stage 3's moves, are then put back on the
+ * input triangles (PlaceOnInputTriangles), since the walks' triangles leave a curved surface.
  *
  * What a walk may do: it crosses only sides that a pair could be joined across, judged on the
  * input triangles (both usable, a manifold edge traversed both ways, the same region label,
@@ -47,6 +48,7 @@
 #define tqFlipWalks_h
 
 #include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqGeometry.h"             // for NewPoint
 #include "tqMeshTopology.h"         // for MeshTopology
 #include "tqMonitor.h"              // for Monitor
 
@@ -96,6 +98,22 @@ TRITOQUADFILTERS_EXPORT bool WalkIsolatedTriangles(const double* points, const v
   std::vector<vtkIdType>& tris, MeshTopology& topology, std::vector<vtkIdType>& mate,
   const FlipWalkOptions& options, std::vector<vtkIdType>& source, FlipWalkReport& report,
   Monitor* monitor = nullptr);
+
+/**
+ * After stage 2 on the re-divided triangles: put back on the input surface the new points that
+ * stage 2 placed in a re-divided triangle (a divided triangle's incentre, a cut quad's interior
+ * point, the midpoint of a side that is not an input edge), which lie on that triangle, off a
+ * curved input surface (on the bundled scattered hemisphere by up to 1.6e-4 of its radius). Each
+ * goes to the closest point of the input triangles that the walks re-divided around it (those at
+ * the corners of its triangle and their neighbours: the re-divided triangles cover the same
+ * region as the input triangles they replaced), and is stored on that input triangle, where its
+ * point data are interpolated and stage 3 walks it. A midpoint of an input edge stays where it
+ * is, stored on an input triangle of that edge (on a wall it slides along it). input: the input
+ * triangles; inputTopology: their twins; walked and source: as WalkIsolatedTriangles gave them.
+ */
+TRITOQUADFILTERS_EXPORT void PlaceOnInputTriangles(const double* points, const vtkIdType* input,
+  const MeshTopology& inputTopology, const vtkIdType* walked, const std::vector<vtkIdType>& source,
+  std::vector<NewPoint>& newPoints);
 
 } // namespace tritoquad
 

@@ -122,6 +122,66 @@ void IncenterWeights(const double* a, const double* b, const double* c, double w
 }
 
 //------------------------------------------------------------------------------
+double ClosestPointWeights(
+  const double* a, const double* b, const double* c, const double* x, double weights[3])
+{
+  // By the region of the triangle's plane x projects into (C. Ericson, "Real-Time Collision
+  // Detection", 5.1.5): a corner, a side, or the inside.
+  double ab[3], ac[3], ax[3], bx[3], cx[3];
+  Sub(b, a, ab);
+  Sub(c, a, ac);
+  Sub(x, a, ax);
+  Sub(x, b, bx);
+  Sub(x, c, cx);
+  const double d1 = vtkMath::Dot(ab, ax), d2 = vtkMath::Dot(ac, ax);
+  const double d3 = vtkMath::Dot(ab, bx), d4 = vtkMath::Dot(ac, bx);
+  const double d5 = vtkMath::Dot(ab, cx), d6 = vtkMath::Dot(ac, cx);
+  const double va = d3 * d6 - d5 * d4, vb = d5 * d2 - d1 * d6, vc = d1 * d4 - d3 * d2;
+  double u = 0.0, v = 0.0; // the weights of b and c
+  if (d1 <= 0.0 && d2 <= 0.0)
+  {
+    // corner a
+  }
+  else if (d3 >= 0.0 && d4 <= d3)
+  {
+    u = 1.0; // corner b
+  }
+  else if (d6 >= 0.0 && d5 <= d6)
+  {
+    v = 1.0; // corner c
+  }
+  else if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
+  {
+    u = d1 / (d1 - d3); // side ab
+  }
+  else if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
+  {
+    v = d2 / (d2 - d6); // side ac
+  }
+  else if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
+  {
+    v = (d4 - d3) / ((d4 - d3) + (d5 - d6)); // side bc
+    u = 1.0 - v;
+  }
+  else
+  {
+    const double sum = va + vb + vc;
+    u = vb / sum;
+    v = vc / sum;
+  }
+  weights[0] = 1.0 - u - v;
+  weights[1] = u;
+  weights[2] = v;
+  double d2sum = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double y = weights[0] * a[k] + weights[1] * b[k] + weights[2] * c[k] - x[k];
+    d2sum += y * y;
+  }
+  return d2sum;
+}
+
+//------------------------------------------------------------------------------
 double FaceScore(int count, const double* const x[4], const double reference[3], double cosFeature)
 {
   // The sides once (side i from corner i to corner i+1) with their squared lengths, and each

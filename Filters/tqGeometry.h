@@ -83,6 +83,11 @@ inline void EvaluatePoint(const NewPoint& p, const double* points, double x[3])
   }
 }
 
+/// The point of triangle a b c closest to x, as barycentric weights (each in 0..1, summing to 1);
+/// returns its squared distance to x.
+TRITOQUADFILTERS_EXPORT double ClosestPointWeights(
+  const double* a, const double* b, const double* c, const double* x, double weights[3]);
+
 /// Barycentric weights of the incentre of triangle a b c: each corner weighs the length of the
 /// side opposite it.
 TRITOQUADFILTERS_EXPORT void IncenterWeights(

@@ -229,10 +229,13 @@ TEST(Smoothing, EveryPointStaysOnTheInputSurface)
     for (int smoothing :
       { vtkTriangleToQuadFilter::NEW_POINTS, vtkTriangleToQuadFilter::ALL_POINTS })
     {
-      for (int mode :
-        { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::KEEP_TRIANGLES })
+      // (Flip Walks: stage 2 and 3 run on the walks' re-divided triangles, which are off a
+      // curved input surface; the new points and the moves go back onto the input triangles.)
+      for (int mode : { vtkTriangleToQuadFilter::CONFORMING,
+             vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::FLIP_WALKS })
       {
-        SCOPED_TRACE(named.first + ", smoothing " + std::to_string(smoothing));
+        SCOPED_TRACE(named.first + ", smoothing " + std::to_string(smoothing) + ", mode " +
+          std::to_string(mode));
         vtkSmartPointer<vtkPolyData> out = Convert(named.second, Settings(mode, smoothing));
         // Up to rounding: the output points have the input's precision.
         const double rounding = named.second->GetPoints()->GetDataType() == VTK_FLOAT ? 1e-6 : 1e-9;
@@ -471,4 +474,45 @@ TEST(Smoothing, PointsSharedWithOtherCellsAndHangingNodesStay)
   }
   EXPECT_GT(marked, 0);
   EXPECT_EQ(static_cast<vtkIdType>(HangingNodes(hanging).size()), marked);
+}
+
+TEST(Smoothing, BestQualitySettingsGiveConformingQuadsOfHigherShape)
+{
+  // The settings the README gives for the best quads (Optimal pairing, Flip Walks, All Points,
+  // 20 passes) on the bundled scattered hemisphere: all quads, conforming, every point on the
+  // input surface and the boundary kept, every quad valid, and a shape well above the defaults'
+  // and 1.2 times Gmsh's Blossom's on this mesh (mean eta 0.473, the README's comparison), with
+  // the 90% of acceptable quads aimed at.
+  vtkSmartPointer<vtkPolyData> input = ReadData("hemisphere_scattered.vtp");
+  vtkSmartPointer<vtkPolyData> best = Convert(input,
+    [](vtkTriangleToQuadFilter* f)
+    {
+      f->SetPairingStrategy(vtkTriangleToQuadFilter::OPTIMAL);
+      f->SetAllQuadMode(vtkTriangleToQuadFilter::FLIP_WALKS);
+      f->SetSmoothing(vtkTriangleToQuadFilter::ALL_POINTS);
+      f->SetSmoothingIterations(20);
+      f->ComputeQualityOn();
+    });
+  vtkSmartPointer<vtkPolyData> defaults =
+    Convert(input, [](vtkTriangleToQuadFilter* f) { f->ComputeQualityOn(); });
+  const CellCounts counts = CountCells(best);
+  EXPECT_EQ(counts.Triangles, 0);
+  EXPECT_EQ(counts.Other, 0);
+  ASSERT_GT(counts.Quads, 0);
+  const EdgeReport edges = CheckEdges(best);
+  EXPECT_EQ(edges.OverUsed, 0);
+  EXPECT_EQ(edges.SameDirection, 0);
+  EXPECT_TRUE(HangingNodes(best).empty());
+  EXPECT_NEAR(SurfaceArea(best), SurfaceArea(input), 0.01 * SurfaceArea(input));
+  EXPECT_LE(MaxDistanceToSurface(best, input), 1e-9 * Diagonal(input));
+  EXPECT_LE(MaxBoundaryDistance(best, input), 1e-9 * Diagonal(input));
+  const std::vector<double> jacobians = ScaledJacobians(best);
+  EXPECT_GT(*std::min_element(jacobians.begin(), jacobians.end()), 0.0);
+  EXPECT_EQ(FieldValue(best, "InvalidQuadsAfter"), 0);
+  double minEta, meanEta, defaultMin, defaultMean;
+  QuadEta(best, minEta, meanEta);
+  QuadEta(defaults, defaultMin, defaultMean);
+  EXPECT_GT(meanEta, 1.2 * 0.473);
+  EXPECT_GT(meanEta, defaultMean + 0.15);
+  EXPECT_GE(FieldValue(best, "AcceptableQuads"), 0.9 * counts.Quads);
 }
