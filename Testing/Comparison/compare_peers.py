@@ -201,12 +201,13 @@ def delaunay(count):
     return triangulate(points)
 
 
-def ours(mesh, strategy, mode, smoothing):
+def ours(mesh, strategy, mode, smoothing, passes=5):
     f = vtkTriangleToQuadFilter()
     f.SetInputData(mesh)
     f.SetPairingStrategy(strategy)
     f.SetAllQuadMode(mode)
     f.SetSmoothing(smoothing)
+    f.SetSmoothingIterations(passes)
     start = time.perf_counter()
     f.Update()
     return f.GetOutput(), time.perf_counter() - start
@@ -274,20 +275,21 @@ def main():
 
     for name, mesh in meshes:
         n = mesh.GetNumberOfCells()
-        for label, strategy, mode, smoothing in (
-                ("front + repair, quad-dominant (default smoothing: none to move)", 0, 0, 1),
-                ("front + repair, quad-dominant, All Points", 0, 0, 2),
-                ("optimal, quad-dominant, All Points", 2, 0, 2),
-                ("front + repair, conforming, smoothing Off", 0, 1, 0),
-                ("front + repair, conforming (defaults: New Points)", 0, 1, 1),
-                ("front + repair, conforming, All Points", 0, 1, 2),
-                ("optimal, conforming, All Points", 2, 1, 2),
-                ("front + repair, flip walks (default smoothing)", 0, 4, 1),
-                ("front + repair, flip walks, All Points", 0, 4, 2),
-                ("subdivide all (default smoothing)", 0, 3, 1)):
-            if strategy == 2 and n > 20000:
+        for label, strategy, mode, smoothing, passes in (
+                ("front + repair, quad-dominant (default smoothing: none to move)", 0, 0, 1, 5),
+                ("front + repair, quad-dominant, All Points", 0, 0, 2, 5),
+                ("optimal, quad-dominant, All Points", 2, 0, 2, 5),
+                ("front + repair, conforming, smoothing Off", 0, 1, 0, 5),
+                ("front + repair, conforming (defaults: New Points)", 0, 1, 1, 5),
+                ("front + repair, conforming, All Points", 0, 1, 2, 5),
+                ("optimal, conforming, All Points", 2, 1, 2, 5),
+                ("front + repair, flip walks (default smoothing)", 0, 4, 1, 5),
+                ("front + repair, flip walks, All Points", 0, 4, 2, 5),
+                ("best quality: optimal, flip walks, All Points, 20 passes", 2, 4, 2, 20),
+                ("subdivide all (default smoothing)", 0, 3, 1, 5)):
+            if strategy == 2 and n > 20000 and passes == 5:
                 continue  # Optimal's time on large meshes: see the speed section
-            out, seconds = ours(mesh, strategy, mode, smoothing)
+            out, seconds = ours(mesh, strategy, mode, smoothing, passes)
             row(name, n, "TriToQuad", label, *measure_polydata(out), seconds)
             if mode == 4 and smoothing == 1:
                 # For the README's Flip Walks table: the walks and the triangles left to divide

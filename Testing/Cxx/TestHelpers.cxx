@@ -574,6 +574,30 @@ std::set<vtkIdType> HangingNodes(vtkPolyData* mesh, double relativeTolerance)
   return hanging;
 }
 
+std::string ConformingQuadsDefect(vtkPolyData* mesh)
+{
+  const CellCounts counts = CountCells(mesh);
+  const EdgeReport edges = CheckEdges(mesh);
+  std::string defect;
+  auto add = [&defect](vtkIdType count, const char* what)
+  {
+    if (count > 0)
+    {
+      defect += (defect.empty() ? "" : ", ") + std::to_string(count) + " " + what;
+    }
+  };
+  if (counts.Quads == 0)
+  {
+    defect = "no quad";
+  }
+  add(counts.Triangles, "triangles");
+  add(counts.Other, "other cells");
+  add(edges.OverUsed, "edges used by more than two faces");
+  add(edges.SameDirection, "edges used twice the same way");
+  add(static_cast<vtkIdType>(HangingNodes(mesh).size()), "hanging nodes");
+  return defect;
+}
+
 double SurfaceArea(vtkPolyData* mesh)
 {
   double area = 0.0;

@@ -73,6 +73,9 @@ struct EdgeReport
 EdgeReport CheckEdges(vtkPolyData* mesh);
 /// Points that lie strictly inside some face's edge (geometric T-junctions), relative tolerance.
 std::set<vtkIdType> HangingNodes(vtkPolyData* mesh, double relativeTolerance = 1e-9);
+/// What keeps mesh from being a conforming all-quad mesh (no quad, a cell that is not a quad, an
+/// edge used by more than two faces or twice the same way, a hanging node), or empty.
+std::string ConformingQuadsDefect(vtkPolyData* mesh);
 /// Every edge of the mesh's polygons (lower, higher point id) with one value per use: +1 when the
 /// face runs it from the lower id, -1 otherwise.
 std::map<std::pair<vtkIdType, vtkIdType>, std::vector<int>> EdgeUses(vtkPolyData* mesh);

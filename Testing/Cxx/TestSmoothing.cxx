@@ -495,14 +495,8 @@ TEST(Smoothing, BestQualitySettingsGiveConformingQuadsOfHigherShape)
     });
   vtkSmartPointer<vtkPolyData> defaults =
     Convert(input, [](vtkTriangleToQuadFilter* f) { f->ComputeQualityOn(); });
-  const CellCounts counts = CountCells(best);
-  EXPECT_EQ(counts.Triangles, 0);
-  EXPECT_EQ(counts.Other, 0);
-  ASSERT_GT(counts.Quads, 0);
-  const EdgeReport edges = CheckEdges(best);
-  EXPECT_EQ(edges.OverUsed, 0);
-  EXPECT_EQ(edges.SameDirection, 0);
-  EXPECT_TRUE(HangingNodes(best).empty());
+  EXPECT_EQ(ConformingQuadsDefect(best), "");
+  const vtkIdType quads = CountCells(best).Quads;
   EXPECT_NEAR(SurfaceArea(best), SurfaceArea(input), 0.01 * SurfaceArea(input));
   EXPECT_LE(MaxDistanceToSurface(best, input), 1e-9 * Diagonal(input));
   EXPECT_LE(MaxBoundaryDistance(best, input), 1e-9 * Diagonal(input));
@@ -514,5 +508,5 @@ TEST(Smoothing, BestQualitySettingsGiveConformingQuadsOfHigherShape)
   QuadEta(defaults, defaultMin, defaultMean);
   EXPECT_GT(meanEta, 1.2 * 0.473);
   EXPECT_GT(meanEta, defaultMean + 0.15);
-  EXPECT_GE(FieldValue(best, "AcceptableQuads"), 0.9 * counts.Quads);
+  EXPECT_GE(FieldValue(best, "AcceptableQuads"), 0.9 * quads);
 }

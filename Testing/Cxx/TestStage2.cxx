@@ -134,14 +134,7 @@ vtkSmartPointer<vtkPolyData> ConvertMode(vtkPolyData* input, int mode, int inter
 // Only quads, every edge used at most twice and in opposite directions, no hanging node.
 void ExpectConformingQuads(vtkPolyData* output)
 {
-  const CellCounts counts = CountCells(output);
-  EXPECT_EQ(counts.Triangles, 0);
-  EXPECT_EQ(counts.Other, 0);
-  EXPECT_GT(counts.Quads, 0);
-  const EdgeReport edges = CheckEdges(output);
-  EXPECT_EQ(edges.OverUsed, 0);
-  EXPECT_EQ(edges.SameDirection, 0);
-  EXPECT_EQ(HangingNodes(output).size(), 0u);
+  EXPECT_EQ(ConformingQuadsDefect(output), "");
 }
 
 void CheckConformingAllQuad(const Case& c, vtkPolyData* input, vtkPolyData* output)
