@@ -70,8 +70,9 @@ struct RepairReport
  * such a phase finds). A phase also ends as soon as at most one tree is left: a path needs two
  * unpaired ends. Any of these ends proves the pairing a maximum matching of the admissible pairs
  * (Berge's theorem): the number of pairs the Optimal strategy finds. Measured on Gmsh's
- * frontal-Delaunay squares: at a million triangles the first phase ends (1.2 queue entries per
- * triangle, 0.2 s); at 4 million, 5.5 s in some 25 phases.
+ * frontal-Delaunay squares after the front's forced moves (tritoquad_repair): at a million
+ * triangles the first phase ends (0.83 queue entries per triangle in all, 0.034 s); at 4
+ * million, 3 phases (1.9 entries per triangle, 0.53 s).
  *
  * Returns the number of paths; report (optional) gets the figures of each step.
  */
