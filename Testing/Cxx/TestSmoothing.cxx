@@ -253,7 +253,8 @@ TEST(Smoothing, BoundaryAndFeatureCurvesStayTheSame)
 {
   // The disk's boundary circle, and the CAD part's creases (the bottom rim at 90 degrees and two
   // fillet rings above 30): the output's edges on them add up to exactly their length, with the
-  // stage off and on, so no point left them and no edge cuts across them.
+  // stage off and on, conforming and with Flip Walks (whose points are put back on the input
+  // triangles), so no point left them and no edge cuts across them.
   const vtkSmartPointer<vtkPolyData> inputs[] = { ScatteredDisk(3000, 7, false),
     SliveredCadPart(95) };
   for (vtkPolyData* input : inputs)
@@ -269,14 +270,16 @@ TEST(Smoothing, BoundaryAndFeatureCurvesStayTheSame)
       length += std::sqrt(vtkMath::Distance2BetweenPoints(a, b));
     }
     const double tolerance = 1e-9 * Diagonal(input);
-    for (int smoothing : SmoothingModes)
+    for (int mode : { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::FLIP_WALKS })
     {
-      SCOPED_TRACE("smoothing " + std::to_string(smoothing));
-      vtkSmartPointer<vtkPolyData> out =
-        Convert(input, Settings(vtkTriangleToQuadFilter::CONFORMING, smoothing));
-      EXPECT_NEAR(LengthOnWalls(out, input, walls, tolerance), length, 1e-9 * length);
-      EXPECT_LE(MaxBoundaryDistance(out, input), tolerance);
-      EXPECT_NEAR(SurfaceArea(out), SurfaceArea(input), 1e-3 * SurfaceArea(input));
+      for (int smoothing : SmoothingModes)
+      {
+        SCOPED_TRACE("mode " + std::to_string(mode) + ", smoothing " + std::to_string(smoothing));
+        vtkSmartPointer<vtkPolyData> out = Convert(input, Settings(mode, smoothing));
+        EXPECT_NEAR(LengthOnWalls(out, input, walls, tolerance), length, 1e-9 * length);
+        EXPECT_LE(MaxBoundaryDistance(out, input), tolerance);
+        EXPECT_NEAR(SurfaceArea(out), SurfaceArea(input), 1e-3 * SurfaceArea(input));
+      }
     }
   }
 }
@@ -287,8 +290,8 @@ TEST(Smoothing, NeverWorseFaceByFace)
   // QualityFloor = 0.3), the worst quad is no worse, and the mean rises.
   for (const auto& named : UserMeshes())
   {
-    for (int mode :
-      { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::KEEP_TRIANGLES })
+    for (int mode : { vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::KEEP_TRIANGLES,
+           vtkTriangleToQuadFilter::FLIP_WALKS })
     {
       vtkSmartPointer<vtkPolyData> off =
         Convert(named.second, Settings(mode, vtkTriangleToQuadFilter::SMOOTHING_OFF));
