@@ -137,41 +137,47 @@ double ClosestPointWeights(
   const double d3 = vtkMath::Dot(ab, bx), d4 = vtkMath::Dot(ac, bx);
   const double d5 = vtkMath::Dot(ab, cx), d6 = vtkMath::Dot(ac, cx);
   const double va = d3 * d6 - d5 * d4, vb = d5 * d2 - d1 * d6, vc = d1 * d4 - d3 * d2;
-  double u = 0.0, v = 0.0; // the weights of b and c
+  // Each region's weights directly (not one as 1 minus the others), so that none is below 0.
+  double w[3] = { 1.0, 0.0, 0.0 };
   if (d1 <= 0.0 && d2 <= 0.0)
   {
-    // corner a
+    // corner a (and a degenerate triangle whose regions are empty)
   }
   else if (d3 >= 0.0 && d4 <= d3)
   {
-    u = 1.0; // corner b
+    w[0] = 0.0, w[1] = 1.0; // corner b
   }
   else if (d6 >= 0.0 && d5 <= d6)
   {
-    v = 1.0; // corner c
+    w[0] = 0.0, w[2] = 1.0; // corner c
   }
   else if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
   {
-    u = d1 / (d1 - d3); // side ab
+    w[1] = d1 / (d1 - d3); // side ab
+    w[0] = 1.0 - w[1];
   }
   else if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
   {
-    v = d2 / (d2 - d6); // side ac
+    w[2] = d2 / (d2 - d6); // side ac
+    w[0] = 1.0 - w[2];
   }
   else if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
   {
-    v = (d4 - d3) / ((d4 - d3) + (d5 - d6)); // side bc
-    u = 1.0 - v;
+    w[2] = (d4 - d3) / ((d4 - d3) + (d5 - d6)); // side bc
+    w[1] = 1.0 - w[2];
+    w[0] = 0.0;
   }
-  else
+  else if (va + vb + vc > 0.0)
   {
-    const double sum = va + vb + vc;
-    u = vb / sum;
-    v = vc / sum;
+    const double sum = va + vb + vc; // the inside: va, vb, vc > 0
+    w[0] = va / sum;
+    w[1] = vb / sum;
+    w[2] = vc / sum;
   }
-  weights[0] = 1.0 - u - v;
-  weights[1] = u;
-  weights[2] = v;
+  for (int k = 0; k < 3; ++k)
+  {
+    weights[k] = w[k];
+  }
   double d2sum = 0.0;
   for (int k = 0; k < 3; ++k)
   {

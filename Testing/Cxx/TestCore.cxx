@@ -178,6 +178,55 @@ TEST(Quality, EtaAndTheOneAnd179DegreeThresholds)
   EXPECT_EQ(tritoquad::QuadQuality(square[0], square[1], square[2], square[3], zero), -1.0);
 }
 
+TEST(Geometry, ClosestPointOfATriangleBeatsEverySampleOfIt)
+{
+  // Points all around a scalene triangle, off its plane (beyond each corner, each side, and over
+  // the inside): the closest point's weights are barycentric (0..1, summing to 1), its distance
+  // is the one returned, and no point of a fine barycentric grid of the triangle is closer.
+  const double a[3] = { 0.0, 0.0, 0.0 }, b[3] = { 3.0, 0.2, 0.1 }, c[3] = { 0.7, 2.0, -0.3 };
+  int inside = 0, onSides = 0, atCorners = 0;
+  for (double x = -2.0; x <= 5.0; x += 0.5)
+  {
+    for (double y = -2.0; y <= 4.0; y += 0.5)
+    {
+      const double p[3] = { x, y, 0.4 * std::sin(x + y) };
+      double w[3];
+      const double d2 = tritoquad::ClosestPointWeights(a, b, c, p, w);
+      double q[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        EXPECT_GE(w[k], 0.0);
+        EXPECT_LE(w[k], 1.0);
+        q[k] = w[0] * a[k] + w[1] * b[k] + w[2] * c[k];
+      }
+      EXPECT_NEAR(w[0] + w[1] + w[2], 1.0, 1e-12);
+      EXPECT_NEAR(vtkMath::Distance2BetweenPoints(p, q), d2, 1e-12);
+      const int zeros = (w[0] == 0.0) + (w[1] == 0.0) + (w[2] == 0.0);
+      inside += zeros == 0;
+      onSides += zeros == 1;
+      atCorners += zeros == 2;
+      constexpr int Steps = 60;
+      for (int i = 0; i <= Steps; ++i)
+      {
+        for (int j = 0; i + j <= Steps; ++j)
+        {
+          const double u = double(i) / Steps, v = double(j) / Steps;
+          double r[3];
+          for (int k = 0; k < 3; ++k)
+          {
+            r[k] = (1.0 - u - v) * a[k] + u * b[k] + v * c[k];
+          }
+          ASSERT_LE(d2, vtkMath::Distance2BetweenPoints(p, r) + 1e-12) << x << " " << y;
+        }
+      }
+    }
+  }
+  // Every kind of region was met.
+  EXPECT_GT(inside, 0);
+  EXPECT_GT(onSides, 0);
+  EXPECT_GT(atCorners, 0);
+}
+
 TEST(CandidatePairs, AgreeWithAnIndependentAdmissibilityCheck)
 {
   struct Case
