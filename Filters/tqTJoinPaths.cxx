@@ -316,7 +316,7 @@ private:
       this->Faces.Sides(f, sides);
       for (const vtkIdType side : sides)
       {
-        if (this->Topology.GetNumberOfUses(this->Topology.EdgeOf[side]) != 2)
+        if (this->Topology.Twin[side] < 0) // a boundary or non-manifold edge
         {
           continue;
         }
