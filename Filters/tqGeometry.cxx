@@ -138,7 +138,8 @@ double ClosestPointWeights(
   const double d5 = vtkMath::Dot(ab, cx), d6 = vtkMath::Dot(ac, cx);
   const double va = d3 * d6 - d5 * d4, vb = d5 * d2 - d1 * d6, vc = d1 * d4 - d3 * d2;
   // Each region's weights directly (not one as 1 minus the others), so that none is below 0.
-  double w[3] = { 1.0, 0.0, 0.0 };
+  double* w = weights;
+  w[0] = 1.0, w[1] = w[2] = 0.0;
   if (d1 <= 0.0 && d2 <= 0.0)
   {
     // corner a (and a degenerate triangle whose regions are empty)
@@ -174,14 +175,10 @@ double ClosestPointWeights(
     w[1] = vb / sum;
     w[2] = vc / sum;
   }
-  for (int k = 0; k < 3; ++k)
-  {
-    weights[k] = w[k];
-  }
   double d2sum = 0.0;
   for (int k = 0; k < 3; ++k)
   {
-    const double y = weights[0] * a[k] + weights[1] * b[k] + weights[2] * c[k] - x[k];
+    const double y = w[0] * a[k] + w[1] * b[k] + w[2] * c[k] - x[k];
     d2sum += y * y;
   }
   return d2sum;

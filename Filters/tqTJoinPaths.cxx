@@ -26,8 +26,8 @@ constexpr vtkIdType NearCost = 32;
 // triangles: a walk of 69 thousand quads against a path of 1,300).
 constexpr double MaximumWalkPerRootOfTriangles = 2.0;
 // The last searches (at any cost) are guided towards their targets when at most this many odd
-// quads are left and the surface has no boundary edge: each guided search first measures the
-// distance of every quad to the targets, a pass over the quads.
+// quads are left and the surface has no boundary edge: each guided search first numbers the
+// quads by their distance to the targets, out to the start's (MeasureDistances).
 constexpr vtkIdType MaximumGuidedTargets = 16;
 // Largest cost of one search step (a turn plus a 4-piece end, or a boundary end), and the number
 // of buckets the search's queue needs for it (a guided step can add 1 more to the rank).
@@ -611,21 +611,12 @@ private:
         continue;
       }
       odd[s] = 0; // not a target of its own search
-      PathEnd end;
-      if (guided)
-      {
-        ++this->Result.NumberOfGuidedSearches;
-        this->Guided = this->MeasureDistances(s, odd, oddQuads);
-        if (this->Guided)
-        {
-          end = this->Search(s, -1, maxCost, odd, nullptr);
-        }
-        this->Guided = false;
-      }
-      else
-      {
-        end = this->Search(s, -1, maxCost, odd, nullptr);
-      }
+      // (A guided search whose numbering does not reach s has no path: it is not run.)
+      this->Guided = guided && this->MeasureDistances(s, odd, oddQuads);
+      this->Result.NumberOfGuidedSearches += guided ? 1 : 0;
+      const PathEnd end =
+        guided && !this->Guided ? PathEnd() : this->Search(s, -1, maxCost, odd, nullptr);
+      this->Guided = false;
       if (end.Cost == VTK_ID_MAX)
       {
         odd[s] = 1; // (another search may still end on it)
