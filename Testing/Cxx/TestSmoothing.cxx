@@ -229,8 +229,8 @@ TEST(Smoothing, EveryPointStaysOnTheInputSurface)
     for (int smoothing :
       { vtkTriangleToQuadFilter::NEW_POINTS, vtkTriangleToQuadFilter::ALL_POINTS })
     {
-      // (Flip Walks: stage 2 and 3 run on the walks' re-divided triangles, which are off a
-      // curved input surface; the new points and the moves go back onto the input triangles.)
+      // (Flip Walks: stage 2 runs on the walks' re-divided triangles, which are off a curved
+      // input surface; its new points go back onto the input triangles, where stage 3 moves them.)
       for (int mode : { vtkTriangleToQuadFilter::CONFORMING,
              vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::FLIP_WALKS })
       {
