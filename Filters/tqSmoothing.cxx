@@ -122,8 +122,25 @@ public:
         }
       }
     }
-    // A kept unusable triangle is not scored: its corners stay.
+    // The faces the stage may change: all of them in AllPoints mode; otherwise those with a
+    // new point (the only points that move). Found in one pass over the corners, so that the
+    // rest of the set-up costs what moves, not the mesh (a half of Gmsh's million-triangle
+    // square has one divided triangle and 250 thousand quads).
+    this->Candidates.clear();
     for (vtkIdType c = 0; c < cells; ++c)
+    {
+      bool candidate = all;
+      for (vtkIdType i = this->Mesh.Offsets[c]; !candidate && i < this->Mesh.Offsets[c + 1]; ++i)
+      {
+        candidate = this->Mesh.Connectivity[i] >= this->NumberOfPoints;
+      }
+      if (candidate)
+      {
+        this->Candidates.push_back(c);
+      }
+    }
+    // A kept unusable triangle is not scored: its corners stay.
+    for (const vtkIdType c : this->Candidates)
     {
       if (!this->IsUsable(this->Mesh.Parent[c]))
       {
@@ -134,7 +151,7 @@ public:
       }
     }
     // The movable points in id order, each with its place.
-    for (vtkIdType c = 0; c < cells; ++c)
+    for (const vtkIdType c : this->Candidates)
     {
       for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
       {
@@ -145,7 +162,7 @@ public:
         }
       }
     }
-    for (vtkIdType id = 0; id < total; ++id)
+    for (vtkIdType id = all ? 0 : this->NumberOfPoints; id < total; ++id)
     {
       if (this->Slot[id] < 0)
       {
@@ -193,10 +210,9 @@ public:
   // the colours: greedily the smallest not used by a point sharing a face.
   void BuildFacesAndColours()
   {
-    const vtkIdType cells = this->Mesh.GetNumberOfCells();
     const size_t movable = this->Ids.size();
     this->FaceStart.assign(movable + 1, 0);
-    for (vtkIdType c = 0; c < cells; ++c)
+    for (const vtkIdType c : this->Candidates)
     {
       for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
       {
@@ -213,7 +229,7 @@ public:
     }
     this->FaceList.resize(this->FaceStart[movable]);
     std::vector<vtkIdType> fill(this->FaceStart.begin(), this->FaceStart.end() - 1);
-    for (vtkIdType c = 0; c < cells; ++c)
+    for (const vtkIdType c : this->Candidates)
     {
       for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
       {
@@ -394,18 +410,23 @@ public:
   // FaceScoreBefore): the floors of the moves and the report. The other faces are never scored.
   void ScoreChangeableFaces()
   {
-    const vtkIdType cells = this->Mesh.GetNumberOfCells();
-    std::vector<unsigned char> changeable(cells, 0);
-    for (vtkIdType f : this->FaceList)
+    // (The candidates are in id order, every cell when they are all of them, and FaceList holds
+    // only candidates.)
+    const bool every =
+      this->Candidates.size() == static_cast<size_t>(this->Mesh.GetNumberOfCells());
+    std::vector<unsigned char> changeable(this->Candidates.size(), 0);
+    for (const vtkIdType f : this->FaceList)
     {
-      changeable[f] = 1;
+      changeable[every ? f
+                       : std::lower_bound(this->Candidates.begin(), this->Candidates.end(), f) -
+            this->Candidates.begin()] = 1;
     }
     this->Changeable.clear();
-    for (vtkIdType f = 0; f < cells; ++f)
+    for (size_t k = 0; k < this->Candidates.size(); ++k)
     {
-      if (changeable[f])
+      if (changeable[k])
       {
-        this->Changeable.push_back(f);
+        this->Changeable.push_back(this->Candidates[k]);
       }
     }
     // Per face around a movable point, its place among the changeable faces, whose reference
@@ -1149,6 +1170,8 @@ private:
   // Per face, its score before the stage (a float rounded down, so that a face that did not
   // change always keeps its floor).
   std::vector<float> FaceScoreBefore;
+  // The faces that may change (see FindMovablePoints), in id order.
+  std::vector<vtkIdType> Candidates;
   // The faces around movable points, in id order.
   std::vector<vtkIdType> Changeable;
   // Per face, the normal of the input triangles it came from.
