@@ -410,23 +410,18 @@ public:
   // FaceScoreBefore): the floors of the moves and the report. The other faces are never scored.
   void ScoreChangeableFaces()
   {
-    // (The candidates are in id order, every cell when they are all of them, and FaceList holds
-    // only candidates.)
-    const bool every =
-      this->Candidates.size() == static_cast<size_t>(this->Mesh.GetNumberOfCells());
-    std::vector<unsigned char> changeable(this->Candidates.size(), 0);
+    // (FaceList holds only candidates, and the candidates are in id order.)
+    std::vector<unsigned char> changeable(this->Mesh.GetNumberOfCells(), 0);
     for (const vtkIdType f : this->FaceList)
     {
-      changeable[every ? f
-                       : std::lower_bound(this->Candidates.begin(), this->Candidates.end(), f) -
-            this->Candidates.begin()] = 1;
+      changeable[f] = 1;
     }
     this->Changeable.clear();
-    for (size_t k = 0; k < this->Candidates.size(); ++k)
+    for (const vtkIdType f : this->Candidates)
     {
-      if (changeable[k])
+      if (changeable[f])
       {
-        this->Changeable.push_back(this->Candidates[k]);
+        this->Changeable.push_back(f);
       }
     }
     // Per face around a movable point, its place among the changeable faces, whose reference
