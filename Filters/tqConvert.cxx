@@ -195,8 +195,10 @@ QuadMesh ConvertSteps(
     std::vector<unsigned char> admissible;
     AdmissibleSides(topology, quality, admissible);
     std::vector<float>().swap(quality);
+    // In Conforming mode the triangles a maximum matching leaves on a closed part of the surface
+    // are brought together two by two, so that their T-join paths are short.
     RepairLeftovers(topology, admissible, mate, options.RepairSearchLimit, options.RepairLongPaths,
-      progress.Get());
+      progress.Get(), nullptr, options.Mode == AllQuadMode::Conforming);
     pairable.swap(admissible);
   }
   std::vector<float>().swap(quality); // not needed any more: release before stage 2

@@ -45,6 +45,7 @@ public:
   AugmentingPathSearch(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
     std::vector<Id>& mate)
     : Twin(topology.Twin)
+    , Closed(topology.NumberOfBoundaryEdges == 0 && topology.NumberOfNonManifoldEdges == 0)
     , Admissible(admissible)
     , Mate(mate)
   {
@@ -63,6 +64,7 @@ public:
     const std::vector<Id>& roots, size_t reach, bool regrow, bool& finished, Monitor* monitor)
   {
     finished = false;
+    this->Grown = false;
     this->Regrow = regrow;
     this->StartSearch();
     this->Dead.assign(roots.size(), 0);
@@ -204,10 +206,133 @@ public:
     // Nothing left to grow: with the used trees' triangles free to grow into, or with no tree
     // used at all, no augmenting path is left (Berge).
     finished = head == this->Queue.size() && (this->Regrow || paths == 0);
+    this->Grown = finished;
     return paths;
   }
 
   bool WasStopped() const { return this->Stopped; }
+
+  /**
+   * After a phase that ended with every tree grown as far as it can (AugmentAll set finished, the
+   * queue spent): the unpaired triangles a maximum matching must leave on a closed part of the
+   * surface are moved next to each other, two by two. There stage 2 can end a T-join path only at
+   * another divided triangle, and the two a maximum matching leaves are as far apart as the
+   * fronts made them (on Gmsh's 4-million-triangle torus, a path of 1,057 split quads between
+   * them). The root of a tree can give its hole to any outer triangle of its tree: swapping the
+   * pairs along the tree path from there keeps as many pairs (an alternating path of even length)
+   * and every quad a quad. Where an outer triangle of one tree borders another tree, the two
+   * holes go to it and to the outer triangle nearest it in the other tree (itself, or the mate of
+   * the inner one it borders), so that stage 2 joins the two divided triangles across a quad or
+   * two. The contacts across admissible edges are read from the waiting lists of a phase that
+   * regrows, in the order of the roots; then, if two trees are left, a pass over the triangles
+   * finds the others (across any edge: a crease between two patches of odd size, say) in the
+   * order of their ids. A tree in a part of the surface with a boundary is left as it is: its
+   * T-join path can end there; a tree that borders none left is not moved. Returns the holes
+   * moved.
+   */
+  vtkIdType GatherHoles(const std::vector<Id>& roots)
+  {
+    if (!this->Grown)
+    {
+      return 0;
+    }
+    // Whether t is in the tree of a root still unpaired (a tree this phase has not used).
+    auto inLiveTree = [this](Id t)
+    {
+      return this->Stamp[t] == this->Search && this->Node[t].Label != Unlabeled &&
+        !this->IsDead(this->Node[t].Root);
+    };
+    // The trees in a part of the surface (connected across manifold edges) that has a boundary
+    // or a non-manifold edge are not moved: their T-join paths can end there. (Searched from
+    // their roots only when the surface has such edges at all.)
+    const Id n = static_cast<Id>(this->Stamp.size());
+    std::vector<unsigned char> moved(roots.size(), 0);
+    if (!this->Closed)
+    {
+      std::vector<Id> part(n, -1), stack;
+      std::vector<unsigned char> partIsOpen;
+      for (size_t i = 0; i < roots.size(); ++i)
+      {
+        if (this->IsDead(static_cast<Id>(i)))
+        {
+          continue;
+        }
+        if (part[roots[i]] < 0)
+        {
+          const Id label = static_cast<Id>(partIsOpen.size());
+          bool open = false;
+          part[roots[i]] = label;
+          stack.assign(1, roots[i]);
+          while (!stack.empty())
+          {
+            const Id t = stack.back();
+            stack.pop_back();
+            for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
+            {
+              const Id w = this->Twin[h] < 0 ? Id(-1) : this->Twin[h] / 3;
+              open = open || w < 0;
+              if (w >= 0 && part[w] < 0)
+              {
+                part[w] = label;
+                stack.push_back(w);
+              }
+            }
+          }
+          partIsOpen.push_back(open);
+        }
+        moved[i] = partIsOpen[part[roots[i]]];
+      }
+    }
+    // The holes of t's tree (t outer in it) and of a tree across one of t's edges.
+    vtkIdType holes = 0;
+    auto gatherAt = [&](Id t)
+    {
+      if (!inLiveTree(t) || this->Node[t].Label != Outer || moved[this->Node[t].Root])
+      {
+        return;
+      }
+      for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
+      {
+        const Id w = this->Twin[h] < 0 ? Id(-1) : this->Twin[h] / 3;
+        if (w < 0 || !inLiveTree(w) || this->Node[w].Root == this->Node[t].Root ||
+          moved[this->Node[w].Root])
+        {
+          continue;
+        }
+        const Id other = this->Node[w].Label == Outer ? w : this->Mate[w];
+        moved[this->Node[t].Root] = moved[this->Node[w].Root] = 1;
+        this->MoveHole(t);
+        this->MoveHole(other);
+        holes += 2;
+        return;
+      }
+    };
+    if (this->Regrow)
+    {
+      // Where two trees left touch across an admissible edge, an outer triangle of one met an
+      // inner one of the other and waits on its tree's list: those lists hold these contacts.
+      for (size_t r = 0; r < roots.size(); ++r)
+      {
+        for (Id w = this->IsDead(static_cast<Id>(r)) ? -1 : this->WaitHead[r]; w >= 0;
+             w = this->Waiting[w].Next)
+        {
+          gatherAt(this->Waiting[w].Triangle);
+        }
+      }
+    }
+    // The trees that touch across edges no pair may cross (a crease, a region border), or all
+    // after a phase that does not regrow: a pass over the triangles, if two trees are left.
+    size_t left = 0;
+    for (size_t r = 0; r < roots.size(); ++r)
+    {
+      left += !this->IsDead(static_cast<Id>(r)) && !moved[r] ? 1 : 0;
+    }
+    for (Id t = 0; t < n && left >= 2; ++t)
+    {
+      gatherAt(t);
+    }
+    return holes;
+  }
 
   /// For a RepairReport: since the last call, the queue entries taken, the longest path and the
   /// pairs swapped.
@@ -414,6 +539,18 @@ private:
     }
   }
 
+  // Give the hole of v's tree to v, an outer triangle of it: its mate pairs with its tree parent,
+  // and so on up to the root, which is paired then (the swaps of Flip from the mate).
+  void MoveHole(Id v)
+  {
+    const Id m = this->Mate[v];
+    if (m >= 0)
+    {
+      this->Mate[v] = -1;
+      this->Flip(m);
+    }
+  }
+
   // A path of that many pairs applied: its figures.
   void PathDone(vtkIdType pairs)
   {
@@ -437,6 +574,8 @@ private:
   }
 
   const std::vector<std::int32_t>& Twin;
+  // Whether the surface has neither boundary nor non-manifold edges (see GatherHoles).
+  const bool Closed;
   const std::vector<unsigned char>& Admissible;
   std::vector<Id>& Mate;
   std::uint32_t Search = 0;
@@ -465,6 +604,8 @@ private:
   // whether the monitor asked to stop.
   bool Regrow = true;
   bool Stopped = false;
+  // Whether the last phase grew every tree as far as it could (see GatherHoles).
+  bool Grown = false;
   // Per root, in AugmentAll: a list of the outer triangles of other trees that met its tree's
   // inner triangles (WaitHead: the root's first entry in Waiting, -1 for none).
   struct Wait
@@ -484,7 +625,7 @@ constexpr double FirstPhaseReach = 1.5;
 //------------------------------------------------------------------------------
 vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
   std::vector<vtkIdType>& mateOut, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
-  RepairReport* report)
+  RepairReport* report, bool gatherHoles)
 {
   auto start = std::chrono::steady_clock::now();
   // A step's figures, when asked for.
@@ -547,6 +688,10 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
       const vtkIdType found = search.AugmentAll(roots, reach, regrow, finished, monitor);
       paths += found;
       stopped = search.WasStopped();
+      if (gatherHoles && finished && !stopped)
+      {
+        search.GatherHoles(roots);
+      }
       if (report)
       {
         report->Phases.emplace_back();
@@ -584,19 +729,19 @@ void AdmissibleSides(const MeshTopology& topology, const std::vector<float>& qua
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate, vtkIdType searchLimit,
-  bool longPaths, Monitor* monitor, RepairReport* report)
+  bool longPaths, Monitor* monitor, RepairReport* report, bool gatherHoles)
 {
-  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor, report);
+  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor, report, gatherHoles);
 }
 
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
   std::vector<vtkIdType>& mate, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
-  RepairReport* report)
+  RepairReport* report, bool gatherHoles)
 {
   std::vector<unsigned char> admissible;
   AdmissibleSides(topology, quality, admissible);
-  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor, report);
+  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor, report, gatherHoles);
 }
 
 } // namespace tritoquad

@@ -74,17 +74,24 @@ struct RepairReport
  * triangles the first phase ends (0.83 queue entries per triangle in all, 0.034 s); at 4
  * million, 3 phases (1.9 entries per triangle, 0.53 s).
  *
+ * With gatherHoles, once a phase has grown every tree as far as it can, the triangles still
+ * unpaired on closed parts of the surface (connected across manifold edges, with no boundary or
+ * non-manifold edge) are moved two by two next to each other, the matching as large (see
+ * GatherHoles in tqLeftoverRepair.cxx): for Conforming mode, whose T-join paths then join them
+ * across a quad or two instead of across the mesh.
+ *
  * Returns the number of paths; report (optional) gets the figures of each step.
  */
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate,
   vtkIdType searchLimit = 4096, bool longPaths = true, Monitor* monitor = nullptr,
-  RepairReport* report = nullptr);
+  RepairReport* report = nullptr, bool gatherHoles = false);
 
 /// The same, from the qualities of the candidate pairs.
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
-  bool longPaths = true, Monitor* monitor = nullptr, RepairReport* report = nullptr);
+  bool longPaths = true, Monitor* monitor = nullptr, RepairReport* report = nullptr,
+  bool gatherHoles = false);
 
 } // namespace tritoquad
 

@@ -2,6 +2,7 @@
 #include "TestHelpers.h"
 #include "tqAllQuad.h"
 #include "tqGeometry.h"
+#include "tqLeftoverRepair.h"
 #include "tqMeshTopology.h"
 
 #include "vtkCellData.h"
@@ -361,4 +362,98 @@ TEST(AllQuadStrips, WindingStripIsNotSplitAllAround)
   vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
   ExpectConformingQuads(output);
   EXPECT_NEAR(SurfaceArea(output), SurfaceArea(input), 1e-6 * SurfaceArea(input));
+}
+
+// On a closed surface a T-join path can end only at another divided triangle, so in Conforming
+// mode the repair moves the triangles a maximum matching leaves there next to each other (along
+// even alternating paths: as many pairs). A torus of 48 x 24 cells, each split along a diagonal,
+// cut into two bands of odd size (the cells of one half, plus the upper-left triangle of cell
+// (24, 0)): no pair may cross a band's border, so each band keeps one unpaired triangle. The
+// pairing given to the repair is the cells' diagonals, except in column 24, where the pairs of
+// the other band are shifted down by half the tube: its unpaired triangle is the lower-right one
+// of cell (24, 12), 12 quads from the first band's.
+TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
+{
+  const int mu = 48, mv = 24, column = mu / 2, shifted = mv / 2;
+  std::vector<double> xyz;
+  for (int j = 0; j < mv; ++j)
+  {
+    for (int i = 0; i < mu; ++i)
+    {
+      const double u = 2.0 * vtkMath::Pi() * i / mu, v = 2.0 * vtkMath::Pi() * j / mv;
+      xyz.insert(xyz.end(),
+        { (1.0 + 0.3 * std::cos(v)) * std::cos(u), (1.0 + 0.3 * std::cos(v)) * std::sin(u),
+          0.3 * std::sin(v) });
+    }
+  }
+  vtkSmartPointer<vtkPolyData> input =
+    MakeMesh(xyz, GridCells(mu, mv, [&](int i, int j) { return vtkIdType(j % mv) * mu + i % mu; }));
+  const CoreMesh core = ToCore(input);
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
+  ASSERT_EQ(topology.NumberOfBoundaryEdges, 0);
+  auto lowerRight = [mu](int i, int j) { return 2 * (vtkIdType(j) * mu + i); };
+  auto upperLeft = [&](int i, int j) { return lowerRight(i, j) + 1; };
+  std::vector<int> band(core.NumberOfTriangles);
+  for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
+  {
+    band[t] = (t / 2) % mu < column ? 1 : 2;
+  }
+  band[upperLeft(column, 0)] = 1;
+  // Admissible: across a manifold edge inside a band.
+  std::vector<float> quality(3 * core.NumberOfTriangles);
+  for (vtkIdType h = 0; h < 3 * core.NumberOfTriangles; ++h)
+  {
+    quality[h] = band[h / 3] == band[topology.Twin[h] / 3] ? 1.0f : -1.0f;
+  }
+  std::vector<vtkIdType> given(core.NumberOfTriangles);
+  for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
+  {
+    given[t] = t ^ 1;
+  }
+  given[upperLeft(column, 0)] = -1;
+  given[lowerRight(column, shifted)] = -1;
+  for (int s = 0; s < shifted;
+       ++s) // the lower-right triangle of a cell with the cell below's other
+  {
+    const int j = (mv - s) % mv;
+    given[lowerRight(column, j)] = upperLeft(column, (j + mv - 1) % mv);
+    given[upperLeft(column, (j + mv - 1) % mv)] = lowerRight(column, j);
+  }
+  // With the gathering (Conforming mode's) and without.
+  vtkIdType splitQuads[2] = { 0, 0 };
+  for (const bool gather : { true, false })
+  {
+    SCOPED_TRACE(gather ? "gathered" : "not gathered");
+    std::vector<vtkIdType> mate = given;
+    tritoquad::RepairLeftovers(topology, quality, mate, 4096, true, nullptr, nullptr, gather);
+    // Still a maximum matching (one unpaired triangle per band), of admissible pairs.
+    std::vector<vtkIdType> unpaired;
+    for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
+    {
+      if (mate[t] < 0)
+      {
+        unpaired.push_back(t);
+        continue;
+      }
+      ASSERT_EQ(mate[mate[t]], t);
+      ASSERT_EQ(band[t], band[mate[t]]) << t;
+    }
+    ASSERT_EQ(unpaired.size(), 2u);
+    EXPECT_NE(band[unpaired[0]], band[unpaired[1]]);
+
+    tritoquad::AllQuadMesh mesh;
+    tritoquad::BuildAllQuadMesh(
+      core.Coords.data(), input->GetNumberOfPoints(), core.Tris.data(), topology, mate, {}, mesh);
+    EXPECT_EQ(mesh.NumberOfDividedTriangles, 2);
+    EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
+    vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
+    ExpectConformingQuads(output);
+    EXPECT_LE(MaxDistanceToSurface(output, input), 1e-9 * Diagonal(input));
+    splitQuads[gather ? 0 : 1] = mesh.NumberOfSplitQuads;
+  }
+  // Next to each other, the divided triangles leave a few quads with one midpoint to join; 12
+  // quads apart, the path between them splits the quads in between.
+  EXPECT_LE(splitQuads[0], 6);
+  EXPECT_GE(splitQuads[1], shifted);
 }
