@@ -99,8 +99,10 @@ int main(int argc, char* argv[])
     {
       std::vector<vtkIdType> mate = front;
       RepairReport report;
+      // (As in the default Conforming mode: the holes of closed parts gathered after the last
+      // phase, in its time.)
       RepairLeftovers(
-        topology, admissible, mate, Options().RepairSearchLimit, true, nullptr, &report);
+        topology, admissible, mate, Options().RepairSearchLimit, true, nullptr, &report, true);
       double seconds = report.Bounded.Seconds;
       for (const RepairReport::Step& phase : report.Phases)
       {
