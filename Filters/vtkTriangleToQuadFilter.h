@@ -14,7 +14,7 @@
  *    are never crossed), their union is a strictly convex quad whose quality is at least
  *    MinimumQuality, and (optionally) their values of a region cell array are equal. Quad quality
  *    is Gmsh's eta = 1 - max|90deg - corner angle| / 90deg. With RepairLeftovers on, isolated
- *    triangles are then re-paired along alternating paths so that few remain.
+ *    triangles are then re-paired along alternating paths, to a maximum matching.
  * 2. Completion (AllQuadMode). Each isolated triangle is divided into 3 quads by joining its
  *    incentre (or centroid) to the midpoints of its edges. In CONFORMING mode (the default) the
  *    hanging nodes this makes are resolved by splitting the fewest quads along short paths to
@@ -169,8 +169,11 @@ public:
   /**
    * Re-pair isolated triangles along alternating paths after the pairing (Edmonds' augmenting
    * paths: first a bounded search from each, then phases from all of them at once for the long
-   * paths), so that as few triangles remain as in a maximum matching of the admissible pairs, or
-   * nearly (see tqLeftoverRepair.h). Default on; off reproduces the paper's stage 1 exactly.
+   * paths), so that as many pairs are made as in a maximum matching of the admissible pairs (the
+   * count of the OPTIMAL strategy; see tqLeftoverRepair.h). In CONFORMING mode the triangles it
+   * must leave on a closed part of the surface are moved next to each other (keeping as many
+   * pairs), so that their T-join path is short. Default on; off reproduces the paper's stage 1
+   * exactly.
    */
   vtkSetMacro(RepairLeftovers, bool);
   vtkGetMacro(RepairLeftovers, bool);

@@ -13,8 +13,8 @@ unpaired triangle of lowest id). Two triangles are joined only when their
 normals differ by at most **Feature Angle**, their union is a strictly convex
 quad whose quality (Gmsh's eta = 1 - max|90 - corner angle| / 90) is at least
 **Minimum Quality**, and their values of the optional **Region Array** agree.
-**Repair Leftovers** then re-pairs along alternating paths so that few
-triangles stay isolated.
+**Repair Leftovers** then re-pairs along alternating paths until as many
+pairs are made as a maximum matching of the admissible pairs allows.
 
 **Stage 2** (**All Quad Mode**) divides each isolated triangle into 3 quads
 by joining its incentre to its edge midpoints. *Conforming* (the default)
@@ -117,9 +117,11 @@ values are never joined. *None* ignores regions.
         <BooleanDomain name="bool"/>
         <Documentation>
 Re-pair isolated triangles along alternating paths after the pairing, so
-that as few triangles remain as in a maximum matching of the admissible
-pairs, or nearly (on Gmsh's frontal meshes: none of 100 thousand, 290 of a
-million). Off reproduces the paper's stage 1 exactly.
+that as many pairs are made as in a maximum matching of the admissible pairs
+(the Optimal strategy's count; on Gmsh's frontal squares of 10 thousand to 4
+million triangles no triangle is left). In Conforming mode the triangles left
+on a closed part of the surface are moved next to each other, so that their
+T-join path is short. Off reproduces the paper's stage 1 exactly.
         </Documentation>
       </IntVectorProperty>
 
