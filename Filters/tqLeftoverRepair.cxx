@@ -64,7 +64,6 @@ public:
     const std::vector<Id>& roots, size_t reach, bool regrow, bool& finished, Monitor* monitor)
   {
     finished = false;
-    this->Grown = false;
     this->Regrow = regrow;
     this->StartSearch();
     this->Dead.assign(roots.size(), 0);
@@ -206,35 +205,45 @@ public:
     // Nothing left to grow: with the used trees' triangles free to grow into, or with no tree
     // used at all, no augmenting path is left (Berge).
     finished = head == this->Queue.size() && (this->Regrow || paths == 0);
-    this->Grown = finished;
     return paths;
   }
 
   bool WasStopped() const { return this->Stopped; }
 
   /**
-   * After a phase that ended with every tree grown as far as it can (AugmentAll set finished, the
-   * queue spent): the unpaired triangles a maximum matching must leave on a closed part of the
-   * surface are moved next to each other, two by two. There stage 2 can end a T-join path only at
-   * another divided triangle, and the two a maximum matching leaves are as far apart as the
-   * fronts made them (on Gmsh's 4-million-triangle torus, a path of 1,057 split quads between
-   * them). The root of a tree can give its hole to any outer triangle of its tree: swapping the
-   * pairs along the tree path from there keeps as many pairs (an alternating path of even length)
-   * and every quad a quad. Where an outer triangle of one tree borders another tree, the two
-   * holes go to it and to the outer triangle nearest it in the other tree (itself, or the mate of
-   * the inner one it borders), so that stage 2 joins the two divided triangles across a quad or
-   * two. The contacts across admissible edges are read from the waiting lists of a phase that
-   * regrows, in the order of the roots; then, if two trees are left, a pass over the triangles
+   * After a phase that proved the matching maximum (AugmentAll set finished): with two trees or
+   * more left, every tree is grown as far as it can, and the unpaired triangles a maximum matching
+   * must leave on a closed part of the surface are moved next to each other, two by two. There
+   * stage 2 can end a T-join path only at another divided triangle, and the two a maximum matching
+   * leaves are as far apart as the fronts made them (on Gmsh's 4-million-triangle torus, a path of
+   * 1,057 split quads between them). The root of a tree can give its hole to any outer triangle of
+   * its tree: swapping the pairs along the tree path from there keeps as many pairs (an alternating
+   * path of even length) and every quad a quad. Where an outer triangle of one tree borders another
+   * tree, the two holes go to it and to the outer triangle nearest it in the other tree (itself, or
+   * the mate of the inner one it borders), so that stage 2 joins the two divided triangles across a
+   * quad or two. The contacts across admissible edges are read from the waiting lists of a phase
+   * that regrows, in the order of the roots; then, if two trees are left, a pass over the triangles
    * finds the others (across any edge: a crease between two patches of odd size, say) in the
    * order of their ids. A tree in a part of the surface with a boundary is left as it is: its
-   * T-join path can end there; a tree that borders none left is not moved. Returns the holes
-   * moved.
+   * T-join path can end there; a tree that borders none left is not moved.
    */
-  vtkIdType GatherHoles(const std::vector<Id>& roots)
+  void GatherHoles(const std::vector<Id>& roots)
   {
-    if (!this->Grown)
+    // The trees left and not moved. With fewer than two there is nothing to gather (and a phase
+    // that ends once one tree is left has not grown it to its end).
+    auto treesLeft = [&](const std::vector<unsigned char>& moved)
     {
-      return 0;
+      size_t left = 0;
+      for (size_t r = 0; r < roots.size(); ++r)
+      {
+        left += !this->IsDead(static_cast<Id>(r)) && !moved[r] ? 1 : 0;
+      }
+      return left;
+    };
+    std::vector<unsigned char> moved(roots.size(), 0);
+    if (treesLeft(moved) < 2)
+    {
+      return;
     }
     // Whether t is in the tree of a root still unpaired (a tree this phase has not used).
     auto inLiveTree = [this](Id t)
@@ -246,7 +255,6 @@ public:
     // or a non-manifold edge are not moved: their T-join paths can end there. (Searched from
     // their roots only when the surface has such edges at all.)
     const Id n = static_cast<Id>(this->Stamp.size());
-    std::vector<unsigned char> moved(roots.size(), 0);
     if (!this->Closed)
     {
       std::vector<Id> part(n, -1), stack;
@@ -269,7 +277,7 @@ public:
             stack.pop_back();
             for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
             {
-              const Id w = this->Twin[h] < 0 ? Id(-1) : this->Twin[h] / 3;
+              const Id w = this->Across(h);
               open = open || w < 0;
               if (w >= 0 && part[w] < 0)
               {
@@ -284,7 +292,6 @@ public:
       }
     }
     // The holes of t's tree (t outer in it) and of a tree across one of t's edges.
-    vtkIdType holes = 0;
     auto gatherAt = [&](Id t)
     {
       if (!inLiveTree(t) || this->Node[t].Label != Outer || moved[this->Node[t].Root])
@@ -293,7 +300,7 @@ public:
       }
       for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
       {
-        const Id w = this->Twin[h] < 0 ? Id(-1) : this->Twin[h] / 3;
+        const Id w = this->Across(h);
         if (w < 0 || !inLiveTree(w) || this->Node[w].Root == this->Node[t].Root ||
           moved[this->Node[w].Root])
         {
@@ -303,7 +310,6 @@ public:
         moved[this->Node[t].Root] = moved[this->Node[w].Root] = 1;
         this->MoveHole(t);
         this->MoveHole(other);
-        holes += 2;
         return;
       }
     };
@@ -322,16 +328,13 @@ public:
     }
     // The trees that touch across edges no pair may cross (a crease, a region border), or all
     // after a phase that does not regrow: a pass over the triangles, if two trees are left.
-    size_t left = 0;
-    for (size_t r = 0; r < roots.size(); ++r)
+    if (treesLeft(moved) >= 2)
     {
-      left += !this->IsDead(static_cast<Id>(r)) && !moved[r] ? 1 : 0;
+      for (Id t = 0; t < n; ++t)
+      {
+        gatherAt(t);
+      }
     }
-    for (Id t = 0; t < n && left >= 2; ++t)
-    {
-      gatherAt(t);
-    }
-    return holes;
   }
 
   /// For a RepairReport: since the last call, the queue entries taken, the longest path and the
@@ -399,6 +402,9 @@ public:
   }
 
 private:
+  // The triangle across half-edge h (a manifold edge), else -1.
+  Id Across(vtkIdType h) const { return this->Twin[h] < 0 ? Id(-1) : this->Twin[h] / 3; }
+
   // The triangle across half-edge h when joining the two is admissible, else -1.
   Id Neighbour(vtkIdType h) const
   {
@@ -604,8 +610,6 @@ private:
   // whether the monitor asked to stop.
   bool Regrow = true;
   bool Stopped = false;
-  // Whether the last phase grew every tree as far as it could (see GatherHoles).
-  bool Grown = false;
   // Per root, in AugmentAll: a list of the outer triangles of other trees that met its tree's
   // inner triangles (WaitHead: the root's first entry in Waiting, -1 for none).
   struct Wait

@@ -45,6 +45,26 @@ std::vector<std::vector<vtkIdType>> GridCells(
   return cells;
 }
 
+// The points (i, j) of a torus (radii 1 and 0.3), mu around the axis and mv around the tube, row
+// j after row j - 1; twisted: row j turned by j / mv of a cell, so that once around the tube is
+// one cell further around the axis.
+std::vector<double> TorusPoints(int mu, int mv, bool twisted)
+{
+  std::vector<double> xyz;
+  for (int j = 0; j < mv; ++j)
+  {
+    for (int i = 0; i < mu; ++i)
+    {
+      const double u = 2.0 * vtkMath::Pi() * (i + (twisted ? double(j) / mv : 0.0)) / mu;
+      const double v = 2.0 * vtkMath::Pi() * j / mv;
+      xyz.insert(xyz.end(),
+        { (1.0 + 0.3 * std::cos(v)) * std::cos(u), (1.0 + 0.3 * std::cos(v)) * std::sin(u),
+          0.3 * std::sin(v) });
+    }
+  }
+  return xyz;
+}
+
 // The cells stage 2 built on core (whose first numberOfPoints points are the input's), as a mesh:
 // the input points, then the new points where they lie.
 vtkSmartPointer<vtkPolyData> CellsAsMesh(
@@ -309,18 +329,7 @@ TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
 TEST(AllQuadStrips, WindingStripIsNotSplitAllAround)
 {
   const int mu = 40, mv = 80, shifted = 40;
-  std::vector<double> xyz;
-  for (int j = 0; j < mv; ++j)
-  {
-    for (int i = 0; i < mu; ++i)
-    {
-      const double u = 2.0 * vtkMath::Pi() * (i + double(j) / mv) / mu;
-      const double v = 2.0 * vtkMath::Pi() * j / mv;
-      xyz.insert(xyz.end(),
-        { (1.0 + 0.3 * std::cos(v)) * std::cos(u), (1.0 + 0.3 * std::cos(v)) * std::sin(u),
-          0.3 * std::sin(v) });
-    }
-  }
+  const std::vector<double> xyz = TorusPoints(mu, mv, true);
   // Point (i, mv), once around the tube, is point (i + 1, 0): the twist.
   auto point = [&](int i, int j) -> vtkIdType
   {
@@ -375,17 +384,7 @@ TEST(AllQuadStrips, WindingStripIsNotSplitAllAround)
 TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
 {
   const int mu = 48, mv = 24, column = mu / 2, shifted = mv / 2;
-  std::vector<double> xyz;
-  for (int j = 0; j < mv; ++j)
-  {
-    for (int i = 0; i < mu; ++i)
-    {
-      const double u = 2.0 * vtkMath::Pi() * i / mu, v = 2.0 * vtkMath::Pi() * j / mv;
-      xyz.insert(xyz.end(),
-        { (1.0 + 0.3 * std::cos(v)) * std::cos(u), (1.0 + 0.3 * std::cos(v)) * std::sin(u),
-          0.3 * std::sin(v) });
-    }
-  }
+  const std::vector<double> xyz = TorusPoints(mu, mv, false);
   vtkSmartPointer<vtkPolyData> input =
     MakeMesh(xyz, GridCells(mu, mv, [&](int i, int j) { return vtkIdType(j % mv) * mu + i % mu; }));
   const CoreMesh core = ToCore(input);
