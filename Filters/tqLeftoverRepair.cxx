@@ -1,13 +1,13 @@
 #include "tqLeftoverRepair.h"
 
-#include "tqMemory.h"    // AssignLarge, AdviseHugePages, Prefetch
-#include "tqPairGraph.h" // CopyMates
+#include "tqMemory.h" // AssignLarge, AdviseHugePages, Prefetch
 
 #include "vtkSMPTools.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 
 namespace tritoquad
@@ -41,20 +41,23 @@ constexpr size_t FewRoots = 8;
 class AugmentingPathSearch
 {
 public:
-  /// admissible: AdmissibleSides; mate: 32-bit, updated in place.
+  /// admissible: AdmissibleSides; mate: the pairing to repair, copied into the search's state
+  /// (MateOf, CopyMatesTo).
   AugmentingPathSearch(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
-    std::vector<Id>& mate)
+    const std::vector<vtkIdType>& mate)
     : Twin(topology.Twin)
     , Closed(topology.NumberOfBoundaryEdges == 0 && topology.NumberOfNonManifoldEdges == 0)
     , Admissible(admissible)
-    , Mate(mate)
   {
-    // Only the stamps need a value: the rest is set when a search first touches a triangle
-    // (left uninitialised, the pages no search reaches are never even mapped).
-    const vtkIdType n = topology.NumberOfTriangles;
-    AssignLarge<std::uint32_t>(this->Stamp, n, 0);
-    this->Node.reset(new TriangleState[n]);
-    AdviseHugePages(this->Node.get(), n * sizeof(TriangleState));
+    // Only the stamps (0: no search yet, from calloc) and the mates need a value: the rest is set
+    // when a search first touches a triangle.
+    this->Size = topology.NumberOfTriangles;
+    this->Node.reset(static_cast<TriangleState*>(std::calloc(this->Size, sizeof(TriangleState))));
+    AdviseHugePages(this->Node.get(), this->Size * sizeof(TriangleState));
+    for (vtkIdType v = 0; v < this->Size; ++v)
+    {
+      this->Node[v].Mate = static_cast<Id>(mate[v]);
+    }
   }
 
   /// One phase of the search grown from all the roots (unpaired triangles) at once, taking at
@@ -95,7 +98,7 @@ public:
       }
       // Progress: the second half of the step, by the queue against a few passes of the mesh.
       if ((head & 0xFFFF) == 0 && monitor &&
-        !monitor->Continue(0.5 + 0.5 * std::min(1.0, double(head) / (4.0 * this->Stamp.size()))))
+        !monitor->Continue(0.5 + 0.5 * std::min(1.0, double(head) / (4.0 * this->Size))))
       {
         this->Stopped = true;
         return paths;
@@ -103,9 +106,10 @@ public:
       // Ask for what later entries will read (tqMemory.h Prefetch): the trees of a phase spread
       // over the whole mesh, and at 4 million triangles a phase waited for each entry's data.
       // PrefetchDistance entries ahead, the entry's own half-edges, state and sides; half as far
-      // ahead (its half-edges have arrived by then), its neighbours' state, stamp and mate. On
-      // Gmsh's frontal square the repair takes 0.46 s with, 0.73 s without at 4 million
-      // triangles. (Written here, not in a function of its own: see Prefetch.)
+      // ahead (its half-edges have arrived by then), its neighbours' state; a quarter as far, the
+      // state of their mates (the triangles a step makes outer). On Gmsh's frontal square the
+      // repair took 0.46 s with the first two, 0.73 s without, at 4 million triangles.
+      // (Written here, not in a function of its own: see Prefetch.)
       if (head + PrefetchDistance < this->Queue.size())
       {
         const Id ahead = this->Queue[head + PrefetchDistance];
@@ -122,8 +126,18 @@ public:
           if (twin >= 0)
           {
             Prefetch(&this->Node[twin / 3]);
-            Prefetch(&this->Stamp[twin / 3]);
-            Prefetch(&this->Mate[twin / 3]);
+          }
+        }
+      }
+      if (head + PrefetchDistance / 4 < this->Queue.size())
+      {
+        const Id ahead = this->Queue[head + PrefetchDistance / 4];
+        for (vtkIdType h = 3 * vtkIdType(ahead); h < 3 * vtkIdType(ahead) + 3; ++h)
+        {
+          const Id twin = this->Twin[h];
+          if (twin >= 0 && this->Node[twin / 3].Mate >= 0)
+          {
+            Prefetch(&this->Node[this->Node[twin / 3].Mate]);
           }
         }
       }
@@ -133,6 +147,8 @@ public:
       {
         continue; // in a tree a path used (or since taken into another tree as inner)
       }
+      // The blossom of v (changes only when a cycle through v is contracted).
+      Id blossom = this->Find(v);
       for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
         const Id to = this->Neighbour(h);
@@ -145,7 +161,7 @@ public:
           continue;
         }
         this->Refresh(to);
-        if (this->Find(v) == this->Find(to))
+        if (blossom == this->Find(to))
         {
           continue; // inside one blossom
         }
@@ -162,9 +178,10 @@ public:
         }
         if (this->Node[to].Label == Outer && this->Node[to].Root == this->Node[v].Root)
         {
-          const Id base = this->LowestCommonAncestor(this->Find(v), this->Find(to));
+          const Id base = this->LowestCommonAncestor(blossom, this->Find(to));
           this->ContractBlossom(v, to, base);
           this->ContractBlossom(to, v, base);
+          blossom = this->Find(v);
           continue;
         }
         if (this->Node[to].Label == Outer)
@@ -172,7 +189,7 @@ public:
           // Two trees meet: root(to) ... to - v ... root(v). First the path from to to its
           // root, then, entering to from v, the rest.
           const Id otherRoot = this->Node[to].Root;
-          const vtkIdType pairs = this->Mate[to] >= 0 ? this->Flip(this->Mate[to]) : 0;
+          const vtkIdType pairs = this->Node[to].Mate >= 0 ? this->Flip(this->Node[to].Mate) : 0;
           this->Node[to].Parent = v;
           const Id root = this->Node[v].Root;
           this->PathDone(pairs + this->Flip(to));
@@ -183,7 +200,7 @@ public:
           break;
         }
         this->Node[to].Parent = v;
-        if (this->Mate[to] < 0)
+        if (this->Node[to].Mate < 0)
         {
           const Id root = this->Node[v].Root;
           // An unpaired triangle that is no root (none here, kept for safety).
@@ -195,7 +212,7 @@ public:
         }
         this->Node[to].Label = Inner;
         this->Node[to].Root = this->Node[v].Root;
-        const Id next = this->Mate[to];
+        const Id next = this->Node[to].Mate;
         this->Refresh(next);
         this->Node[next].Label = Outer;
         this->Node[next].Root = this->Node[v].Root;
@@ -206,6 +223,16 @@ public:
     // used at all, no augmenting path is left (Berge).
     finished = head == this->Queue.size() && (this->Regrow || paths == 0);
     return paths;
+  }
+
+  /// The pairing as it stands: the mate of v, -1 for none.
+  Id MateOf(vtkIdType v) const { return this->Node[v].Mate; }
+  void CopyMatesTo(std::vector<vtkIdType>& mate) const
+  {
+    for (vtkIdType v = 0; v < this->Size; ++v)
+    {
+      mate[v] = this->Node[v].Mate;
+    }
   }
 
   bool WasStopped() const { return this->Stopped; }
@@ -248,13 +275,13 @@ public:
     // Whether t is in the tree of a root still unpaired (a tree this phase has not used).
     auto inLiveTree = [this](Id t)
     {
-      return this->Stamp[t] == this->Search && this->Node[t].Label != Unlabeled &&
+      return this->Node[t].Stamp == this->Search && this->Node[t].Label != Unlabeled &&
         !this->IsDead(this->Node[t].Root);
     };
     // The trees in a part of the surface (connected across manifold edges) that has a boundary
     // or a non-manifold edge are not moved: their T-join paths can end there. (Searched from
     // their roots only when the surface has such edges at all.)
-    const Id n = static_cast<Id>(this->Stamp.size());
+    const Id n = static_cast<Id>(this->Size);
     if (!this->Closed)
     {
       std::vector<Id> part(n, -1), stack;
@@ -306,7 +333,7 @@ public:
         {
           continue;
         }
-        const Id other = this->Node[w].Label == Outer ? w : this->Mate[w];
+        const Id other = this->Node[w].Label == Outer ? w : this->Node[w].Mate;
         moved[this->Node[t].Root] = moved[this->Node[w].Root] = 1;
         this->MoveHole(t);
         this->MoveHole(other);
@@ -360,6 +387,7 @@ public:
     {
       ++this->Taken;
       const Id v = this->Queue[head];
+      Id blossom = this->Find(v); // (as in AugmentAll)
       for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
         const Id to = this->Neighbour(h);
@@ -368,27 +396,28 @@ public:
           continue; // not admissible
         }
         this->Touch(to);
-        if (this->Node[to].Label == Inner || this->Find(v) == this->Find(to))
+        if (this->Node[to].Label == Inner || blossom == this->Find(to))
         {
           continue; // an odd cycle's even side, or inside one blossom: nothing new
         }
         if (this->Node[to].Label == Outer)
         {
           // Two outer triangles joined: an odd cycle, contracted into its base.
-          const Id base = this->LowestCommonAncestor(this->Find(v), this->Find(to));
+          const Id base = this->LowestCommonAncestor(blossom, this->Find(to));
           this->ContractBlossom(v, to, base);
           this->ContractBlossom(to, v, base);
+          blossom = this->Find(v);
           continue;
         }
         this->Node[to].Parent = v;
-        if (this->Mate[to] < 0)
+        if (this->Node[to].Mate < 0)
         {
           this->PathDone(this->Flip(to));
           return true;
         }
         // Grow the tree by the pair of `to`: `to` is inner, its mate outer.
         this->Node[to].Label = Inner;
-        const Id next = this->Mate[to];
+        const Id next = this->Node[to].Mate;
         this->Touch(next);
         this->Node[next].Label = Outer;
         this->Queue.push_back(next);
@@ -423,7 +452,10 @@ private:
   {
     if (++this->Search == 0) // the stamps wrapped around: start afresh
     {
-      std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
+      for (vtkIdType v = 0; v < this->Size; ++v)
+      {
+        this->Node[v].Stamp = 0;
+      }
       this->Search = 1;
     }
     this->Touched = 0;
@@ -448,7 +480,7 @@ private:
   // In AugmentAll: whether v is in a tree a path used.
   bool InUsedTree(Id v) const
   {
-    return this->Stamp[v] == this->Search && this->Node[v].Label != Unlabeled &&
+    return this->Node[v].Stamp == this->Search && this->Node[v].Label != Unlabeled &&
       this->IsDead(this->Node[v].Root);
   }
 
@@ -475,9 +507,9 @@ private:
   // Initialise a triangle's state for this search.
   void Touch(Id v)
   {
-    if (this->Stamp[v] != this->Search)
+    if (this->Node[v].Stamp != this->Search)
     {
-      this->Stamp[v] = this->Search;
+      this->Node[v].Stamp = this->Search;
       this->Clear(v);
       ++this->Touched;
     }
@@ -497,7 +529,7 @@ private:
   // The first base common to the tree paths from the bases a and b to the root.
   Id LowestCommonAncestor(Id a, Id b)
   {
-    if (++this->Mark == 0) // wrapped around: clear the marks of this search's triangles
+    if (++this->Mark == MarkLimit) // wrapped around: clear the marks of this search's triangles
     {
       for (const Id v : this->Queue)
       {
@@ -516,7 +548,7 @@ private:
         return a;
       }
       this->Node[a].Mark = this->Mark;
-      a = this->Mate[a] < 0 ? -1 : this->Find(this->Node[this->Mate[a]].Parent);
+      a = this->Node[a].Mate < 0 ? -1 : this->Find(this->Node[this->Node[a].Mate].Parent);
     }
   }
 
@@ -527,7 +559,7 @@ private:
     while (this->Find(v) != base)
     {
       this->Node[v].Parent = from;
-      from = this->Mate[v];
+      from = this->Node[v].Mate;
       if (this->Node[from].Label == Inner)
       {
         this->Node[from].Label = Outer;
@@ -549,10 +581,10 @@ private:
   // and so on up to the root, which is paired then (the swaps of Flip from the mate).
   void MoveHole(Id v)
   {
-    const Id m = this->Mate[v];
+    const Id m = this->Node[v].Mate;
     if (m >= 0)
     {
-      this->Mate[v] = -1;
+      this->Node[v].Mate = -1;
       this->Flip(m);
     }
   }
@@ -571,9 +603,9 @@ private:
     for (; v >= 0; ++pairs)
     {
       const Id pv = this->Node[v].Parent;
-      const Id next = this->Mate[pv];
-      this->Mate[v] = pv;
-      this->Mate[pv] = v;
+      const Id next = this->Node[pv].Mate;
+      this->Node[v].Mate = pv;
+      this->Node[pv].Mate = v;
       v = next;
     }
     return pairs;
@@ -583,7 +615,6 @@ private:
   // Whether the surface has neither boundary nor non-manifold edges (see GatherHoles).
   const bool Closed;
   const std::vector<unsigned char>& Admissible;
-  std::vector<Id>& Mate;
   std::uint32_t Search = 0;
   std::uint32_t Mark = 0;
   vtkIdType Touched = 0;
@@ -591,17 +622,27 @@ private:
   size_t Taken = 0;
   vtkIdType LongestPath = 0;
   vtkIdType Swapped = 0;
-  // Per triangle: the last search that touched it; and its state in that search, together so that
-  // a step reads one cache line: its tree parent, its blossom set, in AugmentAll the root of its
-  // tree (by index in the roots), the last common-ancestor walk that passed it, its label.
+  // Per triangle, 24 bytes, together so that a step reads one cache line (or two) per triangle it
+  // looks at: the last search that touched it; its mate, and its state in that search: its tree
+  // parent, its blossom set, in AugmentAll the root of its tree (by index in the roots), the last
+  // common-ancestor walk that passed it, its label. (With the stamps and the mates in arrays of
+  // their own, a step waited for three lines per triangle: the repair took 20-25% longer on
+  // Gmsh's 4-million-triangle meshes.)
   struct TriangleState
   {
+    std::uint32_t Stamp;
     Id Parent, Base, Root;
-    std::uint32_t Mark;
-    unsigned char Label;
+    Id Mate;
+    std::uint32_t Mark : 24;
+    std::uint32_t Label : 8;
   };
-  std::vector<std::uint32_t> Stamp;
-  std::unique_ptr<TriangleState[]> Node;
+  static constexpr std::uint32_t MarkLimit = 1u << 24;
+  struct FreeState
+  {
+    void operator()(TriangleState* p) const { std::free(p); }
+  };
+  vtkIdType Size = 0;
+  std::unique_ptr<TriangleState[], FreeState> Node;
   // In AugmentAll, per root: whether a path used its tree; the roots' triangles.
   std::vector<unsigned char> Dead;
   std::vector<Id> Roots;
@@ -642,9 +683,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
     step.Seconds = std::chrono::duration<double>(now - start).count();
     start = now;
   };
-  std::vector<Id> mate;
-  CopyMates(mateOut, mate);
-  AugmentingPathSearch search(topology, admissible, mate);
+  AugmentingPathSearch search(topology, admissible, mateOut);
   vtkIdType paths = 0;
   const vtkIdType n = topology.NumberOfTriangles;
   // Whether triangle s has an admissible neighbour at all.
@@ -655,7 +694,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   for (vtkIdType s = 0; s < n && !stopped; ++s)
   {
     stopped = !KeepGoing(monitor, s, 2 * n);
-    if (!stopped && mate[s] < 0 && canPair(s))
+    if (!stopped && search.MateOf(s) < 0 && canPair(s))
     {
       ++searches;
       paths += search.Augment(static_cast<Id>(s), searchLimit);
@@ -679,7 +718,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
     std::vector<Id> roots;
     for (vtkIdType s = 0; s < n; ++s)
     {
-      if (mate[s] < 0 && canPair(s))
+      if (search.MateOf(s) < 0 && canPair(s))
       {
         roots.push_back(static_cast<Id>(s));
       }
@@ -702,11 +741,12 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
         search.TakeFigures(report->Phases.back());
         record(report->Phases.back(), roots.size(), regrow, found);
       }
-      roots.erase(std::remove_if(roots.begin(), roots.end(), [&](Id r) { return mate[r] >= 0; }),
+      roots.erase(
+        std::remove_if(roots.begin(), roots.end(), [&](Id r) { return search.MateOf(r) >= 0; }),
         roots.end());
     }
   }
-  CopyMates(mate, mateOut);
+  search.CopyMatesTo(mateOut);
   return paths;
 }
 } // namespace
