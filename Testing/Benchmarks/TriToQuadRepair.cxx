@@ -1,7 +1,8 @@
 // What the leftover repair (step 4 of the method) does on given meshes: the figures of each of its
 // steps, for the work on its cost (README, "Speed and memory").
 //
-//   tritoquad_repair MESH.vtp ...   (pure triangle meshes)
+//   tritoquad_repair MESH ...   (.vtp files of pure triangle meshes; grid:N and curved:N for
+//                               the speed benchmark's planar and curved grids of N triangles)
 //
 // Runs the steps before the repair as the driver does (tqConvert.cxx, default options: the
 // renumbering for locality when the driver would do it, usable triangles, topology, scoring, the
@@ -21,11 +22,14 @@
 #include "tqOptions.h"
 
 #include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkXMLPolyDataReader.h"
 #include "vtksys/SystemTools.hxx"
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -65,11 +69,24 @@ int main(int argc, char* argv[])
   std::printf("|---|---:|---|---:|---|---:|---:|---:|---:|---:|\n");
   for (int a = 1; a < argc; ++a)
   {
-    vtkNew<vtkXMLPolyDataReader> reader;
-    reader->SetFileName(argv[a]);
-    reader->Update();
+    // The mesh: a file, or one of the speed benchmark's grids.
+    const std::string arg = argv[a];
+    vtkSmartPointer<vtkPolyData> input;
+    std::string name = arg;
+    if (arg.rfind("grid:", 0) == 0 || arg.rfind("curved:", 0) == 0)
+    {
+      input = tqtest::JitteredGrid(std::atoll(arg.c_str() + arg.find(':') + 1), arg[0] == 'c');
+    }
+    else
+    {
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName(arg.c_str());
+      reader->Update();
+      input = reader->GetOutput();
+      name = vtksys::SystemTools::GetFilenameWithoutLastExtension(arg);
+    }
     // The triangles and the points as the core steps take them (a pure triangle mesh).
-    const tqtest::CoreMesh core = tqtest::ToCore(reader->GetOutput());
+    const tqtest::CoreMesh core = tqtest::ToCore(input);
     TriangleMesh mesh = core.Mesh();
     const vtkIdType n = mesh.NumberOfTriangles;
     // The steps before the repair, as tqConvert.cxx runs them with the default options.
@@ -115,7 +132,6 @@ int main(int argc, char* argv[])
         left = CountUnpaired(mate);
       }
     }
-    const std::string name = vtksys::SystemTools::GetFilenameWithoutLastExtension(argv[a]);
     std::printf("| %s | %lld | front (leaves %lld unpaired) | | | | | | | |\n", name.c_str(),
       static_cast<long long>(n), static_cast<long long>(CountUnpaired(front)));
     PrintStep(name.c_str(), n, "bounded searches", best.Bounded, false);
