@@ -1,6 +1,6 @@
 #include "tqLeftoverRepair.h"
 
-#include "tqMemory.h" // AssignLarge, AdviseHugePages, Prefetch
+#include "tqMemory.h" // AssignLarge, PrepareForWriting, Prefetch
 
 #include "vtkSMPTools.h"
 
@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <new> // bad_alloc
 
 namespace tritoquad
 {
@@ -49,13 +50,21 @@ public:
     , Closed(topology.NumberOfBoundaryEdges == 0 && topology.NumberOfNonManifoldEdges == 0)
     , Admissible(admissible)
   {
-    // Only the stamps (0: no search yet, from calloc) and the mates need a value: the rest is set
-    // when a search first touches a triangle.
+    // Only the stamps (0: no search yet) and the mates need a value: the rest is set when a
+    // search first touches a triangle. Every record is written here, so its pages are mapped in
+    // one call first (PrepareForWriting): faulted in one by one as the loop wrote them, they cost
+    // 0.010-0.045 s at a million triangles, 0.005 s so.
     this->Size = topology.NumberOfTriangles;
-    this->Node.reset(static_cast<TriangleState*>(std::calloc(this->Size, sizeof(TriangleState))));
-    AdviseHugePages(this->Node.get(), this->Size * sizeof(TriangleState));
+    const size_t bytes = this->Size * sizeof(TriangleState);
+    this->Node.reset(static_cast<TriangleState*>(std::malloc(bytes)));
+    if (!this->Node && bytes > 0)
+    {
+      throw std::bad_alloc();
+    }
+    PrepareForWriting(this->Node.get(), bytes);
     for (vtkIdType v = 0; v < this->Size; ++v)
     {
+      this->Node[v].Stamp = 0;
       this->Node[v].Mate = static_cast<Id>(mate[v]);
     }
   }
