@@ -52,8 +52,8 @@ public:
   {
     // Only the stamps (0: no search yet) and the mates need a value: the rest is set when a
     // search first touches a triangle. Every record is written here, so its pages are mapped in
-    // one call first (PrepareForWriting): faulted in one by one as the loop wrote them, they cost
-    // 0.010-0.045 s at a million triangles, 0.005 s so.
+    // one call first (PrepareForWriting): at a million triangles that takes 0.005-0.007 s, where
+    // faulting them in one by one as the loop wrote them took 0.010-0.045 s.
     this->Size = topology.NumberOfTriangles;
     const size_t bytes = this->Size * sizeof(TriangleState);
     this->Node.reset(static_cast<TriangleState*>(std::malloc(bytes)));
