@@ -51,9 +51,12 @@ void PrepareForWriting(void* data, std::size_t bytes)
   AdviseHugePages(data, bytes);
 #if defined(__linux__) && defined(MADV_POPULATE_WRITE)
   // Map the whole pages of the range now, in one call: without huge pages a 4-million-triangle
-  // run took a page fault per 4 KiB of fresh memory, each a trap to the hypervisor on a VM.
+  // run took a page fault per 4 KiB of fresh memory, each a trap to the hypervisor on a VM. From
+  // 16 pages on, not only from a huge page on: below, the arrays of a 100-thousand-triangle mesh
+  // were faulted in page by page, and its conversion took 12-14% longer (speed benchmark, grid
+  // and Gmsh meshes of 100 thousand triangles: 0.049-0.050 s against 0.057-0.058 s).
   static const std::uintptr_t Page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  if (data && bytes >= HugePage)
+  if (data && bytes >= 16 * Page)
   {
     AdviseWholePages(data, bytes, Page, MADV_POPULATE_WRITE);
   }

@@ -5,11 +5,12 @@
  * A million-triangle mesh touches hundreds of megabytes of fresh memory, and with 4 KiB pages the
  * page faults alone cost as much as some of the steps. AdviseHugePages asks the kernel to back a
  * range with transparent huge pages (Linux madvise; elsewhere, and below a few megabytes, it does
- * nothing). PrepareForWriting also maps the whole range at once (MADV_POPULATE_WRITE, Linux 5.14
- * and later; ignored elsewhere): one system call instead of a fault per page, which matters in
- * virtual machines and where huge pages are off. Only for ranges that are about to be written in
- * full (it commits the memory). ReserveLarge and AssignLarge size a vector that way before it is
- * written; IdBuffer is a growable id array that the VTK face hands to VTK without a copy.
+ * nothing). PrepareForWriting also maps the whole range (from 16 pages on) at once
+ * (MADV_POPULATE_WRITE, Linux 5.14 and later; ignored elsewhere): one system call instead of a
+ * fault per page, which matters in virtual machines and where huge pages are off. Only for ranges
+ * that are about to be written in full (it commits the memory). ReserveLarge and AssignLarge size a
+ * vector that way before it is written; IdBuffer is a growable id array that the VTK face hands to
+ * VTK without a copy.
  */
 #ifndef tqMemory_h
 #define tqMemory_h
