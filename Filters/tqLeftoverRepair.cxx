@@ -265,19 +265,20 @@ public:
    */
   void GatherHoles(const std::vector<Id>& roots)
   {
-    // The trees left and not moved. With fewer than two there is nothing to gather (and a phase
-    // that ends once one tree is left has not grown it to its end).
-    auto treesLeft = [&](const std::vector<unsigned char>& moved)
+    // Per root: whether its tree is settled (its hole moved, or left where it is: see below).
+    // The trees left and not settled: with fewer than two there is nothing to gather (and a
+    // phase that ends once one tree is left has not grown it to its end).
+    std::vector<unsigned char> settled(roots.size(), 0);
+    auto treesLeft = [&]()
     {
       size_t left = 0;
       for (size_t r = 0; r < roots.size(); ++r)
       {
-        left += !this->IsDead(static_cast<Id>(r)) && !moved[r] ? 1 : 0;
+        left += !this->IsDead(static_cast<Id>(r)) && !settled[r] ? 1 : 0;
       }
       return left;
     };
-    std::vector<unsigned char> moved(roots.size(), 0);
-    if (treesLeft(moved) < 2)
+    if (treesLeft() < 2)
     {
       return;
     }
@@ -324,13 +325,13 @@ public:
           }
           partIsOpen.push_back(open);
         }
-        moved[i] = partIsOpen[part[roots[i]]];
+        settled[i] = partIsOpen[part[roots[i]]];
       }
     }
     // The holes of t's tree (t outer in it) and of a tree across one of t's edges.
     auto gatherAt = [&](Id t)
     {
-      if (!inLiveTree(t) || this->Node[t].Label != Outer || moved[this->Node[t].Root])
+      if (!inLiveTree(t) || this->Node[t].Label != Outer || settled[this->Node[t].Root])
       {
         return;
       }
@@ -338,12 +339,12 @@ public:
       {
         const Id w = this->Across(h);
         if (w < 0 || !inLiveTree(w) || this->Node[w].Root == this->Node[t].Root ||
-          moved[this->Node[w].Root])
+          settled[this->Node[w].Root])
         {
           continue;
         }
         const Id other = this->Node[w].Label == Outer ? w : this->Node[w].Mate;
-        moved[this->Node[t].Root] = moved[this->Node[w].Root] = 1;
+        settled[this->Node[t].Root] = settled[this->Node[w].Root] = 1;
         this->MoveHole(t);
         this->MoveHole(other);
         return;
@@ -364,7 +365,7 @@ public:
     }
     // The trees that touch across edges no pair may cross (a crease, a region border), or all
     // after a phase that does not regrow: a pass over the triangles, if two trees are left.
-    if (treesLeft(moved) >= 2)
+    if (treesLeft() >= 2)
     {
       for (Id t = 0; t < n; ++t)
       {

@@ -412,8 +412,9 @@ TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
   }
   given[upperLeft(column, 0)] = -1;
   given[lowerRight(column, shifted)] = -1;
-  for (int s = 0; s < shifted;
-       ++s) // the lower-right triangle of a cell with the cell below's other
+  // In column 24, for the 12 cells from row 0 downwards (rows 0, 23, ..., 13, around the tube):
+  // the lower-right triangle of a cell paired with the upper-left one of the cell below.
+  for (int s = 0; s < shifted; ++s)
   {
     const int j = (mv - s) % mv;
     given[lowerRight(column, j)] = upperLeft(column, (j + mv - 1) % mv);
