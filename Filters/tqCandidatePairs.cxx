@@ -1,6 +1,6 @@
 #include "tqCandidatePairs.h"
 
-#include "tqGeometry.h" // TriangleNormal, QuadQuality
+#include "tqGeometry.h" // QuadQuality
 #include "tqMemory.h"   // AssignLarge
 
 #include "vtkMath.h"
@@ -46,21 +46,38 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
         {
           continue;
         }
-        // Crease protection: the normals differ by at most the feature angle.
-        double nt[3], nu[3];
+        // The quad's corners: B, C, A of triangle t (its half-edge h runs from A to B) and W of
+        // u.
         const vtkIdType* tp = tris + 3 * t;
-        TriangleNormal(point(tp[0]), point(tp[1]), point(tp[2]), nt);
         const vtkIdType* up = tris + 3 * u;
-        TriangleNormal(point(up[0]), point(up[1]), point(up[2]), nu);
-        if (vtkMath::Dot(nt, nu) < cosFeature)
+        const int i = static_cast<int>(h - 3 * t);
+        const int j = static_cast<int>(twin - 3 * u);
+        const double* c[4] = { point(tp[(i + 1) % 3]), point(tp[(i + 2) % 3]), point(tp[i]),
+          point(up[(j + 2) % 3]) };
+        // Crease protection: the normals differ by at most the feature angle. Unnormalised
+        // (cross products of A's and B's sides) and compared through their lengths: every
+        // manifold edge of the mesh comes through here.
+        double ab[3], ac[3], ba[3], bw[3], nt[3], nu[3];
+        for (int k = 0; k < 3; ++k)
+        {
+          ab[k] = c[0][k] - c[2][k];
+          ac[k] = c[1][k] - c[2][k];
+          ba[k] = -ab[k];
+          bw[k] = c[3][k] - c[0][k];
+        }
+        vtkMath::Cross(ab, ac, nt);
+        vtkMath::Cross(ba, bw, nu);
+        const double lt = vtkMath::Norm(nt);
+        const double lu = vtkMath::Norm(nu);
+        if (!(lt > 0.0 && lu > 0.0) || vtkMath::Dot(nt, nu) < cosFeature * lt * lu)
         {
           continue;
         }
-        // Shape: strictly convex, and good enough.
-        vtkIdType c[4];
-        QuadCorners(tris, topology, h, c);
-        const double mean[3] = { nt[0] + nu[0], nt[1] + nu[1], nt[2] + nu[2] };
-        const double eta = QuadQuality(point(c[0]), point(c[1]), point(c[2]), point(c[3]), mean);
+        // Shape: strictly convex about the mean of the unit normals (here scaled by lt lu), and
+        // good enough.
+        const double mean[3] = { nt[0] * lu + nu[0] * lt, nt[1] * lu + nu[1] * lt,
+          nt[2] * lu + nu[2] * lt };
+        const double eta = QuadQuality(c[0], c[1], c[2], c[3], mean);
         if (eta < 0.0 || eta < options.MinimumQuality)
         {
           continue;

@@ -34,8 +34,8 @@ double QuadQuality(
   const double* p0, const double* p1, const double* p2, const double* p3, const double* normal)
 {
   const double* p[4] = { p0, p1, p2, p3 };
-  const double normalLength = vtkMath::Norm(normal);
-  if (!(normalLength > 0.0))
+  const double normal2 = vtkMath::Dot(normal, normal);
+  if (!(normal2 > 0.0))
   {
     return -1.0;
   }
@@ -46,30 +46,39 @@ double QuadQuality(
     Sub(p[(i + 1) % 4], p[i], side[i]);
     length2[i] = vtkMath::Dot(side[i], side[i]);
   }
-  // The corner farthest from 90 degrees is the one with the largest |cos|: one asin at the end
-  // instead of an acos per corner.
-  double largestCosine = 0.0;
+  // Every candidate pair of the mesh comes through here, so the corners are compared in squares,
+  // without a root or a division per corner: the corner farthest from 90 degrees is the one with
+  // the largest cos^2 (dot^2 / lengths2, compared by cross-multiplying), whose ArcSineOfRoot is its
+  // deviation.
+  const double minimumSine2 = MinimumCornerSine * MinimumCornerSine;
+  double worstDot2 = 0.0;
+  double worstLengths2 = 1.0;
   for (int i = 0; i < 4; ++i)
   {
     const int previous = (i + 3) % 4;
-    const double lengths = std::sqrt(length2[i] * length2[previous]);
-    if (!(lengths > 0.0))
+    const double lengths2 = length2[i] * length2[previous];
+    if (!(lengths2 > 0.0))
     {
       return -1.0;
     }
-    // The corner turns the right way, and by more than one degree, about the normal.
+    // The corner turns the right way, and by more than one degree, about the normal:
+    // turn / (|sides| |normal|) > sin 1deg, squared with its sign checked.
     double cross[3];
     vtkMath::Cross(side[previous], side[i], cross);
-    const double sine = vtkMath::Dot(cross, normal) / (lengths * normalLength);
-    if (!(sine > MinimumCornerSine))
+    const double turn = vtkMath::Dot(cross, normal);
+    if (!(turn > 0.0) || !(turn * turn > minimumSine2 * lengths2 * normal2))
     {
       return -1.0;
     }
-    largestCosine =
-      std::max(largestCosine, std::abs(vtkMath::Dot(side[i], side[previous])) / lengths);
+    const double dot = vtkMath::Dot(side[i], side[previous]);
+    if (dot * dot * worstLengths2 > worstDot2 * lengths2)
+    {
+      worstDot2 = dot * dot;
+      worstLengths2 = lengths2;
+    }
   }
-  const double worstDeviation = std::asin(std::min(1.0, largestCosine));
-  return std::max(0.0, 1.0 - worstDeviation / (vtkMath::Pi() / 2));
+  const double worstDeviation = ArcSineOfRoot(std::min(1.0, worstDot2 / worstLengths2));
+  return std::max(0.0, 1.0 - worstDeviation * (2.0 / vtkMath::Pi()));
 }
 
 //------------------------------------------------------------------------------

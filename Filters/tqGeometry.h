@@ -17,7 +17,11 @@
 #include "TriToQuadFiltersModule.h" // for the export macro
 #include "vtkType.h"                // for vtkIdType
 
-#include <vector> // for MarkUsableTriangles
+#include <algorithm> // for ArcSine
+#include <cmath>     // for ArcSine
+#include <cstdint>   // for ArcSine
+#include <cstring>   // for ArcSine
+#include <vector>    // for MarkUsableTriangles
 
 namespace tritoquad
 {
@@ -28,6 +32,50 @@ constexpr double MinimumCornerSine = 0.0174524064372835;
 /// A corner of a valid face (FaceScore) turns by more than this (its sine about the face's
 /// normal): strictly convex, however sharp; the score (eta) is what rates sharp corners.
 constexpr double ConvexCornerSine = 1e-9;
+
+/**
+ * asin(sqrt(q)) for q in [0, 1]: the angle whose sine squared is q, which is how a quad corner's
+ * deviation from 90 degrees comes (its cosine squared), as std::asin(std::sqrt(q)) to a relative
+ * 1.3e-15 for angles up to 89 degrees (so that a quality stored as a float is the same float).
+ * Every candidate pair's eta needs one, and the roots and std::asin ended a chain of long
+ * operations that each pair waited for. With z = q up to 1/2, asin(sqrt(z)) = sqrt(z) f(z);
+ * above, pi/2 less the same of z = 1 - q. f(z) = 1 + z/6 + z^2 p(z), with p of degree 14 fitted
+ * by least squares (relative to asin) on 40,000 Chebyshev nodes of [0, 1/2]; evaluated by
+ * Estrin's scheme, and the root beside it rather than before it; no branch.
+ */
+inline double ArcSineOfRoot(double q)
+{
+  // Both sides are computed and one is picked through bit masks: the compilers made the choice a
+  // branch, which the mesh's angles mispredict.
+  auto pick = [](bool first, double a, double b)
+  {
+    std::uint64_t ia, ib;
+    std::memcpy(&ia, &a, sizeof(a));
+    std::memcpy(&ib, &b, sizeof(b));
+    const std::uint64_t mask = ~std::uint64_t(0) * first;
+    const std::uint64_t bits = (ia & mask) | (ib & ~mask);
+    double picked;
+    std::memcpy(&picked, &bits, sizeof(picked));
+    return picked;
+  };
+  const bool low = q <= 0.5;
+  const double z = pick(low, q, 1.0 - q);
+  const double root = std::sqrt(std::max(0.0, z));
+  const double z2 = z * z;
+  const double z4 = z2 * z2;
+  const double z8 = z4 * z4;
+  const double b0 =
+    (1.0 + 0.16666666666666666 * z) + z2 * (0.07500000003069862 + 0.04464285332099664 * z);
+  const double b1 = (0.03038213490899237 + 0.022366957259968553 * z) +
+    z2 * (0.017441713424829634 + 0.012940751028600582 * z);
+  const double b2 = (0.019843034677124324 - 0.03868131355491648 * z) +
+    z2 * (0.2153860102649252 - 0.6411609448781315 * z);
+  const double b3 =
+    (1.4825757684418803 - 2.37779862915196 * z) + z2 * (2.60563741274949 - 1.729163385165592 * z);
+  const double f = (b0 + z4 * b1) + z8 * ((b2 + z4 * b3) + z8 * 0.5485291097146792);
+  const double a = root * f;
+  return pick(low, a, 1.5707963267948966 - a);
+}
 
 /// Unit normal of triangle a b c; returns twice its area.
 TRITOQUADFILTERS_EXPORT double TriangleNormal(

@@ -17,6 +17,8 @@
 #include "vtkCellData.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMath.h"
+#include "vtkMinimalStandardRandomSequence.h"
+#include "vtkNew.h"
 #include "vtkUnsignedCharArray.h"
 
 #include <gtest/gtest.h>
@@ -176,6 +178,113 @@ TEST(Quality, EtaAndTheOneAnd179DegreeThresholds)
   EXPECT_EQ(tritoquad::QuadQuality(square[0], square[0], square[2], square[3], normal), -1.0);
   const double zero[3] = { 0, 0, 0 };
   EXPECT_EQ(tritoquad::QuadQuality(square[0], square[1], square[2], square[3], zero), -1.0);
+}
+
+TEST(Quality, ArcSineOfRootAgreesWithTheLibrary)
+{
+  // Every corner cosine from 0 to cos(1 degree) (beyond, a corner is rejected anyway), densely,
+  // both sides of the switch at q = 1/2: within a relative 3e-15 of std::asin(std::sqrt(q)),
+  // and the same float eta.
+  const double largest = std::cos(vtkMath::RadiansFromDegrees(1.0));
+  const int samples = 1000000;
+  double worst = 0.0;
+  int differentFloats = 0;
+  for (int i = 0; i <= samples; ++i)
+  {
+    const double c = largest * i / samples;
+    const double q = c * c;
+    const double reference = std::asin(std::sqrt(q));
+    const double value = tritoquad::ArcSineOfRoot(q);
+    worst = std::max(worst, std::abs(value - reference) / std::max(reference, 1e-300));
+    differentFloats += static_cast<float>(1.0 - reference / (vtkMath::Pi() / 2)) !=
+      static_cast<float>(1.0 - value * (2.0 / vtkMath::Pi()));
+  }
+  EXPECT_LT(worst, 3e-15);
+  EXPECT_EQ(differentFloats, 0);
+  EXPECT_EQ(tritoquad::ArcSineOfRoot(0.0), 0.0);
+  EXPECT_NEAR(tritoquad::ArcSineOfRoot(1.0), vtkMath::Pi() / 2, 1e-15);
+  EXPECT_NEAR(tritoquad::ArcSineOfRoot(0.5), vtkMath::Pi() / 4, 1e-15);
+}
+
+TEST(Quality, EtaOfRandomQuadsIsTheirWorstCornerAngle)
+{
+  // Quads with random corners around a circle (convex, some nearly degenerate) and random
+  // quadrilaterals (some not convex), tilted out of the plane: eta from the squared comparisons
+  // equals 1 - max |90 - angle| / 90 computed from each corner's acos, and -1 exactly when a corner
+  // turns the wrong way or by less than one degree.
+  vtkNew<vtkMinimalStandardRandomSequence> random;
+  random->SetSeed(11);
+  auto next = [&]() { return random->GetNextValue(); };
+  int valid = 0, rejected = 0;
+  for (int trial = 0; trial < 20000; ++trial)
+  {
+    double x[4][3];
+    const bool onCircle = trial % 2 == 0;
+    double angles[4];
+    for (double& angle : angles)
+    {
+      angle = 2.0 * vtkMath::Pi() * next();
+    }
+    std::sort(angles, angles + 4);
+    for (int i = 0; i < 4; ++i)
+    {
+      const double r = onCircle ? 1.0 : 0.2 + next();
+      x[i][0] = r * std::cos(angles[i]);
+      x[i][1] = r * std::sin(angles[i]);
+      x[i][2] = 0.0;
+    }
+    // Tilt: a rotation about the x axis by a random angle below 60 degrees.
+    const double tilt = vtkMath::Pi() / 3 * next();
+    for (auto& p : x)
+    {
+      const double y = p[1], z = p[2];
+      p[1] = std::cos(tilt) * y - std::sin(tilt) * z;
+      p[2] = std::sin(tilt) * y + std::cos(tilt) * z;
+    }
+    const double normal[3] = { 0.0, -std::sin(tilt) * 2.5, std::cos(tilt) * 2.5 };
+    // Reference: the angle and the turn of each corner.
+    bool convex = true, nearThreshold = false;
+    double worst = 0.0;
+    for (int i = 0; i < 4; ++i)
+    {
+      const double* prev = x[(i + 3) % 4];
+      const double* next4 = x[(i + 1) % 4];
+      double in[3], out[3], cross[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        in[k] = x[i][k] - prev[k];
+        out[k] = next4[k] - x[i][k];
+      }
+      vtkMath::Cross(in, out, cross);
+      const double lengths = vtkMath::Norm(in) * vtkMath::Norm(out);
+      const double sine = vtkMath::Dot(cross, normal) / (lengths * vtkMath::Norm(normal));
+      convex = convex && sine > tritoquad::MinimumCornerSine;
+      nearThreshold = nearThreshold || std::abs(sine - tritoquad::MinimumCornerSine) < 1e-9;
+      double a[3] = { -in[0], -in[1], -in[2] };
+      const double angle = vtkMath::DegreesFromRadians(
+        std::acos(std::max(-1.0, std::min(1.0, vtkMath::Dot(a, out) / lengths))));
+      worst = std::max(worst, std::abs(90.0 - angle));
+    }
+    // At the one-degree threshold itself the two computations may round apart.
+    if (nearThreshold)
+    {
+      continue;
+    }
+    const double eta = tritoquad::QuadQuality(x[0], x[1], x[2], x[3], normal);
+    if (convex)
+    {
+      EXPECT_NEAR(eta, 1.0 - worst / 90.0, 1e-12);
+      ++valid;
+    }
+    else
+    {
+      EXPECT_EQ(eta, -1.0);
+      ++rejected;
+    }
+  }
+  // Both kinds were tried.
+  EXPECT_GT(valid, 5000);
+  EXPECT_GT(rejected, 1000);
 }
 
 TEST(Geometry, ClosestPointOfATriangleBeatsEverySampleOfIt)
