@@ -31,15 +31,30 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
   std::vector<Id> byDegree[3];              // front triangles with 1, 2, 3 free neighbours
   std::vector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
 
-  // Unpaired admissible neighbours of t.
-  auto freeDegree = [&](Id t)
+  // Unpaired admissible neighbours of each unpaired triangle, kept as pairs are made (join): the
+  // front asks for it several times per triangle (its order, Karp and Sipser's forced moves), and
+  // counting it each time read the neighbours' neighbours.
+  std::vector<unsigned char> degree;
+  AssignLarge<unsigned char>(degree, n, 0);
+  for (vtkIdType t = 0; t < n; ++t)
   {
-    int degree = 0;
+    for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+    {
+      degree[t] += across(h) >= 0 ? 1 : 0;
+    }
+  }
+  auto freeDegree = [&](Id t) { return int(degree[t]); };
+  // t is paired: its unpaired neighbours have one option less.
+  auto takeOption = [&](Id t)
+  {
     for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
     {
-      degree += across(h) >= 0 && mate[across(h)] < 0 ? 1 : 0;
+      const Id a = across(h);
+      if (a >= 0 && mate[a] < 0)
+      {
+        --degree[a];
+      }
     }
-    return degree;
   };
   // The unpaired admissible neighbour of t with the best quality (ties: the lower id), or -1.
   auto bestFreeNeighbour = [&](Id t)
@@ -95,6 +110,8 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
     {
       mate[t] = u;
       mate[u] = t;
+      takeOption(t);
+      takeOption(u);
       joined.push_back(t);
       joined.push_back(u);
       paired += 2;
