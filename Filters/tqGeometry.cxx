@@ -101,9 +101,13 @@ vtkIdType MarkUsableTriangles(const double* points, const vtkIdType* tris,
             finite && std::isfinite(p[i][0]) && std::isfinite(p[i][1]) && std::isfinite(p[i][2]);
           longest2 = std::max(longest2, vtkMath::Distance2BetweenPoints(p[i], p[(i + 1) % 3]));
         }
-        double normal[3];
-        const double twiceArea = finite ? TriangleNormal(p[0], p[1], p[2], normal) : 0.0;
-        usable[t] = finite && twiceArea > 1e-12 * longest2 ? 1 : 0;
+        // Twice the area, squared (the cross product's, without a root or a normalisation).
+        double ab[3], ac[3], cross[3];
+        Sub(p[1], p[0], ab);
+        Sub(p[2], p[0], ac);
+        vtkMath::Cross(ab, ac, cross);
+        const double twiceArea2 = vtkMath::Dot(cross, cross);
+        usable[t] = finite && twiceArea2 > 1e-24 * longest2 * longest2 ? 1 : 0;
       }
     });
   vtkIdType unusable = 0;
