@@ -12,17 +12,6 @@ namespace tritoquad
 {
 
 //------------------------------------------------------------------------------
-void QuadCorners(
-  const vtkIdType* tris, const MeshTopology& topology, vtkIdType h, vtkIdType corners[4])
-{
-  const vtkIdType twin = topology.Twin[h];
-  corners[0] = HalfEdgeEnd(tris, h);                    // B
-  corners[1] = HalfEdgeStart(tris, PrevHalfEdge(h));    // C
-  corners[2] = HalfEdgeStart(tris, h);                  // A
-  corners[3] = HalfEdgeStart(tris, PrevHalfEdge(twin)); // W
-}
-
-//------------------------------------------------------------------------------
 void BuildMeshTopology(
   const vtkIdType* tris, vtkIdType numberOfTriangles, MeshTopology& topology, bool withEdgeIds)
 {

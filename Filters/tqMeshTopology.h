@@ -81,8 +81,15 @@ inline vtkIdType HalfEdgeEnd(const vtkIdType* tris, vtkIdType h)
  * edges after h, sides 2,3 the neighbour's edges after its half-edge, and corners 0-2 are the
  * removed diagonal.
  */
-TRITOQUADFILTERS_EXPORT void QuadCorners(
-  const vtkIdType* tris, const MeshTopology& topology, vtkIdType h, vtkIdType corners[4]);
+inline void QuadCorners(
+  const vtkIdType* tris, const MeshTopology& topology, vtkIdType h, vtkIdType corners[4])
+{
+  const vtkIdType twin = topology.Twin[h];
+  corners[0] = HalfEdgeEnd(tris, h);                    // B
+  corners[1] = HalfEdgeStart(tris, PrevHalfEdge(h));    // C
+  corners[2] = HalfEdgeStart(tris, h);                  // A
+  corners[3] = HalfEdgeStart(tris, PrevHalfEdge(twin)); // W
+}
 
 /**
  * Build the topology of numberOfTriangles triangles given as 3 point ids each (precondition: no
