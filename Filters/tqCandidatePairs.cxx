@@ -48,12 +48,9 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
         }
         // The quad's corners: B, C, A of triangle t (its half-edge h runs from A to B) and W of
         // u.
-        const vtkIdType* tp = tris + 3 * t;
-        const vtkIdType* up = tris + 3 * u;
-        const int i = static_cast<int>(h - 3 * t);
-        const int j = static_cast<int>(twin - 3 * u);
-        const double* c[4] = { point(tp[(i + 1) % 3]), point(tp[(i + 2) % 3]), point(tp[i]),
-          point(up[(j + 2) % 3]) };
+        vtkIdType ids[4];
+        QuadCorners(tris, topology, h, ids);
+        const double* c[4] = { point(ids[0]), point(ids[1]), point(ids[2]), point(ids[3]) };
         // Crease protection: the normals differ by at most the feature angle. Unnormalised
         // (cross products of A's and B's sides) and compared through their lengths: every
         // manifold edge of the mesh comes through here.

@@ -17,10 +17,10 @@
 #include "TriToQuadFiltersModule.h" // for the export macro
 #include "vtkType.h"                // for vtkIdType
 
-#include <algorithm> // for ArcSine
-#include <cmath>     // for ArcSine
-#include <cstdint>   // for ArcSine
-#include <cstring>   // for ArcSine
+#include <algorithm> // for ArcSineOfRoot
+#include <cmath>     // for ArcSineOfRoot
+#include <cstdint>   // for ArcSineOfRoot
+#include <cstring>   // for ArcSineOfRoot
 #include <vector>    // for MarkUsableTriangles
 
 namespace tritoquad
