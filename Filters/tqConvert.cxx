@@ -7,12 +7,14 @@
 #include "tqGreedyPairing.h"  // PairGreedy
 #include "tqLeftoverRepair.h" // RepairLeftovers
 #include "tqLocality.h"       // RenumberForLocality, RestoreInputNumbering
+#include "tqMemory.h"         // ReleaseFreePages
 #include "tqMeshTopology.h"   // BuildMeshTopology
 #include "tqOptimalPairing.h" // PairOptimal
 #include "tqSeams.h"          // PieceSeams, Communicator
 
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <memory>
 
 namespace tritoquad
@@ -24,15 +26,25 @@ constexpr int MaximumStage2Rounds = 4;
 // Where each step ends in the conversion's progress (roughly the steps' shares of the time; the
 // locality step's two halves come first and last, outside the monitored range).
 constexpr double StepEnd[] = { 0.11, 0.28, 0.45, 0.6, 0.72, 0.9, 1.0, 1.0 };
+// After each step, the heap's free pages are given back when it holds at least this many bytes
+// per triangle in no allocation (ReleaseFreePages, tqMemory.h): the arrays a step freed would
+// otherwise stay in the process while the next steps take fresh pages. (Measured on Gmsh's
+// million-triangle meshes converted alone: about 17 bytes per triangle are free once, after the
+// repair; converted after a 4-million-triangle mesh, all the arrays come from the heap and up to
+// 45 are.) Never below MinimumFreeBytesToRelease: a small conversion in a large process (a
+// ParaView session) would otherwise trim a heap that is not its own after every step.
+constexpr std::size_t FreeBytesPerTriangleToRelease = 16;
+constexpr std::size_t MinimumFreeBytesToRelease = std::size_t(8) << 20;
 
 // The progress and the wall time of the steps, and whether to go on.
 class Steps
 {
 public:
-  Steps(Monitor* monitor, std::vector<double>& seconds, bool& aborted)
+  Steps(Monitor* monitor, std::vector<double>& seconds, bool& aborted, std::size_t releaseAt)
     : Progress(monitor)
     , Seconds(seconds)
     , Aborted(aborted)
+    , ReleaseAt(releaseAt)
     , Start(std::chrono::steady_clock::now())
   {
     this->Seconds.clear();
@@ -43,9 +55,11 @@ public:
     const size_t k = this->Seconds.size();
     return StepRange(this->Progress, k == 0 ? 0.0 : StepEnd[k - 1], StepEnd[k]);
   }
-  /// The next step is done: its time, its progress; false (and aborted set) when asked to stop.
+  /// The next step is done: its time (the pages it freed given back included), its progress;
+  /// false (and aborted set) when asked to stop.
   bool Done()
   {
+    ReleaseFreePages(this->ReleaseAt);
     const auto now = std::chrono::steady_clock::now();
     this->Seconds.push_back(std::chrono::duration<double>(now - this->Start).count());
     this->Start = now;
@@ -57,6 +71,7 @@ private:
   Monitor* Progress;
   std::vector<double>& Seconds;
   bool& Aborted;
+  const std::size_t ReleaseAt; // (bytes free in the heap)
   std::chrono::steady_clock::time_point Start;
 };
 
@@ -100,8 +115,10 @@ QuadMesh ConvertSteps(
     result.Aborted = shared && shared->Agreed();
     return result.Aborted;
   };
-  Steps steps(monitor, result.StepSeconds, result.Aborted);
   const vtkIdType n = mesh.NumberOfTriangles;
+  Steps steps(monitor, result.StepSeconds, result.Aborted,
+    std::max(
+      MinimumFreeBytesToRelease, FreeBytesPerTriangleToRelease * static_cast<std::size_t>(n)));
   const double* points = mesh.Points;
   const vtkIdType* tris = mesh.Triangles; // re-divided where FlipWalks walked (step 5)
 

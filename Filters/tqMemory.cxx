@@ -4,6 +4,9 @@
 #include <cstdlib>
 #include <new>
 
+#ifdef __GLIBC__
+#include <malloc.h> // mallinfo2, malloc_trim
+#endif
 #ifdef __linux__
 #include <sys/mman.h> // madvise
 #include <unistd.h>   // sysconf
@@ -60,6 +63,19 @@ void PrepareForWriting(void* data, std::size_t bytes)
   {
     AdviseWholePages(data, bytes, Page, MADV_POPULATE_WRITE);
   }
+#endif
+}
+
+//------------------------------------------------------------------------------
+void ReleaseFreePages(std::size_t atLeast)
+{
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33)
+  if (mallinfo2().fordblks >= atLeast)
+  {
+    malloc_trim(0);
+  }
+#else
+  (void)atLeast;
 #endif
 }
 

@@ -10,7 +10,8 @@
  * fault per page, which matters in virtual machines and where huge pages are off. Only for ranges
  * that are about to be written in full (it commits the memory). ReserveLarge and AssignLarge size a
  * vector that way before it is written; IdBuffer is a growable id array that the VTK face hands to
- * VTK without a copy.
+ * VTK without a copy. ReleaseFreePages gives the heap's free pages back to the system between the
+ * steps of a large conversion.
  */
 #ifndef tqMemory_h
 #define tqMemory_h
@@ -27,6 +28,18 @@ namespace tritoquad
 
 TRITOQUADFILTERS_EXPORT void AdviseHugePages(void* data, std::size_t bytes);
 TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
+
+/**
+ * When the heap holds at least `atLeast` bytes in no allocation, give its free pages back to the
+ * system (glibc's mallinfo2 and malloc_trim; elsewhere nothing). glibc serves a request from its
+ * heap, not from a mapping of its own, when it is below a threshold that rises to the size of the
+ * largest mapped block freed so far (up to 32 MiB): once a conversion has freed its first large
+ * arrays, and in a process that converted a larger mesh before, the steps' arrays come from the
+ * heap, and the pages an array freed there stay in the process while the next step's larger
+ * arrays take fresh ones. Returning the pages when little is free costs more than it saves: the
+ * next arrays then take fresh pages, where they would have reused those.
+ */
+TRITOQUADFILTERS_EXPORT void ReleaseFreePages(std::size_t atLeast);
 
 /**
  * Ask for the cache line at p ahead of its use (GCC and Clang; elsewhere nothing). For gathers
