@@ -29,10 +29,10 @@ constexpr double StepEnd[] = { 0.11, 0.28, 0.45, 0.6, 0.72, 0.9, 1.0, 1.0 };
 // After each step, the heap's free pages are given back when it holds at least this many bytes
 // per triangle in no allocation (ReleaseFreePages, tqMemory.h): the arrays a step freed would
 // otherwise stay in the process while the next steps take fresh pages. (Measured on Gmsh's
-// million-triangle meshes converted alone: about 17 bytes per triangle are free once, after the
-// repair; converted after a 4-million-triangle mesh, all the arrays come from the heap and up to
-// 45 are.) Never below MinimumFreeBytesToRelease: a small conversion in a large process (a
-// ParaView session) would otherwise trim a heap that is not its own after every step.
+// million-triangle square converted alone: about 17 bytes per triangle are free once, after the
+// repair; converted after the 4-million-triangle square, all the arrays come from the heap and up
+// to 45 are.) Never below MinimumFreeBytesToRelease: a small conversion in a large process (a
+// ParaView session) would otherwise trim that process's heap after every step, for little.
 constexpr std::size_t FreeBytesPerTriangleToRelease = 16;
 constexpr std::size_t MinimumFreeBytesToRelease = std::size_t(8) << 20;
 
