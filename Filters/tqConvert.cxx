@@ -27,8 +27,7 @@ constexpr int MaximumStage2Rounds = 4;
 // locality step's two halves come first and last, outside the monitored range).
 constexpr double StepEnd[] = { 0.11, 0.28, 0.45, 0.6, 0.72, 0.9, 1.0, 1.0 };
 // After each step, the heap's free pages are given back when it holds at least this many bytes
-// per triangle in no allocation (ReleaseFreePages, tqMemory.h): the arrays a step freed would
-// otherwise stay in the process while the next steps take fresh pages. (Measured on Gmsh's
+// per triangle in no allocation (ReleaseFreePages, tqMemory.h, says why). (Measured on Gmsh's
 // million-triangle square converted alone: about 17 bytes per triangle are free once, after the
 // repair; converted after the 4-million-triangle square, all the arrays come from the heap and up
 // to 45 are.) Never below MinimumFreeBytesToRelease: a small conversion in a large process (a
