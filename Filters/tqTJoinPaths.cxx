@@ -25,8 +25,8 @@ constexpr vtkIdType NearCost = 32;
 // quads than the cheapest path, which the last searches find instead (on a torus of 4 million
 // triangles: a walk of 69 thousand quads against a path of 1,300).
 constexpr double MaximumWalkPerRootOfTriangles = 2.0;
-// The last searches (at any cost) are guided towards their targets when at most this many odd
-// quads are left and the surface has no boundary edge: each guided search first numbers the
+// The last searches (at any cost) are guided towards their targets (the odd quads and the
+// boundary) when at most this many odd quads are left: each guided search first numbers the
 // quads by their distance to the targets, out to the start's (MeasureDistances).
 constexpr vtkIdType MaximumGuidedTargets = 16;
 // Largest cost of one search step (a turn plus a 4-piece end, or a boundary end), and the number
@@ -274,9 +274,10 @@ private:
     this->Buckets[(cost + estimate) % NumberOfBuckets].push_back({ item, parent, cost, kind });
   }
 
-  // Guided searches (A*). On a closed surface the last odd quads can lie far apart, and the
-  // search for the cheapest partner covers a ball that wraps around the surface: on a torus of
-  // 4 million triangles, 6 of its 16 million states for one path of cost 1,069. A guided search
+  // Guided searches (A*). The last odd quads can lie far apart, and the search for the cheapest
+  // partner covers a ball that can wrap around the surface: on a torus of 4 million triangles, 6
+  // of its 16 million states for one path of cost 1,069 (and on a surface with a boundary, a ball
+  // out to the boundary's nearest edge). A guided search
   // first numbers the quads by their distance in quads to the nearest target, breadth-first from
   // the targets until the start is reached (D away) and every quad up to D is numbered (a
   // quarter of the states, each cheaper), the others counting as D + 1; then it ranks each state
@@ -305,6 +306,23 @@ private:
         queue.push_back(static_cast<std::int32_t>(q));
       }
     }
+    // The boundary is a target too: its quads start at 0 (an estimate that only lowers the
+    // others, so still a lower bound, though a seam or non-manifold edge is no end).
+    if (this->Topology.NumberOfBoundaryEdges > 0 || this->Topology.NumberOfNonManifoldEdges > 0)
+    {
+      if (!this->HaveBoundaryQuads)
+      {
+        this->FindBoundaryQuads();
+      }
+      for (std::int32_t q : this->BoundaryQuads)
+      {
+        if (this->Distance[q] < 0)
+        {
+          this->Distance[q] = 0;
+          queue.push_back(q);
+        }
+      }
+    }
     for (size_t next = 0; next < queue.size(); ++next)
     {
       const vtkIdType f = queue[next];
@@ -330,6 +348,25 @@ private:
     }
     this->Horizon = this->Distance[s] + 1;
     return this->Distance[s] >= 0;
+  }
+
+  // The quads with a side on the boundary (or on a non-manifold edge), for MeasureDistances.
+  void FindBoundaryQuads()
+  {
+    for (vtkIdType t = 0; t < this->Topology.NumberOfTriangles; ++t)
+    {
+      if (this->Faces.IsQuad(t) && this->Faces.FaceOf(t) == t)
+      {
+        vtkIdType sides[4];
+        this->Faces.Sides(t, sides);
+        if (std::any_of(
+              sides, sides + 4, [this](vtkIdType side) { return this->Topology.Twin[side] < 0; }))
+        {
+          this->BoundaryQuads.push_back(static_cast<std::int32_t>(t));
+        }
+      }
+    }
+    this->HaveBoundaryQuads = true;
   }
 
   // What a guided search estimates is left from quad g (0 when it is not guided).
@@ -596,8 +633,7 @@ private:
     {
       left += odd[q];
     }
-    const bool guided = maxCost == VTK_ID_MAX && left <= MaximumGuidedTargets &&
-      this->Topology.NumberOfBoundaryEdges == 0;
+    const bool guided = maxCost == VTK_ID_MAX && left <= MaximumGuidedTargets;
     for (vtkIdType k = 0; k < numberOfOdd; ++k)
     {
       const vtkIdType s = oddQuads[k];
@@ -656,6 +692,9 @@ private:
   std::vector<std::int32_t> Distance;
   std::vector<std::int32_t> DistanceQueue;
   vtkIdType Horizon = 0;
+  // The quads on the boundary, found once (FindBoundaryQuads).
+  std::vector<std::int32_t> BoundaryQuads;
+  bool HaveBoundaryQuads = false;
 };
 } // namespace
 

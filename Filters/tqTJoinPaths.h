@@ -20,11 +20,13 @@
  * along their quad strips (straight through opposite sides, a walk that costs only its length,
  * where a search would cover an area growing with the square of it; a walk gives up after twice
  * the square root of the number of triangles, beyond which a strip winds around the surface);
- * any still left at any cost. On a closed surface with few odd quads left, these last searches
- * are guided (A*): a breadth-first pass first gives every quad its distance in quads to the
- * nearest target, a lower bound of the cost still to pay, so that the search settles only the
- * states that can lie on a cheapest path (on Gmsh's torus of 4 million triangles, 0.27 of 16
- * million states instead of 6 million, for the same path).
+ * any still left at any cost. With few odd quads left, these last searches are guided (A*): a
+ * breadth-first pass first gives every quad its distance in quads to the nearest target (an odd
+ * quad, or a quad on the boundary), a lower bound of the cost still to pay, so that the search
+ * settles only the states that can lie on a cheapest path (on Gmsh's torus of 4 million
+ * triangles, 0.27 of 16 million states instead of 6 million, for the same path; on the speed
+ * benchmark's curved grid of a million triangles, whose two divided triangles are joined to the
+ * boundary, stage 2 took 0.11 s instead of 0.25).
  * Paths cross quads only; non-manifold edges are never split by a path. Reads no coordinate.
  */
 #ifndef tqTJoinPaths_h

@@ -783,6 +783,70 @@ TEST(TJoinPaths, FarOddQuadsOnAClosedSurfaceGetACheapestPath)
   }
 }
 
+TEST(TJoinPaths, AFarOddQuadOnAnOpenSurfaceGetsTheCheapestPathToTheBoundary)
+{
+  // A structured grid of 121 x 81 cells, each cell's two triangles paired, except the cell
+  // (60, 40), whose two triangles are left unpaired. The bottom edge of its lower triangle is
+  // split, so the quad below it, (60, 39), is the only odd quad: 40 quads above the bottom
+  // boundary, 41 below the top (behind the unpaired cell) and 60 from the sides, beyond what the
+  // near searches reach, so the last search joins it to the boundary, guided towards it. The
+  // cheapest path goes straight down, splitting the bottom edges of the 40 cells (60, 39) to
+  // (60, 0), the last one a boundary edge; any other path turns (2 a turn) or is longer.
+  const vtkIdType m = 121, rows = 81, ci = 60, cj = 40;
+  auto point = [](vtkIdType i, vtkIdType j) { return j * (m + 1) + i; };
+  std::vector<vtkIdType> tris;
+  for (vtkIdType j = 0; j < rows; ++j)
+  {
+    for (vtkIdType i = 0; i < m; ++i)
+    {
+      // Cell (i, j): lower triangle 2c (i,j) (i+1,j) (i+1,j+1), upper 2c+1 (i,j) (i+1,j+1) (i,j+1).
+      const vtkIdType cell[6] = { point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j),
+        point(i + 1, j + 1), point(i, j + 1) };
+      tris.insert(tris.end(), cell, cell + 6);
+    }
+  }
+  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(tris.data(), n, topology);
+  ASSERT_EQ(topology.NumberOfBoundaryEdges, 2 * (m + rows));
+  std::vector<vtkIdType> mate(n);
+  for (vtkIdType c = 0; c < n / 2; ++c)
+  {
+    mate[2 * c] = 2 * c + 1;
+    mate[2 * c + 1] = 2 * c;
+  }
+  const vtkIdType hole = cj * m + ci;
+  mate[2 * hole] = mate[2 * hole + 1] = -1;
+  const tritoquad::QuadFaces faces(topology, mate);
+  // The bottom edge of cell (i, j): the first half-edge of its lower triangle.
+  auto bottom = [&topology](vtkIdType i, vtkIdType j)
+  { return topology.EdgeOf[3 * 2 * (j * m + i)]; };
+  std::vector<unsigned char> marked(topology.GetNumberOfEdges(), 0);
+  marked[bottom(ci, cj)] = 1;
+  std::vector<unsigned char> split = marked;
+  tritoquad::TJoinResult result;
+  ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result, nullptr, false));
+  EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
+  EXPECT_EQ(result.NumberOfGuidedSearches, 1);
+  vtkIdType added = 0;
+  for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
+  {
+    added += split[e] && !marked[e] ? 1 : 0;
+  }
+  EXPECT_EQ(added, cj);
+  for (vtkIdType j = 0; j < cj; ++j)
+  {
+    EXPECT_TRUE(split[bottom(ci, j)]) << "cell (" << ci << ", " << j << ")";
+  }
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    if (faces.IsQuad(t) && faces.FaceOf(t) == t)
+    {
+      EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
+    }
+  }
+}
+
 TEST(Driver, GivesTheFiltersCellsAndPoints)
 {
   // The driver on plain arrays and the filter on the same mesh: the same cells, parents and
