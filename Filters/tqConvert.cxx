@@ -212,9 +212,21 @@ QuadMesh ConvertSteps(
     AdmissibleSides(topology, quality, admissible);
     std::vector<float>().swap(quality);
     // In Conforming mode the triangles a maximum matching leaves on a closed part of the surface
-    // are brought together two by two, so that their T-join paths are short.
+    // are brought together two by two, so that their T-join paths are short. The geometry guides
+    // the bounded searches towards the nearest other unpaired triangle, except in FlipWalks mode:
+    // there the walks must join what the repair leaves, which they can only where it leaves the
+    // triangles of a strip they walk along (a rim, say) in even numbers, and the breadth-first
+    // searches are kept, whose leftovers the walks were measured on. (On the bundled scattered
+    // hemisphere with Greedy pairing the guided searches leave an odd number on the rim: one pair
+    // the walks cannot join, 2 divided triangles against none.)
+    RepairGeometry geometry;
+    if (options.Mode != AllQuadMode::FlipWalks)
+    {
+      geometry.Points = points;
+      geometry.Triangles = tris;
+    }
     RepairLeftovers(topology, admissible, mate, options.RepairSearchLimit, options.RepairLongPaths,
-      progress.Get(), nullptr, options.Mode == AllQuadMode::Conforming);
+      progress.Get(), nullptr, options.Mode == AllQuadMode::Conforming, geometry);
     pairable.swap(admissible);
   }
   std::vector<float>().swap(quality); // not needed any more: release before stage 2

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
@@ -386,17 +387,40 @@ public:
     this->Swapped = 0;
   }
 
-  /// Augment from the unpaired triangle root; true when a path was found and applied.
-  bool Augment(Id root, vtkIdType limit)
+  /// The geometry that guides Augment (see RepairGeometry).
+  void SetGeometry(const RepairGeometry& geometry) { this->Geometry = geometry; }
+
+  /// Augment from the unpaired triangle root; true when a path was found and applied. With a
+  /// target (and geometry), the outer triangles nearest the target are searched from first,
+  /// else the search is breadth-first.
+  bool Augment(Id root, vtkIdType limit, const double* target = nullptr)
   {
     this->StartSearch();
     this->Touch(root);
     this->Node[root].Label = Outer;
     this->Queue.push_back(root);
-    for (size_t head = 0; head < this->Queue.size(); ++head)
+    this->Guiding = target != nullptr && this->Geometry.Points != nullptr;
+    if (this->Guiding)
+    {
+      this->StartGuiding(root, target);
+    }
+    const bool found = this->Grow(limit);
+    if (this->Guiding)
+    {
+      this->ClearBuckets();
+      this->Guiding = false;
+    }
+    return found;
+  }
+
+private:
+  // Augment's search, from the outer triangles in the queue (or the buckets, when guiding).
+  bool Grow(vtkIdType limit)
+  {
+    for (size_t head = 0; this->Guiding ? this->Pending > 0 : head < this->Queue.size(); ++head)
     {
       ++this->Taken;
-      const Id v = this->Queue[head];
+      const Id v = this->Guiding ? this->TakeNearest() : this->Queue[head];
       Id blossom = this->Find(v); // (as in AugmentAll)
       for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
@@ -430,7 +454,7 @@ public:
         const Id next = this->Node[to].Mate;
         this->Touch(next);
         this->Node[next].Label = Outer;
-        this->Queue.push_back(next);
+        this->PushOuter(next);
       }
       if (this->Touched > limit)
       {
@@ -440,7 +464,78 @@ public:
     return false;
   }
 
-private:
+  // A guided search orders its outer triangles by their distance to the target, in buckets of
+  // half the length of the root's first edge (a bucket queue: a search moves a few buckets at a
+  // time, where a binary heap's pops cost a branch misprediction a level; with a heap, the
+  // bounded searches on Gmsh's 4-million-triangle frontal square took 0.081 s, with buckets
+  // 0.056), centred on the root's own distance. A bucket is taken last in, first out. The distance
+  // is that of a triangle's first point: one point read a triangle, near enough for an order.
+  static constexpr int Buckets = 8192;
+  void StartGuiding(Id root, const double* target)
+  {
+    std::copy(target, target + 3, this->Target);
+    const double* a = this->FirstPoint(root);
+    const double* b = this->Geometry.Points + 3 * this->Geometry.Triangles[3 * vtkIdType(root) + 1];
+    const double edge = std::sqrt(Distance2(a, b));
+    this->BucketScale = edge > 0.0 ? 2.0 / edge : 0.0;
+    this->BucketOffset = Buckets / 2 - this->BucketScale * std::sqrt(Distance2(a, this->Target));
+    if (this->Bucket.empty())
+    {
+      this->Bucket.resize(Buckets);
+    }
+    this->Lowest = Buckets;
+    this->Highest = 0;
+    this->Pending = 0;
+    this->PushNearest(root);
+  }
+  const double* FirstPoint(Id t) const
+  {
+    return this->Geometry.Points + 3 * this->Geometry.Triangles[3 * vtkIdType(t)];
+  }
+  static double Distance2(const double* a, const double* b)
+  {
+    return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+      (a[2] - b[2]) * (a[2] - b[2]);
+  }
+  void PushNearest(Id t)
+  {
+    const double key = this->BucketOffset +
+      this->BucketScale * std::sqrt(Distance2(this->FirstPoint(t), this->Target));
+    const int b = static_cast<int>(std::max(0.0, std::min(double(Buckets - 1), key)));
+    this->Bucket[b].push_back(t);
+    ++this->Pending;
+    this->Lowest = std::min(this->Lowest, b);
+    this->Highest = std::max(this->Highest, b);
+  }
+  Id TakeNearest()
+  {
+    while (this->Bucket[this->Lowest].empty())
+    {
+      ++this->Lowest;
+    }
+    const Id v = this->Bucket[this->Lowest].back();
+    this->Bucket[this->Lowest].pop_back();
+    --this->Pending;
+    return v;
+  }
+  void ClearBuckets()
+  {
+    for (int b = this->Lowest; b <= this->Highest && b < Buckets; ++b)
+    {
+      this->Bucket[b].clear();
+    }
+    this->Pending = 0;
+  }
+  // A triangle that became outer in Augment: to be searched from.
+  void PushOuter(Id v)
+  {
+    this->Queue.push_back(v);
+    if (this->Guiding)
+    {
+      this->PushNearest(v);
+    }
+  }
+
   // The triangle across half-edge h (a manifold edge), else -1.
   Id Across(vtkIdType h) const { return this->Twin[h] < 0 ? Id(-1) : this->Twin[h] / 3; }
 
@@ -573,7 +668,7 @@ private:
       if (this->Node[from].Label == Inner)
       {
         this->Node[from].Label = Outer;
-        this->Queue.push_back(from);
+        this->PushOuter(from);
       }
       if (this->Find(v) == v)
       {
@@ -621,6 +716,17 @@ private:
     return pairs;
   }
 
+  // Guided searches (Augment with a target): the geometry, the target, the buckets of outer
+  // triangles to search from, and the lowest and highest bucket used and the entries left.
+  RepairGeometry Geometry;
+  bool Guiding = false;
+  double Target[3] = { 0.0, 0.0, 0.0 };
+  double BucketScale = 0.0;
+  double BucketOffset = 0.0;
+  std::vector<std::vector<Id>> Bucket;
+  int Lowest = 0;
+  int Highest = 0;
+  size_t Pending = 0;
   const std::vector<std::int32_t>& Twin;
   // Whether the surface has neither boundary nor non-manifold edges (see GatherHoles).
   const bool Closed;
@@ -672,6 +778,152 @@ private:
   std::vector<Wait> Waiting;
 };
 
+// The triangles the front left unpaired, in a grid of cubic cells over their centroids, for the
+// nearest of them still unpaired to another one (the target of a guided search). The cells are
+// sized for about one triangle each on a surface that spans the bounding box's two largest sides,
+// and kept sorted by cell (a search looks up the cells it needs by bisection).
+class NearestUnpaired
+{
+public:
+  NearestUnpaired(const RepairGeometry& geometry, const std::vector<Id>& triangles)
+    : Geometry(geometry)
+  {
+    this->Entries.resize(triangles.size());
+    double lo[3] = { 0.0, 0.0, 0.0 }, hi[3] = { 0.0, 0.0, 0.0 };
+    for (size_t i = 0; i < triangles.size(); ++i)
+    {
+      Entry& e = this->Entries[i];
+      e.Triangle = triangles[i];
+      this->Centroid(e.Triangle, e.Centroid);
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = i == 0 ? e.Centroid[k] : std::min(lo[k], e.Centroid[k]);
+        hi[k] = i == 0 ? e.Centroid[k] : std::max(hi[k], e.Centroid[k]);
+      }
+    }
+    double sides[3] = { hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] };
+    std::sort(sides, sides + 3);
+    const double count = std::max<double>(1.0, triangles.size());
+    this->Cell = std::max(
+      { std::sqrt(sides[2] * sides[1] / count), sides[2] / count, sides[2] / (MaxCells - 1) });
+    if (!(this->Cell > 0.0))
+    {
+      this->Cell = 1.0; // all at one place
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      this->Low[k] = lo[k];
+      this->Cells[k] = this->CellOf(hi[k], k) + 1;
+    }
+    for (Entry& e : this->Entries)
+    {
+      int c[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        c[k] = this->CellOf(e.Centroid[k], k);
+      }
+      e.Key = Key(c);
+    }
+    std::sort(this->Entries.begin(), this->Entries.end(),
+      [](const Entry& a, const Entry& b) { return a.Key < b.Key; });
+  }
+
+  /// The centroid of the triangle nearest to s among those for which unpaired(t) holds (s
+  /// excluded) into target; false when there is none.
+  template <typename Unpaired>
+  bool Nearest(Id s, Unpaired unpaired, double target[3]) const
+  {
+    double centre[3];
+    this->Centroid(s, centre);
+    int c[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      c[k] = std::max(0, std::min(this->Cells[k] - 1, this->CellOf(centre[k], k)));
+    }
+    double best = -1.0;
+    const int rings = std::max({ this->Cells[0], this->Cells[1], this->Cells[2] });
+    // Rings of cells around s's: after ring r, every triangle not seen is farther than r cells.
+    for (int r = 0; r <= rings && (best < 0.0 || r * this->Cell < std::sqrt(best)); ++r)
+    {
+      int d[3], cell[3];
+      for (d[0] = -r; d[0] <= r; ++d[0])
+      {
+        for (d[1] = -r; d[1] <= r; ++d[1])
+        {
+          for (d[2] = -r; d[2] <= r; ++d[2])
+          {
+            bool inside = true;
+            for (int k = 0; k < 3; ++k)
+            {
+              cell[k] = c[k] + d[k];
+              inside = inside && cell[k] >= 0 && cell[k] < this->Cells[k];
+            }
+            if (!inside || std::max({ std::abs(d[0]), std::abs(d[1]), std::abs(d[2]) }) != r)
+            {
+              continue; // outside the grid, or in an inner ring
+            }
+            const std::int64_t key = Key(cell);
+            auto e = std::lower_bound(this->Entries.begin(), this->Entries.end(), key,
+              [](const Entry& a, std::int64_t k) { return a.Key < k; });
+            for (; e != this->Entries.end() && e->Key == key; ++e)
+            {
+              const double dd = (e->Centroid[0] - centre[0]) * (e->Centroid[0] - centre[0]) +
+                (e->Centroid[1] - centre[1]) * (e->Centroid[1] - centre[1]) +
+                (e->Centroid[2] - centre[2]) * (e->Centroid[2] - centre[2]);
+              if ((best < 0.0 || dd < best) && e->Triangle != s && unpaired(e->Triangle))
+              {
+                best = dd;
+                std::copy(e->Centroid, e->Centroid + 3, target);
+              }
+            }
+          }
+        }
+      }
+    }
+    return best >= 0.0;
+  }
+
+private:
+  static constexpr int MaxCells = 1 << 20; // per axis: 20 bits of the key each
+  struct Entry
+  {
+    std::int64_t Key;
+    Id Triangle;
+    double Centroid[3];
+  };
+  static std::int64_t Key(const int c[3])
+  {
+    return (std::int64_t(c[0]) << 40) | (std::int64_t(c[1]) << 20) | std::int64_t(c[2]);
+  }
+  int CellOf(double x, int k) const { return static_cast<int>((x - this->Low[k]) / this->Cell); }
+  void Centroid(Id t, double c[3]) const
+  {
+    const vtkIdType* p = this->Geometry.Triangles + 3 * vtkIdType(t);
+    for (int k = 0; k < 3; ++k)
+    {
+      c[k] = (this->Geometry.Points[3 * p[0] + k] + this->Geometry.Points[3 * p[1] + k] +
+               this->Geometry.Points[3 * p[2] + k]) /
+        3.0;
+    }
+  }
+  const RepairGeometry Geometry;
+  std::vector<Entry> Entries;
+  double Low[3] = { 0.0, 0.0, 0.0 };
+  double Cell = 1.0;
+  int Cells[3] = { 1, 1, 1 };
+};
+
+// The triangles a guided search may touch (tritoquad_repair, repair time with 512 / 1,024 /
+// 2,048 / 4,096 and no breadth-first search after, on Gmsh's 4-million-triangle torus: 0.35 /
+// 0.28 / 0.33 / 0.50 s, breadth-first only 0.45 s; the million-triangle torus 0.037 / 0.006 /
+// 0.005 / 0.006 s; the grids and the frontal squares within 10% of each other from 1,024 up).
+// A guided search that has not found a path by then has missed its way: it heads for the
+// nearest unpaired triangle, and where that one cannot be reached (every path to it is blocked)
+// it wanders along what blocks it and ends, if at all, at the end of a long path (on that torus,
+// with 4,096, a mean of 213 pairs swapped, against 21 for the breadth-first searches), whose
+// swaps spoil the short paths of the triangles after it.
+constexpr vtkIdType GuidedSearchLimit = 1024;
+
 // Queue entries of the repair's first phase, per triangle of the mesh (measured on Gmsh's frontal
 // squares: a million triangles need 1.2 in one phase; at 4 million, one phase took 11 passes of
 // the mesh and 12 s, phases after the first 1.5 passes 5.5 s).
@@ -680,7 +932,7 @@ constexpr double FirstPhaseReach = 1.5;
 //------------------------------------------------------------------------------
 vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
   std::vector<vtkIdType>& mateOut, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
-  RepairReport* report, bool gatherHoles)
+  RepairReport* report, bool gatherHoles, const RepairGeometry& geometry)
 {
   auto start = std::chrono::steady_clock::now();
   // A step's figures, when asked for.
@@ -698,7 +950,23 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   const vtkIdType n = topology.NumberOfTriangles;
   // Whether triangle s has an admissible neighbour at all.
   auto canPair = [&admissible](vtkIdType s) { return admissible[s] != 0; };
-  // First a search from each unpaired triangle in turn, within the bound (most paths are short).
+  // First a search from each unpaired triangle in turn, within the bound (most paths are short),
+  // guided towards the nearest other unpaired triangle when the geometry is given.
+  std::unique_ptr<NearestUnpaired> nearest;
+  if (geometry.Points && geometry.Triangles)
+  {
+    std::vector<Id> unpaired;
+    for (vtkIdType s = 0; s < n; ++s)
+    {
+      if (search.MateOf(s) < 0 && canPair(s))
+      {
+        unpaired.push_back(static_cast<Id>(s));
+      }
+    }
+    nearest.reset(new NearestUnpaired(geometry, unpaired));
+    search.SetGeometry(geometry);
+  }
+  auto isUnpaired = [&search](Id t) { return search.MateOf(t) < 0; };
   bool stopped = false;
   size_t searches = 0;
   for (vtkIdType s = 0; s < n && !stopped; ++s)
@@ -707,7 +975,16 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
     if (!stopped && search.MateOf(s) < 0 && canPair(s))
     {
       ++searches;
-      paths += search.Augment(static_cast<Id>(s), searchLimit);
+      double target[3];
+      const bool guided = nearest && nearest->Nearest(static_cast<Id>(s), isUnpaired, target);
+      // A guided search that has missed its way gives up early; the breadth-first one follows.
+      const vtkIdType guidedLimit = std::min(searchLimit, GuidedSearchLimit);
+      bool found = guided && search.Augment(static_cast<Id>(s), guidedLimit, target);
+      if (!found && (!guided || guidedLimit < searchLimit))
+      {
+        found = search.Augment(static_cast<Id>(s), searchLimit);
+      }
+      paths += found ? 1 : 0;
     }
   }
   if (report)
@@ -783,19 +1060,22 @@ void AdmissibleSides(const MeshTopology& topology, const std::vector<float>& qua
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate, vtkIdType searchLimit,
-  bool longPaths, Monitor* monitor, RepairReport* report, bool gatherHoles)
+  bool longPaths, Monitor* monitor, RepairReport* report, bool gatherHoles,
+  const RepairGeometry& geometry)
 {
-  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor, report, gatherHoles);
+  return Repair(
+    topology, admissible, mate, searchLimit, longPaths, monitor, report, gatherHoles, geometry);
 }
 
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
   std::vector<vtkIdType>& mate, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
-  RepairReport* report, bool gatherHoles)
+  RepairReport* report, bool gatherHoles, const RepairGeometry& geometry)
 {
   std::vector<unsigned char> admissible;
   AdmissibleSides(topology, quality, admissible);
-  return Repair(topology, admissible, mate, searchLimit, longPaths, monitor, report, gatherHoles);
+  return Repair(
+    topology, admissible, mate, searchLimit, longPaths, monitor, report, gatherHoles, geometry);
 }
 
 } // namespace tritoquad

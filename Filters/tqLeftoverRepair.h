@@ -54,10 +54,32 @@ struct RepairReport
 };
 
 /**
- * Leftover repair. First, for every unpaired triangle in turn, Edmonds' search (breadth-first over
- * alternating paths, admissible non-pair edge then pair edge, contracting blossoms) looks for
- * another unpaired triangle within searchLimit triangles; when found, the pairs along the path
- * are swapped, pairing both ends. Most paths are short, and these searches find them cheaply.
+ * The geometry that guides the repair's bounded searches (optional): the mesh's points (x, y, z)
+ * and triangles (three point ids each), as the steps before the repair took them.
+ */
+struct RepairGeometry
+{
+  const double* Points = nullptr;
+  const vtkIdType* Triangles = nullptr;
+};
+
+/**
+ * Leftover repair. First, for every unpaired triangle in turn, Edmonds' search (over alternating
+ * paths, admissible non-pair edge then pair edge, contracting blossoms) looks for another unpaired
+ * triangle within searchLimit triangles; when found, the pairs along the path are swapped,
+ * pairing both ends. Most paths are short, and these searches find them cheaply. Without
+ * geometry a search is breadth-first. With it, each search first takes the triangles nearest to
+ * the unpaired triangle nearest its root (a best-first search: Edmonds' search may take its outer
+ * triangles in any order), within 1,024 triangles, and only if that finds nothing the
+ * breadth-first search follows. A breadth-first search covers a disc around its root before it
+ * reaches the end of a path; a guided one goes mostly straight to it. Measured with
+ * tritoquad_repair (queue entries per triangle of the mesh, all the repair's steps; repair time):
+ * on the speed benchmark's million-triangle grid 1.18 breadth-first, 0.08 guided (0.053 and
+ * 0.024 s); on Gmsh's torus of a million triangles 1.05 and 0.01 (0.047 and 0.006 s: every
+ * triangle the front left is paired by the guided searches, none left to the forest), of 4
+ * million 1.91 and 1.17 (0.45 and 0.28 s); on Gmsh's frontal squares, whose isolated triangles
+ * are far apart, most searches fail either way, and the guided attempts cost 0.003 to 0.012 s
+ * more.
  *
  * Then, with longPaths, the same search grown from all the triangles still unpaired at once, in
  * one breadth-first queue (a forest of alternating trees, one per root): where two trees meet the
@@ -85,13 +107,14 @@ struct RepairReport
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate,
   vtkIdType searchLimit = 4096, bool longPaths = true, Monitor* monitor = nullptr,
-  RepairReport* report = nullptr, bool gatherHoles = false);
+  RepairReport* report = nullptr, bool gatherHoles = false,
+  const RepairGeometry& geometry = RepairGeometry());
 
 /// The same, from the qualities of the candidate pairs.
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
   bool longPaths = true, Monitor* monitor = nullptr, RepairReport* report = nullptr,
-  bool gatherHoles = false);
+  bool gatherHoles = false, const RepairGeometry& geometry = RepairGeometry());
 
 } // namespace tritoquad
 

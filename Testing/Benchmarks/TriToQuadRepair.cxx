@@ -1,8 +1,9 @@
 // What the leftover repair (step 4 of the method) does on given meshes: the figures of each of its
 // steps, for the work on its cost (README, "Speed and memory").
 //
-//   tritoquad_repair MESH ...   (.vtp files of pure triangle meshes; grid:N and curved:N for
-//                               the speed benchmark's planar and curved grids of N triangles)
+//   tritoquad_repair [--unguided] MESH ...   (.vtp files of pure triangle meshes; grid:N and
+//                               curved:N for the speed benchmark's planar and curved grids of N
+//                               triangles; --unguided: bounded searches without the geometry)
 //
 // Runs the steps before the repair as the driver does (tqConvert.cxx, default options: the
 // renumbering for locality when the driver would do it, usable triangles, topology, scoring, the
@@ -59,15 +60,17 @@ void PrintStep(const char* mesh, vtkIdType triangles, const char* step,
 
 int main(int argc, char* argv[])
 {
-  if (argc < 2)
+  // --unguided: breadth-first bounded searches, as without the geometry (for comparison).
+  const bool unguided = argc > 1 && std::string(argv[1]) == "--unguided";
+  if (argc < 2 + (unguided ? 1 : 0))
   {
-    std::fprintf(stderr, "usage: tritoquad_repair MESH.vtp ...\n");
+    std::fprintf(stderr, "usage: tritoquad_repair [--unguided] MESH.vtp ...\n");
     return 1;
   }
   std::printf("| mesh | triangles | step | roots | regrow | paths | queue entries per triangle | "
               "longest path (pairs) | mean path (pairs) | time (s) |\n");
   std::printf("|---|---:|---|---:|---|---:|---:|---:|---:|---:|\n");
-  for (int a = 1; a < argc; ++a)
+  for (int a = unguided ? 2 : 1; a < argc; ++a)
   {
     // The mesh: a file, or one of the speed benchmark's grids.
     const std::string arg = argv[a];
@@ -118,8 +121,11 @@ int main(int argc, char* argv[])
       RepairReport report;
       // (As in the default Conforming mode: the holes of closed parts gathered after the last
       // phase, in its time.)
-      RepairLeftovers(
-        topology, admissible, mate, Options().RepairSearchLimit, true, nullptr, &report, true);
+      RepairGeometry geometry;
+      geometry.Points = mesh.Points;
+      geometry.Triangles = mesh.Triangles;
+      RepairLeftovers(topology, admissible, mate, Options().RepairSearchLimit, true, nullptr,
+        &report, true, unguided ? RepairGeometry() : geometry);
       double seconds = report.Bounded.Seconds;
       for (const RepairReport::Step& phase : report.Phases)
       {

@@ -259,23 +259,81 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
   auto unpaired = [](const std::vector<vtkIdType>& mate)
   { return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), -1)); };
   ASSERT_GT(unpaired(front), n - 2 * maximum) << "the front alone should leave more";
+  tritoquad::RepairGeometry geometry;
+  geometry.Points = core.Coords.data();
+  geometry.Triangles = core.Tris.data();
   for (const vtkIdType limit : { vtkIdType(4096), vtkIdType(1) })
   {
-    std::vector<vtkIdType> mate = front;
-    tritoquad::RepairLeftovers(topology, quality, mate, limit);
-    EXPECT_EQ(unpaired(mate), n - 2 * maximum) << limit;
-    for (vtkIdType t = 0; t < n; ++t)
+    for (const bool guided : { false, true })
     {
-      if (mate[t] >= 0)
+      std::vector<vtkIdType> mate = front;
+      tritoquad::RepairLeftovers(topology, quality, mate, limit, true, nullptr, nullptr, false,
+        guided ? geometry : tritoquad::RepairGeometry());
+      EXPECT_EQ(unpaired(mate), n - 2 * maximum) << limit << (guided ? " guided" : "");
+      for (vtkIdType t = 0; t < n; ++t)
       {
-        ASSERT_EQ(mate[mate[t]], t);
-        int neighbours = 0;
-        for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+        if (mate[t] >= 0)
         {
-          neighbours += topology.Twin[h] >= 0 && topology.Twin[h] / 3 == mate[t];
+          ASSERT_EQ(mate[mate[t]], t);
+          int neighbours = 0;
+          for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+          {
+            neighbours += topology.Twin[h] >= 0 && topology.Twin[h] / 3 == mate[t];
+          }
+          ASSERT_EQ(neighbours, 1) << t;
         }
-        ASSERT_EQ(neighbours, 1) << t;
       }
+    }
+  }
+}
+
+TEST(Repair, GuidedSearchesPairAsManyAndTakeFarFewerTriangles)
+{
+  // On the speed benchmark's jittered grid the front leaves isolated triangles in close pairs
+  // (about 15 pairs apart): a breadth-first search covers a disc around its root before it
+  // reaches the other end, a search guided towards the nearest unpaired triangle goes mostly
+  // straight to it. Both leave a maximum matching (the forest afterwards proves it).
+  vtkSmartPointer<vtkPolyData> input = JitteredGrid(200000, false);
+  const CoreMesh core = ToCore(input);
+  const vtkIdType n = core.NumberOfTriangles;
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(core.Tris.data(), n, topology);
+  tritoquad::PairingOptions pairing;
+  std::vector<float> quality;
+  tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, pairing, quality);
+  std::vector<vtkIdType> front;
+  tritoquad::PairByAdvancingFront(topology, quality, front);
+  auto unpaired = [](const std::vector<vtkIdType>& mate)
+  { return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), -1)); };
+  ASSERT_GT(unpaired(front), 200) << "the front should leave isolated triangles to repair";
+  tritoquad::RepairGeometry geometry;
+  geometry.Points = core.Coords.data();
+  geometry.Triangles = core.Tris.data();
+  std::vector<vtkIdType> breadthFirst = front, guided = front;
+  tritoquad::RepairReport breadthFirstReport, guidedReport;
+  tritoquad::RepairLeftovers(
+    topology, quality, breadthFirst, 4096, true, nullptr, &breadthFirstReport, false);
+  tritoquad::RepairLeftovers(
+    topology, quality, guided, 4096, true, nullptr, &guidedReport, false, geometry);
+  EXPECT_EQ(unpaired(guided), unpaired(breadthFirst));
+  EXPECT_LT(unpaired(guided), 10);
+  // Most paths are found by the bounded searches either way, the guided ones taking less than a
+  // quarter of the triangles from their queue.
+  EXPECT_GT(guidedReport.Bounded.Paths, unpaired(front) / 2 - 10);
+  EXPECT_LT(4 * guidedReport.Bounded.QueueEntries, breadthFirstReport.Bounded.QueueEntries);
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    if (guided[t] >= 0)
+    {
+      ASSERT_EQ(guided[guided[t]], t);
+      // Paired with a neighbour, across an admissible edge.
+      int admissibleSides = 0;
+      for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+      {
+        admissibleSides +=
+          topology.Twin[h] >= 0 && topology.Twin[h] / 3 == guided[t] && quality[h] >= 0.0f;
+      }
+      ASSERT_EQ(admissibleSides, 1) << t;
     }
   }
 }
