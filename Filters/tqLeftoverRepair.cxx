@@ -464,13 +464,22 @@ private:
     return false;
   }
 
-  // A guided search orders its outer triangles by their distance to the target, in buckets of
-  // half the length of the root's first edge (a bucket queue: a search moves a few buckets at a
-  // time, where a binary heap's pops cost a branch misprediction a level; with a heap, the
-  // bounded searches on Gmsh's 4-million-triangle frontal square took 0.081 s, with buckets
-  // 0.056), centred on the root's own distance. A bucket is taken last in, first out. The distance
-  // is that of a triangle's first point: one point read a triangle, near enough for an order.
-  static constexpr int Buckets = 8192;
+  // A guided search orders its outer triangles by their distance to the target in half the
+  // length of the root's first edge, plus their depth in the tree (the pairs a path to them
+  // swaps), in buckets centred on the root's own rank (a bucket queue: a search moves a few
+  // buckets at a time, where a binary heap's pops cost a branch misprediction a level; with a
+  // heap, the bounded searches on Gmsh's 4-million-triangle frontal square took 0.081 s, with
+  // buckets 0.056). A bucket is taken last in, first out. The distance is that of a triangle's
+  // first point: one point read a triangle, near enough for an order. The depth keeps the paths
+  // short: each pair a path swaps replaces one the front chose for its quality. Without it (by
+  // distance alone) the 80 repaired rows of tritoquad_benchmark lost 0.121 of mean eta in all
+  // against the breadth-first searches, and the benchmark's curved million-triangle grid 0.6044
+  // -> 0.6013 (acceptable quads 72.63% -> 72.01%); with it 0.062 and 0.6037 (72.51%), for
+  // about the same work (Gmsh's 4-million-triangle torus: 1.39 queue entries per triangle
+  // instead of 1.17; 1.91 breadth-first). With twice the depth, 0.6044 (72.62%), but the
+  // searches are nearly breadth-first again (the grid 0.49 entries per triangle, the torus
+  // 1.84).
+  static constexpr int Buckets = 16384;
   void StartGuiding(Id root, const double* target)
   {
     std::copy(target, target + 3, this->Target);
@@ -486,6 +495,7 @@ private:
     this->Lowest = Buckets;
     this->Highest = 0;
     this->Pending = 0;
+    this->CurrentDepth = -1;
     this->PushNearest(root);
   }
   const double* FirstPoint(Id t) const
@@ -499,10 +509,11 @@ private:
   }
   void PushNearest(Id t)
   {
+    const int depth = this->CurrentDepth + 1;
     const double key = this->BucketOffset +
-      this->BucketScale * std::sqrt(Distance2(this->FirstPoint(t), this->Target));
+      this->BucketScale * std::sqrt(Distance2(this->FirstPoint(t), this->Target)) + depth;
     const int b = static_cast<int>(std::max(0.0, std::min(double(Buckets - 1), key)));
-    this->Bucket[b].push_back(t);
+    this->Bucket[b].push_back({ t, depth });
     ++this->Pending;
     this->Lowest = std::min(this->Lowest, b);
     this->Highest = std::max(this->Highest, b);
@@ -513,7 +524,8 @@ private:
     {
       ++this->Lowest;
     }
-    const Id v = this->Bucket[this->Lowest].back();
+    const Id v = this->Bucket[this->Lowest].back().first;
+    this->CurrentDepth = this->Bucket[this->Lowest].back().second;
     this->Bucket[this->Lowest].pop_back();
     --this->Pending;
     return v;
@@ -723,7 +735,8 @@ private:
   double Target[3] = { 0.0, 0.0, 0.0 };
   double BucketScale = 0.0;
   double BucketOffset = 0.0;
-  std::vector<std::vector<Id>> Bucket;
+  std::vector<std::vector<std::pair<Id, int>>> Bucket; // (triangle, depth)
+  int CurrentDepth = -1;                               // of the outer triangle searched from
   int Lowest = 0;
   int Highest = 0;
   size_t Pending = 0;
@@ -913,15 +926,18 @@ private:
   int Cells[3] = { 1, 1, 1 };
 };
 
-// The triangles a guided search may touch (tritoquad_repair, repair time with 512 / 1,024 /
-// 2,048 / 4,096 and no breadth-first search after, on Gmsh's 4-million-triangle torus: 0.35 /
-// 0.28 / 0.33 / 0.50 s, breadth-first only 0.45 s; the million-triangle torus 0.037 / 0.006 /
-// 0.005 / 0.006 s; the grids and the frontal squares within 10% of each other from 1,024 up).
-// A guided search that has not found a path by then has missed its way: it heads for the
-// nearest unpaired triangle, and where that one cannot be reached (every path to it is blocked)
-// it wanders along what blocks it and ends, if at all, at the end of a long path (on that torus,
-// with 4,096, a mean of 213 pairs swapped, against 21 for the breadth-first searches), whose
-// swaps spoil the short paths of the triangles after it.
+// The triangles a guided search may touch before the breadth-first search takes over. A guided
+// search that has not found a path by then has likely missed its way: it heads for the nearest
+// unpaired triangle, and where that one cannot be reached (every path to it is blocked) it
+// wanders along what blocks it and ends, if at all, at the end of a long path, whose swaps spoil
+// the short paths of the triangles after it and replace good pairs (by distance alone, with
+// 4,096 and no breadth-first search after, a mean of 213 pairs swapped on Gmsh's
+// 4-million-triangle torus, against 21 breadth-first). Measured with tritoquad_repair, repair
+// time with 512 / 1,024 / 2,048 / 4,096: on that torus 0.38 / 0.32 / 0.26 / 0.26 s (breadth-first
+// only 0.45 s), on the million-triangle torus 0.024 / 0.006 / 0.006 / 0.006 s, on the grids and
+// the frontal squares within 10% of each other from 1,024 up; but from 2,048 up the repaired rows
+// of tritoquad_benchmark lose 0.081 of mean eta in all against the breadth-first searches, with
+// 1,024 0.062 (the Greedy strategy's hemisphere_uniform 0.017 and 0.013 of it).
 constexpr vtkIdType GuidedSearchLimit = 1024;
 
 // Queue entries of the repair's first phase, per triangle of the mesh (measured on Gmsh's frontal

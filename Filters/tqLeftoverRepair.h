@@ -69,17 +69,19 @@ struct RepairGeometry
  * triangle within searchLimit triangles; when found, the pairs along the path are swapped,
  * pairing both ends. Most paths are short, and these searches find them cheaply. Without
  * geometry a search is breadth-first. With it, each search first takes the triangles nearest to
- * the unpaired triangle nearest its root (a best-first search: Edmonds' search may take its outer
- * triangles in any order), within 1,024 triangles, and only if that finds nothing the
- * breadth-first search follows. A breadth-first search covers a disc around its root before it
- * reaches the end of a path; a guided one goes mostly straight to it. Measured with
- * tritoquad_repair (queue entries per triangle of the mesh, all the repair's steps; repair time):
- * on the speed benchmark's million-triangle grid 1.18 breadth-first, 0.08 guided (0.053 and
- * 0.024 s); on Gmsh's torus of a million triangles 1.05 and 0.01 (0.047 and 0.006 s: every
- * triangle the front left is paired by the guided searches, none left to the forest), of 4
- * million 1.91 and 1.17 (0.45 and 0.28 s); on Gmsh's frontal squares, whose isolated triangles
- * are far apart, most searches fail either way, and the guided attempts cost 0.003 to 0.012 s
- * more.
+ * the unpaired triangle nearest its root, the shallower first among those about as near (a
+ * best-first search: Edmonds' search may take its outer triangles in any order), within 1,024
+ * triangles, and only if that finds nothing the breadth-first search follows. A breadth-first
+ * search covers a disc around its root before it reaches the end of a path; a guided one goes
+ * mostly straight to it. Measured with tritoquad_repair (queue entries per triangle of the
+ * mesh, all the repair's steps; repair time), breadth-first against guided: on the speed
+ * benchmark's million-triangle grids 1.18 and 0.09 (planar; 0.053 and 0.027 s), 1.10 and 0.25
+ * (curved; 0.055 and 0.040 s); on Gmsh's torus of a million triangles 1.05 and 0.02 (0.047 and
+ * 0.006 s: the bounded searches pair all the 254 triangles the front left, 127 paths, none
+ * left to the forest), of 4 million 1.91 and 1.39 (0.45 and
+ * 0.32 s); on Gmsh's frontal squares, whose isolated triangles are far apart, most searches
+ * fail either way, and the guided attempts cost 0.003 to 0.012 s more. The pairs change, not
+ * their number: the repair still ends with a maximum matching.
  *
  * Then, with longPaths, the same search grown from all the triangles still unpaired at once, in
  * one breadth-first queue (a forest of alternating trees, one per root): where two trees meet the
