@@ -470,6 +470,25 @@ struct Strip
       this->XYZ.data(), this->Tris.data(), this->Topology, options, this->Quality);
   }
 };
+
+// The triangles of rows x m cells, cell c = j m + i split into a lower triangle 2c, (i,j)
+// (i+1,j) (i+1,j+1), and an upper one 2c + 1, (i,j) (i+1,j+1) (i,j+1); point(i, j) numbers the
+// corners (wrapping around for a torus).
+template <typename PointId>
+std::vector<vtkIdType> CellTriangles(vtkIdType m, vtkIdType rows, PointId point)
+{
+  std::vector<vtkIdType> tris;
+  for (vtkIdType j = 0; j < rows; ++j)
+  {
+    for (vtkIdType i = 0; i < m; ++i)
+    {
+      const vtkIdType cell[6] = { point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j),
+        point(i + 1, j + 1), point(i, j + 1) };
+      tris.insert(tris.end(), cell, cell + 6);
+    }
+  }
+  return tris;
+}
 } // namespace
 
 TEST(AdvancingFront, ForcedMovesPairAStripWhateverTheOrderAndTheQualities)
@@ -712,17 +731,7 @@ TEST(TJoinPaths, FarOddQuadsOnAClosedSurfaceGetACheapestPath)
   // (2 a turn) or goes the long way round the ring.
   const vtkIdType m = 100, rows = 10, k = 45;
   auto point = [](vtkIdType i, vtkIdType j) { return (j % rows) * m + i % m; };
-  std::vector<vtkIdType> tris;
-  for (vtkIdType j = 0; j < rows; ++j)
-  {
-    for (vtkIdType i = 0; i < m; ++i)
-    {
-      // Cell (i, j): lower triangle 2c (i,j) (i+1,j) (i+1,j+1), upper 2c+1 (i,j) (i+1,j+1) (i,j+1).
-      const vtkIdType cell[6] = { point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j),
-        point(i + 1, j + 1), point(i, j + 1) };
-      tris.insert(tris.end(), cell, cell + 6);
-    }
-  }
+  const std::vector<vtkIdType> tris = CellTriangles(m, rows, point);
   const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(tris.data(), n, topology);
@@ -794,17 +803,7 @@ TEST(TJoinPaths, AFarOddQuadOnAnOpenSurfaceGetsTheCheapestPathToTheBoundary)
   // (60, 0), the last one a boundary edge; any other path turns (2 a turn) or is longer.
   const vtkIdType m = 121, rows = 81, ci = 60, cj = 40;
   auto point = [](vtkIdType i, vtkIdType j) { return j * (m + 1) + i; };
-  std::vector<vtkIdType> tris;
-  for (vtkIdType j = 0; j < rows; ++j)
-  {
-    for (vtkIdType i = 0; i < m; ++i)
-    {
-      // Cell (i, j): lower triangle 2c (i,j) (i+1,j) (i+1,j+1), upper 2c+1 (i,j) (i+1,j+1) (i,j+1).
-      const vtkIdType cell[6] = { point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j),
-        point(i + 1, j + 1), point(i, j + 1) };
-      tris.insert(tris.end(), cell, cell + 6);
-    }
-  }
+  const std::vector<vtkIdType> tris = CellTriangles(m, rows, point);
   const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(tris.data(), n, topology);

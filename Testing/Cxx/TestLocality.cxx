@@ -105,6 +105,36 @@ void ExpectInputNumbering(const tritoquad::TriangleMesh& mesh, const tritoquad::
     }
   }
 }
+// The steps before the repair on input, in its numbering (no renumbering), default options.
+struct FrontSteps
+{
+  explicit FrontSteps(vtkPolyData* input)
+    : Core(ToCore(input))
+  {
+    tritoquad::BuildMeshTopology(
+      this->Core.Tris.data(), this->Core.NumberOfTriangles, this->Topology);
+    tritoquad::PairingOptions pairing;
+    tritoquad::ScoreCandidatePairs(
+      this->Core.Coords.data(), this->Core.Tris.data(), this->Topology, pairing, this->Quality);
+    tritoquad::PairByAdvancingFront(this->Topology, this->Quality, this->Front);
+  }
+  tritoquad::RepairGeometry Geometry() const
+  {
+    tritoquad::RepairGeometry geometry;
+    geometry.Points = this->Core.Coords.data();
+    geometry.Triangles = this->Core.Tris.data();
+    return geometry;
+  }
+  const CoreMesh Core;
+  tritoquad::MeshTopology Topology;
+  std::vector<float> Quality;
+  std::vector<vtkIdType> Front;
+};
+
+vtkIdType Unpaired(const std::vector<vtkIdType>& mate)
+{
+  return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), -1));
+}
 } // namespace
 
 TEST(Locality, RenumberedStepsGiveTheInputsNumbering)
@@ -246,22 +276,14 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
   // renumbering: the front leaves isolated triangles joined by long alternating paths; the
   // bounded searches and then the forest, or the forest alone, leave a maximum matching.
   vtkSmartPointer<vtkPolyData> input = Shuffled(PlanarDelaunay(12000, 21), 2);
-  const CoreMesh core = ToCore(input);
-  const vtkIdType n = core.NumberOfTriangles;
-  tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(core.Tris.data(), n, topology);
-  tritoquad::PairingOptions pairing;
-  std::vector<float> quality;
-  tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, pairing, quality);
-  std::vector<vtkIdType> front;
-  tritoquad::PairByAdvancingFront(topology, quality, front);
+  const FrontSteps steps(input);
+  const tritoquad::MeshTopology& topology = steps.Topology;
+  const std::vector<float>& quality = steps.Quality;
+  const std::vector<vtkIdType>& front = steps.Front;
+  const vtkIdType n = steps.Core.NumberOfTriangles;
   const vtkIdType maximum = MaximumMatchingSize(input, 30.0, 0.0);
-  auto unpaired = [](const std::vector<vtkIdType>& mate)
-  { return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), -1)); };
-  ASSERT_GT(unpaired(front), n - 2 * maximum) << "the front alone should leave more";
-  tritoquad::RepairGeometry geometry;
-  geometry.Points = core.Coords.data();
-  geometry.Triangles = core.Tris.data();
+  ASSERT_GT(Unpaired(front), n - 2 * maximum) << "the front alone should leave more";
+  const tritoquad::RepairGeometry geometry = steps.Geometry();
   for (const vtkIdType limit : { vtkIdType(4096), vtkIdType(1) })
   {
     for (const bool guided : { false, true })
@@ -269,7 +291,7 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
       std::vector<vtkIdType> mate = front;
       tritoquad::RepairLeftovers(topology, quality, mate, limit, true, nullptr, nullptr, false,
         guided ? geometry : tritoquad::RepairGeometry());
-      EXPECT_EQ(unpaired(mate), n - 2 * maximum) << limit << (guided ? " guided" : "");
+      EXPECT_EQ(Unpaired(mate), n - 2 * maximum) << limit << (guided ? " guided" : "");
       for (vtkIdType t = 0; t < n; ++t)
       {
         if (mate[t] >= 0)
@@ -293,33 +315,24 @@ TEST(Repair, GuidedSearchesPairAsManyAndTakeFarFewerTriangles)
   // (about 15 pairs apart): a breadth-first search covers a disc around its root before it
   // reaches the other end, a search guided towards the nearest unpaired triangle goes mostly
   // straight to it. Both leave a maximum matching (the forest afterwards proves it).
-  vtkSmartPointer<vtkPolyData> input = JitteredGrid(200000, false);
-  const CoreMesh core = ToCore(input);
-  const vtkIdType n = core.NumberOfTriangles;
-  tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(core.Tris.data(), n, topology);
-  tritoquad::PairingOptions pairing;
-  std::vector<float> quality;
-  tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, pairing, quality);
-  std::vector<vtkIdType> front;
-  tritoquad::PairByAdvancingFront(topology, quality, front);
-  auto unpaired = [](const std::vector<vtkIdType>& mate)
-  { return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), -1)); };
-  ASSERT_GT(unpaired(front), 200) << "the front should leave isolated triangles to repair";
-  tritoquad::RepairGeometry geometry;
-  geometry.Points = core.Coords.data();
-  geometry.Triangles = core.Tris.data();
+  const FrontSteps steps(JitteredGrid(200000, false));
+  const tritoquad::MeshTopology& topology = steps.Topology;
+  const std::vector<float>& quality = steps.Quality;
+  const std::vector<vtkIdType>& front = steps.Front;
+  const vtkIdType n = steps.Core.NumberOfTriangles;
+  ASSERT_GT(Unpaired(front), 200) << "the front should leave isolated triangles to repair";
+  const tritoquad::RepairGeometry geometry = steps.Geometry();
   std::vector<vtkIdType> breadthFirst = front, guided = front;
   tritoquad::RepairReport breadthFirstReport, guidedReport;
   tritoquad::RepairLeftovers(
     topology, quality, breadthFirst, 4096, true, nullptr, &breadthFirstReport, false);
   tritoquad::RepairLeftovers(
     topology, quality, guided, 4096, true, nullptr, &guidedReport, false, geometry);
-  EXPECT_EQ(unpaired(guided), unpaired(breadthFirst));
-  EXPECT_LT(unpaired(guided), 10);
+  EXPECT_EQ(Unpaired(guided), Unpaired(breadthFirst));
+  EXPECT_LT(Unpaired(guided), 10);
   // Most paths are found by the bounded searches either way, the guided ones taking less than a
   // quarter of the triangles from their queue.
-  EXPECT_GT(guidedReport.Bounded.Paths, unpaired(front) / 2 - 10);
+  EXPECT_GT(guidedReport.Bounded.Paths, Unpaired(front) / 2 - 10);
   EXPECT_LT(4 * guidedReport.Bounded.QueueEntries, breadthFirstReport.Bounded.QueueEntries);
   for (vtkIdType t = 0; t < n; ++t)
   {
