@@ -476,7 +476,7 @@ private:
   // against the breadth-first searches, and the benchmark's curved million-triangle grid 0.6044
   // -> 0.6013 (acceptable quads 72.63% -> 72.01%); with it 0.062 and 0.6037 (72.51%), for
   // about the same work (Gmsh's 4-million-triangle torus: 1.39 queue entries per triangle
-  // instead of 1.17; 1.91 breadth-first). With twice the depth, 0.6044 (72.62%), but the
+  // instead of 1.17; 2.29 breadth-first). With twice the depth, 0.6044 (72.62%), but the
   // searches are nearly breadth-first again (the grid 0.49 entries per triangle, the torus
   // 1.84).
   static constexpr int Buckets = 16384;
@@ -934,7 +934,7 @@ private:
 // 4,096 and no breadth-first search after, a mean of 213 pairs swapped on Gmsh's
 // 4-million-triangle torus, against 21 breadth-first). Measured with tritoquad_repair, repair
 // time with 512 / 1,024 / 2,048 / 4,096: on that torus 0.38 / 0.32 / 0.26 / 0.26 s (breadth-first
-// only 0.45 s), on the million-triangle torus 0.024 / 0.006 / 0.006 / 0.006 s, on the grids and
+// only 0.51 s), on the million-triangle torus 0.024 / 0.006 / 0.006 / 0.006 s, on the grids and
 // the frontal squares within 10% of each other from 1,024 up; but from 2,048 up the repaired rows
 // of tritoquad_benchmark lose 0.081 of mean eta in all against the breadth-first searches, with
 // 1,024 0.062 (the Greedy strategy's hemisphere_uniform 0.017 and 0.013 of it).

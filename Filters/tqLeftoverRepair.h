@@ -78,10 +78,10 @@ struct RepairGeometry
  * benchmark's million-triangle grids 1.18 and 0.09 (planar; 0.053 and 0.027 s), 1.10 and 0.25
  * (curved; 0.055 and 0.040 s); on Gmsh's torus of a million triangles 1.05 and 0.02 (0.047 and
  * 0.006 s: the bounded searches pair all the 254 triangles the front left, 127 paths, none
- * left to the forest), of 4 million 1.91 and 1.39 (0.45 and
- * 0.32 s); on Gmsh's frontal squares, whose isolated triangles are far apart, most searches
- * fail either way, and the guided attempts cost 0.003 to 0.012 s more. The pairs change, not
- * their number: the repair still ends with a maximum matching.
+ * left to the forest), of 4 million 2.29 and 1.39 (0.51 and 0.32 s); on Gmsh's frontal
+ * squares, whose isolated triangles are far apart, most searches fail either way, and the
+ * guided attempts cost 0.004 to 0.015 s more. The pairs change, not their number: the repair
+ * still ends with a maximum matching.
  *
  * Then, with longPaths, the same search grown from all the triangles still unpaired at once, in
  * one breadth-first queue (a forest of alternating trees, one per root): where two trees meet the
