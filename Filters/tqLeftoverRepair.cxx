@@ -479,7 +479,7 @@ private:
   // instead of 1.17; 2.29 breadth-first). With twice the depth, 0.6044 (72.62%), but the
   // searches are nearly breadth-first again (the grid 0.49 entries per triangle, the torus
   // 1.84).
-  static constexpr int Buckets = 16384;
+  static constexpr int Buckets = 8192;
   void StartGuiding(Id root, const double* target)
   {
     std::copy(target, target + 3, this->Target);
@@ -488,9 +488,9 @@ private:
     const double edge = std::sqrt(Distance2(a, b));
     this->BucketScale = edge > 0.0 ? 2.0 / edge : 0.0;
     this->BucketOffset = Buckets / 2 - this->BucketScale * std::sqrt(Distance2(a, this->Target));
-    if (this->Bucket.empty())
+    if (this->BucketHead.empty())
     {
-      this->Bucket.resize(Buckets);
+      this->BucketHead.assign(Buckets, -1);
     }
     this->Lowest = Buckets;
     this->Highest = 0;
@@ -513,29 +513,31 @@ private:
     const double key = this->BucketOffset +
       this->BucketScale * std::sqrt(Distance2(this->FirstPoint(t), this->Target)) + depth;
     const int b = static_cast<int>(std::max(0.0, std::min(double(Buckets - 1), key)));
-    this->Bucket[b].push_back({ t, depth });
+    this->Entries.push_back({ t, depth, this->BucketHead[b] });
+    this->BucketHead[b] = static_cast<Id>(this->Entries.size() - 1);
     ++this->Pending;
     this->Lowest = std::min(this->Lowest, b);
     this->Highest = std::max(this->Highest, b);
   }
   Id TakeNearest()
   {
-    while (this->Bucket[this->Lowest].empty())
+    while (this->BucketHead[this->Lowest] < 0)
     {
       ++this->Lowest;
     }
-    const Id v = this->Bucket[this->Lowest].back().first;
-    this->CurrentDepth = this->Bucket[this->Lowest].back().second;
-    this->Bucket[this->Lowest].pop_back();
+    const BucketEntry& e = this->Entries[this->BucketHead[this->Lowest]];
+    this->BucketHead[this->Lowest] = e.Next;
+    this->CurrentDepth = e.Depth;
     --this->Pending;
-    return v;
+    return e.Triangle;
   }
   void ClearBuckets()
   {
     for (int b = this->Lowest; b <= this->Highest && b < Buckets; ++b)
     {
-      this->Bucket[b].clear();
+      this->BucketHead[b] = -1;
     }
+    this->Entries.clear();
     this->Pending = 0;
   }
   // A triangle that became outer in Augment: to be searched from.
@@ -735,8 +737,16 @@ private:
   double Target[3] = { 0.0, 0.0, 0.0 };
   double BucketScale = 0.0;
   double BucketOffset = 0.0;
-  std::vector<std::vector<std::pair<Id, int>>> Bucket; // (triangle, depth)
-  int CurrentDepth = -1;                               // of the outer triangle searched from
+  // The buckets: each a list, last in first out, of entries (its first entry, -1 for none).
+  struct BucketEntry
+  {
+    Id Triangle;
+    int Depth;
+    Id Next;
+  };
+  std::vector<Id> BucketHead;
+  std::vector<BucketEntry> Entries;
+  int CurrentDepth = -1; // of the outer triangle searched from
   int Lowest = 0;
   int Highest = 0;
   size_t Pending = 0;
