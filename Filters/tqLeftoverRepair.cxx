@@ -852,7 +852,8 @@ public:
   }
 
   /// The centroid of the triangle nearest to s among those for which unpaired(t) holds (s
-  /// excluded) into target; false when there is none.
+  /// excluded) into target, looked for within MaxRings rings of cells around s; false when
+  /// there is none there.
   template <typename Unpaired>
   bool Nearest(Id s, Unpaired unpaired, double target[3]) const
   {
@@ -864,7 +865,8 @@ public:
       c[k] = std::max(0, std::min(this->Cells[k] - 1, this->CellOf(centre[k], k)));
     }
     double best = -1.0;
-    const int rings = std::max({ this->Cells[0], this->Cells[1], this->Cells[2] });
+    const int rings =
+      std::min(MaxRings, std::max({ this->Cells[0], this->Cells[1], this->Cells[2] }));
     // Rings of cells around s's: after ring r, every triangle not seen is farther than r cells.
     for (int r = 0; r <= rings && (best < 0.0 || r * this->Cell < std::sqrt(best)); ++r)
     {
@@ -908,6 +910,14 @@ public:
 
 private:
   static constexpr int MaxCells = 1 << 20; // per axis: 20 bits of the key each
+  // The rings of cells a lookup visits at most (9 x 9 x 9 cells, some 4 spacings of the
+  // unpaired triangles around s): ring r costs (2r + 1)^3 cell visits, and a target farther
+  // than that is beyond what a guided search reaches within GuidedSearchLimit anyway (its search
+  // is then breadth-first). Without the cap, a lookup on a closed surface with 22 thousand
+  // unpaired triangles (150 cells a side) whose near ones are all paired could visit some 10^8
+  // cells (counted, not measured). With it, on the benchmark meshes the lookups change only on
+  // the grids (their repair 0.09 -> 0.12 queue entries per triangle at a million triangles).
+  static constexpr int MaxRings = 4;
   struct Entry
   {
     std::int64_t Key;
@@ -918,7 +928,12 @@ private:
   {
     return (std::int64_t(c[0]) << 40) | (std::int64_t(c[1]) << 20) | std::int64_t(c[2]);
   }
-  int CellOf(double x, int k) const { return static_cast<int>((x - this->Low[k]) / this->Cell); }
+  // The cell of coordinate x along axis k, clamped to the grid (0 for a NaN).
+  int CellOf(double x, int k) const
+  {
+    const double cell = (x - this->Low[k]) / this->Cell;
+    return cell >= 0.0 ? (cell < MaxCells - 1 ? static_cast<int>(cell) : MaxCells - 1) : 0;
+  }
   void Centroid(Id t, double c[3]) const
   {
     const vtkIdType* p = this->Geometry.Triangles + 3 * vtkIdType(t);
