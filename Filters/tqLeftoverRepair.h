@@ -75,7 +75,7 @@ struct RepairGeometry
  * search covers a disc around its root before it reaches the end of a path; a guided one goes
  * mostly straight to it. Measured with tritoquad_repair (queue entries per triangle of the
  * mesh, all the repair's steps; repair time), breadth-first against guided: on the speed
- * benchmark's million-triangle grids 1.18 and 0.09 (planar; 0.053 and 0.027 s), 1.10 and 0.25
+ * benchmark's million-triangle grids 1.18 and 0.12 (planar; 0.053 and 0.027 s), 1.10 and 0.25
  * (curved; 0.055 and 0.040 s); on Gmsh's torus of a million triangles 1.05 and 0.02 (0.047 and
  * 0.006 s: the bounded searches pair all the 254 triangles the front left, 127 paths, none
  * left to the forest), of 4 million 2.29 and 1.39 (0.51 and 0.32 s); on Gmsh's frontal
