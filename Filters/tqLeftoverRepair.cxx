@@ -2,6 +2,7 @@
 
 #include "tqMemory.h" // AssignLarge, PrepareForWriting, Prefetch
 
+#include "vtkMath.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
@@ -485,9 +486,10 @@ private:
     std::copy(target, target + 3, this->Target);
     const double* a = this->FirstPoint(root);
     const double* b = this->Geometry.Points + 3 * this->Geometry.Triangles[3 * vtkIdType(root) + 1];
-    const double edge = std::sqrt(Distance2(a, b));
+    const double edge = std::sqrt(vtkMath::Distance2BetweenPoints(a, b));
     this->BucketScale = edge > 0.0 ? 2.0 / edge : 0.0;
-    this->BucketOffset = Buckets / 2 - this->BucketScale * std::sqrt(Distance2(a, this->Target));
+    this->BucketOffset =
+      Buckets / 2 - this->BucketScale * std::sqrt(vtkMath::Distance2BetweenPoints(a, this->Target));
     if (this->BucketHead.empty())
     {
       this->BucketHead.assign(Buckets, -1);
@@ -502,16 +504,13 @@ private:
   {
     return this->Geometry.Points + 3 * this->Geometry.Triangles[3 * vtkIdType(t)];
   }
-  static double Distance2(const double* a, const double* b)
-  {
-    return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-      (a[2] - b[2]) * (a[2] - b[2]);
-  }
   void PushNearest(Id t)
   {
     const int depth = this->CurrentDepth + 1;
     const double key = this->BucketOffset +
-      this->BucketScale * std::sqrt(Distance2(this->FirstPoint(t), this->Target)) + depth;
+      this->BucketScale *
+        std::sqrt(vtkMath::Distance2BetweenPoints(this->FirstPoint(t), this->Target)) +
+      depth;
     const int b = static_cast<int>(std::max(0.0, std::min(double(Buckets - 1), key)));
     this->Entries.push_back({ t, depth, this->BucketHead[b] });
     this->BucketHead[b] = static_cast<Id>(this->Entries.size() - 1);
@@ -892,9 +891,7 @@ public:
               [](const Entry& a, std::int64_t k) { return a.Key < k; });
             for (; e != this->Entries.end() && e->Key == key; ++e)
             {
-              const double dd = (e->Centroid[0] - centre[0]) * (e->Centroid[0] - centre[0]) +
-                (e->Centroid[1] - centre[1]) * (e->Centroid[1] - centre[1]) +
-                (e->Centroid[2] - centre[2]) * (e->Centroid[2] - centre[2]);
+              const double dd = vtkMath::Distance2BetweenPoints(e->Centroid, centre);
               if ((best < 0.0 || dd < best) && e->Triangle != s && unpaired(e->Triangle))
               {
                 best = dd;
@@ -989,8 +986,9 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   AugmentingPathSearch search(topology, admissible, mateOut);
   vtkIdType paths = 0;
   const vtkIdType n = topology.NumberOfTriangles;
-  // Whether triangle s has an admissible neighbour at all.
-  auto canPair = [&admissible](vtkIdType s) { return admissible[s] != 0; };
+  // Whether triangle s is unpaired and has an admissible neighbour: one the repair starts from.
+  auto leftToRepair = [&admissible, &search](vtkIdType s)
+  { return search.MateOf(s) < 0 && admissible[s] != 0; };
   // First a search from each unpaired triangle in turn, within the bound (most paths are short),
   // guided towards the nearest other unpaired triangle when the geometry is given.
   std::unique_ptr<NearestUnpaired> nearest;
@@ -999,7 +997,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
     std::vector<Id> unpaired;
     for (vtkIdType s = 0; s < n; ++s)
     {
-      if (search.MateOf(s) < 0 && canPair(s))
+      if (leftToRepair(s))
       {
         unpaired.push_back(static_cast<Id>(s));
       }
@@ -1013,7 +1011,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   for (vtkIdType s = 0; s < n && !stopped; ++s)
   {
     stopped = !KeepGoing(monitor, s, 2 * n);
-    if (!stopped && search.MateOf(s) < 0 && canPair(s))
+    if (!stopped && leftToRepair(s))
     {
       ++searches;
       double target[3];
@@ -1046,7 +1044,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
     std::vector<Id> roots;
     for (vtkIdType s = 0; s < n; ++s)
     {
-      if (search.MateOf(s) < 0 && canPair(s))
+      if (leftToRepair(s))
       {
         roots.push_back(static_cast<Id>(s));
       }
