@@ -13,7 +13,8 @@
 // shorter diagonal: a Delaunay-like mesh; curved: the same lifted onto a smooth bump) of 10
 // thousand to 4 million triangles and prints, for the Sequential and the STDThread SMP backends:
 // the time of each stage of the filter, its total, the peak memory above what the process held
-// before the call (VmHWM after resetting it through /proc/self/clear_refs), and in the same run the
+// before the call (VmHWM after resetting it through /proc/self/clear_refs, less the code and file
+// pages the call read in: RssFile's growth), and in the same run the
 // time of vtkPolyDataNormals (defaults, splitting off) with the ratio of the two. Not a test: it
 // only prints figures.
 #include "TestHelpers.h" // the generated meshes
@@ -74,6 +75,7 @@ Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, bool quality, int 
     malloc_trim(0); // so that the peak counts pages this call touches, not reused free ones
     std::ofstream("/proc/self/clear_refs") << "5"; // reset VmHWM to the current RSS
     const long before = StatusKB("VmRSS:");
+    const long fileBefore = StatusKB("RssFile:");
     vtkNew<vtkTriangleToQuadFilter> filter;
     filter->SetInputData(mesh);
     filter->SetAllQuadMode(mode);
@@ -83,8 +85,12 @@ Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, bool quality, int 
     filter->Update();
     const double seconds = vtkTimerLog::GetUniversalTime() - start;
     const long peak = StatusKB("VmHWM:");
+    // Not counted: the pages of the libraries' code and other files the call maps in, which a
+    // process reads in once, the first time a step runs (RssFile grows by about 0.9 MiB in the
+    // first conversion of a process, by nothing in the next ones), not per triangle.
+    const long filePages = std::max(0L, StatusKB("RssFile:") - fileBefore);
     // Time: the best run; memory: the worst (the heap's layout varies from run to run).
-    best.PeakMB = std::max(best.PeakMB, (peak - before) / 1024.0);
+    best.PeakMB = std::max(best.PeakMB, (peak - before - filePages) / 1024.0);
     if (repeat == 0 || seconds < best.Seconds)
     {
       best.Seconds = seconds;
