@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 
 namespace tritoquad
 {
@@ -54,12 +55,13 @@ void BuildMeshTopology(
   }
 
   // Within each bucket, order by the higher point (stable: ties stay in ascending half-edge
-  // order), so that the uses of one edge are consecutive. Record for each half-edge the rank of
-  // its edge within the bucket and its twin, and for each bucket its number of edges.
-  if (withEdgeIds)
-  {
-    AssignLarge<std::int32_t>(topology.EdgeOf, numberOfHalfEdges, 0);
-  }
+  // order), so that the uses of one edge are consecutive. Record for each half-edge its twin, and
+  // for each bucket its number of edges; with edge ids, mark in the bucket the first use of each
+  // edge (the sign bit: half-edge ids fit 31 bits), which the edge ids' pass below counts, so that
+  // EdgeOf is written once, in that pass (written here with each edge's rank and then offset
+  // there, conforming conversions spent 0.03 s of a million-triangle grid's topology on it
+  // instead of 0.01 s).
+  constexpr std::int32_t FirstUse = std::numeric_limits<std::int32_t>::min();
   AssignLarge<std::int32_t>(topology.Twin, numberOfHalfEdges, -1);
   std::atomic<vtkIdType> inconsistent(0), boundary(0), nonManifold(0);
   vtkSMPTools::For(0, numberOfPoints,
@@ -102,12 +104,9 @@ void BuildMeshTopology(
           const vtkIdType first = i;
           const vtkIdType b = key(i);
           ++rank;
-          for (; i < size && key(i) == b; ++i)
+          while (i < size && key(i) == b)
           {
-            if (withEdgeIds)
-            {
-              topology.EdgeOf[bucket[i]] = static_cast<std::int32_t>(rank);
-            }
+            ++i;
           }
           localBoundary += i - first == 1;
           localNonManifold += i - first > 2;
@@ -118,6 +117,10 @@ void BuildMeshTopology(
             topology.Twin[h1] = h0;
             // Neighbours of consistent orientation run their common edge in opposite directions.
             localInconsistent += HalfEdgeStart(tris, h0) == HalfEdgeStart(tris, h1);
+          }
+          if (withEdgeIds)
+          {
+            bucket[first] |= FirstUse;
           }
         }
         perBucket[p] = static_cast<std::int32_t>(rank + 1);
@@ -143,15 +146,20 @@ void BuildMeshTopology(
   {
     return;
   }
+  ReserveLarge(topology.EdgeOf, numberOfHalfEdges);
+  topology.EdgeOf.resize(numberOfHalfEdges);
   topology.UseCount.assign(numberOfEdges, 0);
   vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)
     {
       for (vtkIdType p = begin; p < end; ++p)
       {
+        std::int32_t e = perBucket[p] - 1;
         for (vtkIdType i = bucketStart[p]; i < bucketStart[p + 1]; ++i)
         {
-          const vtkIdType e = (topology.EdgeOf[uses[i]] += perBucket[p]);
+          const std::int32_t use = uses[i];
+          e += use < 0 ? 1 : 0;
+          topology.EdgeOf[use & ~FirstUse] = e;
           unsigned char& count = topology.UseCount[e];
           count = count == 255 ? count : count + 1;
         }
