@@ -58,9 +58,9 @@ void BuildMeshTopology(
   // order), so that the uses of one edge are consecutive. Record for each half-edge its twin, and
   // for each bucket its number of edges; with edge ids, mark in the bucket the first use of each
   // edge (the sign bit: half-edge ids fit 31 bits), which the edge ids' pass below counts, so that
-  // EdgeOf is written once, in that pass (written here with each edge's rank and then offset
-  // there, conforming conversions spent 0.03 s of a million-triangle grid's topology on it
-  // instead of 0.01 s).
+  // EdgeOf is written once, in that pass (written here with each edge's rank, then offset there,
+  // the speed benchmark's million-triangle grid took 0.050-0.055 s of conforming topology, now
+  // 0.046-0.048 s, against about 0.040 s without edge ids).
   constexpr std::int32_t FirstUse = std::numeric_limits<std::int32_t>::min();
   AssignLarge<std::int32_t>(topology.Twin, numberOfHalfEdges, -1);
   std::atomic<vtkIdType> inconsistent(0), boundary(0), nonManifold(0);
