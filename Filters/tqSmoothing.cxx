@@ -99,10 +99,12 @@ public:
   {
     const vtkIdType numberOfNew = static_cast<vtkIdType>(this->Mesh.NewPoints.size());
     const vtkIdType total = this->NumberOfPoints + numberOfNew;
-    this->Slot.assign(total, -1);
+    const bool all = this->Options.Mode == Smoothing::AllPoints;
+    // Slots for the points that may move: all of them, or the new ones only.
+    this->SlotBase = all ? 0 : this->NumberOfPoints;
+    this->Slot.assign(total - this->SlotBase, -1);
     std::vector<unsigned char> pinned(total, 0);
     const vtkIdType cells = this->Mesh.GetNumberOfCells();
-    const bool all = this->Options.Mode == Smoothing::AllPoints;
     if (all)
     {
       this->ClassifyInputPoints(pinned);
@@ -123,12 +125,21 @@ public:
       }
     }
     // The faces the stage may change: all of them in AllPoints mode; otherwise those with a
-    // new point (the only points that move). Found in one pass over the corners, so that the
-    // rest of the set-up costs what moves, not the mesh (a half of Gmsh's million-triangle
-    // square has one divided triangle and 250 thousand quads).
+    // new point (the only points that move). Found in one pass over the cells' origins (a
+    // joined pair or a kept triangle has only input corners: only the other cells' corners are
+    // read), so that the rest of the set-up costs what moves, not the mesh (a half of Gmsh's
+    // million-triangle square has one divided triangle and 250 thousand quads). Only the points
+    // that may move have a slot. (With a slot per output point and every cell's corners read,
+    // the speed benchmark's million-triangle grids took 0.024-0.027 s of smoothing for their
+    // 1,360 new points, now 0.019-0.022 s.)
     this->Candidates.clear();
     for (vtkIdType c = 0; c < cells; ++c)
     {
+      const unsigned char origin = this->Mesh.Origin[c];
+      if (!all && (origin == JoinedPair || origin == KeptTriangle))
+      {
+        continue;
+      }
       bool candidate = all;
       for (vtkIdType i = this->Mesh.Offsets[c]; !candidate && i < this->Mesh.Offsets[c + 1]; ++i)
       {
@@ -158,13 +169,14 @@ public:
         const vtkIdType id = this->Mesh.Connectivity[i];
         if (!pinned[id] && (id >= this->NumberOfPoints || all))
         {
-          this->Slot[id] = 0;
+          this->Slot[id - this->SlotBase] = 0;
         }
       }
     }
     for (vtkIdType id = all ? 0 : this->NumberOfPoints; id < total; ++id)
     {
-      if (this->Slot[id] < 0)
+      vtkIdType& slot = this->Slot[id - this->SlotBase];
+      if (slot < 0)
       {
         continue;
       }
@@ -173,10 +185,10 @@ public:
               ? this->InputPlace(id, place)
               : this->NewPlace(this->Mesh.NewPoints[id - this->NumberOfPoints], place)))
       {
-        this->Slot[id] = -1;
+        slot = -1;
         continue;
       }
-      this->Slot[id] = static_cast<vtkIdType>(this->Ids.size());
+      slot = static_cast<vtkIdType>(this->Ids.size());
       this->Ids.push_back(id);
       this->Places.push_back(place);
     }
@@ -216,7 +228,7 @@ public:
     {
       for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
       {
-        const vtkIdType m = this->Slot[this->Mesh.Connectivity[i]];
+        const vtkIdType m = this->SlotOf(this->Mesh.Connectivity[i]);
         if (m >= 0)
         {
           ++this->FaceStart[m + 1];
@@ -233,7 +245,7 @@ public:
     {
       for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
       {
-        const vtkIdType m = this->Slot[this->Mesh.Connectivity[i]];
+        const vtkIdType m = this->SlotOf(this->Mesh.Connectivity[i]);
         if (m >= 0)
         {
           this->FaceList[fill[m]++] = c;
@@ -252,7 +264,7 @@ public:
         const vtkIdType f = this->FaceList[j];
         for (vtkIdType i = this->Mesh.Offsets[f]; i < this->Mesh.Offsets[f + 1]; ++i)
         {
-          const vtkIdType other = this->Slot[this->Mesh.Connectivity[i]];
+          const vtkIdType other = this->SlotOf(this->Mesh.Connectivity[i]);
           if (other >= 0 && colour[other] >= 0)
           {
             seen.push_back(colour[other]);
@@ -349,7 +361,7 @@ public:
       const vtkIdType f = this->FaceList[j];
       for (vtkIdType i = this->Mesh.Offsets[f]; i < this->Mesh.Offsets[f + 1]; ++i)
       {
-        const vtkIdType other = this->Slot[this->Mesh.Connectivity[i]];
+        const vtkIdType other = this->SlotOf(this->Mesh.Connectivity[i]);
         if (other >= 0 && movedAt[other] > step)
         {
           return true;
@@ -511,10 +523,16 @@ private:
   bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
   const double* P(vtkIdType id) const { return this->Points + 3 * id; }
 
+  // Output point id -> movable index or -1.
+  vtkIdType SlotOf(vtkIdType id) const
+  {
+    return id < this->SlotBase ? -1 : this->Slot[id - this->SlotBase];
+  }
+
   // A point's coordinates now.
   const double* Position(vtkIdType id) const
   {
-    const vtkIdType m = this->Slot[id];
+    const vtkIdType m = this->SlotOf(id);
     if (m >= 0)
     {
       return &this->X[3 * m];
@@ -1149,8 +1167,10 @@ private:
   AllQuadMesh& Mesh;
   double CosFeature;
 
-  // Output point id -> movable index or -1.
+  // Output point id - SlotBase -> movable index or -1 (SlotBase: 0 in AllPoints mode, else the
+  // number of input points, which never move then).
   std::vector<vtkIdType> Slot;
+  vtkIdType SlotBase = 0;
   // Per movable point: its output id, its place, its coordinates.
   std::vector<vtkIdType> Ids;
   std::vector<Place> Places;
