@@ -107,6 +107,10 @@ vtkIdType CountQuadsSpoiledByRounding(
   {
     return 0;
   }
+  if (mesh.NewPoints.empty() && mesh.MovedInputPoints.empty())
+  {
+    return 0; // every corner where the input has it
+  }
   std::vector<unsigned char> moved(numberOfInputPoints, 0);
   for (const MovedPoint& p : mesh.MovedInputPoints)
   {
@@ -122,10 +126,12 @@ vtkIdType CountQuadsSpoiledByRounding(
   const float* xyz = coords->GetPointer(0);
   vtkIdType spoiled = 0;
   const double noReference[3] = { 0.0, 0.0, 0.0 };
+  const bool anyMoved = !mesh.MovedInputPoints.empty();
   for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
   {
+    // (A joined pair has its input corners: read only when input points moved.)
     const vtkIdType begin = mesh.Offsets[c];
-    if (mesh.Offsets[c + 1] - begin != 4)
+    if (mesh.Offsets[c + 1] - begin != 4 || (!anyMoved && mesh.Origin[c] == JoinedPair))
     {
       continue;
     }
