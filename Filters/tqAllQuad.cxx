@@ -64,8 +64,13 @@ public:
       // On a piece, the far searches wait: a search for a partner that its group of quads does
       // not have (it has no boundary of its own, and an odd number of odd quads) would cover the
       // whole group before it failed.
+      // Only the faces across the forced splits can be odd, unless a non-manifold edge (whose
+      // other faces no twin leads to) or a seam was split.
+      const bool nearForced = !distributed && this->Topology.NumberOfNonManifoldEdges == 0;
       bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
-        this->Options.PathsAlongStrips, seamOf, !distributed);
+        this->Options.PathsAlongStrips, seamOf, !distributed,
+        nearForced ? &this->AcrossForcedSplits : nullptr);
+      std::vector<vtkIdType>().swap(this->AcrossForcedSplits);
       // No path may end on a seam: where groups of quads are left with odd quads, those with an
       // odd number are joined across seams, then the paths completed.
       if (distributed && seams.Seams->GetCommunicator().AnyRank(paths.NumberOfUnresolvedQuads > 0))
@@ -130,6 +135,11 @@ private:
         for (int i = 0; i < count; ++i)
         {
           this->Split[this->Topology.EdgeOf[sides[i]]] = 1;
+          const vtkIdType twin = this->Topology.Twin[sides[i]];
+          if (twin >= 0)
+          {
+            this->AcrossForcedSplits.push_back(this->Faces.FaceOf(TriangleOf(twin)));
+          }
         }
       }
     }
@@ -406,11 +416,12 @@ private:
   ProgressReport Report;   // progress of the whole step
   const double CosFeature; // cos(FeatureAngle): the fold a piece may have
 
-  std::vector<unsigned char> Split;    // per edge: gets a midpoint
-  std::vector<std::int32_t> Midpoint;  // per edge: its midpoint's index in NewPoints, or -1
-  std::vector<unsigned char> Divided;  // per triangle: an isolated triangle being divided
-  std::vector<unsigned char> Consumed; // per face: output with its split sides' midpoints
-  std::vector<unsigned char> Masks;    // per quad: the sides it is cut along (see CutSides)
+  std::vector<unsigned char> Split;          // per edge: gets a midpoint
+  std::vector<std::int32_t> Midpoint;        // per edge: its midpoint's index in NewPoints, or -1
+  std::vector<unsigned char> Divided;        // per triangle: an isolated triangle being divided
+  std::vector<unsigned char> Consumed;       // per face: output with its split sides' midpoints
+  std::vector<unsigned char> Masks;          // per quad: the sides it is cut along (see CutSides)
+  std::vector<vtkIdType> AcrossForcedSplits; // the faces across the edges forced to split
 };
 } // namespace
 

@@ -55,18 +55,36 @@ public:
   // First the pairs cheaper than LocalCost are matched, cheapest first (the quads around one
   // divided triangle mostly pair with each other); the rest along quad strips (JoinAlongChords);
   // any left after that search for the cheapest unmatched quad or the boundary one by one.
-  bool Run(bool alongStrips, bool farSearches)
+  bool Run(bool alongStrips, bool farSearches, const std::vector<vtkIdType>* lookAt)
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
     std::vector<unsigned char> odd(n, 0);
     std::vector<vtkIdType> oddQuads;
-    for (vtkIdType t = 0; t < n; ++t)
+    auto look = [&](vtkIdType t)
     {
-      if (this->Faces.IsQuad(t) && this->Faces.FaceOf(t) == t &&
+      if (!odd[t] && this->Faces.IsQuad(t) && this->Faces.FaceOf(t) == t &&
         HasOddSplitSides(this->Faces.SplitMask(t, this->Split)))
       {
         odd[t] = 1;
         oddQuads.push_back(t);
+      }
+    };
+    // The odd quads, in ascending order: among the candidates when given (the neighbours of the
+    // divided triangles: looking at every quad took 0.004-0.005 s of a million-triangle grid's
+    // conforming conversion, which has 2 divided triangles).
+    if (lookAt)
+    {
+      for (const vtkIdType t : *lookAt)
+      {
+        look(t);
+      }
+      std::sort(oddQuads.begin(), oddQuads.end());
+    }
+    else
+    {
+      for (vtkIdType t = 0; t < n; ++t)
+      {
+        look(t);
       }
     }
     AssignLarge<unsigned char>(this->ParentSide, 4 * n, Unsettled);
@@ -701,10 +719,11 @@ private:
 //------------------------------------------------------------------------------
 bool MakeSplitSidesEven(const QuadFaces& faces, std::vector<unsigned char>& split,
   TJoinResult& result, Monitor* monitor, bool alongStrips, const std::int32_t* seamOf,
-  bool farSearches)
+  bool farSearches, const std::vector<vtkIdType>* candidates)
 {
   result = TJoinResult();
-  return TJoinPathSearch(faces, split, result, monitor, seamOf).Run(alongStrips, farSearches);
+  return TJoinPathSearch(faces, split, result, monitor, seamOf)
+    .Run(alongStrips, farSearches, candidates);
 }
 
 } // namespace tritoquad

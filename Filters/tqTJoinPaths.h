@@ -58,11 +58,14 @@ struct TJoinResult
  * thousand triangles, 13 divided triangles split 5 thousand quads along strips, some 300 by
  * cheapest paths, in the same time). seamOf (distributed conversion, tqSeams.h), per edge: its
  * seam number, or -1; no path ends on a seam edge. farSearches false skips the last searches (at
- * any cost): the odd quads left for them are counted as unresolved.
+ * any cost): the odd quads left for them are counted as unresolved. candidates (optional): the
+ * faces (by representative, in any order, repeats allowed) among which every quad with an odd
+ * number of split sides is; without, every quad is looked at.
  */
 TRITOQUADFILTERS_EXPORT bool MakeSplitSidesEven(const QuadFaces& faces,
   std::vector<unsigned char>& split, TJoinResult& result, Monitor* monitor = nullptr,
-  bool alongStrips = true, const std::int32_t* seamOf = nullptr, bool farSearches = true);
+  bool alongStrips = true, const std::int32_t* seamOf = nullptr, bool farSearches = true,
+  const std::vector<vtkIdType>* candidates = nullptr);
 
 } // namespace tritoquad
 

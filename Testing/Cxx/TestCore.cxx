@@ -714,6 +714,25 @@ TEST(TJoinPaths, EveryQuadEndsWithAnEvenNumberOfSplitSides)
         EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
       }
     }
+    // Told only the faces across the divided triangles' edges (as stage 2 tells it; here in
+    // reverse order and some twice), it splits the same edges as when it looks at every quad.
+    std::vector<vtkIdType> across;
+    for (vtkIdType t = n - 1; t >= 0; --t)
+    {
+      for (vtkIdType h = 3 * t; !faces.IsQuad(t) && h < 3 * t + 3; ++h)
+      {
+        if (topology.Twin[h] >= 0)
+        {
+          across.push_back(faces.FaceOf(tritoquad::TriangleOf(topology.Twin[h])));
+        }
+      }
+    }
+    const std::vector<vtkIdType> firstHalf(across.begin(), across.begin() + across.size() / 2);
+    across.insert(across.end(), firstHalf.begin(), firstHalf.end());
+    std::vector<unsigned char> told = marked;
+    ASSERT_TRUE(tritoquad::MakeSplitSidesEven(
+      faces, told, result, nullptr, alongStrips, nullptr, true, &across));
+    EXPECT_TRUE(told == split) << "the paths differ when told where the odd quads are";
   }
 }
 
