@@ -1,6 +1,7 @@
 #include "tqQualityArrays.h"
 
 #include "tqGeometry.h" // FaceScore
+#include "tqMemory.h"   // PrepareForWriting
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -311,6 +312,10 @@ void AddQualityArrays(vtkPolyData* output)
   {
     arrays[k]->SetName(names[k]);
     arrays[k]->SetNumberOfValues(n);
+    // Mapped at once, as the steps' arrays are (tqMemory.h): in a fresh process, faulted in page
+    // by page, the five arrays' 40 bytes per cell made the quality arrays of Gmsh's million-
+    // triangle torus take 0.087 s instead of 0.05.
+    PrepareForWriting(arrays[k]->GetPointer(0), static_cast<size_t>(n) * sizeof(double));
     raw[k] = arrays[k];
   }
   // The corners straight from the connectivity and the typed coordinates.
