@@ -61,7 +61,7 @@ void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& m
   vtkPointData* outPD = output->GetPointData();
   outPD->InterpolateAllocate(inPD, totalPoints);
   // The input points' data in one call (a copy per array), not a call per point: with no array
-  // to copy, the calls alone took 0.005-0.008 s a million-triangle conversion.
+  // to copy, the calls alone took the 0.010 s of the points step at a million triangles.
   if (numberOfPoints > 0)
   {
     outPD->CopyData(inPD, vtkIdType(0), numberOfPoints, vtkIdType(0));
