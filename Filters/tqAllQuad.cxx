@@ -64,12 +64,9 @@ public:
       // On a piece, the far searches wait: a search for a partner that its group of quads does
       // not have (it has no boundary of its own, and an odd number of odd quads) would cover the
       // whole group before it failed.
-      // Only the faces across the forced splits can be odd, unless a non-manifold edge (whose
-      // other faces no twin leads to) or a seam was split.
-      const bool nearForced = !distributed && this->Topology.NumberOfNonManifoldEdges == 0;
       bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
         this->Options.PathsAlongStrips, seamOf, !distributed,
-        nearForced ? &this->AcrossForcedSplits : nullptr);
+        this->OddOnlyAcrossForcedSplits() ? &this->AcrossForcedSplits : nullptr);
       std::vector<vtkIdType>().swap(this->AcrossForcedSplits);
       // No path may end on a seam: where groups of quads are left with odd quads, those with an
       // odd number are joined across seams, then the paths completed.
@@ -104,6 +101,15 @@ private:
   bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
   const double* P(vtkIdType id) const { return this->Points + 3 * id; }
 
+  // Whether the T-join paths are told that only the faces across the forced splits can be odd:
+  // in Conforming mode (the only one that lays paths), unless a seam (whose splits other faces
+  // share) or a non-manifold edge (whose other faces no twin leads to) can be split.
+  bool OddOnlyAcrossForcedSplits() const
+  {
+    return this->Options.Mode == AllQuadMode::Conforming && !this->Options.Seams.Seams &&
+      this->Topology.NumberOfNonManifoldEdges == 0;
+  }
+
   // (a) The triangles stage 1 left isolated are the ones divided (unless stage 2 is off).
   void MarkDividedTriangles()
   {
@@ -126,6 +132,7 @@ private:
   void MarkForcedSplits()
   {
     const bool all = this->Options.Mode == AllQuadMode::SubdivideAll;
+    const bool collect = this->OddOnlyAcrossForcedSplits();
     for (vtkIdType t = 0; t < this->Topology.NumberOfTriangles; ++t)
     {
       if (this->Divided[t] || (all && this->Faces.IsQuad(t) && this->Faces.FaceOf(t) == t))
@@ -136,7 +143,7 @@ private:
         {
           this->Split[this->Topology.EdgeOf[sides[i]]] = 1;
           const vtkIdType twin = this->Topology.Twin[sides[i]];
-          if (twin >= 0)
+          if (collect && twin >= 0)
           {
             this->AcrossForcedSplits.push_back(this->Faces.FaceOf(TriangleOf(twin)));
           }

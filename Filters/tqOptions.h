@@ -60,6 +60,13 @@ enum CellOrigin : unsigned char
   WalkedQuad = 5       ///< FlipWalks: a quad a walk made (not the union of two input triangles)
 };
 
+/// Whether a cell of that origin has only input points for corners (the conversion adds points
+/// only to divided triangles and split quads).
+inline bool HasInputCornersOnly(CellOrigin origin)
+{
+  return origin != DividedTriangle && origin != SplitQuad;
+}
+
 struct Options
 {
   /// Convert a copy renumbered for locality (tqLocality.h): Auto from MinimumTrianglesToRenumber

@@ -125,18 +125,17 @@ public:
       }
     }
     // The faces the stage may change: all of them in AllPoints mode; otherwise those with a
-    // new point (the only points that move). Found in one pass over the cells' origins (a
-    // joined pair or a kept triangle has only input corners: only the other cells' corners are
-    // read), so that the rest of the set-up costs what moves, not the mesh (a half of Gmsh's
-    // million-triangle square has one divided triangle and 250 thousand quads). Only the points
-    // that may move have a slot. (With a slot per output point and every cell's corners read,
-    // the speed benchmark's million-triangle grids took 0.024-0.027 s of smoothing for their
-    // 1,360 new points, now 0.019-0.022 s.)
+    // new point (the only points that move). Found in one pass over the cells' origins (only
+    // the corners of cells that can have an added point, HasInputCornersOnly, are read), so that
+    // the rest of the set-up costs what moves, not the mesh (a half of Gmsh's million-triangle
+    // square has one divided triangle and 250 thousand quads). Only the points that may move have a
+    // slot. (With a slot per output point and every cell's corners read, the speed benchmark's
+    // million-triangle grids took 0.024-0.027 s of smoothing for their 1,360 new points, now
+    // 0.019-0.022 s.)
     this->Candidates.clear();
     for (vtkIdType c = 0; c < cells; ++c)
     {
-      const unsigned char origin = this->Mesh.Origin[c];
-      if (!all && (origin == JoinedPair || origin == KeptTriangle))
+      if (!all && HasInputCornersOnly(static_cast<CellOrigin>(this->Mesh.Origin[c])))
       {
         continue;
       }

@@ -129,9 +129,10 @@ vtkIdType CountQuadsSpoiledByRounding(
   const bool anyMoved = !mesh.MovedInputPoints.empty();
   for (vtkIdType c = 0; c < mesh.GetNumberOfCells(); ++c)
   {
-    // (A joined pair has its input corners: read only when input points moved.)
+    // (A cell with only input corners is read only when input points moved.)
     const vtkIdType begin = mesh.Offsets[c];
-    if (mesh.Offsets[c + 1] - begin != 4 || (!anyMoved && mesh.Origin[c] == JoinedPair))
+    if (mesh.Offsets[c + 1] - begin != 4 ||
+      (!anyMoved && HasInputCornersOnly(static_cast<CellOrigin>(mesh.Origin[c]))))
     {
       continue;
     }
