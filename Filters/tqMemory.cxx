@@ -67,6 +67,35 @@ void PrepareForWriting(void* data, std::size_t bytes)
 }
 
 //------------------------------------------------------------------------------
+void* AllocateForWriting(std::size_t bytes)
+{
+  void* data = nullptr;
+#if defined(__linux__)
+  if (bytes >= HugePage)
+  {
+    const std::size_t rounded = (bytes + HugePage - 1) & ~(HugePage - 1);
+    data = std::aligned_alloc(HugePage, rounded);
+#if defined(MADV_HUGEPAGE)
+    if (data)
+    {
+      madvise(data, rounded, MADV_HUGEPAGE);
+    }
+#endif
+  }
+  else
+#endif
+  {
+    data = std::malloc(bytes > 0 ? bytes : 1);
+  }
+  if (!data)
+  {
+    throw std::bad_alloc();
+  }
+  PrepareForWriting(data, bytes);
+  return data;
+}
+
+//------------------------------------------------------------------------------
 void ReleaseFreePages(std::size_t atLeast)
 {
 #if defined(__GLIBC__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33)

@@ -8,7 +8,8 @@
  * nothing). PrepareForWriting also maps the whole range (from 16 pages on) at once
  * (MADV_POPULATE_WRITE, Linux 5.14 and later; ignored elsewhere): one system call instead of a
  * fault per page, which matters in virtual machines and where huge pages are off. Only for ranges
- * that are about to be written in full (it commits the memory). ReserveLarge and AssignLarge size a
+ * that are about to be written in full (it commits the memory). AllocateForWriting returns such
+ * memory aligned to huge pages, for arrays handed to VTK. ReserveLarge and AssignLarge size a
  * vector that way before it is written; IdBuffer is a growable id array that the VTK face hands to
  * VTK without a copy. ReleaseFreePages gives the heap's free pages back to the system between the
  * steps of a large conversion.
@@ -28,6 +29,17 @@ namespace tritoquad
 
 TRITOQUADFILTERS_EXPORT void AdviseHugePages(void* data, std::size_t bytes);
 TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
+
+/**
+ * Room for `bytes` about to be written in full, mapped at once (PrepareForWriting), from the
+ * malloc family (std::free releases it, as VTK_DATA_ARRAY_FREE does). From one huge page (2 MiB)
+ * on it is aligned to huge pages and advised for them in full (its end rounded up: at most 2 MiB
+ * more), where malloc's blocks are only page-aligned and AdviseHugePages leaves their ends, and
+ * blocks below 4 MiB, in 4 KiB pages. On the virtual machines we measure on, a 4 KiB page costs
+ * a trap on its first write even when it was mapped at once (64 MiB of such pages: 0.068 s to
+ * write once, 0.0004 s in huge pages). Throws std::bad_alloc when the memory is not there.
+ */
+TRITOQUADFILTERS_EXPORT void* AllocateForWriting(std::size_t bytes);
 
 /**
  * When the heap holds at least `atLeast` bytes in no allocation, give its free pages back to the

@@ -1,13 +1,14 @@
 // Core-level tests of the method's steps, driven directly on plain arrays: the edge topology,
 // the quality thresholds, the admissible pairs against an independent definition, each quad
 // template, the front's forced moves, the repair's search limit, the faces of a pairing and the
-// T-join paths, and the driver against the filter.
+// T-join paths, the large arrays' memory, and the driver against the filter.
 #include "TestHelpers.h"
 #include "tqAdvancingFront.h"
 #include "tqCandidatePairs.h"
 #include "tqConvert.h"
 #include "tqGeometry.h"
 #include "tqLeftoverRepair.h"
+#include "tqMemory.h"
 #include "tqMeshTopology.h"
 #include "tqQuadFaces.h"
 #include "tqQuadTemplates.h"
@@ -25,6 +26,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <utility>
@@ -862,6 +865,36 @@ TEST(TJoinPaths, AFarOddQuadOnAnOpenSurfaceGetsTheCheapestPathToTheBoundary)
     {
       EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
     }
+  }
+}
+
+TEST(Memory, AllocateForWritingGivesWritableRoomAlignedToHugePagesFromOne)
+{
+  constexpr std::size_t HugePage = std::size_t(1) << 21;
+  for (const std::size_t bytes :
+    { std::size_t(0), std::size_t(100), HugePage - 8, HugePage, 5 * HugePage + 3 })
+  {
+    SCOPED_TRACE(bytes);
+    auto* data = static_cast<unsigned char*>(tritoquad::AllocateForWriting(bytes));
+    ASSERT_NE(data, nullptr);
+#if defined(__linux__)
+    if (bytes >= HugePage)
+    {
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(data) % HugePage, 0u);
+    }
+#endif
+    // Every byte can be written and read back (the last ones too, past any rounding).
+    for (std::size_t i = 0; i < bytes; ++i)
+    {
+      data[i] = static_cast<unsigned char>(i * 7 + 1);
+    }
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < bytes; ++i)
+    {
+      wrong += data[i] != static_cast<unsigned char>(i * 7 + 1) ? 1 : 0;
+    }
+    EXPECT_EQ(wrong, 0u);
+    std::free(data); // as VTK_DATA_ARRAY_FREE releases it
   }
 }
 
