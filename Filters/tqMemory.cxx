@@ -73,12 +73,16 @@ void* AllocateForWriting(std::size_t bytes)
 #if defined(__linux__)
   if (bytes >= HugePage)
   {
-    const std::size_t rounded = (bytes + HugePage - 1) & ~(HugePage - 1);
-    data = std::aligned_alloc(HugePage, rounded);
+    // Its whole huge pages advised; the last part of one stays in small pages, so that the
+    // process holds no more than was asked for.
+    if (posix_memalign(&data, HugePage, bytes) != 0)
+    {
+      data = nullptr;
+    }
 #if defined(MADV_HUGEPAGE)
     if (data)
     {
-      madvise(data, rounded, MADV_HUGEPAGE);
+      madvise(data, bytes & ~(HugePage - 1), MADV_HUGEPAGE);
     }
 #endif
   }

@@ -33,11 +33,12 @@ TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
 /**
  * Room for `bytes` about to be written in full, mapped at once (PrepareForWriting), from the
  * malloc family (std::free releases it, as VTK_DATA_ARRAY_FREE does). From one huge page (2 MiB)
- * on it is aligned to huge pages and advised for them in full (its end rounded up: at most 2 MiB
- * more), where malloc's blocks are only page-aligned and AdviseHugePages leaves their ends, and
- * blocks below 4 MiB, in 4 KiB pages. On the virtual machines we measure on, a 4 KiB page costs
- * a trap on its first write even when it was mapped at once (64 MiB of such pages: 0.068 s to
- * write once, 0.0004 s in huge pages). Throws std::bad_alloc when the memory is not there.
+ * on it starts on a huge page and its whole huge pages are advised for them (the rest, under 2
+ * MiB, stays in small pages: no more memory than asked for), where malloc's blocks start anywhere
+ * in a huge page and AdviseHugePages leaves blocks below 4 MiB in 4 KiB pages. On the virtual
+ * machines we measure on, a 4 KiB page traps on its first write even when it was mapped at once
+ * (64 MiB of such pages: 0.068 s to write once, 0.0004 s in huge pages). Throws std::bad_alloc
+ * when the memory is not there.
  */
 TRITOQUADFILTERS_EXPORT void* AllocateForWriting(std::size_t bytes);
 

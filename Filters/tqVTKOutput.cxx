@@ -1,7 +1,7 @@
 #include "tqVTKOutput.h"
 
 #include "tqGeometry.h" // EvaluatePoint, FaceScore
-#include "tqMemory.h"   // PrepareForWriting
+#include "tqMemory.h"   // AllocateForWriting
 
 #include "vtkAlgorithm.h"
 #include "vtkCellArray.h"
@@ -17,6 +17,8 @@
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkUnsignedCharArray.h"
+
+#include <type_traits>
 
 namespace tritoquad
 {
@@ -52,10 +54,12 @@ void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& m
   {
     points = vtkSmartPointer<vtkPoints>::New();
     points->SetDataType(type);
-    points->SetNumberOfPoints(totalPoints);
-    PrepareForWriting(
-      points->GetData()->GetVoidPointer(0), totalPoints * 3 * points->GetData()->GetDataTypeSize());
-    CopyPoints(coords, numberOfPoints, points->GetData());
+    // In huge pages (tqMemory.h AllocateForWriting), handed to VTK.
+    vtkDataArray* data = points->GetData();
+    data->SetNumberOfComponents(3);
+    data->SetVoidArray(AllocateForWriting(totalPoints * 3 * data->GetDataTypeSize()),
+      totalPoints * 3, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+    CopyPoints(coords, numberOfPoints, data);
   }
   vtkPointData* inPD = input->GetPointData();
   vtkPointData* outPD = output->GetPointData();
@@ -206,14 +210,22 @@ OutputCellCounts AddOutputCells(
   vtkCellData* inCD = input->GetCellData();
   vtkCellData* outCD = output->GetCellData();
   outCD->CopyAllocate(inCD, numberOfCells);
+  // The three arrays of every output in huge pages (tqMemory.h AllocateForWriting): a
+  // million-cell output's id arrays are just above 4 MiB, and from VTK's allocation, in 4 KiB
+  // pages that trap on their first write here, they took 0.010-0.016 s of the "cells" step on the
+  // speed benchmark's grid.
+  auto allocate = [numberOfCells](auto* array, const char* name)
+  {
+    using Value = typename std::remove_pointer<decltype(array->GetPointer(0))>::type;
+    array->SetName(name);
+    array->SetArray(static_cast<Value*>(AllocateForWriting(numberOfCells * sizeof(Value))),
+      numberOfCells, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  };
   vtkNew<vtkIdTypeArray> originalIds, pairedIds;
-  originalIds->SetName("vtkOriginalCellIds");
-  originalIds->SetNumberOfValues(numberOfCells);
-  pairedIds->SetName("vtkPairedCellIds");
-  pairedIds->SetNumberOfValues(numberOfCells);
+  allocate(originalIds.Get(), "vtkOriginalCellIds");
+  allocate(pairedIds.Get(), "vtkPairedCellIds");
   vtkNew<vtkUnsignedCharArray> origin;
-  origin->SetName("TriToQuadOrigin");
-  origin->SetNumberOfValues(numberOfCells);
+  allocate(origin.Get(), "TriToQuadOrigin");
   // (Each cell's data from its parent cell; nothing to call for when the input has none.)
   const bool cellData = outCD->GetNumberOfArrays() > 0;
   auto setCell = [&](vtkIdType outId, vtkIdType parent, vtkIdType partner, unsigned char what)
