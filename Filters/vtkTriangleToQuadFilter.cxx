@@ -20,6 +20,7 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <memory>
+#include <new>
 #include <numeric>
 #include <vector>
 
@@ -239,6 +240,33 @@ void vtkTriangleToQuadFilter::ReportInputProblems(
 //------------------------------------------------------------------------------
 int vtkTriangleToQuadFilter::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The steps hold their arrays in containers that throw when memory runs out: the conversion
+  // then stops with an error and an empty output, instead of taking the application down. (In a
+  // distributed run the other ranks then wait for this one in their next collective step.)
+  try
+  {
+    return this->Convert(inputVector, outputVector);
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkDataSet* input = vtkDataSet::GetData(inputVector[0]);
+    vtkErrorMacro("Not enough memory to convert the input ("
+      << (input ? input->GetNumberOfCells() : 0)
+      << " cells; a conversion takes up to about 130 bytes per triangle beyond the input, 300 with "
+         "Smoothing All Points): the output is empty.");
+    if (vtkPolyData* output = vtkPolyData::GetData(outputVector))
+    {
+      output->Initialize();
+    }
+    this->StageSeconds.clear();
+    return 0;
+  }
+}
+
+//------------------------------------------------------------------------------
+int vtkTriangleToQuadFilter::Convert(
+  vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   // The input as polydata: an unstructured grid gives its surface cells.
   vtkDataSet* inputData = vtkDataSet::GetData(inputVector[0]);

@@ -314,6 +314,8 @@ private:
   tritoquad::Options GetConversionOptions(vtkPolyData* input) const;
   // The region cell array of the input, or null (with a warning when it is named but missing).
   vtkDataArray* GetRegionArray(vtkPolyData* input);
+  // RequestData's work, which RequestData runs and stops cleanly when memory runs out.
+  int Convert(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
   // Warnings about what the conversion found in the input (bad cells, non-manifold or
   // inconsistent edges, a triangle soup, unused points, unresolved quads, a missing LEMON).
   void ReportInputProblems(vtkPolyData* input, const tritoquad::InputTriangles& triangles,

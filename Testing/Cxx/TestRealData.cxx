@@ -28,8 +28,17 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
+
+#if defined(__linux__)
+#include <sys/resource.h> // getrlimit, setrlimit
+#include <unistd.h>       // sysconf
+#endif
+#if defined(__GLIBC__)
+#include <malloc.h> // mallinfo2, malloc_trim
+#endif
 
 using namespace tqtest;
 
@@ -141,6 +150,68 @@ TEST(BadInput, EmptyInputWarnsAndGivesAnEmptyOutput)
   EXPECT_EQ(run.Output->GetNumberOfCells(), 0);
   EXPECT_TRUE(run.Errors.empty());
 }
+
+#if defined(__linux__)
+TEST(BadInput, RunningOutOfMemoryGivesAnErrorAndAnEmptyOutput)
+{
+  // The process's address space capped a few megabytes above what it holds, so that the
+  // conversion's large arrays cannot be had: the filter reports it and leaves an empty output,
+  // and converts again once the memory is there. The mesh is large enough that those arrays
+  // (some 100 bytes a triangle) cannot all come from the room the heap already holds free.
+  auto freeInHeap = []() -> double
+  {
+#if defined(__GLIBC__)
+    malloc_trim(0);
+    return static_cast<double>(mallinfo2().fordblks);
+#else
+    return 0.0;
+#endif
+  };
+  vtkIdType triangles = std::max(vtkIdType(400000), static_cast<vtkIdType>(freeInHeap() / 30));
+  vtkSmartPointer<vtkPolyData> mesh = JitteredGrid(triangles, false);
+  if (freeInHeap() > 50.0 * mesh->GetNumberOfCells())
+  {
+    mesh = JitteredGrid(static_cast<vtkIdType>(freeInHeap() / 30), false);
+  }
+  vtkNew<vtkTriangleToQuadFilter> filter;
+  vtkNew<MessageObserver> observer;
+  filter->AddObserver(vtkCommand::ErrorEvent, observer);
+  filter->SetInputData(mesh);
+  long pages = 0;
+  {
+    std::ifstream statm("/proc/self/statm");
+    statm >> pages;
+  }
+  ASSERT_GT(pages, 0);
+  rlimit before{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &before), 0);
+  rlimit capped = before;
+  capped.rlim_cur = static_cast<rlim_t>(pages) * sysconf(_SC_PAGESIZE) + (rlim_t(4) << 20);
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &capped), 0);
+  // glibc falls back on the arenas of threads that ran before, whose room is already in the
+  // address space: where that room would hold the conversion, the cap cannot stop it. (Under
+  // CTest every test runs in a process of its own, and this one always runs.)
+  if (void* probe = std::malloc(static_cast<size_t>(60) * mesh->GetNumberOfCells()))
+  {
+    std::free(probe);
+    ASSERT_EQ(setrlimit(RLIMIT_AS, &before), 0);
+    GTEST_SKIP() << "the memory of earlier tests' threads is enough for the conversion";
+  }
+  filter->Update();
+  const vtkIdType cellsWhenCapped = filter->GetOutput()->GetNumberOfCells();
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &before), 0);
+  EXPECT_EQ(cellsWhenCapped, 0);
+  EXPECT_NE(observer->Errors.find("Not enough memory"), std::string::npos) << observer->Errors;
+  // With the memory back, the same filter converts the whole mesh.
+  observer->Errors.clear();
+  filter->Modified();
+  filter->Update();
+  EXPECT_TRUE(observer->Errors.empty()) << observer->Errors;
+  const CellCounts counts = CountCells(filter->GetOutput());
+  EXPECT_EQ(counts.Triangles, 0);
+  EXPECT_GT(counts.Quads, mesh->GetNumberOfCells() / 2);
+}
+#endif
 
 TEST(BadInput, NoTrianglesPassesCellsThrough)
 {
