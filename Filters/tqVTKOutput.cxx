@@ -226,17 +226,15 @@ OutputCellCounts AddOutputCells(
   allocate(pairedIds.Get(), "vtkPairedCellIds");
   vtkNew<vtkUnsignedCharArray> origin;
   allocate(origin.Get(), "TriToQuadOrigin");
-  // (Each cell's data from its parent cell; nothing to call for when the input has none.)
-  const bool cellData = outCD->GetNumberOfArrays() > 0;
+  // Each output cell's input cell (its parent), its partner and its origin.
+  vtkIdType* parentOf = originalIds->GetPointer(0);
+  vtkIdType* partnerOf = pairedIds->GetPointer(0);
+  unsigned char* originOf = origin->GetPointer(0);
   auto setCell = [&](vtkIdType outId, vtkIdType parent, vtkIdType partner, unsigned char what)
   {
-    if (cellData)
-    {
-      outCD->CopyData(inCD, parent, outId);
-    }
-    originalIds->SetValue(outId, parent);
-    pairedIds->SetValue(outId, partner);
-    origin->SetValue(outId, what);
+    parentOf[outId] = parent;
+    partnerOf[outId] = partner;
+    originOf[outId] = what;
   };
   for (vtkIdType i = 0; i < numberOfVertsAndLines; ++i)
   {
@@ -252,6 +250,17 @@ OutputCellCounts AddOutputCells(
   {
     setCell(
       numberOfVertsAndLines + numberOfConverted + i, triangles.OtherPolys[i], -1, PassedThrough);
+  }
+  // Each cell's data from its parent cell: one gather per array through the parents (VTK's
+  // CopyData with an id list), not a CopyData call per cell (on Gmsh's million-triangle frontal
+  // square with vtkPolyDataNormals' cell normals, the "cells" step took 0.043-0.048 s so, and
+  // 0.016-0.025 s now). Nothing to do when there is none.
+  if (outCD->GetNumberOfArrays() > 0 && numberOfCells > 0)
+  {
+    vtkNew<vtkIdList> parents;
+    parents->SetArray(parentOf, numberOfCells, /*save*/ true); // (still originalIds' memory)
+    outCD->CopyData(inCD, parents.Get(), vtkIdType(0));
+    parents->Release();
   }
   outCD->AddArray(originalIds);
   outCD->AddArray(pairedIds);
