@@ -253,7 +253,7 @@ OutputCellCounts AddOutputCells(
   }
   // Each cell's data from its parent cell: one gather per array through the parents (VTK's
   // CopyData with an id list), not a CopyData call per cell (on Gmsh's million-triangle frontal
-  // square with vtkPolyDataNormals' cell normals, the "cells" step took 0.043-0.048 s so, and
+  // square with vtkPolyDataNormals' cell normals, the "cells" step took 0.043-0.048 s that way, and
   // 0.016-0.025 s now). Nothing to do when there is none.
   if (outCD->GetNumberOfArrays() > 0 && numberOfCells > 0)
   {
