@@ -1,7 +1,7 @@
 #include "tqQualityArrays.h"
 
-#include "tqGeometry.h" // FaceScore
-#include "tqMemory.h"   // AllocateForWriting
+#include "tqGeometry.h"  // FaceScore
+#include "tqVTKOutput.h" // AllocateTuples
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -311,12 +311,10 @@ void AddQualityArrays(vtkPolyData* output)
   for (int k = 0; k < 5; ++k)
   {
     arrays[k]->SetName(names[k]);
-    // Mapped at once, in huge pages (tqMemory.h AllocateForWriting): in a fresh process the five
+    // Mapped at once, in huge pages (tqVTKOutput.h AllocateTuples): in a fresh process the five
     // arrays' 40 bytes per cell, faulted in page by page, made the quality arrays of Gmsh's
     // million-triangle torus take 0.087 s instead of 0.05; mapped at once in 4 KiB pages, 0.071.
-    arrays[k]->SetArray(
-      static_cast<double*>(AllocateForWriting(static_cast<size_t>(n) * sizeof(double))), n, 0,
-      vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+    AllocateTuples(arrays[k], n);
     raw[k] = arrays[k];
   }
   // The corners straight from the connectivity and the typed coordinates.

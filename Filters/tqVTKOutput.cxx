@@ -18,8 +18,6 @@
 #include "vtkSmartPointer.h"
 #include "vtkUnsignedCharArray.h"
 
-#include <type_traits>
-
 namespace tritoquad
 {
 namespace
@@ -33,6 +31,14 @@ void AddFieldValue(vtkFieldData* fd, const char* name, T value)
   fd->AddArray(array);
 }
 } // namespace
+
+//------------------------------------------------------------------------------
+void AllocateTuples(vtkDataArray* array, vtkIdType tuples)
+{
+  const vtkIdType values = tuples * array->GetNumberOfComponents();
+  array->SetVoidArray(AllocateForWriting(values * array->GetDataTypeSize()), values, 0,
+    vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+}
 
 //------------------------------------------------------------------------------
 void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& mesh, int precision,
@@ -54,12 +60,8 @@ void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& m
   {
     points = vtkSmartPointer<vtkPoints>::New();
     points->SetDataType(type);
-    // In huge pages (tqMemory.h AllocateForWriting), handed to VTK.
-    vtkDataArray* data = points->GetData();
-    data->SetNumberOfComponents(3);
-    data->SetVoidArray(AllocateForWriting(totalPoints * 3 * data->GetDataTypeSize()),
-      totalPoints * 3, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
-    CopyPoints(coords, numberOfPoints, data);
+    AllocateTuples(points->GetData(), totalPoints); // (3 components)
+    CopyPoints(coords, numberOfPoints, points->GetData());
   }
   vtkPointData* inPD = input->GetPointData();
   vtkPointData* outPD = output->GetPointData();
@@ -210,22 +212,17 @@ OutputCellCounts AddOutputCells(
   vtkCellData* inCD = input->GetCellData();
   vtkCellData* outCD = output->GetCellData();
   outCD->CopyAllocate(inCD, numberOfCells);
-  // The three arrays of every output in huge pages (tqMemory.h AllocateForWriting): a
-  // million-cell output's id arrays are just above 4 MiB, and from VTK's allocation, in 4 KiB
-  // pages that trap on their first write here, they took 0.010-0.016 s of the "cells" step on the
-  // speed benchmark's grid.
-  auto allocate = [numberOfCells](auto* array, const char* name)
-  {
-    using Value = typename std::remove_pointer<decltype(array->GetPointer(0))>::type;
-    array->SetName(name);
-    array->SetArray(static_cast<Value*>(AllocateForWriting(numberOfCells * sizeof(Value))),
-      numberOfCells, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
-  };
+  // The three arrays of every output in huge pages (AllocateTuples): a million-cell output's id
+  // arrays are just above 4 MiB, and from VTK's allocation, in 4 KiB pages that trap on their
+  // first write here, they took 0.010-0.016 s of the "cells" step on the speed benchmark's grid.
   vtkNew<vtkIdTypeArray> originalIds, pairedIds;
-  allocate(originalIds.Get(), "vtkOriginalCellIds");
-  allocate(pairedIds.Get(), "vtkPairedCellIds");
   vtkNew<vtkUnsignedCharArray> origin;
-  allocate(origin.Get(), "TriToQuadOrigin");
+  originalIds->SetName("vtkOriginalCellIds");
+  pairedIds->SetName("vtkPairedCellIds");
+  origin->SetName("TriToQuadOrigin");
+  AllocateTuples(originalIds, numberOfCells);
+  AllocateTuples(pairedIds, numberOfCells);
+  AllocateTuples(origin, numberOfCells);
   // Each output cell's input cell (its parent), its partner and its origin.
   vtkIdType* parentOf = originalIds->GetPointer(0);
   vtkIdType* partnerOf = pairedIds->GetPointer(0);
