@@ -19,6 +19,7 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace tritoquad
 {
@@ -227,32 +228,61 @@ vtkSmartPointer<vtkPolyData> SurfaceCells(vtkUnstructuredGrid* grid, vtkIdType& 
 }
 
 //------------------------------------------------------------------------------
-vtkIdType CountUnusedPoints(vtkPolyData* input)
+PointIdReport CheckPointIds(vtkPolyData* input)
 {
-  std::vector<unsigned char> used(input->GetNumberOfPoints(), 0);
+  // (A negative id, taken as unsigned, is out of range too: one comparison per id.)
+  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
+  auto outOfRange = [numberOfPoints](vtkIdType id)
+  { return static_cast<std::uint64_t>(id) >= static_cast<std::uint64_t>(numberOfPoints); };
+  PointIdReport report;
+  std::vector<unsigned char> used(numberOfPoints, 0);
   for (vtkCellArray* cells :
     { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
   {
-    // The connectivity is stored as 64-bit or 32-bit ids: read it through a plain pointer.
-    auto mark = [&used](const auto* ids, vtkIdType count)
+    // The connectivity is stored as 64-bit or 32-bit ids: read it through plain pointers.
+    auto scan = [&](const auto* ids, const auto* offsets)
     {
-      for (vtkIdType i = 0; i < count; ++i)
+      bool any = false;
+      for (vtkIdType i = 0; i < cells->GetNumberOfConnectivityIds(); ++i)
       {
-        used[static_cast<vtkIdType>(ids[i])] = 1;
+        const auto id = static_cast<vtkIdType>(ids[i]);
+        if (outOfRange(id))
+        {
+          any = true;
+        }
+        else
+        {
+          used[id] = 1;
+        }
+      }
+      for (vtkIdType c = 0; any && c < cells->GetNumberOfCells(); ++c)
+      {
+        for (vtkIdType k = offsets[c]; k < offsets[c + 1]; ++k)
+        {
+          if (outOfRange(static_cast<vtkIdType>(ids[k])))
+          {
+            ++report.CellsWithInvalidIds;
+            break;
+          }
+        }
       }
     };
     if (cells->IsStorage64Bit())
     {
-      vtkCellArray::ArrayType64* ids = cells->GetConnectivityArray64();
-      mark(ids->GetPointer(0), ids->GetNumberOfValues());
+      scan(
+        cells->GetConnectivityArray64()->GetPointer(0), cells->GetOffsetsArray64()->GetPointer(0));
     }
     else
     {
-      vtkCellArray::ArrayType32* ids = cells->GetConnectivityArray32();
-      mark(ids->GetPointer(0), ids->GetNumberOfValues());
+      scan(
+        cells->GetConnectivityArray32()->GetPointer(0), cells->GetOffsetsArray32()->GetPointer(0));
     }
   }
-  return static_cast<vtkIdType>(std::count(used.begin(), used.end(), 0));
+  if (report.CellsWithInvalidIds == 0)
+  {
+    report.UnusedPoints = static_cast<vtkIdType>(std::count(used.begin(), used.end(), 0));
+  }
+  return report;
 }
 
 //------------------------------------------------------------------------------

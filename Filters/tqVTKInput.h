@@ -77,8 +77,21 @@ void CollectInput(
 /// cell order: vertices, lines, polygons, strips); other cells are counted in skipped.
 vtkSmartPointer<vtkPolyData> SurfaceCells(vtkUnstructuredGrid* grid, vtkIdType& skipped);
 
-/// Points used by no cell (they are kept, unchanged).
-vtkIdType CountUnusedPoints(vtkPolyData* input);
+/// What CheckPointIds finds in the cells' point ids.
+struct PointIdReport
+{
+  /// Cells with a point id below 0 or beyond the last point (a writer's or a reader's error).
+  vtkIdType CellsWithInvalidIds = 0;
+  /// Points used by no cell (they are kept, unchanged); not counted when some id is invalid.
+  vtkIdType UnusedPoints = 0;
+};
+
+/**
+ * One pass over the point ids of input's cells, in order: nothing may read through an id outside
+ * the points, so an input with any is not converted; the cells are counted only when some id is
+ * out of range.
+ */
+PointIdReport CheckPointIds(vtkPolyData* input);
 
 /// Merge map of the input points within tol (absolute); deterministic (point order).
 std::vector<vtkIdType> MergeMapOf(vtkPolyData* input, double tol);

@@ -155,8 +155,9 @@ vtkDataArray* vtkTriangleToQuadFilter::GetRegionArray(vtkPolyData* input)
 }
 
 //------------------------------------------------------------------------------
-void vtkTriangleToQuadFilter::ReportInputProblems(
-  vtkPolyData* input, const tritoquad::InputTriangles& triangles, const tritoquad::QuadMesh& mesh)
+void vtkTriangleToQuadFilter::ReportInputProblems(vtkPolyData* input,
+  const tritoquad::InputTriangles& triangles, const tritoquad::QuadMesh& mesh,
+  vtkIdType unusedPoints)
 {
   if (triangles.NumberOfDropped > 0)
   {
@@ -203,7 +204,6 @@ void vtkTriangleToQuadFilter::ReportInputProblems(
                          "whose triangles cannot be joined. Turn MergePoints on.");
     }
   }
-  const vtkIdType unusedPoints = tritoquad::CountUnusedPoints(input);
   if (unusedPoints > 0)
   {
     vtkWarningMacro(<< unusedPoints << " points are used by no cell: they are kept unchanged.");
@@ -304,9 +304,25 @@ int vtkTriangleToQuadFilter::Convert(
   }
   this->StageSeconds.clear();
   this->StageStart = vtkTimerLog::GetUniversalTime();
+  // Point ids outside the points (a writer's or a reader's error): every step reads through the
+  // ids, so such an input is not converted. (The same pass counts the unused points.)
+  tritoquad::PointIdReport pointIds = tritoquad::CheckPointIds(input);
+  if (pointIds.CellsWithInvalidIds > 0)
+  {
+    vtkErrorMacro(<< pointIds.CellsWithInvalidIds << " cells of the input use point ids outside 0.."
+                  << input->GetNumberOfPoints() - 1
+                  << " (the input's points): the input is invalid, and the output is empty.");
+    if (!comm)
+    {
+      return 0;
+    }
+    input = vtkSmartPointer<vtkPolyData>::New(); // an empty piece, to take part
+  }
   // Ghost cells belong to another piece: whoever holds that piece converts them.
   std::vector<vtkIdType> kept;
+  const vtkPolyData* withGhosts = input;
   input = tritoquad::WithoutGhostCells(input, kept);
+  bool checked = input == withGhosts; // whether pointIds is about input
   bool empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
   if (empty && !comm) // (a rank of a distributed run may well have nothing)
   {
@@ -359,6 +375,7 @@ int vtkTriangleToQuadFilter::Convert(
     const double start = vtkTimerLog::GetUniversalTime();
     input = tritoquad::MoveSeamEars(this->Controller, input, collected.Triangles,
       mesh.EarDestinations, mesh.PieceBoundaryPoints, originId, originRank);
+    checked = false;
     empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
     collected = tritoquad::VTKInput();
     if (!empty)
@@ -392,7 +409,11 @@ int vtkTriangleToQuadFilter::Convert(
     }
     return 1;
   }
-  this->ReportInputProblems(input, collected.Triangles, mesh);
+  if (!checked)
+  {
+    pointIds = tritoquad::CheckPointIds(input);
+  }
+  this->ReportInputProblems(input, collected.Triangles, mesh, pointIds.UnusedPoints);
   if (mesh.Aborted)
   {
     return 1; // the output stays empty

@@ -317,9 +317,10 @@ private:
   // RequestData's work, which RequestData runs and stops cleanly when memory runs out.
   int Convert(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
   // Warnings about what the conversion found in the input (bad cells, non-manifold or
-  // inconsistent edges, a triangle soup, unused points, unresolved quads, a missing LEMON).
+  // inconsistent edges, a triangle soup, unusedPoints points used by no cell, unresolved quads, a
+  // missing LEMON).
   void ReportInputProblems(vtkPolyData* input, const tritoquad::InputTriangles& triangles,
-    const tritoquad::QuadMesh& mesh);
+    const tritoquad::QuadMesh& mesh, vtkIdType unusedPoints);
 
   vtkTriangleToQuadFilter(const vtkTriangleToQuadFilter&) = delete;
   void operator=(const vtkTriangleToQuadFilter&) = delete;

@@ -151,6 +151,83 @@ TEST(BadInput, EmptyInputWarnsAndGivesAnEmptyOutput)
   EXPECT_TRUE(run.Errors.empty());
 }
 
+TEST(BadInput, PointIdsOutsideThePointsGiveAnErrorAndAnEmptyOutput)
+{
+  // A cell whose point id is negative or beyond the last point, in each of the four cell arrays,
+  // in 64-bit and in 32-bit storage, and in an unstructured grid: before the check the filter
+  // read through such ids (a negative one crashed it; one beyond the points gave quads using a
+  // point the output does not have).
+  vtkSmartPointer<vtkPolyData> mesh = JitteredGrid(200, false);
+  const vtkIdType n = mesh->GetNumberOfPoints();
+  {
+    const Observed valid = ConvertObserved(mesh);
+    ASSERT_TRUE(valid.Errors.empty()) << valid.Errors;
+    ASSERT_GT(CountCells(valid.Output).Quads, 0);
+  }
+  enum Where
+  {
+    Verts,
+    Lines,
+    Polys,
+    Strips
+  };
+  struct Case
+  {
+    Where Array;
+    std::vector<vtkIdType> Cell;
+    bool Storage32;
+  };
+  const std::vector<Case> cases = { { Polys, { 0, 1, -1 }, false }, { Polys, { 0, n, 1 }, false },
+    { Polys, { 0, 1, n + 1000, 2 }, false }, { Polys, { -5, 1, 2 }, true },
+    { Polys, { 0, 1, n }, true }, { Verts, { n }, false }, { Lines, { 0, -1 }, false },
+    { Strips, { 0, 1, 2, n }, false } };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkPolyData> bad;
+    bad->DeepCopy(mesh);
+    vtkNew<vtkCellArray> extra;
+    extra->InsertNextCell(static_cast<vtkIdType>(c.Cell.size()), c.Cell.data());
+    switch (c.Array)
+    {
+      case Verts:
+        bad->SetVerts(extra);
+        break;
+      case Lines:
+        bad->SetLines(extra);
+        break;
+      case Polys:
+        bad->GetPolys()->InsertNextCell(static_cast<vtkIdType>(c.Cell.size()), c.Cell.data());
+        break;
+      case Strips:
+        bad->SetStrips(extra);
+        break;
+    }
+    if (c.Storage32)
+    {
+      ASSERT_TRUE(bad->GetPolys()->ConvertTo32BitStorage());
+    }
+    const std::string label = "array " + std::to_string(c.Array) + ", id " +
+      std::to_string(c.Cell.back()) + (c.Storage32 ? ", 32-bit" : "");
+    const Observed run = ConvertObserved(bad);
+    EXPECT_TRUE(Contains(
+      run.Errors, "1 cells of the input use point ids outside 0.." + std::to_string(n - 1)))
+      << label << ": " << run.Errors;
+    EXPECT_EQ(run.Output->GetNumberOfCells(), 0) << label;
+    EXPECT_EQ(run.Output->GetNumberOfPoints(), 0) << label;
+  }
+  // The same through an unstructured grid (its surface cells are collected first).
+  vtkNew<vtkAppendFilter> toGrid;
+  toGrid->SetInputData(mesh);
+  toGrid->Update();
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->DeepCopy(toGrid->GetOutput());
+  const vtkIdType corners[3] = { 0, 1, n };
+  grid->InsertNextCell(VTK_TRIANGLE, 3, corners);
+  const Observed run = ConvertObserved(grid);
+  EXPECT_TRUE(Contains(run.Errors, "use point ids outside")) << run.Errors;
+  EXPECT_EQ(run.Output->GetNumberOfCells(), 0);
+}
+
 #if defined(__linux__)
 TEST(BadInput, RunningOutOfMemoryGivesAnErrorAndAnEmptyOutput)
 {
