@@ -2,6 +2,7 @@
 
 #include "tqMemory.h" // AssignLarge
 
+#include "vtkAbstractArray.h"
 #include "vtkArrayDispatch.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
@@ -283,6 +284,48 @@ PointIdReport CheckPointIds(vtkPolyData* input)
     report.UnusedPoints = static_cast<vtkIdType>(std::count(used.begin(), used.end(), 0));
   }
   return report;
+}
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkPolyData> WithoutShortArrays(vtkPolyData* input, std::string& dropped)
+{
+  dropped.clear();
+  vtkSmartPointer<vtkPolyData> result = input;
+  for (const bool points : { true, false })
+  {
+    const vtkIdType needed = points ? input->GetNumberOfPoints() : input->GetNumberOfCells();
+    vtkDataSetAttributes* data =
+      points ? static_cast<vtkDataSetAttributes*>(input->GetPointData()) : input->GetCellData();
+    std::vector<int> shortOnes;
+    for (int i = 0; i < data->GetNumberOfArrays(); ++i)
+    {
+      vtkAbstractArray* array = data->GetAbstractArray(i);
+      if (array->GetNumberOfTuples() < needed)
+      {
+        shortOnes.push_back(i);
+        dropped += std::string(dropped.empty() ? "" : ", ") + (points ? "point" : "cell") +
+          " data '" + (array->GetName() ? array->GetName() : "") + "' (" +
+          std::to_string(array->GetNumberOfTuples()) + " tuples for " + std::to_string(needed) +
+          ")";
+      }
+    }
+    if (shortOnes.empty())
+    {
+      continue;
+    }
+    if (result == input)
+    {
+      result = vtkSmartPointer<vtkPolyData>::New();
+      result->ShallowCopy(input); // (its attributes hold the same arrays, in the same order)
+    }
+    vtkDataSetAttributes* own =
+      points ? static_cast<vtkDataSetAttributes*>(result->GetPointData()) : result->GetCellData();
+    for (auto i = shortOnes.rbegin(); i != shortOnes.rend(); ++i)
+    {
+      own->RemoveArray(*i);
+    }
+  }
+  return result;
 }
 
 //------------------------------------------------------------------------------

@@ -16,6 +16,7 @@
 #include "vtkSmartPointer.h" // for SurfaceCells
 #include "vtkType.h"         // for vtkIdType
 
+#include <string>
 #include <vector> // for the triangles and coordinates
 
 class vtkDataArray;
@@ -92,6 +93,13 @@ struct PointIdReport
  * out of range.
  */
 PointIdReport CheckPointIds(vtkPolyData* input);
+
+/**
+ * input without its point and cell data arrays that hold fewer tuples than it has points or cells
+ * (an inconsistent input, whose arrays would come out empty): a shallow copy without them when
+ * there are any (their names, with their counts, in dropped), else input itself.
+ */
+vtkSmartPointer<vtkPolyData> WithoutShortArrays(vtkPolyData* input, std::string& dropped);
 
 /// Merge map of the input points within tol (absolute); deterministic (point order).
 std::vector<vtkIdType> MergeMapOf(vtkPolyData* input, double tol);

@@ -318,6 +318,16 @@ int vtkTriangleToQuadFilter::Convert(
     }
     input = vtkSmartPointer<vtkPolyData>::New(); // an empty piece, to take part
   }
+  // Point or cell data arrays shorter than the points or cells would come out empty, in an output
+  // that VTK's filters then read beyond their ends: they are left out.
+  std::string shortArrays;
+  input = tritoquad::WithoutShortArrays(input, shortArrays);
+  if (!shortArrays.empty())
+  {
+    vtkWarningMacro("The input has arrays with fewer tuples than it has points or cells, left out "
+                    "of the output: "
+      << shortArrays << ".");
+  }
   // Ghost cells belong to another piece: whoever holds that piece converts them.
   std::vector<vtkIdType> kept;
   const vtkPolyData* withGhosts = input;

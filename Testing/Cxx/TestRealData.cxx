@@ -228,6 +228,56 @@ TEST(BadInput, PointIdsOutsideThePointsGiveAnErrorAndAnEmptyOutput)
   EXPECT_EQ(run.Output->GetNumberOfCells(), 0);
 }
 
+TEST(BadInput, ArraysShorterThanTheMeshAreLeftOutWithAWarning)
+{
+  // A point array and a cell array with fewer tuples than the mesh has points and cells, beside
+  // a whole point array: before, the short ones came out with no tuples at all in an output of
+  // hundreds of points and cells (and VTK's copies reported errors). Now they are left out, with
+  // a warning naming them, and the whole array is carried as before. The input is not changed.
+  vtkSmartPointer<vtkPolyData> mesh = JitteredGrid(200, true);
+  auto named = [](vtkDataArray* array, const char* name, vtkIdType tuples)
+  {
+    array->SetName(name);
+    array->SetNumberOfTuples(tuples);
+    array->Fill(1.0);
+  };
+  vtkNew<vtkDoubleArray> whole, shortPoints;
+  vtkNew<vtkFloatArray> shortCells;
+  named(whole, "whole", mesh->GetNumberOfPoints());
+  named(shortPoints, "shortPoints", 3);
+  named(shortCells, "shortCells", mesh->GetNumberOfCells() - 1);
+  mesh->GetPointData()->AddArray(whole);
+  mesh->GetPointData()->AddArray(shortPoints);
+  mesh->GetCellData()->AddArray(shortCells);
+  for (const int mode :
+    { vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::CONFORMING })
+  {
+    const Observed run =
+      ConvertObserved(mesh, [mode](vtkTriangleToQuadFilter* f) { f->SetAllQuadMode(mode); });
+    EXPECT_TRUE(Contains(run.Warnings,
+      "point data 'shortPoints' (3 tuples for " + std::to_string(mesh->GetNumberOfPoints()) + ")"))
+      << run.Warnings;
+    EXPECT_TRUE(Contains(run.Warnings,
+      "cell data 'shortCells' (" + std::to_string(mesh->GetNumberOfCells() - 1) + " tuples for " +
+        std::to_string(mesh->GetNumberOfCells()) + ")"))
+      << run.Warnings;
+    EXPECT_TRUE(run.Errors.empty()) << run.Errors;
+    vtkPolyData* out = run.Output;
+    ASSERT_GT(CountCells(out).Quads, 0);
+    EXPECT_EQ(out->GetPointData()->GetAbstractArray("shortPoints"), nullptr);
+    EXPECT_EQ(out->GetCellData()->GetAbstractArray("shortCells"), nullptr);
+    ASSERT_NE(out->GetPointData()->GetArray("whole"), nullptr);
+    EXPECT_EQ(
+      out->GetPointData()->GetArray("whole")->GetNumberOfTuples(), out->GetNumberOfPoints());
+    for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+    {
+      ASSERT_EQ(out->GetPointData()->GetArray("whole")->GetComponent(p, 0), 1.0) << p;
+    }
+  }
+  EXPECT_NE(mesh->GetPointData()->GetArray("shortPoints"), nullptr);
+  EXPECT_NE(mesh->GetCellData()->GetArray("shortCells"), nullptr);
+}
+
 #if defined(__linux__)
 TEST(BadInput, RunningOutOfMemoryGivesAnErrorAndAnEmptyOutput)
 {
