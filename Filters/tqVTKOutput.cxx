@@ -49,14 +49,19 @@ void AddOutputPoints(vtkPolyData* input, const double* coords, const QuadMesh& m
   const vtkIdType numberOfNewPoints = static_cast<vtkIdType>(mesh.NewPoints.size());
   const vtkIdType totalPoints = numberOfPoints + numberOfNewPoints;
   const int inputType = input->GetPoints()->GetDataType();
-  const int type = precision == vtkAlgorithm::DEFAULT_PRECISION ? inputType
-    : precision == vtkAlgorithm::SINGLE_PRECISION               ? VTK_FLOAT
-                                                                : VTK_DOUBLE;
+  const bool changed = numberOfNewPoints > 0 || !mesh.MovedInputPoints.empty();
+  // The default precision is the input's, except that integer coordinates cannot hold the
+  // midpoints and interior points: added or moved points make those outputs double.
+  const bool real = inputType == VTK_FLOAT || inputType == VTK_DOUBLE;
+  const int type = precision == vtkAlgorithm::DEFAULT_PRECISION
+    ? (real || !changed ? inputType : VTK_DOUBLE)
+    : precision == vtkAlgorithm::SINGLE_PRECISION ? VTK_FLOAT
+                                                  : VTK_DOUBLE;
   // Without new or moved points, in the input's precision (a quad-dominant output), the output
   // points are the input's, shared as VTK's filters pass points on: copied, they took 0.010-0.012
   // s of a million-triangle conversion and 24 bytes per point.
   vtkSmartPointer<vtkPoints> points = input->GetPoints();
-  if (numberOfNewPoints > 0 || !mesh.MovedInputPoints.empty() || type != inputType)
+  if (changed || type != inputType)
   {
     points = vtkSmartPointer<vtkPoints>::New();
     points->SetDataType(type);

@@ -266,7 +266,8 @@ public:
   ///@{
   /**
    * Precision of the output points (vtkAlgorithm::DesiredOutputPrecision): DEFAULT_PRECISION
-   * (same as the input, default), SINGLE_PRECISION or DOUBLE_PRECISION.
+   * (same as the input, default; integer input coordinates give double points once points are
+   * added or moved), SINGLE_PRECISION or DOUBLE_PRECISION.
    */
   vtkSetClampMacro(OutputPointsPrecision, int, SINGLE_PRECISION, DEFAULT_PRECISION);
   vtkGetMacro(OutputPointsPrecision, int);

@@ -237,7 +237,10 @@ Tolerance of Merge Points, as a fraction of the bounding-box diagonal.
           <Entry value="1" text="Double"/>
           <Entry value="2" text="Same as input"/>
         </EnumerationDomain>
-        <Documentation>Precision of the output points.</Documentation>
+        <Documentation>
+Precision of the output points. Same as input keeps the input's, except that integer coordinates
+give double-precision points once points are added or moved (they cannot hold midpoints).
+        </Documentation>
       </IntVectorProperty>
 
       <Hints>

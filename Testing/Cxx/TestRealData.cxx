@@ -613,6 +613,60 @@ TEST(Attributes, OutputPointPrecision)
     VTK_FLOAT);
 }
 
+TEST(Attributes, IntegerCoordinatesGiveNewPointsInDoublePrecision)
+{
+  // The same mesh with integer and with double coordinates (the same values): with added points
+  // (Subdivide All, Smoothing Off) the default precision gives double points for both, and the
+  // same ones; before, the integer output truncated every midpoint and interior point. Without
+  // added points (quad-dominant) the integer points are passed on as they are.
+  vtkSmartPointer<vtkPolyData> mesh = JitteredGrid(2000, true);
+  vtkNew<vtkPoints> integer, real;
+  integer->SetDataType(VTK_INT);
+  real->SetDataTypeToDouble();
+  for (vtkIdType p = 0; p < mesh->GetNumberOfPoints(); ++p)
+  {
+    double x[3];
+    mesh->GetPoint(p, x);
+    for (double& c : x)
+    {
+      c = std::round(1000.0 * c);
+    }
+    integer->InsertNextPoint(x);
+    real->InsertNextPoint(x);
+  }
+  vtkNew<vtkPolyData> integerMesh, realMesh;
+  integerMesh->ShallowCopy(mesh);
+  integerMesh->SetPoints(integer);
+  realMesh->ShallowCopy(mesh);
+  realMesh->SetPoints(real);
+  auto subdivide = [](vtkTriangleToQuadFilter* f)
+  {
+    f->SetAllQuadMode(vtkTriangleToQuadFilter::SUBDIVIDE_ALL);
+    f->SetSmoothing(vtkTriangleToQuadFilter::SMOOTHING_OFF);
+  };
+  vtkSmartPointer<vtkPolyData> fromInteger = Convert(integerMesh, subdivide);
+  vtkSmartPointer<vtkPolyData> fromReal = Convert(realMesh, subdivide);
+  ASSERT_EQ(fromInteger->GetPoints()->GetDataType(), VTK_DOUBLE);
+  ASSERT_GT(fromInteger->GetNumberOfPoints(), integerMesh->GetNumberOfPoints());
+  ASSERT_EQ(fromInteger->GetNumberOfPoints(), fromReal->GetNumberOfPoints());
+  vtkIdType fractional = 0;
+  for (vtkIdType p = 0; p < fromReal->GetNumberOfPoints(); ++p)
+  {
+    double a[3], b[3];
+    fromInteger->GetPoint(p, a);
+    fromReal->GetPoint(p, b);
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_EQ(a[c], b[c]) << "point " << p;
+      fractional += a[c] != std::round(a[c]) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(fractional, 0); // (new points that integers could not have held)
+  vtkSmartPointer<vtkPolyData> quadDominant = Convert(integerMesh,
+    [](vtkTriangleToQuadFilter* f) { f->SetAllQuadMode(vtkTriangleToQuadFilter::KEEP_TRIANGLES); });
+  EXPECT_EQ(quadDominant->GetPoints()->GetDataType(), VTK_INT);
+}
+
 TEST(MixedCells, VertsLinesPolygonsPassThroughAndStripsAreConverted)
 {
   // 0-3 a square split in two triangles, 4-7 a quad, 8-12 a pentagon, 13-18 a strip of 4.
