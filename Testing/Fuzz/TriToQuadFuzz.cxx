@@ -261,5 +261,28 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   filter->SetSmoothing(
     (flags & 128) ? vtkTriangleToQuadFilter::ALL_POINTS : vtkTriangleToQuadFilter::NEW_POINTS);
   filter->Update();
+
+  // The VTK face on the raw triangles: repeated ids, and ids below 0 or beyond the last point
+  // (byte - 8). An input with an id out of range is not converted: an empty output.
+  vtkNew<vtkCellArray> raw;
+  bool outOfRange = false;
+  for (size_t k = 2 + numberOfPoints; k + 2 < size && raw->GetNumberOfCells() < 400; k += 3)
+  {
+    const vtkIdType ids[3] = { data[k] - 8, data[k + 1] - 8, data[k + 2] - 8 };
+    for (const vtkIdType id : ids)
+    {
+      outOfRange = outOfRange || id < 0 || id >= numberOfPoints;
+    }
+    raw->InsertNextCell(3, ids);
+  }
+  vtkNew<vtkPolyData> rawInput;
+  rawInput->SetPoints(points);
+  rawInput->SetPolys(raw);
+  filter->SetInputData(rawInput);
+  filter->Update();
+  if (outOfRange && filter->GetOutput()->GetNumberOfCells() != 0)
+  {
+    Fail("an input with point ids out of range was converted");
+  }
   return 0;
 }
