@@ -33,6 +33,14 @@ struct PairingOptions
 };
 
 /**
+ * The score of one candidate pair from its quad's corners (B, C, A, W: QuadCorners): its eta
+ * (QuadQuality about the mean of the two triangles' normals) when the normals differ by at most
+ * the feature angle (cosFeature: its cosine) and the quad is strictly convex, else -1.
+ * ScoreCandidatePairs computes the same, two candidates at a time where SSE2 is there.
+ */
+TRITOQUADFILTERS_EXPORT double CandidateScore(const double* const corners[4], double cosFeature);
+
+/**
  * Score every candidate pair: quality[h] is the pair's eta when joining the triangles across
  * half-edge h is admissible, else -1 (both half-edges of an edge carry the same value).
  * points: 3 doubles per point; tris: 3 point ids per triangle. Runs in parallel with vtkSMPTools;

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <set>
 #include <utility>
@@ -379,6 +380,72 @@ TEST(CandidatePairs, AgreeWithAnIndependentAdmissibilityCheck)
         EXPECT_GT(reference.size(), 0u) << c.Name;
         EXPECT_EQ(scored, reference)
           << c.Name << ", feature angle " << featureAngle << ", minimum quality " << minimumQuality;
+      }
+    }
+  }
+}
+
+TEST(CandidatePairs, BatchedScoresAreExactlyThoseOfEachPair)
+{
+  // ScoreCandidatePairs scores its candidates in batches, two at a time (SSE2), and must give
+  // each pair CandidateScore's value exactly, as stored (a float: the front's ties and every
+  // output depend on it):
+  // meshes with slivers, creases, strongly curved parts, non-convex and flat pairs, every edge.
+  const std::pair<const char*, vtkSmartPointer<vtkPolyData>> cases[] = {
+    { "curved scattered disk", ScatteredDisk(3000, 3, true) },
+    { "slivered CAD part", SliveredCadPart(48) }, { "cube", TriangulatedCube(5) },
+    { "shuffled curved grid", Shuffled(JitteredGrid(20000, true), 4) },
+    { "hemisphere_scattered", ReadData("hemisphere_scattered.vtp") }
+  };
+  for (const auto& c : cases)
+  {
+    const CoreMesh core = ToCore(c.second);
+    tritoquad::MeshTopology topology;
+    tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
+    for (double featureAngle : { 30.0, 180.0 })
+    {
+      for (double minimumQuality : { 0.0, 0.3 })
+      {
+        tritoquad::PairingOptions options;
+        options.FeatureAngle = featureAngle;
+        options.MinimumQuality = minimumQuality;
+        std::vector<float> quality;
+        tritoquad::ScoreCandidatePairs(
+          core.Coords.data(), core.Tris.data(), topology, options, quality);
+        const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(featureAngle));
+        vtkIdType scored = 0, rejected = 0;
+        for (vtkIdType h = 0; h < 3 * core.NumberOfTriangles; ++h)
+        {
+          const vtkIdType twin = topology.Twin[h];
+          if (twin < 0 ||
+            tritoquad::HalfEdgeStart(core.Tris.data(), h) !=
+              tritoquad::HalfEdgeEnd(core.Tris.data(), twin))
+          {
+            ASSERT_EQ(quality[h], -1.0f) << c.first << ", half-edge " << h;
+            continue;
+          }
+          // Scored from the lower half-edge of the two: its corners.
+          const vtkIdType lower = std::min(h, twin);
+          vtkIdType ids[4];
+          tritoquad::QuadCorners(core.Tris.data(), topology, lower, ids);
+          const double* corners[4];
+          for (int k = 0; k < 4; ++k)
+          {
+            corners[k] = &core.Coords[3 * ids[k]];
+          }
+          const double eta = tritoquad::CandidateScore(corners, cosFeature);
+          const float expected =
+            eta >= 0.0 && eta >= minimumQuality ? static_cast<float>(eta) : -1.0f;
+          ASSERT_EQ(std::memcmp(&quality[h], &expected, sizeof(float)), 0)
+            << c.first << ", half-edge " << h << ": " << quality[h] << " against " << expected
+            << ", feature angle " << featureAngle << ", minimum quality " << minimumQuality;
+          (expected >= 0.0f ? scored : rejected) += h < twin ? 1 : 0;
+        }
+        EXPECT_GT(scored, 0) << c.first;
+        if (featureAngle < 90.0 || minimumQuality > 0.0)
+        {
+          EXPECT_GT(rejected, 0) << c.first; // (every case has pairs the options refuse)
+        }
       }
     }
   }
