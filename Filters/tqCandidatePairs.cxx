@@ -92,7 +92,7 @@ void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
   {
     ab[k] = _mm_sub_pd(p[0][k], p[2][k]);
     ac[k] = _mm_sub_pd(p[1][k], p[2][k]);
-    ba[k] = _mm_sub_pd(zero, ab[k]);
+    ba[k] = _mm_xor_pd(ab[k], _mm_set1_pd(-0.0)); // -ab, as CandidateScore
     bw[k] = _mm_sub_pd(p[3][k], p[0][k]);
   }
   cross(ab, ac, nt);

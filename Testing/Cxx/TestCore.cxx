@@ -340,6 +340,21 @@ TEST(Geometry, ClosestPointOfATriangleBeatsEverySampleOfIt)
   EXPECT_GT(atCorners, 0);
 }
 
+namespace
+{
+// ScoreCandidatePairs on a mesh with the given options.
+std::vector<float> ScoredPairs(const CoreMesh& core, const tritoquad::MeshTopology& topology,
+  double featureAngle, double minimumQuality)
+{
+  tritoquad::PairingOptions options;
+  options.FeatureAngle = featureAngle;
+  options.MinimumQuality = minimumQuality;
+  std::vector<float> quality;
+  tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, options, quality);
+  return quality;
+}
+} // namespace
+
 TEST(CandidatePairs, AgreeWithAnIndependentAdmissibilityCheck)
 {
   struct Case
@@ -360,12 +375,8 @@ TEST(CandidatePairs, AgreeWithAnIndependentAdmissibilityCheck)
     {
       for (double minimumQuality : { 0.0, 0.4 })
       {
-        tritoquad::PairingOptions options;
-        options.FeatureAngle = featureAngle;
-        options.MinimumQuality = minimumQuality;
-        std::vector<float> quality;
-        tritoquad::ScoreCandidatePairs(
-          core.Coords.data(), core.Tris.data(), topology, options, quality);
+        const std::vector<float> quality =
+          ScoredPairs(core, topology, featureAngle, minimumQuality);
         std::vector<std::pair<vtkIdType, vtkIdType>> scored;
         for (vtkIdType h = 0; h < 3 * core.NumberOfTriangles; ++h)
         {
@@ -406,12 +417,8 @@ TEST(CandidatePairs, BatchedScoresAreExactlyThoseOfEachPair)
     {
       for (double minimumQuality : { 0.0, 0.3 })
       {
-        tritoquad::PairingOptions options;
-        options.FeatureAngle = featureAngle;
-        options.MinimumQuality = minimumQuality;
-        std::vector<float> quality;
-        tritoquad::ScoreCandidatePairs(
-          core.Coords.data(), core.Tris.data(), topology, options, quality);
+        const std::vector<float> quality =
+          ScoredPairs(core, topology, featureAngle, minimumQuality);
         const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(featureAngle));
         vtkIdType scored = 0, rejected = 0;
         for (vtkIdType h = 0; h < 3 * core.NumberOfTriangles; ++h)
