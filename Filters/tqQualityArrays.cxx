@@ -21,6 +21,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h> // x86-64's baseline: two doubles per operation
+#endif
+
 // Verdict's measures, the ones vtkMeshQuality computes (it calls these same functions), called on
 // the corners directly rather than through a vtkCell per measure: the cell and the copies cost
 // several times the measures themselves. Declared here as verdict.h declares them: Debian's
@@ -61,6 +65,34 @@ double EtaOf(const double p[4][3])
   return std::max(0.0, FaceScore(4, corners, noReference, -1.0));
 }
 
+// The end of QuadMeasures, from the extreme corner cosines, the centre normal's length, the
+// signed corner areas and the side lengths (the two arc cosines, eta, the reflex turn, the
+// clamps).
+void FinishQuadMeasures(double largestCosine, double smallestCosine, double magnitude,
+  const double areas[4], const double length[4], double v[5])
+{
+  double smallest = std::min(std::acos(largestCosine), 360.0) * 180.0 / VerdictPi;
+  double largest = std::max(std::acos(smallestCosine), 0.0) * 180.0 / VerdictPi;
+  // eta from the same two angles, as FaceScore rates a face (tqGeometry.h): valid when every
+  // corner turns about the normal by a sine above ConvexCornerSine, and then 1 - the largest
+  // deviation from 90 degrees / 90 (which is 90 - smallest or largest - 90).
+  bool valid = magnitude != 0.0;
+  for (int i = 0; i < 4 && valid; ++i)
+  {
+    valid = areas[i] > ConvexCornerSine * length[i] * length[(i + 3) % 4];
+  }
+  v[0] = valid ? std::max(0.0, 1.0 - std::max(90.0 - smallest, largest - 90.0) / 90.0) : 0.0;
+  if (areas[0] < 0 || areas[1] < 0 || areas[2] < 0 || areas[3] < 0)
+  {
+    largest = 360 - largest;
+  }
+  v[3] = VerdictClamp(smallest);
+  v[4] = VerdictClamp(largest);
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
 // The five quad measures in one pass over the corners: eta (v[0]), then Verdict's scaled
 // Jacobian, aspect ratio, minimum and maximum angle (V_QuadMetric.cpp), with its very
 // arithmetic, so that the values are those vtkMeshQuality gives; the edges, their lengths, the
@@ -169,23 +201,177 @@ void QuadMeasures(const double p[4][3], double v[5])
     largestCosine = std::max(largestCosine, cosine);
     smallestCosine = std::min(smallestCosine, cosine);
   }
-  double smallest = std::min(std::acos(largestCosine), 360.0) * 180.0 / VerdictPi;
-  double largest = std::max(std::acos(smallestCosine), 0.0) * 180.0 / VerdictPi;
-  // eta from the same two angles, as FaceScore rates a face (tqGeometry.h): valid when every
-  // corner turns about the normal by a sine above ConvexCornerSine, and then 1 - the largest
-  // deviation from 90 degrees / 90 (which is 90 - smallest or largest - 90).
-  bool valid = magnitude != 0.0;
-  for (int i = 0; i < 4 && valid; ++i)
+  FinishQuadMeasures(largestCosine, smallestCosine, magnitude, areas, length, v);
+}
+
+namespace
+{
+
+// Quads measured together: the arithmetic of QuadMeasures up to its two arc cosines, on two quads
+// at a time (SSE2, the x86-64 baseline), in its very operations and order (the same values; the
+// arc cosines, eta and the clamps stay one quad at a time). One by one, each quad waited for its
+// chain of roots and divisions (7 and 9 of them).
+constexpr int QuadBatchSize = 16;
+struct alignas(16) QuadBatch
+{
+  /// Coordinate c of corner k of quad j: Corner[3 k + c][j].
+  alignas(16) double Corner[12][QuadBatchSize];
+  vtkIdType Cell[QuadBatchSize];
+  int Size = 0;
+};
+
+#if defined(__SSE2__)
+// The measures of quads j and j + 1 of the batch into values (5 arrays per cell).
+void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
+{
+  auto cross = [](const __m128d* a, const __m128d* b, __m128d* out)
   {
-    valid = areas[i] > ConvexCornerSine * length[i] * length[(i + 3) % 4];
-  }
-  v[0] = valid ? std::max(0.0, 1.0 - std::max(90.0 - smallest, largest - 90.0) / 90.0) : 0.0;
-  if (areas[0] < 0 || areas[1] < 0 || areas[2] < 0 || areas[3] < 0)
+    out[0] = _mm_sub_pd(_mm_mul_pd(a[1], b[2]), _mm_mul_pd(a[2], b[1]));
+    out[1] = _mm_sub_pd(_mm_mul_pd(a[2], b[0]), _mm_mul_pd(a[0], b[2]));
+    out[2] = _mm_sub_pd(_mm_mul_pd(a[0], b[1]), _mm_mul_pd(a[1], b[0]));
+  };
+  auto dot = [](const __m128d* a, const __m128d* b)
   {
-    largest = 360 - largest;
+    return _mm_add_pd(
+      _mm_add_pd(_mm_mul_pd(a[0], b[0]), _mm_mul_pd(a[1], b[1])), _mm_mul_pd(a[2], b[2]));
+  };
+  __m128d p[4][3], edges[4][3], length[4];
+  for (int k = 0; k < 4; ++k)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      p[k][c] = _mm_load_pd(&batch.Corner[3 * k + c][j]);
+    }
   }
-  v[3] = VerdictClamp(smallest);
-  v[4] = VerdictClamp(largest);
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      edges[i][c] = _mm_sub_pd(p[(i + 1) % 4][c], p[i][c]);
+    }
+    length[i] = _mm_sqrt_pd(dot(edges[i], edges[i]));
+  }
+  __m128d normals[4][3], axes[2][3], centre[3];
+  for (int i = 0; i < 4; ++i)
+  {
+    cross(edges[(i + 3) % 4], edges[i], normals[i]);
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    axes[0][c] = _mm_sub_pd(edges[0][c], edges[2][c]);
+    axes[1][c] = _mm_sub_pd(edges[1][c], edges[3][c]);
+  }
+  cross(axes[0], axes[1], centre);
+  const __m128d magnitude = _mm_sqrt_pd(dot(centre, centre));
+  for (__m128d& x : centre)
+  {
+    x = _mm_div_pd(x, magnitude);
+  }
+  __m128d areas[4];
+  __m128d jacobian = _mm_set1_pd(VerdictMaximum);
+  for (int i = 0; i < 4; ++i)
+  {
+    areas[i] = dot(centre, normals[i]);
+    jacobian =
+      _mm_min_pd(_mm_div_pd(areas[i], _mm_mul_pd(length[i], length[(i + 3) % 4])), jacobian);
+  }
+  const __m128d longest =
+    _mm_max_pd(_mm_max_pd(length[3], length[2]), _mm_max_pd(length[1], length[0]));
+  __m128d ab[3], cd[3];
+  cross(edges[0], edges[1], ab);
+  cross(edges[2], edges[3], cd);
+  const __m128d denominator = _mm_add_pd(_mm_sqrt_pd(dot(ab, ab)), _mm_sqrt_pd(dot(cd, cd)));
+  const __m128d perimeter =
+    _mm_add_pd(_mm_add_pd(_mm_add_pd(length[0], length[1]), length[2]), length[3]);
+  const __m128d ratio =
+    _mm_div_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(.5), longest), perimeter), denominator);
+  __m128d largestCosine = _mm_set1_pd(-VerdictMaximum),
+          smallestCosine = _mm_set1_pd(VerdictMaximum);
+  for (int i = 0; i < 4; ++i)
+  {
+    const int k = (i + 1) % 4;
+    const __m128d cosine = _mm_div_pd(
+      _mm_xor_pd(dot(edges[i], edges[k]), _mm_set1_pd(-0.0)), _mm_mul_pd(length[i], length[k]));
+    largestCosine = _mm_max_pd(cosine, largestCosine);
+    smallestCosine = _mm_min_pd(cosine, smallestCosine);
+  }
+  // Each quad's end, one at a time; the quads that QuadMeasures treats apart (a side of length
+  // 0 or below Verdict's minimum, a flat centre normal, a non-finite corner) by QuadMeasures.
+  alignas(16) double lane[14][2];
+  const __m128d stored[14] = { length[0], length[1], length[2], length[3], areas[0], areas[1],
+    areas[2], areas[3], magnitude, jacobian, denominator, ratio, largestCosine, smallestCosine };
+  for (int r = 0; r < 14; ++r)
+  {
+    _mm_store_pd(lane[r], stored[r]);
+  }
+  for (int l = 0; l < 2 && j + l < batch.Size; ++l)
+  {
+    const vtkIdType cell = batch.Cell[j + l];
+    double v[5];
+    const double sides[4] = { lane[0][l], lane[1][l], lane[2][l], lane[3][l] };
+    const double corners[4] = { lane[4][l], lane[5][l], lane[6][l], lane[7][l] };
+    const bool plain = sides[0] > VerdictMinimum && sides[1] > VerdictMinimum &&
+      sides[2] > VerdictMinimum && sides[3] > VerdictMinimum && lane[8][l] > 0.0;
+    if (plain)
+    {
+      v[1] = VerdictClamp(lane[9][l]);
+      v[2] = lane[10][l] < VerdictMinimum ? VerdictMaximum : VerdictClamp(lane[11][l]);
+      FinishQuadMeasures(lane[12][l], lane[13][l], lane[8][l], corners, sides, v);
+    }
+    else
+    {
+      double x[4][3];
+      for (int k = 0; k < 4; ++k)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          x[k][c] = batch.Corner[3 * k + c][j + l];
+        }
+      }
+      QuadMeasures(x, v);
+    }
+    for (int k = 0; k < 5; ++k)
+    {
+      values[k][cell] = v[k];
+    }
+  }
+}
+#endif
+
+// The measures of every quad of the batch (not collapsed ones: see QuadMeasures).
+void MeasureQuads(QuadBatch& batch, double* const values[5])
+{
+#if defined(__SSE2__)
+  if (batch.Size % 2 == 1) // (the last batch of a range: its last quad twice, measured once)
+  {
+    for (int k = 0; k < 12; ++k)
+    {
+      batch.Corner[k][batch.Size] = batch.Corner[k][batch.Size - 1];
+    }
+  }
+  for (int j = 0; j < batch.Size; j += 2)
+  {
+    MeasureTwoQuads(batch, j, values);
+  }
+#else
+  for (int j = 0; j < batch.Size; ++j)
+  {
+    double x[4][3], v[5];
+    for (int k = 0; k < 4; ++k)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        x[k][c] = batch.Corner[3 * k + c][j];
+      }
+    }
+    QuadMeasures(x, v);
+    for (int k = 0; k < 5; ++k)
+    {
+      values[k][batch.Cell[j]] = v[k];
+    }
+  }
+#endif
+  batch.Size = 0;
 }
 
 // The measures of one cell from its corners (3 or 4; other cells keep NaN): eta on quads, then
@@ -248,6 +434,7 @@ void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays
     {
       const double nan = vtkMath::Nan();
       vtkIdList* idList = localIds.Local();
+      QuadBatch batch;
       for (vtkIdType c = begin; c < end; ++c)
       {
         double v[5] = { nan, nan, nan, nan, nan };
@@ -289,6 +476,23 @@ void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays
             p[i][1] = x[1];
             p[i][2] = x[2];
           }
+          // A quad (not collapsed: QuadMeasures measures those as triangles) waits in the batch.
+          if (size == 4 && !(p[3][0] == p[2][0] && p[3][1] == p[2][1] && p[3][2] == p[2][2]))
+          {
+            for (int k = 0; k < 4; ++k)
+            {
+              for (int i = 0; i < 3; ++i)
+              {
+                batch.Corner[3 * k + i][batch.Size] = p[k][i];
+              }
+            }
+            batch.Cell[batch.Size++] = c;
+            if (batch.Size == QuadBatchSize)
+            {
+              MeasureQuads(batch, values);
+            }
+            continue;
+          }
           MeasureCell(p, size, v);
         }
         for (int k = 0; k < 5; ++k)
@@ -296,6 +500,7 @@ void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays
           values[k][c] = v[k];
         }
       }
+      MeasureQuads(batch, values);
     });
 }
 } // namespace

@@ -12,12 +12,19 @@
 #ifndef tqQualityArrays_h
 #define tqQualityArrays_h
 
+#include "TriToQuadFiltersModule.h" // for the export macro
+
 class vtkPolyData;
 
 namespace tritoquad
 {
 
-void AddQualityArrays(vtkPolyData* output);
+TRITOQUADFILTERS_EXPORT void AddQualityArrays(vtkPolyData* output);
+
+/// The five measures of one quad from its corners (QuadQuality, ScaledJacobian, AspectRatio,
+/// MinimumAngle, MaximumAngle), as AddQualityArrays computes them; it measures most quads two at
+/// a time (SSE2) to the same values.
+TRITOQUADFILTERS_EXPORT void QuadMeasures(const double p[4][3], double v[5]);
 
 } // namespace tritoquad
 

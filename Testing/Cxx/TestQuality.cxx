@@ -1,13 +1,19 @@
 // The optional quality arrays agree with vtkMeshQuality run on the same output.
 #include "TestHelpers.h"
+#include "tqQualityArrays.h"
 
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkMath.h"
 #include "vtkMeshQuality.h"
+#include "vtkPoints.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
 
 using namespace tqtest;
 
@@ -81,4 +87,83 @@ TEST(Quality, ArraysAgreeWithVtkMeshQuality)
   // Off by default: no arrays.
   vtkSmartPointer<vtkPolyData> plain = Convert(ReadData("torus.vtp"));
   EXPECT_EQ(plain->GetCellData()->GetArray("QuadQuality"), nullptr);
+}
+
+TEST(Quality, BatchedQuadMeasuresAreThoseOfEachQuad)
+{
+  // AddQualityArrays measures quads two at a time (SSE2) and must give every quad QuadMeasures'
+  // values exactly: the outputs of scattered, slivered and shuffled meshes in every mode, and a
+  // mesh of quads that QuadMeasures treats apart (collapsed, a side of length 0, flat, with a
+  // non-finite corner, reflex), each among ordinary quads, in every position of a batch.
+  std::vector<vtkSmartPointer<vtkPolyData>> outputs;
+  for (vtkSmartPointer<vtkPolyData> mesh : { ReadData("hemisphere_scattered.vtp"),
+         SliveredCadPart(48), Shuffled(JitteredGrid(20000, true), 2) })
+  {
+    for (int mode : { vtkTriangleToQuadFilter::KEEP_TRIANGLES, vtkTriangleToQuadFilter::CONFORMING,
+           vtkTriangleToQuadFilter::SUBDIVIDE_ALL })
+    {
+      outputs.push_back(
+        Convert(mesh, [mode](vtkTriangleToQuadFilter* f) { f->SetAllQuadMode(mode); }));
+    }
+  }
+  {
+    const double special[][4][3] = {
+      { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 1, 1, 0 } },                // collapsed
+      { { 0, 0, 0 }, { 0, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 } },                // a side of length 0
+      { { 0, 0, 0 }, { 1, 0, 0 }, { 2, 0, 0 }, { 3, 0, 0 } },                // flat: no normal
+      { { 0, 0, 0 }, { 1, 0, 0 }, { 1, NAN, 0 }, { 0, 1, 0 } },              // non-finite
+      { { 0, 0, 0 }, { 2, 0, 0 }, { 0.5, 0.5, 0 }, { 0, 2, 0 } },            // reflex
+      { { 0, 0, 0 }, { 1e-31, 0, 0 }, { 1e-31, 1e-31, 0 }, { 0, 1e-31, 0 } } // below Verdict's
+    };
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> cells;
+    const double ordinary[4][3] = { { 0, 0, 0 }, { 1.1, 0.1, 0 }, { 1, 0.9, 0.2 }, { -0.1, 1, 0 } };
+    for (int round = 0; round < 40; ++round)
+    {
+      const double(*quad)[3] = round % 3 == 0 ? special[(round / 3) % 6] : ordinary;
+      vtkIdType ids[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        ids[k] = points->InsertNextPoint(quad[k][0] + round, quad[k][1], quad[k][2]);
+      }
+      cells->InsertNextCell(4, ids);
+    }
+    vtkNew<vtkPolyData> quads;
+    quads->SetPoints(points);
+    quads->SetPolys(cells);
+    outputs.push_back(vtkSmartPointer<vtkPolyData>(quads.GetPointer()));
+  }
+  const char* names[5] = { "QuadQuality", "ScaledJacobian", "AspectRatio", "MinimumAngle",
+    "MaximumAngle" };
+  for (size_t o = 0; o < outputs.size(); ++o)
+  {
+    vtkPolyData* out = outputs[o];
+    tritoquad::AddQualityArrays(out);
+    vtkIdType measured = 0;
+    for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+    {
+      vtkIdType count;
+      const vtkIdType* ids;
+      out->GetCellPoints(c, count, ids);
+      if (count != 4)
+      {
+        continue;
+      }
+      double p[4][3], expected[5];
+      for (int k = 0; k < 4; ++k)
+      {
+        out->GetPoint(ids[k], p[k]);
+      }
+      tritoquad::QuadMeasures(p, expected);
+      for (int m = 0; m < 5; ++m)
+      {
+        const double actual = out->GetCellData()->GetArray(names[m])->GetTuple1(c);
+        ASSERT_EQ(std::memcmp(&actual, &expected[m], sizeof(double)), 0)
+          << "output " << o << ", cell " << c << ", " << names[m] << ": " << actual << " against "
+          << expected[m];
+      }
+      ++measured;
+    }
+    EXPECT_GT(measured, 0) << "output " << o;
+  }
 }
