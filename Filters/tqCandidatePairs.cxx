@@ -50,13 +50,11 @@ namespace
 // two candidates go through each operation at once, with no branch (on this machine's 1M grid:
 // 0.061 s for its 1.5 million candidates one by one, 0.035 s two by two).
 constexpr int BatchSize = 32;
-struct alignas(16) CandidateBatch
+struct alignas(16) CandidateBatch : CornerLanes<BatchSize>
 {
-  /// Coordinate c of corner k (B, C, A, W: QuadCorners) of candidate j: Corner[3 k + c][j].
-  alignas(16) double Corner[12][BatchSize];
+  // (Corner k: B, C, A, W, as QuadCorners.)
   alignas(16) double Score[BatchSize];
   vtkIdType HalfEdge[BatchSize];
-  int Size = 0;
 };
 
 #if defined(__SSE2__)
@@ -175,13 +173,7 @@ void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
 void ScoreBatch(CandidateBatch& batch, double cosFeature)
 {
 #if defined(__SSE2__)
-  if (batch.Size % 2 == 1) // (only the last batch of a range: the last candidate twice)
-  {
-    for (int k = 0; k < 12; ++k)
-    {
-      batch.Corner[k][batch.Size] = batch.Corner[k][batch.Size - 1];
-    }
-  }
+  batch.PadToEven(); // (only the last batch of a range is odd)
   for (int j = 0; j < batch.Size; j += 2)
   {
     ScoreTwo(batch, j, cosFeature);
@@ -190,13 +182,7 @@ void ScoreBatch(CandidateBatch& batch, double cosFeature)
   for (int j = 0; j < batch.Size; ++j)
   {
     double x[4][3];
-    for (int k = 0; k < 4; ++k)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        x[k][c] = batch.Corner[3 * k + c][j];
-      }
-    }
+    batch.Get(j, x);
     const double* const corners[4] = { x[0], x[1], x[2], x[3] };
     batch.Score[j] = CandidateScore(corners, cosFeature);
   }
@@ -260,10 +246,7 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
         QuadCorners(tris, topology, h, ids);
         for (int k = 0; k < 4; ++k)
         {
-          for (int c = 0; c < 3; ++c)
-          {
-            batch.Corner[3 * k + c][batch.Size] = points[3 * ids[k] + c];
-          }
+          batch.Set(batch.Size, k, points + 3 * ids[k]);
         }
         batch.HalfEdge[batch.Size++] = h;
         if (batch.Size == BatchSize)

@@ -77,6 +77,48 @@ inline double ArcSineOfRoot(double q)
   return pick(low, a, 1.5707963267948966 - a);
 }
 
+/**
+ * Quads gathered to be measured two at a time (SSE2, tqCandidatePairs and tqQualityArrays):
+ * coordinate c of corner k of quad j in Corner[3 k + c][j], so that one load takes a coordinate
+ * of two quads.
+ */
+template <int N>
+struct alignas(16) CornerLanes
+{
+  alignas(16) double Corner[12][N];
+  int Size = 0;
+  /// Corner k of quad j.
+  void Set(int j, int k, const double x[3])
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      this->Corner[3 * k + c][j] = x[c];
+    }
+  }
+  /// The corners of quad j.
+  void Get(int j, double x[4][3]) const
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        x[k][c] = this->Corner[3 * k + c][j];
+      }
+    }
+  }
+  /// Room for the pairs: an odd count gets its last quad a second time (Size < N), uncounted.
+  void PadToEven()
+  {
+    if (this->Size % 2 == 1)
+    {
+      for (int k = 0; k < 12; ++k)
+      {
+        this->Corner[k][this->Size] = this->Corner[k][this->Size - 1];
+      }
+    }
+  }
+};
+
 /// Unit normal of triangle a b c; returns twice its area.
 TRITOQUADFILTERS_EXPORT double TriangleNormal(
   const double* a, const double* b, const double* c, double normal[3]);

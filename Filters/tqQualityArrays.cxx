@@ -212,12 +212,9 @@ namespace
 // arc cosines, eta and the clamps stay one quad at a time). One by one, each quad waited for its
 // chain of roots and divisions (7 and 9 of them).
 constexpr int QuadBatchSize = 16;
-struct alignas(16) QuadBatch
+struct alignas(16) QuadBatch : CornerLanes<QuadBatchSize>
 {
-  /// Coordinate c of corner k of quad j: Corner[3 k + c][j].
-  alignas(16) double Corner[12][QuadBatchSize];
   vtkIdType Cell[QuadBatchSize];
-  int Size = 0;
 };
 
 #if defined(__SSE2__)
@@ -321,13 +318,7 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
     else
     {
       double x[4][3];
-      for (int k = 0; k < 4; ++k)
-      {
-        for (int c = 0; c < 3; ++c)
-        {
-          x[k][c] = batch.Corner[3 * k + c][j + l];
-        }
-      }
+      batch.Get(j + l, x);
       QuadMeasures(x, v);
     }
     for (int k = 0; k < 5; ++k)
@@ -342,13 +333,7 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
 void MeasureQuads(QuadBatch& batch, double* const values[5])
 {
 #if defined(__SSE2__)
-  if (batch.Size % 2 == 1) // (the last batch of a range: its last quad twice, measured once)
-  {
-    for (int k = 0; k < 12; ++k)
-    {
-      batch.Corner[k][batch.Size] = batch.Corner[k][batch.Size - 1];
-    }
-  }
+  batch.PadToEven(); // (the last batch of a range: its last quad twice, measured once)
   for (int j = 0; j < batch.Size; j += 2)
   {
     MeasureTwoQuads(batch, j, values);
@@ -357,13 +342,7 @@ void MeasureQuads(QuadBatch& batch, double* const values[5])
   for (int j = 0; j < batch.Size; ++j)
   {
     double x[4][3], v[5];
-    for (int k = 0; k < 4; ++k)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        x[k][c] = batch.Corner[3 * k + c][j];
-      }
-    }
+    batch.Get(j, x);
     QuadMeasures(x, v);
     for (int k = 0; k < 5; ++k)
     {
@@ -481,10 +460,7 @@ void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays
           {
             for (int k = 0; k < 4; ++k)
             {
-              for (int i = 0; i < 3; ++i)
-              {
-                batch.Corner[3 * k + i][batch.Size] = p[k][i];
-              }
+              batch.Set(batch.Size, k, p[k]);
             }
             batch.Cell[batch.Size++] = c;
             if (batch.Size == QuadBatchSize)
