@@ -65,17 +65,6 @@ void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
   const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
   auto select = [](__m128d mask, __m128d a, __m128d b)
   { return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b)); };
-  auto cross = [](const __m128d* a, const __m128d* b, __m128d* out)
-  {
-    out[0] = _mm_sub_pd(_mm_mul_pd(a[1], b[2]), _mm_mul_pd(a[2], b[1]));
-    out[1] = _mm_sub_pd(_mm_mul_pd(a[2], b[0]), _mm_mul_pd(a[0], b[2]));
-    out[2] = _mm_sub_pd(_mm_mul_pd(a[0], b[1]), _mm_mul_pd(a[1], b[0]));
-  };
-  auto dot = [](const __m128d* a, const __m128d* b)
-  {
-    return _mm_add_pd(
-      _mm_add_pd(_mm_mul_pd(a[0], b[0]), _mm_mul_pd(a[1], b[1])), _mm_mul_pd(a[2], b[2]));
-  };
   __m128d p[4][3];
   for (int k = 0; k < 4; ++k)
   {
@@ -93,19 +82,19 @@ void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
     ba[k] = _mm_xor_pd(ab[k], _mm_set1_pd(-0.0)); // -ab, as CandidateScore
     bw[k] = _mm_sub_pd(p[3][k], p[0][k]);
   }
-  cross(ab, ac, nt);
-  cross(ba, bw, nu);
-  const __m128d lt = _mm_sqrt_pd(dot(nt, nt));
-  const __m128d lu = _mm_sqrt_pd(dot(nu, nu));
+  LaneCross(ab, ac, nt);
+  LaneCross(ba, bw, nu);
+  const __m128d lt = _mm_sqrt_pd(LaneDot(nt, nt));
+  const __m128d lu = _mm_sqrt_pd(LaneDot(nu, nu));
   __m128d valid = _mm_and_pd(_mm_cmpgt_pd(lt, zero), _mm_cmpgt_pd(lu, zero));
   valid = _mm_andnot_pd(
-    _mm_cmplt_pd(dot(nt, nu), _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(cosFeature), lt), lu)), valid);
+    _mm_cmplt_pd(LaneDot(nt, nu), _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(cosFeature), lt), lu)), valid);
   for (int k = 0; k < 3; ++k)
   {
     n[k] = _mm_add_pd(_mm_mul_pd(nt[k], lu), _mm_mul_pd(nu[k], lt));
   }
   // The shape (QuadQuality): every corner strictly convex about n, and the worst one's turn.
-  const __m128d normal2 = dot(n, n);
+  const __m128d normal2 = LaneDot(n, n);
   valid = _mm_and_pd(valid, _mm_cmpgt_pd(normal2, zero));
   __m128d side[4][3], length2[4];
   for (int i = 0; i < 4; ++i)
@@ -114,7 +103,7 @@ void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
     {
       side[i][c] = _mm_sub_pd(p[(i + 1) % 4][c], p[i][c]);
     }
-    length2[i] = dot(side[i], side[i]);
+    length2[i] = LaneDot(side[i], side[i]);
   }
   const __m128d minimumSine2 = _mm_set1_pd(MinimumCornerSine * MinimumCornerSine);
   __m128d worstDot2 = zero, worstLengths2 = one;
@@ -123,14 +112,14 @@ void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
     const int previous = (i + 3) % 4;
     const __m128d lengths2 = _mm_mul_pd(length2[i], length2[previous]);
     __m128d turnAxis[3];
-    cross(side[previous], side[i], turnAxis);
-    const __m128d turn = dot(turnAxis, n);
+    LaneCross(side[previous], side[i], turnAxis);
+    const __m128d turn = LaneDot(turnAxis, n);
     valid = _mm_and_pd(valid, _mm_cmpgt_pd(lengths2, zero));
     valid = _mm_and_pd(valid, _mm_cmpgt_pd(turn, zero));
     valid = _mm_and_pd(valid,
       _mm_cmpgt_pd(
         _mm_mul_pd(turn, turn), _mm_mul_pd(_mm_mul_pd(minimumSine2, lengths2), normal2)));
-    const __m128d d = dot(side[i], side[previous]);
+    const __m128d d = LaneDot(side[i], side[previous]);
     const __m128d dot2 = _mm_mul_pd(d, d);
     const __m128d worse =
       _mm_cmpgt_pd(_mm_mul_pd(dot2, worstLengths2), _mm_mul_pd(worstDot2, lengths2));

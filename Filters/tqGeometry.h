@@ -23,6 +23,10 @@
 #include <cstring>   // for ArcSineOfRoot
 #include <vector>    // for MarkUsableTriangles
 
+#if defined(__SSE2__)
+#include <emmintrin.h> // for LaneCross, LaneDot (x86-64's baseline)
+#endif
+
 namespace tritoquad
 {
 
@@ -118,6 +122,22 @@ struct alignas(16) CornerLanes
     }
   }
 };
+
+#if defined(__SSE2__)
+/// vtkMath::Cross and vtkMath::Dot on two lanes at once (CornerLanes), in their operations and
+/// order: the same values as the one-by-one code.
+inline void LaneCross(const __m128d a[3], const __m128d b[3], __m128d out[3])
+{
+  out[0] = _mm_sub_pd(_mm_mul_pd(a[1], b[2]), _mm_mul_pd(a[2], b[1]));
+  out[1] = _mm_sub_pd(_mm_mul_pd(a[2], b[0]), _mm_mul_pd(a[0], b[2]));
+  out[2] = _mm_sub_pd(_mm_mul_pd(a[0], b[1]), _mm_mul_pd(a[1], b[0]));
+}
+inline __m128d LaneDot(const __m128d a[3], const __m128d b[3])
+{
+  return _mm_add_pd(
+    _mm_add_pd(_mm_mul_pd(a[0], b[0]), _mm_mul_pd(a[1], b[1])), _mm_mul_pd(a[2], b[2]));
+}
+#endif
 
 /// Unit normal of triangle a b c; returns twice its area.
 TRITOQUADFILTERS_EXPORT double TriangleNormal(

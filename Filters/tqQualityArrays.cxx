@@ -221,17 +221,6 @@ struct alignas(16) QuadBatch : CornerLanes<QuadBatchSize>
 // The measures of quads j and j + 1 of the batch into values (5 arrays per cell).
 void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
 {
-  auto cross = [](const __m128d* a, const __m128d* b, __m128d* out)
-  {
-    out[0] = _mm_sub_pd(_mm_mul_pd(a[1], b[2]), _mm_mul_pd(a[2], b[1]));
-    out[1] = _mm_sub_pd(_mm_mul_pd(a[2], b[0]), _mm_mul_pd(a[0], b[2]));
-    out[2] = _mm_sub_pd(_mm_mul_pd(a[0], b[1]), _mm_mul_pd(a[1], b[0]));
-  };
-  auto dot = [](const __m128d* a, const __m128d* b)
-  {
-    return _mm_add_pd(
-      _mm_add_pd(_mm_mul_pd(a[0], b[0]), _mm_mul_pd(a[1], b[1])), _mm_mul_pd(a[2], b[2]));
-  };
   __m128d p[4][3], edges[4][3], length[4];
   for (int k = 0; k < 4; ++k)
   {
@@ -246,20 +235,20 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
     {
       edges[i][c] = _mm_sub_pd(p[(i + 1) % 4][c], p[i][c]);
     }
-    length[i] = _mm_sqrt_pd(dot(edges[i], edges[i]));
+    length[i] = _mm_sqrt_pd(LaneDot(edges[i], edges[i]));
   }
   __m128d normals[4][3], axes[2][3], centre[3];
   for (int i = 0; i < 4; ++i)
   {
-    cross(edges[(i + 3) % 4], edges[i], normals[i]);
+    LaneCross(edges[(i + 3) % 4], edges[i], normals[i]);
   }
   for (int c = 0; c < 3; ++c)
   {
     axes[0][c] = _mm_sub_pd(edges[0][c], edges[2][c]);
     axes[1][c] = _mm_sub_pd(edges[1][c], edges[3][c]);
   }
-  cross(axes[0], axes[1], centre);
-  const __m128d magnitude = _mm_sqrt_pd(dot(centre, centre));
+  LaneCross(axes[0], axes[1], centre);
+  const __m128d magnitude = _mm_sqrt_pd(LaneDot(centre, centre));
   for (__m128d& x : centre)
   {
     x = _mm_div_pd(x, magnitude);
@@ -268,16 +257,17 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
   __m128d jacobian = _mm_set1_pd(VerdictMaximum);
   for (int i = 0; i < 4; ++i)
   {
-    areas[i] = dot(centre, normals[i]);
+    areas[i] = LaneDot(centre, normals[i]);
     jacobian =
       _mm_min_pd(_mm_div_pd(areas[i], _mm_mul_pd(length[i], length[(i + 3) % 4])), jacobian);
   }
   const __m128d longest =
     _mm_max_pd(_mm_max_pd(length[3], length[2]), _mm_max_pd(length[1], length[0]));
   __m128d ab[3], cd[3];
-  cross(edges[0], edges[1], ab);
-  cross(edges[2], edges[3], cd);
-  const __m128d denominator = _mm_add_pd(_mm_sqrt_pd(dot(ab, ab)), _mm_sqrt_pd(dot(cd, cd)));
+  LaneCross(edges[0], edges[1], ab);
+  LaneCross(edges[2], edges[3], cd);
+  const __m128d denominator =
+    _mm_add_pd(_mm_sqrt_pd(LaneDot(ab, ab)), _mm_sqrt_pd(LaneDot(cd, cd)));
   const __m128d perimeter =
     _mm_add_pd(_mm_add_pd(_mm_add_pd(length[0], length[1]), length[2]), length[3]);
   const __m128d ratio =
@@ -288,7 +278,7 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
   {
     const int k = (i + 1) % 4;
     const __m128d cosine = _mm_div_pd(
-      _mm_xor_pd(dot(edges[i], edges[k]), _mm_set1_pd(-0.0)), _mm_mul_pd(length[i], length[k]));
+      _mm_xor_pd(LaneDot(edges[i], edges[k]), _mm_set1_pd(-0.0)), _mm_mul_pd(length[i], length[k]));
     largestCosine = _mm_max_pd(cosine, largestCosine);
     smallestCosine = _mm_min_pd(cosine, smallestCosine);
   }
