@@ -283,7 +283,8 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
     smallestCosine = _mm_min_pd(cosine, smallestCosine);
   }
   // Each quad's end, one at a time; the quads that QuadMeasures treats apart (a side of length
-  // 0 or below Verdict's minimum, a flat centre normal, a non-finite corner) by QuadMeasures.
+  // 0 or below Verdict's minimum, which a collapsed quad has, a flat centre normal, a non-finite
+  // corner) by QuadMeasures.
   alignas(16) double lane[14][2];
   const __m128d stored[14] = { length[0], length[1], length[2], length[3], areas[0], areas[1],
     areas[2], areas[3], magnitude, jacobian, denominator, ratio, largestCosine, smallestCosine };
@@ -296,14 +297,14 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
     const vtkIdType cell = batch.Cell[j + l];
     double v[5];
     const double sides[4] = { lane[0][l], lane[1][l], lane[2][l], lane[3][l] };
-    const double corners[4] = { lane[4][l], lane[5][l], lane[6][l], lane[7][l] };
+    const double areas[4] = { lane[4][l], lane[5][l], lane[6][l], lane[7][l] };
     const bool plain = sides[0] > VerdictMinimum && sides[1] > VerdictMinimum &&
       sides[2] > VerdictMinimum && sides[3] > VerdictMinimum && lane[8][l] > 0.0;
     if (plain)
     {
       v[1] = VerdictClamp(lane[9][l]);
       v[2] = lane[10][l] < VerdictMinimum ? VerdictMaximum : VerdictClamp(lane[11][l]);
-      FinishQuadMeasures(lane[12][l], lane[13][l], lane[8][l], corners, sides, v);
+      FinishQuadMeasures(lane[12][l], lane[13][l], lane[8][l], areas, sides, v);
     }
     else
     {
@@ -319,7 +320,7 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
 }
 #endif
 
-// The measures of every quad of the batch (not collapsed ones: see QuadMeasures).
+// The measures of every quad of the batch.
 void MeasureQuads(QuadBatch& batch, double* const values[5])
 {
 #if defined(__SSE2__)
@@ -445,8 +446,9 @@ void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays
             p[i][1] = x[1];
             p[i][2] = x[2];
           }
-          // A quad (not collapsed: QuadMeasures measures those as triangles) waits in the batch.
-          if (size == 4 && !(p[3][0] == p[2][0] && p[3][1] == p[2][1] && p[3][2] == p[2][2]))
+          // A quad waits in the batch (which measures the ones QuadMeasures treats apart, a
+          // collapsed one among them, by QuadMeasures).
+          if (size == 4)
           {
             for (int k = 0; k < 4; ++k)
             {

@@ -332,7 +332,10 @@ int vtkTriangleToQuadFilter::Convert(
   std::vector<vtkIdType> kept;
   const vtkPolyData* withGhosts = input;
   input = tritoquad::WithoutGhostCells(input, kept);
-  bool checked = input == withGhosts; // whether pointIds is about input
+  if (input != withGhosts)
+  {
+    pointIds = tritoquad::CheckPointIds(input); // (the unused points of the piece left)
+  }
   bool empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
   if (empty && !comm) // (a rank of a distributed run may well have nothing)
   {
@@ -385,7 +388,7 @@ int vtkTriangleToQuadFilter::Convert(
     const double start = vtkTimerLog::GetUniversalTime();
     input = tritoquad::MoveSeamEars(this->Controller, input, collected.Triangles,
       mesh.EarDestinations, mesh.PieceBoundaryPoints, originId, originRank);
-    checked = false;
+    pointIds = tritoquad::CheckPointIds(input);
     empty = input->GetNumberOfCells() == 0 || input->GetNumberOfPoints() == 0;
     collected = tritoquad::VTKInput();
     if (!empty)
@@ -418,10 +421,6 @@ int vtkTriangleToQuadFilter::Convert(
       tritoquad::AddGlobalPointIds(*comm, input, 0, mesh, output); // (nothing, collectively)
     }
     return 1;
-  }
-  if (!checked)
-  {
-    pointIds = tritoquad::CheckPointIds(input);
   }
   this->ReportInputProblems(input, collected.Triangles, mesh, pointIds.UnusedPoints);
   if (mesh.Aborted)
