@@ -214,7 +214,8 @@ public:
         if (this->Node[to].Mate < 0)
         {
           const Id root = this->Node[v].Root;
-          // An unpaired triangle that is no root (none here, kept for safety).
+          // An unpaired triangle that is no root (none can be reached: those are the ones proven
+          // unpairable, see Exhausted; kept for safety).
           this->PathDone(this->Flip(to));
           this->Dissolve(root);
           ++paths;
@@ -393,7 +394,8 @@ public:
 
   /// Augment from the unpaired triangle root; true when a path was found and applied. With a
   /// target (and geometry), the outer triangles nearest the target are searched from first,
-  /// else the search is breadth-first.
+  /// else the search is breadth-first. When it finds none, Exhausted tells whether it grew its
+  /// tree to the end (within the limit).
   bool Augment(Id root, vtkIdType limit, const double* target = nullptr)
   {
     this->StartSearch();
@@ -414,10 +416,17 @@ public:
     return found;
   }
 
+  /// Whether the last Augment that found no path grew its tree to the end: then no augmenting
+  /// path starts at its root, now or after any other path is swapped (Edmonds: swapping a path
+  /// never opens one from a root whose tree was exhausted), and its triangle stays unpaired in
+  /// every maximum matching that the repair can still reach.
+  bool Exhausted() const { return this->TreeExhausted; }
+
 private:
   // Augment's search, from the outer triangles in the queue (or the buckets, when guiding).
   bool Grow(vtkIdType limit)
   {
+    this->TreeExhausted = false;
     for (size_t head = 0; this->Guiding ? this->Pending > 0 : head < this->Queue.size(); ++head)
     {
       ++this->Taken;
@@ -462,6 +471,7 @@ private:
         return false;
       }
     }
+    this->TreeExhausted = true;
     return false;
   }
 
@@ -749,6 +759,7 @@ private:
   int Lowest = 0;
   int Highest = 0;
   size_t Pending = 0;
+  bool TreeExhausted = false;
   const std::vector<std::int32_t>& Twin;
   // Whether the surface has neither boundary nor non-manifold edges (see GatherHoles).
   const bool Closed;
@@ -1008,6 +1019,9 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   auto isUnpaired = [&search](Id t) { return search.MateOf(t) < 0; };
   bool stopped = false;
   size_t searches = 0;
+  // The unpaired triangles whose search grew its whole tree (in increasing order): no path will
+  // ever pair them (see Exhausted).
+  std::vector<Id> unpairable;
   for (vtkIdType s = 0; s < n && !stopped; ++s)
   {
     stopped = !KeepGoing(monitor, s, 2 * n);
@@ -1019,11 +1033,15 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
       // A guided search that has missed its way gives up early; the breadth-first one follows.
       const vtkIdType guidedLimit = std::min(searchLimit, GuidedSearchLimit);
       bool found = guided && search.Augment(static_cast<Id>(s), guidedLimit, target);
-      if (!found && (!guided || guidedLimit < searchLimit))
+      if (!found && (!guided || (guidedLimit < searchLimit && !search.Exhausted())))
       {
         found = search.Augment(static_cast<Id>(s), searchLimit);
       }
       paths += found ? 1 : 0;
+      if (!found && search.Exhausted())
+      {
+        unpairable.push_back(static_cast<Id>(s));
+      }
     }
   }
   if (report)
@@ -1031,6 +1049,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
     *report = RepairReport();
     search.TakeFigures(report->Bounded);
     record(report->Bounded, searches, false, paths);
+    report->Unpairable = unpairable.size();
   }
   // Then the long paths: the search grown from all the triangles still unpaired at once. In the
   // first phase the trees grow into those of the paths found; if that has not ended within
@@ -1039,12 +1058,21 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   // Hopcroft-Karp's: a phase costs at most a pass), until a phase finds no path; once FewRoots
   // trees are left, the phase regrows again and runs to its end. A phase also ends when at most
   // one tree is left. Either way the pairing is then a maximum matching.
+  // The triangles the bounded searches proved unpairable are no roots: a path needs two ends that
+  // can be paired, so the last tree that could be paired ends the search at once instead of
+  // growing over the whole surface to prove what is already known. (On Gmsh's
+  // 4-million-triangle torus one of the two triangles a maximum matching leaves has a tree of
+  // 3 triangles, but the other one's tree grows over the whole torus: 3.7 of the phase's 5.4
+  // million queue entries came after its last path.) When the holes are gathered, they are
+  // roots still: gathering reads the trees grown to their end.
   if (longPaths && !stopped)
   {
     std::vector<Id> roots;
     for (vtkIdType s = 0; s < n; ++s)
     {
-      if (leftToRepair(s))
+      if (leftToRepair(s) &&
+        (gatherHoles ||
+          !std::binary_search(unpairable.begin(), unpairable.end(), static_cast<Id>(s))))
       {
         roots.push_back(static_cast<Id>(s));
       }

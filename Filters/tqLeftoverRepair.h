@@ -50,6 +50,8 @@ struct RepairReport
     double Seconds = 0.0;
   };
   Step Bounded;
+  /// Triangles whose bounded search grew its whole tree without a path: proven unpairable.
+  std::size_t Unpairable = 0;
   std::vector<Step> Phases;
 };
 
@@ -97,6 +99,16 @@ struct RepairGeometry
  * frontal-Delaunay squares after the front's forced moves (tritoquad_repair): at a million
  * triangles the first phase ends (0.83 queue entries per triangle in all, 0.034 s); at 4
  * million, 3 phases (1.9 entries per triangle, 0.53 s).
+ *
+ * A bounded search that grows its whole tree within its bound without finding a path proves its
+ * triangle unpairable for the rest of the repair (no path swapped elsewhere opens one from it:
+ * Edmonds). Such triangles are no roots of the forest (unless gatherHoles, below, which reads
+ * their trees): an augmenting path needs two ends that can be paired, so the forest ends as soon
+ * as one tree that could be paired is left, instead of growing it over the surface. On Gmsh's
+ * 4-million-triangle torus one of the two triangles a maximum matching leaves is in an odd part
+ * of 3 triangles joined by admissible pairs; without gathering (tritoquad_repair
+ * --quad-dominant) the forest took 1.34 queue entries per triangle, 3.7 million of its 5.4
+ * million after its last path, and the repair 0.32 s; now 0.42 and 0.11 s, the same pairs.
  *
  * With gatherHoles, once a phase has grown every tree as far as it can, the triangles still
  * unpaired on closed parts of the surface (connected across manifold edges, with no boundary or

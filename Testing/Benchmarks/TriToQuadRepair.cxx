@@ -1,9 +1,11 @@
 // What the leftover repair (step 4 of the method) does on given meshes: the figures of each of its
 // steps, for the work on its cost (README, "Speed and memory").
 //
-//   tritoquad_repair [--unguided] MESH ...   (.vtp files of pure triangle meshes; grid:N and
-//                               curved:N for the speed benchmark's planar and curved grids of N
-//                               triangles; --unguided: bounded searches without the geometry)
+//   tritoquad_repair [--unguided] [--quad-dominant] MESH ...
+//       (.vtp files of pure triangle meshes; grid:N and curved:N for the speed benchmark's planar
+//       and curved grids of N triangles; --unguided: bounded searches without the geometry;
+//       --quad-dominant: as the Keep Triangles mode, which does not gather the holes of closed
+//       parts)
 //
 // Runs the steps before the repair as the driver does (tqConvert.cxx, default options: the
 // renumbering for locality when the driver would do it, usable triangles, topology, scoring, the
@@ -60,17 +62,26 @@ void PrintStep(const char* mesh, vtkIdType triangles, const char* step,
 
 int main(int argc, char* argv[])
 {
-  // --unguided: breadth-first bounded searches, as without the geometry (for comparison).
-  const bool unguided = argc > 1 && std::string(argv[1]) == "--unguided";
-  if (argc < 2 + (unguided ? 1 : 0))
+  // --unguided: breadth-first bounded searches, as without the geometry (for comparison);
+  // --quad-dominant: the holes of closed parts not gathered (Keep Triangles mode).
+  bool unguided = false;
+  bool gatherHoles = true;
+  int first = 1;
+  for (; first < argc && argv[first][0] == '-'; ++first)
   {
-    std::fprintf(stderr, "usage: tritoquad_repair [--unguided] MESH.vtp ...\n");
+    const std::string option = argv[first];
+    unguided = unguided || option == "--unguided";
+    gatherHoles = gatherHoles && option != "--quad-dominant";
+  }
+  if (first == argc)
+  {
+    std::fprintf(stderr, "usage: tritoquad_repair [--unguided] [--quad-dominant] MESH.vtp ...\n");
     return 1;
   }
   std::printf("| mesh | triangles | step | roots | regrow | paths | queue entries per triangle | "
               "longest path (pairs) | mean path (pairs) | time (s) |\n");
   std::printf("|---|---:|---|---:|---|---:|---:|---:|---:|---:|\n");
-  for (int a = unguided ? 2 : 1; a < argc; ++a)
+  for (int a = first; a < argc; ++a)
   {
     // The mesh: a file, or one of the speed benchmark's grids.
     const std::string arg = argv[a];
@@ -119,13 +130,13 @@ int main(int argc, char* argv[])
     {
       std::vector<vtkIdType> mate = front;
       RepairReport report;
-      // (As in the default Conforming mode: the holes of closed parts gathered after the last
-      // phase, in its time.)
+      // (As in the default Conforming mode, unless --quad-dominant: the holes of closed parts
+      // gathered after the last phase, in its time.)
       RepairGeometry geometry;
       geometry.Points = mesh.Points;
       geometry.Triangles = mesh.Triangles;
       RepairLeftovers(topology, admissible, mate, Options().RepairSearchLimit, true, nullptr,
-        &report, true, unguided ? RepairGeometry() : geometry);
+        &report, gatherHoles, unguided ? RepairGeometry() : geometry);
       double seconds = report.Bounded.Seconds;
       for (const RepairReport::Step& phase : report.Phases)
       {
@@ -140,7 +151,10 @@ int main(int argc, char* argv[])
     }
     std::printf("| %s | %lld | front (leaves %lld unpaired) | | | | | | | |\n", name.c_str(),
       static_cast<long long>(n), static_cast<long long>(CountUnpaired(front)));
-    PrintStep(name.c_str(), n, "bounded searches", best.Bounded, false);
+    const std::string bounded = best.Unpairable > 0
+      ? "bounded searches (" + std::to_string(best.Unpairable) + " proven unpairable)"
+      : std::string("bounded searches");
+    PrintStep(name.c_str(), n, bounded.c_str(), best.Bounded, false);
     for (size_t k = 0; k < best.Phases.size(); ++k)
     {
       const std::string step = "phase " + std::to_string(k + 1);

@@ -701,6 +701,84 @@ TEST(Repair, PhasesReachAMaximumMatchingWherePathsAreLong)
   }
 }
 
+TEST(Repair, ATriangleProvenUnpairableEndsTheSearchOnceTheLastPathIsFound)
+{
+  // A strip cut into three parts by two sides that may not be joined: triangles 0-99 (even),
+  // 100-102 (odd: one of them stays unpaired whatever the pairing) and 103-4999 (odd: one more).
+  // In the pairing to repair, 100 is unpaired in the short part and 103, 704 and 4999 in the long
+  // one, farther apart than the bounded searches reach. A maximum matching leaves two: 100 and
+  // one of the long part's three.
+  const int m = 2500;
+  Strip strip(m);
+  const vtkIdType n = 2 * m;
+  std::vector<float>& quality = strip.Quality;
+  for (const vtkIdType t : { vtkIdType(99), vtkIdType(102) })
+  {
+    for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+    {
+      const vtkIdType twin = strip.Topology.Twin[h];
+      if (twin >= 0 && twin / 3 == t + 1)
+      {
+        quality[h] = quality[twin] = -1.0f;
+      }
+    }
+  }
+  std::vector<vtkIdType> start(n, -1);
+  auto pairRun = [&start](vtkIdType first, vtkIdType last)
+  {
+    for (vtkIdType t = first; t < last; t += 2)
+    {
+      start[t] = t + 1;
+      start[t + 1] = t;
+    }
+  };
+  pairRun(0, 99);
+  pairRun(101, 102);
+  pairRun(104, 703);
+  pairRun(705, 4998);
+  // Without the holes gathered (every mode but Conforming), the bounded search from 100 grows its
+  // whole tree (3 triangles) and proves it unpairable; the search from all the others then ends
+  // as soon as it has paired two of the long part's three, with one tree left that could be
+  // paired: that tree is not grown over the rest of the strip.
+  for (const bool gatherHoles : { false, true })
+  {
+    std::vector<vtkIdType> mate = start;
+    tritoquad::RepairReport report;
+    EXPECT_EQ(tritoquad::RepairLeftovers(
+                strip.Topology, quality, mate, 256, true, nullptr, &report, gatherHoles),
+      1);
+    EXPECT_EQ(std::count(mate.begin(), mate.end(), -1), 2) << gatherHoles;
+    EXPECT_EQ(mate[100], -1) << gatherHoles;
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (mate[t] >= 0)
+      {
+        ASSERT_EQ(mate[mate[t]], t);
+        ASSERT_EQ(std::abs(mate[t] - t), 1);
+        ASSERT_FALSE((t == 99 && mate[t] == 100) || (t == 102 && mate[t] == 103)) << t; // cut
+      }
+    }
+    EXPECT_EQ(report.Unpairable, 1u);
+    size_t entries = 0;
+    for (const tritoquad::RepairReport::Step& phase : report.Phases)
+    {
+      entries += phase.QueueEntries;
+    }
+    // (A tree takes from the queue its outer triangles: every other one along the strip.)
+    const size_t longPart = static_cast<size_t>(n - 103);
+    if (gatherHoles)
+    {
+      // Gathering reads every tree grown to its end: the last one covers the long part.
+      EXPECT_GE(entries, longPart / 2);
+    }
+    else
+    {
+      EXPECT_EQ(report.Phases.front().Roots, 3u);
+      EXPECT_LT(entries, longPart / 4);
+    }
+  }
+}
+
 TEST(TJoinPaths, EveryQuadEndsWithAnEvenNumberOfSplitSides)
 {
   // A front pairing of a jittered grid with every 37th pair broken up: the isolated triangles'
