@@ -377,6 +377,44 @@ public:
     }
   }
 
+  /**
+   * With gatherHoles, after the phases: the holes left that include triangles proven unpairable
+   * (see Exhausted; they were no roots of the phases), gathered as GatherHoles gathers the
+   * others. On a closed surface with two holes left, one of them proven unpairable, GatherPair
+   * (below); otherwise, or if that finds no contact, every hole's tree grown to its end in one
+   * more phase (it finds no path: the pairing is a maximum matching), then GatherHoles; not when
+   * fewer than two holes are in closed parts of the surface (GatherHoles moves no other).
+   */
+  void GatherUnpairable(
+    const std::vector<Id>& holes, const std::vector<Id>& unpairable, Monitor* monitor)
+  {
+    if (holes.size() < 2)
+    {
+      return;
+    }
+    auto isUnpairable = [&unpairable](Id t)
+    { return std::binary_search(unpairable.begin(), unpairable.end(), t); };
+    if (this->Closed && holes.size() == 2 && (isUnpairable(holes[0]) || isUnpairable(holes[1])))
+    {
+      const bool first = isUnpairable(holes[0]);
+      if (this->GatherPair(first ? holes[0] : holes[1], first ? holes[1] : holes[0]))
+      {
+        return;
+      }
+    }
+    if (!this->Closed &&
+      std::count_if(holes.begin(), holes.end(), [this](Id t) { return this->InClosedPart(t); }) < 2)
+    {
+      return;
+    }
+    bool finished = false;
+    this->AugmentAll(holes, size_t(-1), true, finished, monitor);
+    if (finished && !this->Stopped)
+    {
+      this->GatherHoles(holes);
+    }
+  }
+
   /// For a RepairReport: since the last call, the queue entries taken, the longest path and the
   /// pairs swapped.
   void TakeFigures(RepairReport::Step& step)
@@ -431,6 +469,10 @@ private:
     {
       ++this->Taken;
       const Id v = this->Guiding ? this->TakeNearest() : this->Queue[head];
+      if (this->StopAt && this->BordersStopAt(v))
+      {
+        return false; // (GatherPair: v is where the holes meet)
+      }
       Id blossom = this->Find(v); // (as in AugmentAll)
       for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
@@ -549,6 +591,116 @@ private:
     this->Entries.clear();
     this->Pending = 0;
   }
+  // The holes of the unpairable triangle u and of one other triangle, the only two left on a
+  // closed surface, moved next to each other without growing a forest over the surface (which
+  // GatherHoles needs: at 4 million triangles a pass of 0.2 s, as long as the search for every
+  // path). u's tree is small (its search was exhausted within the bound) and no augmenting path
+  // enters it, so the other triangle's tree, searched from first towards u (a guided search),
+  // meets it at the first outer triangle that borders it (across any edge) before it takes any
+  // triangle of it: the two trees are then apart, and each gives its hole there, as GatherHoles
+  // does: the other tree to that outer triangle, u's tree to the one it borders if outer, else
+  // to that one's mate. False when u's tree has grown beyond the bound since, or when the search
+  // finds no contact within a pass of the mesh: the caller then grows the forest.
+  bool GatherPair(Id u, Id other)
+  {
+    // u's tree: its outer triangles (the queue of its search) and their mates, with their state.
+    if (this->Augment(u, MaximumGatheredTree) || !this->TreeExhausted)
+    {
+      return false;
+    }
+    struct Record
+    {
+      Id Triangle, Parent;
+      unsigned char Label;
+    };
+    std::vector<Record> tree;
+    std::vector<Id> ids;
+    for (const Id q : this->Queue)
+    {
+      for (const Id t : { q, this->Node[q].Mate })
+      {
+        if (t >= 0)
+        {
+          tree.push_back(
+            { t, this->Node[t].Parent, static_cast<unsigned char>(this->Node[t].Label) });
+          ids.push_back(t);
+        }
+      }
+    }
+    std::sort(ids.begin(), ids.end());
+    // The other tree, towards u, up to the first outer triangle that borders u's tree.
+    double target[3] = { 0.0, 0.0, 0.0 };
+    const bool guided = this->Geometry.Points != nullptr;
+    if (guided)
+    {
+      std::copy(this->FirstPoint(u), this->FirstPoint(u) + 3, target);
+    }
+    this->StopAt = &ids;
+    this->Contact = -1;
+    const bool paired = this->Augment(other, this->Size, guided ? target : nullptr);
+    this->StopAt = nullptr;
+    if (paired || this->Contact < 0)
+    {
+      return paired;
+    }
+    this->MoveHole(this->Contact);
+    // u's tree as it was (the other search did not touch it), and its hole at the contact.
+    bool outer = false;
+    for (const Record& r : tree)
+    {
+      this->Node[r.Triangle].Parent = r.Parent;
+      outer = outer || (r.Triangle == this->ContactAcross && r.Label == Outer);
+    }
+    this->MoveHole(outer ? this->ContactAcross : this->Node[this->ContactAcross].Mate);
+    return true;
+  }
+  // Whether the part of the surface that holds t (connected across manifold edges) has no
+  // boundary or non-manifold edge: searched breadth-first from t up to the first such edge.
+  bool InClosedPart(Id t)
+  {
+    std::vector<unsigned char> seen(this->Size, 0);
+    std::vector<Id> part(1, t);
+    seen[t] = 1;
+    for (size_t k = 0; k < part.size(); ++k)
+    {
+      for (vtkIdType h = 3 * vtkIdType(part[k]); h < 3 * vtkIdType(part[k]) + 3; ++h)
+      {
+        const Id w = this->Across(h);
+        if (w < 0)
+        {
+          return false;
+        }
+        if (!seen[w])
+        {
+          seen[w] = 1;
+          part.push_back(w);
+        }
+      }
+    }
+    return true;
+  }
+  // Whether v borders a triangle of *StopAt (across any manifold edge): Contact and
+  // ContactAcross then say where.
+  bool BordersStopAt(Id v)
+  {
+    for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
+    {
+      const Id w = this->Across(h);
+      if (w >= 0 && std::binary_search(this->StopAt->begin(), this->StopAt->end(), w))
+      {
+        this->Contact = v;
+        this->ContactAcross = w;
+        return true;
+      }
+    }
+    return false;
+  }
+  // The largest tree of an unpairable triangle GatherPair takes (the repair's default bound).
+  static constexpr vtkIdType MaximumGatheredTree = 4096;
+  const std::vector<Id>* StopAt = nullptr;
+  Id Contact = -1;
+  Id ContactAcross = -1;
+
   // A triangle that became outer in Augment: to be searched from.
   void PushOuter(Id v)
   {
@@ -1063,16 +1215,15 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
   // growing over the whole surface to prove what is already known. (On Gmsh's
   // 4-million-triangle torus one of the two triangles a maximum matching leaves has a tree of
   // 3 triangles, but the other one's tree grows over the whole torus: 3.7 of the phase's 5.4
-  // million queue entries came after its last path.) When the holes are gathered, they are
-  // roots still: gathering reads the trees grown to their end.
+  // million queue entries came after its last path.) Their holes are gathered after the phases
+  // (GatherUnpairable).
   if (longPaths && !stopped)
   {
     std::vector<Id> roots;
     for (vtkIdType s = 0; s < n; ++s)
     {
       if (leftToRepair(s) &&
-        (gatherHoles ||
-          !std::binary_search(unpairable.begin(), unpairable.end(), static_cast<Id>(s))))
+        !std::binary_search(unpairable.begin(), unpairable.end(), static_cast<Id>(s)))
       {
         roots.push_back(static_cast<Id>(s));
       }
@@ -1098,6 +1249,27 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
       roots.erase(
         std::remove_if(roots.begin(), roots.end(), [&](Id r) { return search.MateOf(r) >= 0; }),
         roots.end());
+    }
+    // The holes of the triangles proven unpairable, gathered with the others.
+    if (gatherHoles && !stopped && !unpairable.empty())
+    {
+      std::vector<Id> holes;
+      for (vtkIdType s = 0; s < n; ++s)
+      {
+        if (leftToRepair(s))
+        {
+          holes.push_back(static_cast<Id>(s));
+        }
+      }
+      search.GatherUnpairable(holes, unpairable, monitor);
+      stopped = search.WasStopped();
+      if (report && holes.size() >= 2)
+      {
+        report->Phases.emplace_back();
+        search.TakeFigures(report->Phases.back());
+        record(report->Phases.back(), holes.size(), true, 0);
+        report->Phases.back().Gathering = true;
+      }
     }
   }
   search.CopyMatesTo(mateOut);

@@ -42,6 +42,8 @@ struct RepairReport
     std::size_t Roots = 0;
     /// Whether the trees grew into those of the paths found (phases only).
     bool Regrow = false;
+    /// A step that only gathered the holes of triangles proven unpairable (see below).
+    bool Gathering = false;
     vtkIdType Paths = 0;
     /// Triangles taken from the queue (all the searches together).
     std::size_t QueueEntries = 0;
@@ -102,19 +104,22 @@ struct RepairGeometry
  *
  * A bounded search that grows its whole tree within its bound without finding a path proves its
  * triangle unpairable for the rest of the repair (no path swapped elsewhere opens one from it:
- * Edmonds). Such triangles are no roots of the forest (unless gatherHoles, below, which reads
- * their trees): an augmenting path needs two ends that can be paired, so the forest ends as soon
- * as one tree that could be paired is left, instead of growing it over the surface. On Gmsh's
- * 4-million-triangle torus one of the two triangles a maximum matching leaves is in an odd part
- * of 3 triangles joined by admissible pairs; without gathering (tritoquad_repair
- * --quad-dominant) the forest took 1.34 queue entries per triangle, 3.7 million of its 5.4
- * million after its last path, and the repair 0.32 s; now 0.42 and 0.11 s, the same pairs.
+ * Edmonds). Such triangles are no roots of the forest: an augmenting path needs two ends that
+ * can be paired, so the forest ends as soon as one tree that could be paired is left, instead of
+ * growing it over the surface. On Gmsh's 4-million-triangle torus one of the two triangles a
+ * maximum matching leaves is in an odd part of 3 triangles joined by admissible pairs; the forest
+ * took 1.34 queue entries per triangle, 3.7 million of its 5.4 million after its last path, and
+ * the repair 0.32 s; now 0.42 and 0.11 s (Keep Triangles: the same pairs).
  *
  * With gatherHoles, once a phase has grown every tree as far as it can, the triangles still
  * unpaired on closed parts of the surface (connected across manifold edges, with no boundary or
  * non-manifold edge) are moved two by two next to each other, the matching as large (see
  * GatherHoles in tqLeftoverRepair.cxx): for Conforming mode, whose T-join paths then join them
- * across a quad or two instead of across the mesh.
+ * across a quad or two instead of across the mesh. The holes of the triangles proven unpairable
+ * are gathered after the phases: on a closed surface with two holes left, by a search from the
+ * other hole towards the unpairable one's small tree, up to the first triangle that borders it
+ * (0.004 s on that torus, where growing the whole forest for GatherHoles took 0.2 s); otherwise
+ * by one more phase that grows every hole's tree, if two holes or more are on closed parts.
  *
  * Returns the number of paths; report (optional) gets the figures of each step.
  */

@@ -157,7 +157,8 @@ int main(int argc, char* argv[])
     PrintStep(name.c_str(), n, bounded.c_str(), best.Bounded, false);
     for (size_t k = 0; k < best.Phases.size(); ++k)
     {
-      const std::string step = "phase " + std::to_string(k + 1);
+      const std::string step = best.Phases[k].Gathering ? std::string("gathering the holes")
+                                                        : "phase " + std::to_string(k + 1);
       PrintStep(name.c_str(), n, step.c_str(), best.Phases[k], true);
     }
     size_t entries = best.Bounded.QueueEntries;

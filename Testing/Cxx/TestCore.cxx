@@ -736,10 +736,10 @@ TEST(Repair, ATriangleProvenUnpairableEndsTheSearchOnceTheLastPathIsFound)
   pairRun(101, 102);
   pairRun(104, 703);
   pairRun(705, 4998);
-  // Without the holes gathered (every mode but Conforming), the bounded search from 100 grows its
-  // whole tree (3 triangles) and proves it unpairable; the search from all the others then ends
-  // as soon as it has paired two of the long part's three, with one tree left that could be
-  // paired: that tree is not grown over the rest of the strip.
+  // The bounded search from 100 grows its whole tree (3 triangles) and proves it unpairable; the
+  // search from all the others then ends as soon as it has paired two of the long part's three,
+  // with one tree left that could be paired: that tree is not grown over the rest of the strip,
+  // with the holes gathered (Conforming mode) or not.
   for (const bool gatherHoles : { false, true })
   {
     std::vector<vtkIdType> mate = start;
@@ -764,18 +764,11 @@ TEST(Repair, ATriangleProvenUnpairableEndsTheSearchOnceTheLastPathIsFound)
     {
       entries += phase.QueueEntries;
     }
-    // (A tree takes from the queue its outer triangles: every other one along the strip.)
+    // (A tree takes from the queue its outer triangles: every other one along the strip; the
+    // holes are not gathered on a surface with no closed part.)
     const size_t longPart = static_cast<size_t>(n - 103);
-    if (gatherHoles)
-    {
-      // Gathering reads every tree grown to its end: the last one covers the long part.
-      EXPECT_GE(entries, longPart / 2);
-    }
-    else
-    {
-      EXPECT_EQ(report.Phases.front().Roots, 3u);
-      EXPECT_LT(entries, longPart / 4);
-    }
+    EXPECT_EQ(report.Phases.front().Roots, 3u);
+    EXPECT_LT(entries, longPart / 4);
   }
 }
 

@@ -420,13 +420,22 @@ TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
     given[lowerRight(column, j)] = upperLeft(column, (j + mv - 1) % mv);
     given[upperLeft(column, (j + mv - 1) % mv)] = lowerRight(column, j);
   }
-  // With the gathering (Conforming mode's) and without.
-  vtkIdType splitQuads[2] = { 0, 0 };
-  for (const bool gather : { true, false })
+  // With the gathering (Conforming mode's: both bands are odd, so the bounded searches prove both
+  // triangles unpairable, and the gathering searches from one towards the other's tree), with
+  // the geometry to guide that search and without, and not gathered.
+  tritoquad::RepairGeometry geometry;
+  geometry.Points = core.Coords.data();
+  geometry.Triangles = core.Tris.data();
+  vtkIdType splitQuads[3] = { 0, 0, 0 };
+  for (const int run : { 0, 1, 2 })
   {
-    SCOPED_TRACE(gather ? "gathered" : "not gathered");
+    const bool gather = run < 2;
+    SCOPED_TRACE(run == 0 ? "gathered" : run == 1 ? "gathered, guided" : "not gathered");
     std::vector<vtkIdType> mate = given;
-    tritoquad::RepairLeftovers(topology, quality, mate, 4096, true, nullptr, nullptr, gather);
+    tritoquad::RepairReport report;
+    tritoquad::RepairLeftovers(topology, quality, mate, 4096, true, nullptr, &report, gather,
+      run == 1 ? geometry : tritoquad::RepairGeometry());
+    EXPECT_EQ(report.Unpairable, 2u);
     // Still a maximum matching (one unpaired triangle per band), of admissible pairs.
     std::vector<vtkIdType> unpaired;
     for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
@@ -450,10 +459,118 @@ TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
     vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
     ExpectConformingQuads(output);
     EXPECT_LE(MaxDistanceToSurface(output, input), 1e-9 * Diagonal(input));
-    splitQuads[gather ? 0 : 1] = mesh.NumberOfSplitQuads;
+    splitQuads[run] = mesh.NumberOfSplitQuads;
   }
   // Next to each other, the divided triangles leave a few quads with one midpoint to join; 12
   // quads apart, the path between them splits the quads in between.
   EXPECT_LE(splitQuads[0], 6);
-  EXPECT_GE(splitQuads[1], shifted);
+  EXPECT_LE(splitQuads[1], 6);
+  EXPECT_GE(splitQuads[2], shifted);
+}
+
+TEST(AllQuadStrips, AnUnpairableTriangleAndAFarHoleEndNextToEachOther)
+{
+  // A torus whose row 0 is a cycle of triangles r(0), r(1), ... (upper-left, lower-right of each
+  // cell). r(0), r(1), r(2) may only be paired among themselves (an odd part: one of them stays
+  // unpaired, r(2) in the pairing given, which the bounded search proves); the rest is odd too,
+  // and its hole is r(49), half way round the row: its bounded search reaches the limit first
+  // (it is not proven unpairable), so the gathering searches from it towards r(2)'s tree.
+  const int mu = 48, mv = 24;
+  const std::vector<double> xyz = TorusPoints(mu, mv, false);
+  vtkSmartPointer<vtkPolyData> input =
+    MakeMesh(xyz, GridCells(mu, mv, [&](int i, int j) { return vtkIdType(j % mv) * mu + i % mu; }));
+  const CoreMesh core = ToCore(input);
+  const vtkIdType n = core.NumberOfTriangles;
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(core.Tris.data(), n, topology);
+  ASSERT_EQ(topology.NumberOfBoundaryEdges, 0);
+  auto row = [](int k) { return k % 2 == 0 ? 2 * vtkIdType(k / 2) + 1 : 2 * vtkIdType(k / 2); };
+  auto adjacent = [&](vtkIdType a, vtkIdType b)
+  {
+    for (vtkIdType h = 3 * a; h < 3 * a + 3; ++h)
+    {
+      if (topology.Twin[h] >= 0 && topology.Twin[h] / 3 == b)
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+  for (int k = 0; k < 2 * mu; ++k)
+  {
+    ASSERT_TRUE(adjacent(row(k), row((k + 1) % (2 * mu)))) << k;
+  }
+  std::vector<int> part(n, 2);
+  for (const int k : { 0, 1, 2 })
+  {
+    part[row(k)] = 1;
+  }
+  std::vector<float> quality(3 * n);
+  for (vtkIdType h = 0; h < 3 * n; ++h)
+  {
+    quality[h] = part[h / 3] == part[topology.Twin[h] / 3] ? 1.0f : -1.0f;
+  }
+  // Cells paired with themselves but in row 0, which is paired along the row.
+  std::vector<vtkIdType> given(n);
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    given[t] = t ^ 1;
+  }
+  auto pair = [&given](vtkIdType a, vtkIdType b)
+  {
+    given[a] = b;
+    given[b] = a;
+  };
+  const int far = 49;
+  pair(row(0), row(1));
+  given[row(2)] = -1;
+  for (int k = 3; k < far; k += 2)
+  {
+    pair(row(k), row(k + 1));
+  }
+  given[row(far)] = -1;
+  for (int k = far + 1; k < 2 * mu; k += 2)
+  {
+    pair(row(k), row(k + 1));
+  }
+  tritoquad::RepairGeometry geometry;
+  geometry.Points = core.Coords.data();
+  geometry.Triangles = core.Tris.data();
+  vtkIdType splitQuads[2] = { 0, 0 };
+  for (const bool gather : { true, false })
+  {
+    SCOPED_TRACE(gather ? "gathered" : "not gathered");
+    std::vector<vtkIdType> mate = given;
+    tritoquad::RepairReport report;
+    tritoquad::RepairLeftovers(
+      topology, quality, mate, 256, true, nullptr, &report, gather, geometry);
+    EXPECT_EQ(report.Unpairable, 1u);
+    // Still a maximum matching (one unpaired triangle per part), of admissible pairs, and r(2)'s
+    // part unchanged but for where its hole is.
+    std::vector<vtkIdType> unpaired;
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (mate[t] < 0)
+      {
+        unpaired.push_back(t);
+        continue;
+      }
+      ASSERT_EQ(mate[mate[t]], t);
+      ASSERT_EQ(part[t], part[mate[t]]) << t;
+    }
+    ASSERT_EQ(unpaired.size(), 2u);
+    EXPECT_NE(part[unpaired[0]], part[unpaired[1]]);
+    tritoquad::AllQuadMesh mesh;
+    tritoquad::BuildAllQuadMesh(
+      core.Coords.data(), input->GetNumberOfPoints(), core.Tris.data(), topology, mate, {}, mesh);
+    EXPECT_EQ(mesh.NumberOfDividedTriangles, 2);
+    EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
+    vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
+    ExpectConformingQuads(output);
+    splitQuads[gather ? 0 : 1] = mesh.NumberOfSplitQuads;
+  }
+  // Gathered, the divided triangles are next to each other; 23 cells apart, the path between
+  // them splits the quads in between.
+  EXPECT_LE(splitQuads[0], 6);
+  EXPECT_GE(splitQuads[1], 12);
 }
