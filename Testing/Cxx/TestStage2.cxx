@@ -381,6 +381,41 @@ TEST(AllQuadStrips, WindingStripIsNotSplitAllAround)
 // pairing given to the repair is the cells' diagonals, except in column 24, where the pairs of
 // the other band are shifted down by half the tube: its unpaired triangle is the lower-right one
 // of cell (24, 12), 12 quads from the first band's.
+namespace
+{
+// For a repaired pairing of a mesh of two parts, each of odd size, whose pairs may only join
+// triangles of the same part: still a maximum matching of admissible pairs (one unpaired triangle
+// per part), and stage 2's cells conforming, with its two divided triangles, on the surface;
+// splitQuads: how many quads stage 2 split.
+void ConvertWithOneHolePerPart(const CoreMesh& core, vtkPolyData* input,
+  const tritoquad::MeshTopology& topology, const std::vector<vtkIdType>& mate,
+  const std::vector<int>& part, vtkIdType& splitQuads)
+{
+  std::vector<vtkIdType> unpaired;
+  for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
+  {
+    if (mate[t] < 0)
+    {
+      unpaired.push_back(t);
+      continue;
+    }
+    ASSERT_EQ(mate[mate[t]], t);
+    ASSERT_EQ(part[t], part[mate[t]]) << t;
+  }
+  ASSERT_EQ(unpaired.size(), 2u);
+  EXPECT_NE(part[unpaired[0]], part[unpaired[1]]);
+  tritoquad::AllQuadMesh mesh;
+  tritoquad::BuildAllQuadMesh(
+    core.Coords.data(), input->GetNumberOfPoints(), core.Tris.data(), topology, mate, {}, mesh);
+  EXPECT_EQ(mesh.NumberOfDividedTriangles, 2);
+  EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
+  vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
+  ExpectConformingQuads(output);
+  EXPECT_LE(MaxDistanceToSurface(output, input), 1e-9 * Diagonal(input));
+  splitQuads = mesh.NumberOfSplitQuads;
+}
+} // namespace
+
 TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
 {
   const int mu = 48, mv = 24, column = mu / 2, shifted = mv / 2;
@@ -436,30 +471,8 @@ TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
     tritoquad::RepairLeftovers(topology, quality, mate, 4096, true, nullptr, &report, gather,
       run == 1 ? geometry : tritoquad::RepairGeometry());
     EXPECT_EQ(report.Unpairable, 2u);
-    // Still a maximum matching (one unpaired triangle per band), of admissible pairs.
-    std::vector<vtkIdType> unpaired;
-    for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
-    {
-      if (mate[t] < 0)
-      {
-        unpaired.push_back(t);
-        continue;
-      }
-      ASSERT_EQ(mate[mate[t]], t);
-      ASSERT_EQ(band[t], band[mate[t]]) << t;
-    }
-    ASSERT_EQ(unpaired.size(), 2u);
-    EXPECT_NE(band[unpaired[0]], band[unpaired[1]]);
-
-    tritoquad::AllQuadMesh mesh;
-    tritoquad::BuildAllQuadMesh(
-      core.Coords.data(), input->GetNumberOfPoints(), core.Tris.data(), topology, mate, {}, mesh);
-    EXPECT_EQ(mesh.NumberOfDividedTriangles, 2);
-    EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
-    vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
-    ExpectConformingQuads(output);
-    EXPECT_LE(MaxDistanceToSurface(output, input), 1e-9 * Diagonal(input));
-    splitQuads[run] = mesh.NumberOfSplitQuads;
+    ASSERT_NO_FATAL_FAILURE(
+      ConvertWithOneHolePerPart(core, input, topology, mate, band, splitQuads[run]));
   }
   // Next to each other, the divided triangles leave a few quads with one midpoint to join; 12
   // quads apart, the path between them splits the quads in between.
@@ -545,29 +558,8 @@ TEST(AllQuadStrips, AnUnpairableTriangleAndAFarHoleEndNextToEachOther)
     tritoquad::RepairLeftovers(
       topology, quality, mate, 256, true, nullptr, &report, gather, geometry);
     EXPECT_EQ(report.Unpairable, 1u);
-    // Still a maximum matching (one unpaired triangle per part), of admissible pairs, and r(2)'s
-    // part unchanged but for where its hole is.
-    std::vector<vtkIdType> unpaired;
-    for (vtkIdType t = 0; t < n; ++t)
-    {
-      if (mate[t] < 0)
-      {
-        unpaired.push_back(t);
-        continue;
-      }
-      ASSERT_EQ(mate[mate[t]], t);
-      ASSERT_EQ(part[t], part[mate[t]]) << t;
-    }
-    ASSERT_EQ(unpaired.size(), 2u);
-    EXPECT_NE(part[unpaired[0]], part[unpaired[1]]);
-    tritoquad::AllQuadMesh mesh;
-    tritoquad::BuildAllQuadMesh(
-      core.Coords.data(), input->GetNumberOfPoints(), core.Tris.data(), topology, mate, {}, mesh);
-    EXPECT_EQ(mesh.NumberOfDividedTriangles, 2);
-    EXPECT_EQ(mesh.NumberOfUnresolvedQuads, 0);
-    vtkSmartPointer<vtkPolyData> output = CellsAsMesh(core, input->GetNumberOfPoints(), mesh);
-    ExpectConformingQuads(output);
-    splitQuads[gather ? 0 : 1] = mesh.NumberOfSplitQuads;
+    ASSERT_NO_FATAL_FAILURE(
+      ConvertWithOneHolePerPart(core, input, topology, mate, part, splitQuads[gather ? 0 : 1]));
   }
   // Gathered, the divided triangles are next to each other; 23 cells apart, the path between
   // them splits the quads in between.
