@@ -1,6 +1,7 @@
 #include "tqAllQuad.h"
 
 #include "tqGeometry.h"       // TriangleNormal
+#include "tqMemory.h"         // Prefetch
 #include "tqPointPlacement.h" // DividedTriangleWeights, PlaceQuadInterior
 #include "tqQuadFaces.h"      // QuadFaces
 #include "tqQuadTemplates.h"  // QuadTemplate, NumberOfPieces
@@ -345,6 +346,12 @@ private:
       if ((t & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * t / n))
       {
         return;
+      }
+      // The corners of a quad's other triangle, asked for a few triangles ahead (see Prefetch):
+      // the mate is a neighbour, often a row of the mesh away in memory.
+      if (t + PrefetchDistance < n && this->Faces.IsQuad(t + PrefetchDistance))
+      {
+        Prefetch(this->Tris + 3 * this->Faces.MateOf(t + PrefetchDistance));
       }
       if (this->Faces.FaceOf(t) != t)
       {
