@@ -384,9 +384,10 @@ public:
    * (below); otherwise, or if that finds no contact, every hole's tree grown to its end in one
    * more phase (it finds no path: the pairing is a maximum matching), then GatherHoles; not when
    * fewer than two holes are in closed parts of the surface (GatherHoles moves no other).
+   * searchLimit: the bound of the searches that proved them unpairable.
    */
-  void GatherUnpairable(
-    const std::vector<Id>& holes, const std::vector<Id>& unpairable, Monitor* monitor)
+  void GatherUnpairable(const std::vector<Id>& holes, const std::vector<Id>& unpairable,
+    vtkIdType searchLimit, Monitor* monitor)
   {
     if (holes.size() < 2)
     {
@@ -397,7 +398,7 @@ public:
     if (this->Closed && holes.size() == 2 && (isUnpairable(holes[0]) || isUnpairable(holes[1])))
     {
       const bool first = isUnpairable(holes[0]);
-      if (this->GatherPair(first ? holes[0] : holes[1], first ? holes[1] : holes[0]))
+      if (this->GatherPair(first ? holes[0] : holes[1], first ? holes[1] : holes[0], searchLimit))
       {
         return;
       }
@@ -601,10 +602,10 @@ private:
   // does: the other tree to that outer triangle, u's tree to the one it borders if outer, else
   // to that one's mate. False when u's tree has grown beyond the bound since, or when the search
   // finds no contact within a pass of the mesh: the caller then grows the forest.
-  bool GatherPair(Id u, Id other)
+  bool GatherPair(Id u, Id other, vtkIdType searchLimit)
   {
     // u's tree: its outer triangles (the queue of its search) and their mates, with their state.
-    if (this->Augment(u, MaximumGatheredTree) || !this->TreeExhausted)
+    if (this->Augment(u, searchLimit) || !this->TreeExhausted)
     {
       return false;
     }
@@ -695,8 +696,6 @@ private:
     }
     return false;
   }
-  // The largest tree of an unpairable triangle GatherPair takes (the repair's default bound).
-  static constexpr vtkIdType MaximumGatheredTree = 4096;
   const std::vector<Id>* StopAt = nullptr;
   Id Contact = -1;
   Id ContactAcross = -1;
@@ -1261,7 +1260,7 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
           holes.push_back(static_cast<Id>(s));
         }
       }
-      search.GatherUnpairable(holes, unpairable, monitor);
+      search.GatherUnpairable(holes, unpairable, searchLimit, monitor);
       stopped = search.WasStopped();
       if (report && holes.size() >= 2)
       {
