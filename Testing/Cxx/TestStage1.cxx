@@ -7,12 +7,15 @@
 #include "vtkDataArray.h"
 #include "vtkIntArray.h"
 #include "vtkMath.h"
+#include "vtkPoints.h"
 #include "vtkSMPTools.h"
 
 #include <gtest/gtest.h>
 
 #include <map>
+#include <random>
 #include <set>
+#include <string>
 
 using namespace tqtest;
 
@@ -354,4 +357,63 @@ TEST(Pairing, MinimumQualityIsHonouredAndStillNearMaximumMatching)
   CheckPairing(input, output, 30.0, 0.4);
   const vtkIdType best = n - 2 * MaximumMatchingSize(input, 30.0, 0.4);
   EXPECT_LE(CountCells(output).Triangles, best + static_cast<vtkIdType>(0.005 * n));
+}
+
+TEST(Pairing, RepairLeavesAMaximumMatchingOnAClosedSurfaceWithUnpairableTriangles)
+{
+  // The bundled torus with its points moved at random (seeded), and a minimum quality that
+  // forbids many pairs: its admissible pairs then leave small odd parts (triangles no path can
+  // pair, which the repair proves so and keeps out of its forest) on a surface with no boundary
+  // (where Conforming mode gathers what a maximum matching leaves). In every mode the pairs are
+  // as many as the reference's maximum matching, and the conforming output all quads, conforming.
+  vtkSmartPointer<vtkPolyData> torus = ReadData("torus.vtp");
+  const vtkIdType n = torus->GetNumberOfCells();
+  for (const int seed : { 1, 2, 3 })
+  {
+    vtkSmartPointer<vtkPolyData> input = vtkSmartPointer<vtkPolyData>::New();
+    input->DeepCopy(torus);
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> offset(-0.02, 0.02);
+    for (vtkIdType p = 0; p < input->GetNumberOfPoints(); ++p)
+    {
+      double x[3];
+      input->GetPoint(p, x);
+      for (double& c : x)
+      {
+        c += offset(random);
+      }
+      input->GetPoints()->SetPoint(p, x);
+    }
+    for (const double minimumQuality : { 0.6, 0.8 })
+    {
+      SCOPED_TRACE(
+        "seed " + std::to_string(seed) + ", minimum quality " + std::to_string(minimumQuality));
+      const vtkIdType left = n - 2 * MaximumMatchingSize(input, 30.0, minimumQuality);
+      ASSERT_GT(left, 2); // the case meant: several triangles no pairing covers
+      for (const int mode : { vtkTriangleToQuadFilter::KEEP_TRIANGLES,
+             vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::FLIP_WALKS })
+      {
+        vtkSmartPointer<vtkPolyData> output = Convert(input,
+          [&](vtkTriangleToQuadFilter* f)
+          {
+            f->SetAllQuadMode(mode);
+            f->SetMinimumQuality(minimumQuality);
+          });
+        if (mode == vtkTriangleToQuadFilter::KEEP_TRIANGLES)
+        {
+          CheckPairing(input, output, 30.0, minimumQuality);
+          EXPECT_EQ(CountCells(output).Triangles, left);
+        }
+        else
+        {
+          EXPECT_EQ(CountCells(output).Triangles, 0) << mode;
+          EXPECT_EQ(ConformingQuadsDefect(output), "") << mode;
+          if (mode == vtkTriangleToQuadFilter::CONFORMING)
+          {
+            EXPECT_EQ(FieldValue(output, "DividedTriangles"), left);
+          }
+        }
+      }
+    }
+  }
 }
