@@ -5,6 +5,9 @@
 // a region border, and fewer quads than the conforming division.
 #include "TestHelpers.h"
 
+#include "tqConvert.h"
+#include "tqGeometry.h"
+
 #include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkDoubleArray.h"
@@ -508,4 +511,82 @@ TEST(FlipWalks, ProgressIncreasesAndAbortStopsTheWalks)
   EXPECT_FALSE(std::any_of(progress->Values.begin(), progress->Values.end(),
     [](double v) { return v >= 0.9 && v < 1.0; }));
   EXPECT_EQ(filter->GetOutput()->GetNumberOfCells(), 0);
+}
+
+TEST(FlipWalks, AMidpointOnAnInputBoundaryBesideAWalkStaysOnIt)
+{
+  // A self-overlapping planar mesh (found by the fuzzer): Flip Walks' midpoint of edge 1-3, a
+  // boundary edge of triangle (1, 3, 0), which is divided and not walked. With the quality stage
+  // that midpoint was put back onto the nearest walked input triangle, as a point free to move,
+  // and moved off its edge: the output's signed area was no longer the input's. It must stay on
+  // its edge, and the signed area must stay the input's, in both smoothing modes.
+  const double corners[10][2] = { { 15, 15 }, { 11, 1 }, { 9, 12 }, { 14, 2 }, { 1, 0 }, { 0, 2 },
+    { 0, 6 }, { 0, 0 }, { 0, 0 }, { 9, 7 } };
+  std::vector<double> xyz;
+  for (const auto& c : corners)
+  {
+    xyz.insert(xyz.end(), { c[0], c[1], 0.0 });
+  }
+  std::vector<vtkIdType> tris = { 6, 1, 7, 1, 2, 5, 0, 3, 7, 2, 9, 0, 2, 8, 1, 1, 3, 0, 9, 7, 3, 7,
+    9, 6 };
+  tritoquad::TriangleMesh mesh;
+  mesh.Points = xyz.data();
+  mesh.NumberOfPoints = 10;
+  mesh.Triangles = tris.data();
+  mesh.NumberOfTriangles = 8;
+  auto signedArea = [](const std::vector<double>& x, const vtkIdType* ids, vtkIdType count)
+  {
+    double area = 0.0;
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      const double* p = &x[3 * ids[i]];
+      const double* q = &x[3 * ids[(i + 1) % count]];
+      area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+    }
+    return area;
+  };
+  double inputArea = 0.0;
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    inputArea += signedArea(xyz, &tris[3 * t], 3);
+  }
+  for (const auto smoothing : { tritoquad::Smoothing::NewPoints, tritoquad::Smoothing::AllPoints })
+  {
+    SCOPED_TRACE(smoothing == tritoquad::Smoothing::NewPoints ? "New Points" : "All Points");
+    tritoquad::Options options;
+    options.Mode = tritoquad::AllQuadMode::FlipWalks;
+    options.Strategy = tritoquad::PairingStrategy::Greedy;
+    options.RepairSearchLimit = 64;
+    options.Interior = tritoquad::InteriorPoint::Centroid;
+    options.FeatureAngle = 180.0;
+    options.SmoothingMode = smoothing;
+    const tritoquad::QuadMesh quads = tritoquad::Convert(mesh, options);
+    std::vector<double> all = xyz;
+    for (const tritoquad::MovedPoint& p : quads.MovedInputPoints)
+    {
+      tritoquad::EvaluatePoint(p.Place, xyz.data(), &all[3 * p.Id]);
+    }
+    bool midpointFound = false;
+    for (const tritoquad::NewPoint& p : quads.NewPoints)
+    {
+      double x[3];
+      tritoquad::EvaluatePoint(p, xyz.data(), x);
+      all.insert(all.end(), x, x + 3);
+      if (p.NumberOfIds == 2 && std::min(p.Ids[0], p.Ids[1]) == 1 &&
+        std::max(p.Ids[0], p.Ids[1]) == 3)
+      {
+        // On the line through 1 (11, 1) and 3 (14, 2).
+        midpointFound = true;
+        EXPECT_NEAR((x[0] - 11.0) * 1.0 - (x[1] - 1.0) * 3.0, 0.0, 1e-9);
+      }
+    }
+    EXPECT_TRUE(midpointFound);
+    double outputArea = 0.0;
+    for (vtkIdType c = 0; c < quads.GetNumberOfCells(); ++c)
+    {
+      outputArea += signedArea(all, quads.Connectivity.begin() + quads.Offsets[c],
+        quads.Offsets[c + 1] - quads.Offsets[c]);
+    }
+    EXPECT_NEAR(outputArea, inputArea, 1e-9 * (1.0 + std::abs(inputArea)));
+  }
 }
