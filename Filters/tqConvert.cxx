@@ -262,19 +262,38 @@ QuadMesh ConvertSteps(
     walk.RegionLabels = mesh.RegionLabels;
     walk.Usable = usable.data();
     StepRange progress(stage2.Get(), 0.0, 0.5);
+    // (The pairing and the surface's edge counts before the walks: see below.)
+    std::vector<vtkIdType> unwalked = mate;
+    const vtkIdType* unwalkedTriangles = tris;
+    const vtkIdType edgeCounts[3] = { topology.NumberOfBoundaryEdges,
+      topology.NumberOfNonManifoldEdges, topology.NumberOfInconsistentEdges };
     if (!WalkIsolatedTriangles(
           points, tris, walked, topology, mate, walk, result.WalkSource, walks, progress.Get()))
     {
       result.Aborted = true;
       return result;
     }
-    result.NumberOfWalks = walks.Walks;
     if (walks.Walks > 0)
     {
       BuildMeshTopology(walked.data(), n, topology, true);
       tris = walked.data();
+      // A walk re-divides the triangles inside its region only, so the surface keeps its
+      // boundary and manifold edges; where it does not (an input whose triangles repeat or fold
+      // over each other, where a re-divided triangle can repeat an edge outside the region), the
+      // walks are undone and stage 2 divides the isolated triangles as in Conforming mode.
+      if (topology.NumberOfBoundaryEdges != edgeCounts[0] ||
+        topology.NumberOfNonManifoldEdges != edgeCounts[1] ||
+        topology.NumberOfInconsistentEdges != edgeCounts[2])
+      {
+        tris = unwalkedTriangles;
+        BuildMeshTopology(tris, n, topology, true);
+        mate.swap(unwalked);
+        walks.Walks = 0;
+        result.WalksUndone = true;
+      }
     }
-    else
+    result.NumberOfWalks = walks.Walks;
+    if (walks.Walks == 0)
     {
       result.WalkSource.clear();
       std::vector<vtkIdType>().swap(walked);

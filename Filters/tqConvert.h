@@ -89,6 +89,9 @@ struct QuadMesh : AllQuadMesh
   /// that stage 2 kept (not counted in NumberOfPairs).
   vtkIdType NumberOfWalks = 0;
   vtkIdType NumberOfWalkedQuads = 0;
+  /// FlipWalks mode: the walks changed the surface's boundary or manifold edges (an input whose
+  /// triangles repeat or fold over each other) and were undone.
+  bool WalksUndone = false;
   /// FlipWalks mode, inside the conversion: per triangle slot, -1 while it holds its input
   /// triangle, else the input triangle under its walked quad (empty when nothing was walked).
   std::vector<vtkIdType> WalkSource;

@@ -508,9 +508,10 @@ void Walker::Expand(std::int32_t p, double cost)
     {
       continue; // u and v joined across the side a -> b itself: cannot be
     }
-    if (c == q1 || c == q2)
+    if (c == q1 || c == q2 || a == q1 || a == q2 || b == q1 || b == q2 || q1 == q2)
     {
-      continue; // the moving triangle touches the quad along two sides
+      continue; // the moving triangle touches the quad along two sides, or (an input whose
+                // triangles repeat or fold over each other) the pentagon repeats a corner
     }
     s[3] = here.Side[(j + 1) % 3];
     s[4] = here.Side[(j + 2) % 3];

@@ -216,6 +216,12 @@ void vtkTriangleToQuadFilter::ReportInputProblems(vtkPolyData* input,
          "front with the repair is used, which pairs as many triangles, though not with the best "
          "summed quality.");
   }
+  if (mesh.WalksUndone)
+  {
+    vtkWarningMacro("Flip Walks changed the surface's boundary or manifold edges (the input's "
+                    "triangles repeat or fold over each other): the walks are undone, and the "
+                    "isolated triangles are divided as in Conforming mode.");
+  }
   if (mesh.OptimalUnavailable)
   {
     vtkWarningMacro("The Optimal strategy needs LEMON, which this build lacks: the advancing "

@@ -188,7 +188,10 @@ public:
    * further) until two meet and are joined, so that the output is all quads on the input's own
    * points where walks are found; triangles no walk reaches are divided as in CONFORMING. Its
    * walked quads are not unions of two input triangles: TriToQuadOrigin 5, vtkOriginalCellIds the
-   * input triangle under the quad's centroid, vtkPairedCellIds -1 (see tqFlipWalks.h).
+   * input triangle under the quad's centroid, vtkPairedCellIds -1 (see tqFlipWalks.h). On an
+   * input whose triangles repeat or fold over each other, walks that would change the surface's
+   * boundary or manifold edges are all undone, with a warning, and every isolated triangle is
+   * divided as in CONFORMING.
    */
   vtkSetClampMacro(AllQuadMode, int, KEEP_TRIANGLES, FLIP_WALKS);
   vtkGetMacro(AllQuadMode, int);

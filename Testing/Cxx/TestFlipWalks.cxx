@@ -590,3 +590,64 @@ TEST(FlipWalks, AMidpointOnAnInputBoundaryBesideAWalkStaysOnIt)
     EXPECT_NEAR(outputArea, inputArea, 1e-9 * (1.0 + std::abs(inputArea)));
   }
 }
+
+TEST(FlipWalks, WalksThatWouldChangeTheSurfacesEdgesAreUndone)
+{
+  // A self-overlapping planar mesh (found by the fuzzer): triangles fold over each other and two
+  // points share a place, so a walk's re-divided triangles repeat an edge of the mesh outside
+  // its region, and stage 2 made a "quad" with a repeated corner, changing the signed area. The
+  // walks are undone then (reported), and the output is stage 2's Conforming division: every
+  // cell with distinct corners, and the input's signed area.
+  const double corners[10][2] = { { 15, 15 }, { 11, 1 }, { 9, 12 }, { 12, 2 }, { 1, 0 }, { 0, 2 },
+    { 0, 6 }, { 0, 0 }, { 0, 0 }, { 9, 7 } };
+  std::vector<double> xyz;
+  for (const auto& c : corners)
+  {
+    xyz.insert(xyz.end(), { c[0], c[1], 0.0 });
+  }
+  std::vector<vtkIdType> tris = { 6, 1, 7, 1, 2, 9, 0, 3, 7, 2, 9, 0, 2, 8, 1, 1, 2, 0, 9, 7, 3, 7,
+    9, 6 };
+  tritoquad::TriangleMesh mesh;
+  mesh.Points = xyz.data();
+  mesh.NumberOfPoints = 10;
+  mesh.Triangles = tris.data();
+  mesh.NumberOfTriangles = 8;
+  tritoquad::Options options;
+  options.Mode = tritoquad::AllQuadMode::FlipWalks;
+  options.Strategy = tritoquad::PairingStrategy::Greedy;
+  options.RepairSearchLimit = 64;
+  options.FeatureAngle = 180.0;
+  options.SmoothingMode = tritoquad::Smoothing::Off;
+  const tritoquad::QuadMesh quads = tritoquad::Convert(mesh, options);
+  EXPECT_TRUE(quads.WalksUndone);
+  EXPECT_EQ(quads.NumberOfWalks, 0);
+  std::vector<double> all = xyz;
+  for (const tritoquad::NewPoint& p : quads.NewPoints)
+  {
+    double x[3];
+    tritoquad::EvaluatePoint(p, xyz.data(), x);
+    all.insert(all.end(), x, x + 3);
+  }
+  double inputArea = 0.0, outputArea = 0.0;
+  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
+  {
+    const double* a = &xyz[3 * tris[3 * t]];
+    const double* b = &xyz[3 * tris[3 * t + 1]];
+    const double* c = &xyz[3 * tris[3 * t + 2]];
+    inputArea += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
+  }
+  for (vtkIdType c = 0; c < quads.GetNumberOfCells(); ++c)
+  {
+    const vtkIdType* ids = quads.Connectivity.begin() + quads.Offsets[c];
+    const vtkIdType count = quads.Offsets[c + 1] - quads.Offsets[c];
+    const std::set<vtkIdType> distinct(ids, ids + count);
+    EXPECT_EQ(static_cast<vtkIdType>(distinct.size()), count) << "cell " << c;
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      const double* p = &all[3 * ids[i]];
+      const double* q = &all[3 * ids[(i + 1) % count]];
+      outputArea += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+    }
+  }
+  EXPECT_NEAR(outputArea, inputArea, 1e-9 * (1.0 + std::abs(inputArea)));
+}
