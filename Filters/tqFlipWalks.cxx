@@ -508,10 +508,9 @@ void Walker::Expand(std::int32_t p, double cost)
     {
       continue; // u and v joined across the side a -> b itself: cannot be
     }
-    if (c == q1 || c == q2 || a == q1 || a == q2 || b == q1 || b == q2 || q1 == q2)
+    if (c == q1 || c == q2)
     {
-      continue; // the moving triangle touches the quad along two sides, or (an input whose
-                // triangles repeat or fold over each other) the pentagon repeats a corner
+      continue; // the moving triangle touches the quad along two sides
     }
     s[3] = here.Side[(j + 1) % 3];
     s[4] = here.Side[(j + 2) % 3];
@@ -994,35 +993,14 @@ void PlaceOnInputTriangles(const double* points, const vtkIdType* input,
     candidates.clear();
     if (np.NumberOfIds == 2)
     {
-      // The midpoint of an input edge: stored on an input triangle of that edge, a re-divided
-      // one at its first end, else one at either end or next to those (the edge's own triangle
-      // need not be re-divided: a boundary triangle beside a walk). On no input triangle there,
-      // its edge is one a walk made, and the point is placed as the others below.
-      auto hasEdge = [&](vtkIdType u)
-      {
-        const vtkIdType* c = input + 3 * u;
-        auto has = [c](vtkIdType p) { return c[0] == p || c[1] == p || c[2] == p; };
-        return has(np.Ids[0]) && has(np.Ids[1]);
-      };
+      // The midpoint of an input edge: stored on an input triangle of that edge.
       around(np.Ids[0], candidates);
-      auto edge = std::find_if(candidates.begin(), candidates.end(), hasEdge);
-      if (edge == candidates.end())
-      {
-        around(np.Ids[1], candidates);
-        const size_t atEnds = candidates.size();
-        for (size_t k = 0; k < atEnds; ++k)
+      const auto edge = std::find_if(candidates.begin(), candidates.end(),
+        [&](vtkIdType u)
         {
-          for (vtkIdType h = 3 * candidates[k]; h < 3 * candidates[k] + 3; ++h)
-          {
-            if (inputTopology.Twin[h] >= 0)
-            {
-              candidates.push_back(TriangleOf(inputTopology.Twin[h]));
-            }
-          }
-        }
-        std::sort(candidates.begin(), candidates.end());
-        edge = std::find_if(candidates.begin(), candidates.end(), hasEdge);
-      }
+          const vtkIdType* c = input + 3 * u;
+          return c[0] == np.Ids[1] || c[1] == np.Ids[1] || c[2] == np.Ids[1];
+        });
       if (edge != candidates.end())
       {
         np.Triangle = *edge;

@@ -26,6 +26,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace tqtest;
@@ -513,28 +514,32 @@ TEST(FlipWalks, ProgressIncreasesAndAbortStopsTheWalks)
   EXPECT_EQ(filter->GetOutput()->GetNumberOfCells(), 0);
 }
 
-TEST(FlipWalks, AMidpointOnAnInputBoundaryBesideAWalkStaysOnIt)
+namespace
 {
-  // A self-overlapping planar mesh (found by the fuzzer): Flip Walks' midpoint of edge 1-3, a
-  // boundary edge of triangle (1, 3, 0), which is divided and not walked. With the quality stage
-  // that midpoint was put back onto the nearest walked input triangle, as a point free to move,
-  // and moved off its edge: the output's signed area was no longer the input's. It must stay on
-  // its edge, and the signed area must stay the input's, in both smoothing modes.
-  const double corners[10][2] = { { 15, 15 }, { 11, 1 }, { 9, 12 }, { 14, 2 }, { 1, 0 }, { 0, 2 },
-    { 0, 6 }, { 0, 0 }, { 0, 0 }, { 9, 7 } };
-  std::vector<double> xyz;
-  for (const auto& c : corners)
+// A planar mesh of 10 points on a 16 x 16 grid and 8 triangles, as the fuzzer builds them.
+struct PlanarCase
+{
+  std::vector<double> Xyz;
+  std::vector<vtkIdType> Tris;
+  PlanarCase(const double (&corners)[10][2], std::vector<vtkIdType> tris)
+    : Tris(std::move(tris))
   {
-    xyz.insert(xyz.end(), { c[0], c[1], 0.0 });
+    for (const auto& c : corners)
+    {
+      this->Xyz.insert(this->Xyz.end(), { c[0], c[1], 0.0 });
+    }
   }
-  std::vector<vtkIdType> tris = { 6, 1, 7, 1, 2, 5, 0, 3, 7, 2, 9, 0, 2, 8, 1, 1, 3, 0, 9, 7, 3, 7,
-    9, 6 };
-  tritoquad::TriangleMesh mesh;
-  mesh.Points = xyz.data();
-  mesh.NumberOfPoints = 10;
-  mesh.Triangles = tris.data();
-  mesh.NumberOfTriangles = 8;
-  auto signedArea = [](const std::vector<double>& x, const vtkIdType* ids, vtkIdType count)
+  tritoquad::TriangleMesh Mesh() const
+  {
+    tritoquad::TriangleMesh mesh;
+    mesh.Points = this->Xyz.data();
+    mesh.NumberOfPoints = static_cast<vtkIdType>(this->Xyz.size() / 3);
+    mesh.Triangles = this->Tris.data();
+    mesh.NumberOfTriangles = static_cast<vtkIdType>(this->Tris.size() / 3);
+    return mesh;
+  }
+  // The signed area (about +z) of a polygon of points x.
+  static double SignedArea(const std::vector<double>& x, const vtkIdType* ids, vtkIdType count)
   {
     double area = 0.0;
     for (vtkIdType i = 0; i < count; ++i)
@@ -544,50 +549,92 @@ TEST(FlipWalks, AMidpointOnAnInputBoundaryBesideAWalkStaysOnIt)
       area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
     }
     return area;
-  };
-  double inputArea = 0.0;
-  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
-  {
-    inputArea += signedArea(xyz, &tris[3 * t], 3);
   }
-  for (const auto smoothing : { tritoquad::Smoothing::NewPoints, tritoquad::Smoothing::AllPoints })
+  double InputArea() const
   {
-    SCOPED_TRACE(smoothing == tritoquad::Smoothing::NewPoints ? "New Points" : "All Points");
-    tritoquad::Options options;
-    options.Mode = tritoquad::AllQuadMode::FlipWalks;
-    options.Strategy = tritoquad::PairingStrategy::Greedy;
-    options.RepairSearchLimit = 64;
-    options.Interior = tritoquad::InteriorPoint::Centroid;
-    options.FeatureAngle = 180.0;
-    options.SmoothingMode = smoothing;
-    const tritoquad::QuadMesh quads = tritoquad::Convert(mesh, options);
-    std::vector<double> all = xyz;
+    double area = 0.0;
+    for (size_t t = 0; t < this->Tris.size(); t += 3)
+    {
+      area += SignedArea(this->Xyz, &this->Tris[t], 3);
+    }
+    return area;
+  }
+  // The output's points (input points moved by the quality stage, then the new points).
+  std::vector<double> OutputPoints(const tritoquad::QuadMesh& quads) const
+  {
+    std::vector<double> all = this->Xyz;
     for (const tritoquad::MovedPoint& p : quads.MovedInputPoints)
     {
-      tritoquad::EvaluatePoint(p.Place, xyz.data(), &all[3 * p.Id]);
+      tritoquad::EvaluatePoint(p.Place, this->Xyz.data(), &all[3 * p.Id]);
     }
-    bool midpointFound = false;
     for (const tritoquad::NewPoint& p : quads.NewPoints)
     {
       double x[3];
-      tritoquad::EvaluatePoint(p, xyz.data(), x);
+      tritoquad::EvaluatePoint(p, this->Xyz.data(), x);
       all.insert(all.end(), x, x + 3);
+    }
+    return all;
+  }
+  static double OutputArea(const tritoquad::QuadMesh& quads, const std::vector<double>& all)
+  {
+    double area = 0.0;
+    for (vtkIdType c = 0; c < quads.GetNumberOfCells(); ++c)
+    {
+      area += SignedArea(all, quads.Connectivity.begin() + quads.Offsets[c],
+        quads.Offsets[c + 1] - quads.Offsets[c]);
+    }
+    return area;
+  }
+};
+
+// Flip Walks as the fuzzer ran it (Greedy pairing, a repair bound of 64, no feature angle).
+tritoquad::Options FuzzedFlipWalks(tritoquad::Smoothing smoothing)
+{
+  tritoquad::Options options;
+  options.Mode = tritoquad::AllQuadMode::FlipWalks;
+  options.Strategy = tritoquad::PairingStrategy::Greedy;
+  options.RepairSearchLimit = 64;
+  options.Interior = tritoquad::InteriorPoint::Centroid;
+  options.FeatureAngle = 180.0;
+  options.SmoothingMode = smoothing;
+  return options;
+}
+} // namespace
+
+TEST(FlipWalks, AMidpointOnAnInputBoundaryBesideAWalkStaysOnIt)
+{
+  // A self-overlapping planar mesh (found by the fuzzer). Its walk made a quad with side 1-3, an
+  // edge of the mesh outside the walk's region (a boundary edge of triangle (1, 3, 0), which is
+  // divided), and with the quality stage that side's midpoint, put back onto the nearest walked
+  // input triangle as a point free to move, moved off the boundary: the output's signed area was
+  // no longer the input's. Such walks are undone now. The midpoint of edge 1-3 (the division's)
+  // stays on its edge, and the signed area stays the input's, in both smoothing modes.
+  const double corners[10][2] = { { 15, 15 }, { 11, 1 }, { 9, 12 }, { 14, 2 }, { 1, 0 }, { 0, 2 },
+    { 0, 6 }, { 0, 0 }, { 0, 0 }, { 9, 7 } };
+  const PlanarCase input(
+    corners, { 6, 1, 7, 1, 2, 5, 0, 3, 7, 2, 9, 0, 2, 8, 1, 1, 3, 0, 9, 7, 3, 7, 9, 6 });
+  for (const auto smoothing : { tritoquad::Smoothing::NewPoints, tritoquad::Smoothing::AllPoints })
+  {
+    SCOPED_TRACE(smoothing == tritoquad::Smoothing::NewPoints ? "New Points" : "All Points");
+    const tritoquad::QuadMesh quads = tritoquad::Convert(input.Mesh(), FuzzedFlipWalks(smoothing));
+    EXPECT_TRUE(quads.WalksUndone);
+    const std::vector<double> all = input.OutputPoints(quads);
+    bool midpointFound = false;
+    for (size_t k = 0; k < quads.NewPoints.size(); ++k)
+    {
+      const tritoquad::NewPoint& p = quads.NewPoints[k];
       if (p.NumberOfIds == 2 && std::min(p.Ids[0], p.Ids[1]) == 1 &&
         std::max(p.Ids[0], p.Ids[1]) == 3)
       {
         // On the line through 1 (11, 1) and 3 (14, 2).
         midpointFound = true;
+        const double* x = &all[3 * (10 + k)];
         EXPECT_NEAR((x[0] - 11.0) * 1.0 - (x[1] - 1.0) * 3.0, 0.0, 1e-9);
       }
     }
     EXPECT_TRUE(midpointFound);
-    double outputArea = 0.0;
-    for (vtkIdType c = 0; c < quads.GetNumberOfCells(); ++c)
-    {
-      outputArea += signedArea(all, quads.Connectivity.begin() + quads.Offsets[c],
-        quads.Offsets[c + 1] - quads.Offsets[c]);
-    }
-    EXPECT_NEAR(outputArea, inputArea, 1e-9 * (1.0 + std::abs(inputArea)));
+    EXPECT_NEAR(PlanarCase::OutputArea(quads, all), input.InputArea(),
+      1e-9 * (1.0 + std::abs(input.InputArea())));
   }
 }
 
@@ -600,54 +647,19 @@ TEST(FlipWalks, WalksThatWouldChangeTheSurfacesEdgesAreUndone)
   // cell with distinct corners, and the input's signed area.
   const double corners[10][2] = { { 15, 15 }, { 11, 1 }, { 9, 12 }, { 12, 2 }, { 1, 0 }, { 0, 2 },
     { 0, 6 }, { 0, 0 }, { 0, 0 }, { 9, 7 } };
-  std::vector<double> xyz;
-  for (const auto& c : corners)
-  {
-    xyz.insert(xyz.end(), { c[0], c[1], 0.0 });
-  }
-  std::vector<vtkIdType> tris = { 6, 1, 7, 1, 2, 9, 0, 3, 7, 2, 9, 0, 2, 8, 1, 1, 2, 0, 9, 7, 3, 7,
-    9, 6 };
-  tritoquad::TriangleMesh mesh;
-  mesh.Points = xyz.data();
-  mesh.NumberOfPoints = 10;
-  mesh.Triangles = tris.data();
-  mesh.NumberOfTriangles = 8;
-  tritoquad::Options options;
-  options.Mode = tritoquad::AllQuadMode::FlipWalks;
-  options.Strategy = tritoquad::PairingStrategy::Greedy;
-  options.RepairSearchLimit = 64;
-  options.FeatureAngle = 180.0;
-  options.SmoothingMode = tritoquad::Smoothing::Off;
-  const tritoquad::QuadMesh quads = tritoquad::Convert(mesh, options);
+  const PlanarCase input(
+    corners, { 6, 1, 7, 1, 2, 9, 0, 3, 7, 2, 9, 0, 2, 8, 1, 1, 2, 0, 9, 7, 3, 7, 9, 6 });
+  const tritoquad::QuadMesh quads =
+    tritoquad::Convert(input.Mesh(), FuzzedFlipWalks(tritoquad::Smoothing::Off));
   EXPECT_TRUE(quads.WalksUndone);
   EXPECT_EQ(quads.NumberOfWalks, 0);
-  std::vector<double> all = xyz;
-  for (const tritoquad::NewPoint& p : quads.NewPoints)
-  {
-    double x[3];
-    tritoquad::EvaluatePoint(p, xyz.data(), x);
-    all.insert(all.end(), x, x + 3);
-  }
-  double inputArea = 0.0, outputArea = 0.0;
-  for (vtkIdType t = 0; t < mesh.NumberOfTriangles; ++t)
-  {
-    const double* a = &xyz[3 * tris[3 * t]];
-    const double* b = &xyz[3 * tris[3 * t + 1]];
-    const double* c = &xyz[3 * tris[3 * t + 2]];
-    inputArea += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
-  }
   for (vtkIdType c = 0; c < quads.GetNumberOfCells(); ++c)
   {
     const vtkIdType* ids = quads.Connectivity.begin() + quads.Offsets[c];
     const vtkIdType count = quads.Offsets[c + 1] - quads.Offsets[c];
     const std::set<vtkIdType> distinct(ids, ids + count);
     EXPECT_EQ(static_cast<vtkIdType>(distinct.size()), count) << "cell " << c;
-    for (vtkIdType i = 0; i < count; ++i)
-    {
-      const double* p = &all[3 * ids[i]];
-      const double* q = &all[3 * ids[(i + 1) % count]];
-      outputArea += 0.5 * (p[0] * q[1] - q[0] * p[1]);
-    }
   }
-  EXPECT_NEAR(outputArea, inputArea, 1e-9 * (1.0 + std::abs(inputArea)));
+  EXPECT_NEAR(PlanarCase::OutputArea(quads, input.OutputPoints(quads)), input.InputArea(),
+    1e-9 * (1.0 + std::abs(input.InputArea())));
 }
