@@ -266,7 +266,7 @@ public:
    * order of their ids. A tree in a part of the surface with a boundary is left as it is: its
    * T-join path can end there; a tree that borders none left is not moved.
    */
-  void GatherHoles(const std::vector<Id>& roots)
+  void GatherHoles(const std::vector<Id>& roots, const std::vector<unsigned char>* open = nullptr)
   {
     // Per root: whether its tree is settled (its hole moved, or left where it is: see below).
     // The trees left and not settled: with fewer than two there is nothing to gather (and a
@@ -293,43 +293,12 @@ public:
     };
     // The trees in a part of the surface (connected across manifold edges) that has a boundary
     // or a non-manifold edge are not moved: their T-join paths can end there. (Searched from
-    // their roots only when the surface has such edges at all.)
+    // their roots only when the surface has such edges at all; open: already known, per root.)
     const Id n = static_cast<Id>(this->Size);
     if (!this->Closed)
     {
-      std::vector<Id> part(n, -1), stack;
-      std::vector<unsigned char> partIsOpen;
-      for (size_t i = 0; i < roots.size(); ++i)
-      {
-        if (this->IsDead(static_cast<Id>(i)))
-        {
-          continue;
-        }
-        if (part[roots[i]] < 0)
-        {
-          const Id label = static_cast<Id>(partIsOpen.size());
-          bool open = false;
-          part[roots[i]] = label;
-          stack.assign(1, roots[i]);
-          while (!stack.empty())
-          {
-            const Id t = stack.back();
-            stack.pop_back();
-            for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
-            {
-              const Id w = this->Across(h);
-              open = open || w < 0;
-              if (w >= 0 && part[w] < 0)
-              {
-                part[w] = label;
-                stack.push_back(w);
-              }
-            }
-          }
-          partIsOpen.push_back(open);
-        }
-        settled[i] = partIsOpen[part[roots[i]]];
-      }
+      settled =
+        open ? *open : this->InOpenParts(roots, [this](size_t i) { return !this->IsDead(Id(i)); });
     }
     // The holes of t's tree (t outer in it) and of a tree across one of t's edges.
     auto gatherAt = [&](Id t)
@@ -403,16 +372,20 @@ public:
         return;
       }
     }
-    if (!this->Closed &&
-      std::count_if(holes.begin(), holes.end(), [this](Id t) { return this->InClosedPart(t); }) < 2)
+    std::vector<unsigned char> open;
+    if (!this->Closed)
     {
-      return;
+      open = this->InOpenParts(holes, [](size_t) { return true; });
+      if (std::count(open.begin(), open.end(), 0) < 2)
+      {
+        return;
+      }
     }
     bool finished = false;
     this->AugmentAll(holes, size_t(-1), true, finished, monitor);
     if (finished && !this->Stopped)
     {
-      this->GatherHoles(holes);
+      this->GatherHoles(holes, this->Closed ? nullptr : &open);
     }
   }
 
@@ -655,30 +628,46 @@ private:
     this->MoveHole(outer ? this->ContactAcross : this->Node[this->ContactAcross].Mate);
     return true;
   }
-  // Whether the part of the surface that holds t (connected across manifold edges) has no
-  // boundary or non-manifold edge: searched breadth-first from t up to the first such edge.
-  bool InClosedPart(Id t)
+  // For each triangles[i] with include(i): whether its part of the surface (connected across
+  // manifold edges) has a boundary or a non-manifold edge (0 for the others). Each part is
+  // flooded once, whatever the number of triangles in it.
+  template <typename Include>
+  std::vector<unsigned char> InOpenParts(const std::vector<Id>& triangles, Include include) const
   {
-    std::vector<unsigned char> seen(this->Size, 0);
-    std::vector<Id> part(1, t);
-    seen[t] = 1;
-    for (size_t k = 0; k < part.size(); ++k)
+    std::vector<Id> part(this->Size, -1), stack;
+    std::vector<unsigned char> partIsOpen, open(triangles.size(), 0);
+    for (size_t i = 0; i < triangles.size(); ++i)
     {
-      for (vtkIdType h = 3 * vtkIdType(part[k]); h < 3 * vtkIdType(part[k]) + 3; ++h)
+      if (!include(i))
       {
-        const Id w = this->Across(h);
-        if (w < 0)
-        {
-          return false;
-        }
-        if (!seen[w])
-        {
-          seen[w] = 1;
-          part.push_back(w);
-        }
+        continue;
       }
+      if (part[triangles[i]] < 0)
+      {
+        const Id label = static_cast<Id>(partIsOpen.size());
+        bool isOpen = false;
+        part[triangles[i]] = label;
+        stack.assign(1, triangles[i]);
+        while (!stack.empty())
+        {
+          const Id t = stack.back();
+          stack.pop_back();
+          for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
+          {
+            const Id w = this->Across(h);
+            isOpen = isOpen || w < 0;
+            if (w >= 0 && part[w] < 0)
+            {
+              part[w] = label;
+              stack.push_back(w);
+            }
+          }
+        }
+        partIsOpen.push_back(isOpen);
+      }
+      open[i] = partIsOpen[part[triangles[i]]];
     }
-    return true;
+    return open;
   }
   // Whether v borders a triangle of *StopAt (across any manifold edge): Contact and
   // ContactAcross then say where.
