@@ -1,6 +1,6 @@
 #include "tqCandidatePairs.h"
 
-#include "tqGeometry.h" // QuadQuality, MinimumCornerSine
+#include "tqGeometry.h" // QuadQuality, MinimumCornerSine, LaneCross, LaneSelect, LaneArcSineOfRoot
 #include "tqMemory.h"   // AssignLarge
 
 #include "vtkMath.h"
@@ -63,8 +63,6 @@ struct alignas(16) CandidateBatch : CornerLanes<BatchSize>
 void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
 {
   const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
-  auto select = [](__m128d mask, __m128d a, __m128d b)
-  { return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b)); };
   __m128d p[4][3];
   for (int k = 0; k < 4; ++k)
   {
@@ -123,38 +121,15 @@ void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
     const __m128d dot2 = _mm_mul_pd(d, d);
     const __m128d worse =
       _mm_cmpgt_pd(_mm_mul_pd(dot2, worstLengths2), _mm_mul_pd(worstDot2, lengths2));
-    worstDot2 = select(worse, dot2, worstDot2);
-    worstLengths2 = select(worse, lengths2, worstLengths2);
+    worstDot2 = LaneSelect(worse, dot2, worstDot2);
+    worstLengths2 = LaneSelect(worse, lengths2, worstLengths2);
   }
   // ArcSineOfRoot of min(1, worstDot2 / worstLengths2), and eta.
-  const __m128d q = _mm_min_pd(_mm_div_pd(worstDot2, worstLengths2), one);
-  const __m128d low = _mm_cmple_pd(q, _mm_set1_pd(0.5));
-  const __m128d z = select(low, q, _mm_sub_pd(one, q));
-  const __m128d root = _mm_sqrt_pd(_mm_max_pd(z, zero));
-  const __m128d z2 = _mm_mul_pd(z, z);
-  const __m128d z4 = _mm_mul_pd(z2, z2);
-  const __m128d z8 = _mm_mul_pd(z4, z4);
-  auto plus = [&z](double a, double b)
-  { return _mm_add_pd(_mm_set1_pd(a), _mm_mul_pd(_mm_set1_pd(b), z)); };
-  auto minus = [&z](double a, double b)
-  { return _mm_sub_pd(_mm_set1_pd(a), _mm_mul_pd(_mm_set1_pd(b), z)); };
-  const __m128d b0 = _mm_add_pd(
-    plus(1.0, 0.16666666666666666), _mm_mul_pd(z2, plus(0.07500000003069862, 0.04464285332099664)));
-  const __m128d b1 = _mm_add_pd(plus(0.03038213490899237, 0.022366957259968553),
-    _mm_mul_pd(z2, plus(0.017441713424829634, 0.012940751028600582)));
-  const __m128d b2 = _mm_add_pd(minus(0.019843034677124324, 0.03868131355491648),
-    _mm_mul_pd(z2, minus(0.2153860102649252, 0.6411609448781315)));
-  const __m128d b3 = _mm_add_pd(minus(1.4825757684418803, 2.37779862915196),
-    _mm_mul_pd(z2, minus(2.60563741274949, 1.729163385165592)));
-  const __m128d f = _mm_add_pd(_mm_add_pd(b0, _mm_mul_pd(z4, b1)),
-    _mm_mul_pd(z8,
-      _mm_add_pd(
-        _mm_add_pd(b2, _mm_mul_pd(z4, b3)), _mm_mul_pd(z8, _mm_set1_pd(0.5485291097146792)))));
-  const __m128d a = _mm_mul_pd(root, f);
-  const __m128d deviation = select(low, a, _mm_sub_pd(_mm_set1_pd(1.5707963267948966), a));
+  const __m128d deviation =
+    LaneArcSineOfRoot(_mm_min_pd(_mm_div_pd(worstDot2, worstLengths2), one));
   const __m128d eta =
     _mm_max_pd(_mm_sub_pd(one, _mm_mul_pd(deviation, _mm_set1_pd(2.0 / vtkMath::Pi()))), zero);
-  _mm_store_pd(&batch.Score[j], select(valid, eta, _mm_set1_pd(-1.0)));
+  _mm_store_pd(&batch.Score[j], LaneSelect(valid, eta, _mm_set1_pd(-1.0)));
 }
 #endif
 

@@ -37,6 +37,14 @@ constexpr double MinimumCornerSine = 0.0174524064372835;
 /// normal): strictly convex, however sharp; the score (eta) is what rates sharp corners.
 constexpr double ConvexCornerSine = 1e-9;
 
+/// The coefficients of ArcSineOfRoot's f (the magnitudes: the terms of b2 and b3 in z are
+/// subtracted), shared with LaneArcSineOfRoot.
+constexpr double ArcSineOfRootTerms[17] = { 1.0, 0.16666666666666666, 0.07500000003069862,
+  0.04464285332099664, 0.03038213490899237, 0.022366957259968553, 0.017441713424829634,
+  0.012940751028600582, 0.019843034677124324, 0.03868131355491648, 0.2153860102649252,
+  0.6411609448781315, 1.4825757684418803, 2.37779862915196, 2.60563741274949, 1.729163385165592,
+  0.5485291097146792 };
+
 /**
  * asin(sqrt(q)) for q in [0, 1]: the angle whose sine squared is q, which is how a quad corner's
  * deviation from 90 degrees comes (its cosine squared), as std::asin(std::sqrt(q)) to a relative
@@ -68,15 +76,12 @@ inline double ArcSineOfRoot(double q)
   const double z2 = z * z;
   const double z4 = z2 * z2;
   const double z8 = z4 * z4;
-  const double b0 =
-    (1.0 + 0.16666666666666666 * z) + z2 * (0.07500000003069862 + 0.04464285332099664 * z);
-  const double b1 = (0.03038213490899237 + 0.022366957259968553 * z) +
-    z2 * (0.017441713424829634 + 0.012940751028600582 * z);
-  const double b2 = (0.019843034677124324 - 0.03868131355491648 * z) +
-    z2 * (0.2153860102649252 - 0.6411609448781315 * z);
-  const double b3 =
-    (1.4825757684418803 - 2.37779862915196 * z) + z2 * (2.60563741274949 - 1.729163385165592 * z);
-  const double f = (b0 + z4 * b1) + z8 * ((b2 + z4 * b3) + z8 * 0.5485291097146792);
+  const double* t = ArcSineOfRootTerms;
+  const double b0 = (t[0] + t[1] * z) + z2 * (t[2] + t[3] * z);
+  const double b1 = (t[4] + t[5] * z) + z2 * (t[6] + t[7] * z);
+  const double b2 = (t[8] - t[9] * z) + z2 * (t[10] - t[11] * z);
+  const double b3 = (t[12] - t[13] * z) + z2 * (t[14] - t[15] * z);
+  const double f = (b0 + z4 * b1) + z8 * ((b2 + z4 * b3) + z8 * t[16]);
   const double a = root * f;
   return pick(low, a, 1.5707963267948966 - a);
 }
@@ -136,6 +141,37 @@ inline __m128d LaneDot(const __m128d a[3], const __m128d b[3])
 {
   return _mm_add_pd(
     _mm_add_pd(_mm_mul_pd(a[0], b[0]), _mm_mul_pd(a[1], b[1])), _mm_mul_pd(a[2], b[2]));
+}
+/// Per lane, a where mask is set, else b.
+inline __m128d LaneSelect(__m128d mask, __m128d a, __m128d b)
+{
+  return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
+}
+/// ArcSineOfRoot on two lanes at once, in its operations and order (the same values), its pick
+/// as a mask.
+inline __m128d LaneArcSineOfRoot(__m128d q)
+{
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d low = _mm_cmple_pd(q, _mm_set1_pd(0.5));
+  const __m128d z = LaneSelect(low, q, _mm_sub_pd(one, q));
+  const __m128d root = _mm_sqrt_pd(_mm_max_pd(z, _mm_setzero_pd()));
+  const __m128d z2 = _mm_mul_pd(z, z);
+  const __m128d z4 = _mm_mul_pd(z2, z2);
+  const __m128d z8 = _mm_mul_pd(z4, z4);
+  const double* t = ArcSineOfRootTerms;
+  auto plus = [&z](double a, double b)
+  { return _mm_add_pd(_mm_set1_pd(a), _mm_mul_pd(_mm_set1_pd(b), z)); };
+  auto minus = [&z](double a, double b)
+  { return _mm_sub_pd(_mm_set1_pd(a), _mm_mul_pd(_mm_set1_pd(b), z)); };
+  const __m128d b0 = _mm_add_pd(plus(t[0], t[1]), _mm_mul_pd(z2, plus(t[2], t[3])));
+  const __m128d b1 = _mm_add_pd(plus(t[4], t[5]), _mm_mul_pd(z2, plus(t[6], t[7])));
+  const __m128d b2 = _mm_add_pd(minus(t[8], t[9]), _mm_mul_pd(z2, minus(t[10], t[11])));
+  const __m128d b3 = _mm_add_pd(minus(t[12], t[13]), _mm_mul_pd(z2, minus(t[14], t[15])));
+  const __m128d f = _mm_add_pd(_mm_add_pd(b0, _mm_mul_pd(z4, b1)),
+    _mm_mul_pd(
+      z8, _mm_add_pd(_mm_add_pd(b2, _mm_mul_pd(z4, b3)), _mm_mul_pd(z8, _mm_set1_pd(t[16])))));
+  const __m128d a = _mm_mul_pd(root, f);
+  return LaneSelect(low, a, _mm_sub_pd(_mm_set1_pd(1.5707963267948966), a));
 }
 #endif
 
