@@ -70,6 +70,11 @@ int main(int argc, char* argv[])
   for (; first < argc && argv[first][0] == '-'; ++first)
   {
     const std::string option = argv[first];
+    if (option != "--unguided" && option != "--quad-dominant")
+    {
+      std::fprintf(stderr, "tritoquad_repair: unknown option %s\n", option.c_str());
+      return 1;
+    }
     unguided = unguided || option == "--unguided";
     gatherHoles = gatherHoles && option != "--quad-dominant";
   }
