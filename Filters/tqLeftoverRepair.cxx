@@ -50,24 +50,34 @@ public:
     const std::vector<vtkIdType>& mate)
     : Twin(topology.Twin)
     , Closed(topology.NumberOfBoundaryEdges == 0 && topology.NumberOfNonManifoldEdges == 0)
-    , Admissible(admissible)
   {
-    // Only the stamps (0: no search yet) and the mates need a value: the rest is set when a
-    // search first touches a triangle. Every record is written here, so its pages are mapped in
-    // one call first (PrepareForWriting): at a million triangles that takes 0.005-0.007 s, where
-    // faulting them in one by one as the loop wrote them took 0.010-0.045 s.
+    // Only the stamps (0: no search yet), the mates and the admissible neighbours need a value:
+    // the rest is set when a search first touches a triangle. Every record is written here, so
+    // its pages are mapped in one call first (PrepareForWriting): at a million triangles that
+    // takes 0.005-0.007 s, where faulting them in one by one as the loop wrote them took
+    // 0.010-0.045 s.
     this->Size = topology.NumberOfTriangles;
     const size_t bytes = this->Size * sizeof(TriangleState);
-    this->Node.reset(static_cast<TriangleState*>(std::malloc(bytes)));
-    if (!this->Node && bytes > 0)
+    // On a cache line of its own each (malloc's blocks start 16 bytes into one): 64 bytes more.
+    this->Storage.reset(static_cast<unsigned char*>(std::malloc(bytes + 64)));
+    if (!this->Storage)
     {
       throw std::bad_alloc();
     }
-    PrepareForWriting(this->Node.get(), bytes);
+    const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(this->Storage.get());
+    this->Node = reinterpret_cast<TriangleState*>((start + 63) & ~std::uintptr_t(63));
+    PrepareForWriting(this->Node, bytes);
     for (vtkIdType v = 0; v < this->Size; ++v)
     {
-      this->Node[v].Stamp = 0;
-      this->Node[v].Mate = static_cast<Id>(mate[v]);
+      TriangleState& node = this->Node[v];
+      node.Stamp = 0;
+      node.Walked = 0;
+      node.Mate = static_cast<Id>(mate[v]);
+      for (int i = 0; i < 3; ++i)
+      {
+        const vtkIdType h = 3 * v + i;
+        node.Neighbour[i] = (admissible[v] >> i) & 1 ? this->Twin[h] / 3 : Id(-1);
+      }
     }
   }
 
@@ -116,39 +126,34 @@ public:
       }
       // Ask for what later entries will read (tqMemory.h Prefetch): the trees of a phase spread
       // over the whole mesh, and at 4 million triangles a phase waited for each entry's data.
-      // PrefetchDistance entries ahead, the entry's own half-edges, state and sides; half as far
-      // ahead (its half-edges have arrived by then), its neighbours' state; a quarter as far, the
+      // PrefetchDistance entries ahead, the entry's own state; half as far ahead (it has arrived
+      // by then, with the entry's neighbours), its neighbours' state; a quarter as far, the
       // state of their mates (the triangles a step makes outer). On Gmsh's frontal square the
       // repair took 0.46 s with the first two, 0.73 s without, at 4 million triangles.
       // (Written here, not in a function of its own: see Prefetch.)
       if (head + PrefetchDistance < this->Queue.size())
       {
-        const Id ahead = this->Queue[head + PrefetchDistance];
-        Prefetch(&this->Twin[3 * vtkIdType(ahead)]);
-        Prefetch(&this->Node[ahead]);
-        Prefetch(&this->Admissible[ahead]);
+        Prefetch(&this->Node[this->Queue[head + PrefetchDistance]]);
       }
       if (head + PrefetchDistance / 2 < this->Queue.size())
       {
         const Id ahead = this->Queue[head + PrefetchDistance / 2];
-        for (vtkIdType h = 3 * vtkIdType(ahead); h < 3 * vtkIdType(ahead) + 3; ++h)
+        for (const Id to : this->Node[ahead].Neighbour)
         {
-          const Id twin = this->Twin[h];
-          if (twin >= 0)
+          if (to >= 0)
           {
-            Prefetch(&this->Node[twin / 3]);
+            Prefetch(&this->Node[to]);
           }
         }
       }
       if (head + PrefetchDistance / 4 < this->Queue.size())
       {
         const Id ahead = this->Queue[head + PrefetchDistance / 4];
-        for (vtkIdType h = 3 * vtkIdType(ahead); h < 3 * vtkIdType(ahead) + 3; ++h)
+        for (const Id to : this->Node[ahead].Neighbour)
         {
-          const Id twin = this->Twin[h];
-          if (twin >= 0 && this->Node[twin / 3].Mate >= 0)
+          if (to >= 0 && this->Node[to].Mate >= 0)
           {
-            Prefetch(&this->Node[this->Node[twin / 3].Mate]);
+            Prefetch(&this->Node[this->Node[to].Mate]);
           }
         }
       }
@@ -703,10 +708,7 @@ private:
   Id Across(vtkIdType h) const { return this->Twin[h] < 0 ? Id(-1) : this->Twin[h] / 3; }
 
   // The triangle across half-edge h when joining the two is admissible, else -1.
-  Id Neighbour(vtkIdType h) const
-  {
-    return (this->Admissible[h / 3] >> (h % 3)) & 1 ? this->Twin[h] / 3 : -1;
-  }
+  Id Neighbour(vtkIdType h) const { return this->Node[h / 3].Neighbour[h % 3]; }
 
   enum : unsigned char
   {
@@ -718,7 +720,7 @@ private:
   // A new search (or phase): every triangle's state becomes stale.
   void StartSearch()
   {
-    if (++this->Search == 0) // the stamps wrapped around: start afresh
+    if (++this->Search == StampLimit) // the stamps wrapped around: start afresh
     {
       for (vtkIdType v = 0; v < this->Size; ++v)
       {
@@ -769,7 +771,6 @@ private:
     this->Node[v].Parent = -1;
     this->Node[v].Base = v;
     this->Node[v].Label = Unlabeled;
-    this->Node[v].Mark = 0;
   }
 
   // Initialise a triangle's state for this search.
@@ -794,30 +795,34 @@ private:
     return v;
   }
 
-  // The first base common to the tree paths from the bases a and b to the root.
+  // The first base common to the tree paths from the bases a and b to the root: the two paths
+  // walked in turn, each base passed flagged (Walked) until one is met again, then the flags
+  // cleared (the same walk as with a mark per triangle in an array of its own, and it reads no
+  // line the walk does not read anyway).
   Id LowestCommonAncestor(Id a, Id b)
   {
-    if (++this->Mark == MarkLimit) // wrapped around: clear the marks of this search's triangles
-    {
-      for (const Id v : this->Queue)
-      {
-        this->Node[v].Mark = 0;
-      }
-      this->Mark = 1;
-    }
+    Id common = -1;
     for (;; std::swap(a, b))
     {
       if (a < 0)
       {
         continue; // this side reached the root: walk the other one
       }
-      if (this->Node[a].Mark == this->Mark)
+      if (this->Node[a].Walked)
       {
-        return a;
+        common = a;
+        break;
       }
-      this->Node[a].Mark = this->Mark;
+      this->Node[a].Walked = 1;
+      this->Walk.push_back(a);
       a = this->Node[a].Mate < 0 ? -1 : this->Find(this->Node[this->Node[a].Mate].Parent);
     }
+    for (const Id w : this->Walk)
+    {
+      this->Node[w].Walked = 0;
+    }
+    this->Walk.clear();
+    return common;
   }
 
   // Contract the cycle side from v down to base, entered from `from`: its inner triangles become
@@ -903,35 +908,39 @@ private:
   const std::vector<std::int32_t>& Twin;
   // Whether the surface has neither boundary nor non-manifold edges (see GatherHoles).
   const bool Closed;
-  const std::vector<unsigned char>& Admissible;
   std::uint32_t Search = 0;
-  std::uint32_t Mark = 0;
   vtkIdType Touched = 0;
   // The figures of a RepairReport (see TakeFigures).
   size_t Taken = 0;
   vtkIdType LongestPath = 0;
   vtkIdType Swapped = 0;
-  // Per triangle, 24 bytes, together so that a step reads one cache line (or two) per triangle it
-  // looks at: the last search that touched it; its mate, and its state in that search: its tree
-  // parent, its blossom set, in AugmentAll the root of its tree (by index in the roots), the last
-  // common-ancestor walk that passed it, its label. (With the stamps and the mates in arrays of
+  // Per triangle, 32 bytes (two to a cache line), together so that a step reads one line per
+  // triangle it looks at: the last search that touched it, its label in that search, whether the
+  // common-ancestor walk under way passed it; its tree parent, its blossom set, in AugmentAll the
+  // root of its tree (by index in the roots); its mate; the triangles it may pair with (across
+  // its sides, -1 where joining is not admissible). (With the stamps and the mates in arrays of
   // their own, a step waited for three lines per triangle: the repair took 20-25% longer on
-  // Gmsh's 4-million-triangle meshes.)
+  // Gmsh's 4-million-triangle meshes. With the neighbours read from the topology's twins and the
+  // admissible sides, 24 bytes a triangle, a step read three lines: on Gmsh's 4-million-triangle
+  // frontal square the conversion's repair step took 0.44-0.45 s, now 0.37.)
   struct TriangleState
   {
-    std::uint32_t Stamp;
+    std::uint32_t Stamp : 29;
+    std::uint32_t Label : 2;
+    std::uint32_t Walked : 1;
     Id Parent, Base, Root;
     Id Mate;
-    std::uint32_t Mark : 24;
-    std::uint32_t Label : 8;
+    Id Neighbour[3];
   };
-  static constexpr std::uint32_t MarkLimit = 1u << 24;
+  static constexpr std::uint32_t StampLimit = 1u << 29;
+  std::vector<Id> Walk;
   struct FreeState
   {
-    void operator()(TriangleState* p) const { std::free(p); }
+    void operator()(unsigned char* p) const { std::free(p); }
   };
   vtkIdType Size = 0;
-  std::unique_ptr<TriangleState[], FreeState> Node;
+  std::unique_ptr<unsigned char[], FreeState> Storage;
+  TriangleState* Node = nullptr; // in Storage
   // In AugmentAll, per root: whether a path used its tree; the roots' triangles.
   std::vector<unsigned char> Dead;
   std::vector<Id> Roots;
