@@ -27,7 +27,7 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
     const vtkIdType twin = topology.Twin[h];
     return static_cast<Id>(twin < 0 ? -1 : (quality[h] >= 0.0f ? twin / 3 : -2 - twin / 3));
   };
-  std::vector<Id> front, joined, forced;
+  std::vector<Id> front, next, forced;
   std::vector<Id> byDegree[3];              // front triangles with 1, 2, 3 free neighbours
   std::vector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
 
@@ -44,15 +44,30 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
     }
   }
   auto freeDegree = [&](Id t) { return int(degree[t]); };
-  // t is paired: its unpaired neighbours have one option less.
+  // t is paired: its unpaired neighbours have one option less, and those across any manifold
+  // edge of it (admissible or not) are on the next front. (Taken here, as each pair is made,
+  // rather than from the wave's new quads after it: the same triangles in the same order, since
+  // a triangle unpaired at the end of the wave was unpaired when its neighbour was paired;
+  // those paired later in the wave are passed over by the next one. Reading the new quads'
+  // neighbours again cost the front a second visit of each.)
   auto takeOption = [&](Id t)
   {
     for (vtkIdType h = 3 * vtkIdType(t); h < 3 * vtkIdType(t) + 3; ++h)
     {
       const Id a = across(h);
-      if (a >= 0 && mate[a] < 0)
+      if (a == -1)
       {
-        --degree[a];
+        continue;
+      }
+      const Id v = a >= 0 ? a : Id(-2 - a);
+      if (mate[v] < 0)
+      {
+        degree[v] -= a >= 0 ? 1 : 0;
+        if (!inFront[v])
+        {
+          inFront[v] = 1;
+          next.push_back(v);
+        }
       }
     }
   };
@@ -112,8 +127,6 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
       mate[u] = t;
       takeOption(t);
       takeOption(u);
-      joined.push_back(t);
-      joined.push_back(u);
       paired += 2;
       pushForced(t);
       pushForced(u);
@@ -167,7 +180,6 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
     }
 
     // Pair each front triangle with its best unpaired neighbour: the common edge is deleted.
-    joined.clear();
     for (const auto& bucket : byDegree)
     {
       for (const Id t : bucket)
@@ -184,25 +196,10 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
       }
     }
 
-    // The next front: unpaired triangles across the outer edges of the new quads.
-    front.clear();
-    for (const Id q : joined)
-    {
-      for (vtkIdType h = 3 * vtkIdType(q); h < 3 * vtkIdType(q) + 3; ++h)
-      {
-        const Id a = across(h);
-        if (a == -1)
-        {
-          continue;
-        }
-        const Id v = a >= 0 ? a : Id(-2 - a);
-        if (mate[v] < 0 && !inFront[v])
-        {
-          inFront[v] = 1;
-          front.push_back(v);
-        }
-      }
-    }
+    // The next front: unpaired triangles across the outer edges of the new quads (gathered as
+    // the pairs were made: takeOption).
+    front.swap(next);
+    next.clear();
     for (const Id v : front)
     {
       inFront[v] = 0;
