@@ -54,6 +54,8 @@ public:
     const size_t k = this->Seconds.size();
     return StepRange(this->Progress, k == 0 ? 0.0 : StepEnd[k - 1], StepEnd[k]);
   }
+  /// The heap's free pages given back now, inside a step (as after each step).
+  void ReleaseFreeMemory() const { ReleaseFreePages(this->ReleaseAt); }
   /// The next step is done: its time (the pages it freed given back included), its progress;
   /// false (and aborted set) when asked to stop.
   bool Done()
@@ -211,6 +213,11 @@ QuadMesh ConvertSteps(
     std::vector<unsigned char> admissible;
     AdmissibleSides(topology, quality, admissible);
     std::vector<float>().swap(quality);
+    // The qualities and the front's own arrays are free in the heap now; given back before the
+    // repair maps its state (32 bytes a triangle, mapped afresh), they would be at the
+    // conversion's peak of memory with it, and the end of the step gives them back anyway
+    // (Gmsh's million-triangle frontal square: about 17 bytes a triangle).
+    steps.ReleaseFreeMemory();
     // In Conforming mode the triangles a maximum matching leaves on a closed part of the surface
     // are brought together two by two, so that their T-join paths are short. The geometry guides
     // the bounded searches towards the nearest other unpaired triangle, except in FlipWalks mode:
