@@ -76,7 +76,8 @@ public:
       for (int i = 0; i < 3; ++i)
       {
         const vtkIdType h = 3 * v + i;
-        node.Neighbour[i] = (admissible[v] >> i) & 1 ? this->Twin[h] / 3 : Id(-1);
+        node.Neighbour[i] =
+          (admissible[v] >> i) & 1 && this->Twin[h] >= 0 ? this->Twin[h] / 3 : Id(-1);
       }
     }
   }

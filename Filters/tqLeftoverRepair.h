@@ -99,8 +99,9 @@ struct RepairGeometry
  * unpaired ends. Any of these ends proves the pairing a maximum matching of the admissible pairs
  * (Berge's theorem): the number of pairs the Optimal strategy finds. Measured on Gmsh's
  * frontal-Delaunay squares after the front's forced moves (tritoquad_repair): at a million
- * triangles the first phase ends (0.83 queue entries per triangle in all, 0.034 s); at 4
- * million, 3 phases (1.9 entries per triangle, 0.53 s).
+ * triangles the first phase ends (0.87 queue entries per triangle in all, 0.031 s); at 4
+ * million, 3 phases (1.96 entries per triangle, 0.34 s; 0.38-0.40 s before the search's state
+ * of a triangle held its admissible neighbours: tqLeftoverRepair.cxx).
  *
  * A bounded search that grows its whole tree within its bound without finding a path proves its
  * triangle unpairable for the rest of the repair (no path swapped elsewhere opens one from it:
