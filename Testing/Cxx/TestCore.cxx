@@ -644,6 +644,36 @@ TEST(Repair, SearchLimitBoundsTheSearchesAndThePhasesReachFurther)
   }
 }
 
+TEST(Repair, ASideMarkedAdmissibleOnTheBoundaryJoinsNothing)
+{
+  // The same strip and pairing, every side of every triangle marked admissible, the strip's
+  // boundary sides too (a mask made by hand, not by AdmissibleSides): those sides have no
+  // triangle across, so the repair still pairs only neighbours, along the strip's one path. (A
+  // boundary side once read as triangle 0, which the search from the last triangle then joined.)
+  const int m = 20;
+  const Strip strip(m);
+  const vtkIdType n = 2 * m;
+  std::vector<vtkIdType> shifted(n, -1);
+  for (vtkIdType t = 1; t + 1 < n; t += 2)
+  {
+    shifted[t] = t + 1;
+    shifted[t + 1] = t;
+  }
+  const std::vector<unsigned char> everySide(n, 7);
+  // Bounded searches that cannot reach along the path find nothing.
+  std::vector<vtkIdType> mate = shifted;
+  EXPECT_EQ(tritoquad::RepairLeftovers(strip.Topology, everySide, mate, n / 2, false), 0);
+  EXPECT_EQ(mate, shifted);
+  mate = shifted;
+  EXPECT_EQ(tritoquad::RepairLeftovers(strip.Topology, everySide, mate), 1);
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    ASSERT_GE(mate[t], 0) << t;
+    EXPECT_EQ(mate[mate[t]], t);
+    EXPECT_EQ(std::abs(mate[t] - t), 1) << t;
+  }
+}
+
 TEST(Repair, PhasesReachAMaximumMatchingWherePathsAreLong)
 {
   // A pairing shifted along the whole of a long strip with breaks: many leftovers, each joined
