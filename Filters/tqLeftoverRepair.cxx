@@ -75,9 +75,7 @@ public:
       node.Mate = static_cast<Id>(mate[v]);
       for (int i = 0; i < 3; ++i)
       {
-        const vtkIdType h = 3 * v + i;
-        node.Neighbour[i] =
-          (admissible[v] >> i) & 1 && this->Twin[h] >= 0 ? this->Twin[h] / 3 : Id(-1);
+        node.Neighbour[i] = (admissible[v] >> i) & 1 ? this->Across(3 * v + i) : Id(-1);
       }
     }
   }
@@ -923,7 +921,7 @@ private:
   // their own, a step waited for three lines per triangle: the repair took 20-25% longer on
   // Gmsh's 4-million-triangle meshes. With the neighbours read from the topology's twins and the
   // admissible sides, 24 bytes a triangle, a step read three lines: on Gmsh's 4-million-triangle
-  // frontal square the conversion's repair step took 0.44-0.45 s, now 0.37.)
+  // frontal square the conversion's repair step took 0.42-0.44 s, now 0.36-0.38.)
   struct TriangleState
   {
     std::uint32_t Stamp : 29;

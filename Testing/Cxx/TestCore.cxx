@@ -548,6 +548,30 @@ struct Strip
   }
 };
 
+// A Strip's n triangles paired (1,2), (3,4), ...: triangles 0 and n - 1 are left, joined only by
+// the alternating path through all of them.
+std::vector<vtkIdType> ShiftedStripPairing(vtkIdType n)
+{
+  std::vector<vtkIdType> mate(n, -1);
+  for (vtkIdType t = 1; t + 1 < n; t += 2)
+  {
+    mate[t] = t + 1;
+    mate[t + 1] = t;
+  }
+  return mate;
+}
+
+// Every triangle of a Strip paired, symmetrically, with a neighbour along it.
+void ExpectPairedAlongTheStrip(const std::vector<vtkIdType>& mate)
+{
+  for (vtkIdType t = 0; t < static_cast<vtkIdType>(mate.size()); ++t)
+  {
+    ASSERT_GE(mate[t], 0) << t;
+    EXPECT_EQ(mate[mate[t]], t);
+    EXPECT_EQ(std::abs(mate[t] - t), 1) << t;
+  }
+}
+
 // The triangles of rows x m cells, cell c = j m + i split into a lower triangle 2c, (i,j)
 // (i+1,j) (i+1,j+1), and an upper one 2c + 1, (i,j) (i+1,j+1) (i,j+1); point(i, j) numbers the
 // corners (wrapping around for a torus).
@@ -612,19 +636,13 @@ TEST(AdvancingFront, ForcedMovesPairAStripWhateverTheOrderAndTheQualities)
 
 TEST(Repair, SearchLimitBoundsTheSearchesAndThePhasesReachFurther)
 {
-  // Paired (1,2), (3,4), ...: triangles 0 and 2m-1 are left, joined only by the alternating path
-  // through all 2m triangles.
+  // The shifted pairing (ShiftedStripPairing).
   const int m = 60;
   const Strip strip(m);
   const tritoquad::MeshTopology& topology = strip.Topology;
   const std::vector<float>& quality = strip.Quality;
   const vtkIdType n = 2 * m;
-  std::vector<vtkIdType> shifted(n, -1);
-  for (vtkIdType t = 1; t + 1 < n; t += 2)
-  {
-    shifted[t] = t + 1;
-    shifted[t + 1] = t;
-  }
+  const std::vector<vtkIdType> shifted = ShiftedStripPairing(n);
   // A search that may touch fewer triangles than the path has does not find it.
   std::vector<vtkIdType> mate = shifted;
   EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, n / 2, false), 0);
@@ -635,12 +653,7 @@ TEST(Repair, SearchLimitBoundsTheSearchesAndThePhasesReachFurther)
   {
     mate = shifted;
     EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, limit), 1) << limit;
-    for (vtkIdType t = 0; t < n; ++t)
-    {
-      ASSERT_GE(mate[t], 0) << t;
-      EXPECT_EQ(mate[mate[t]], t);
-      EXPECT_EQ(std::abs(mate[t] - t), 1);
-    }
+    ExpectPairedAlongTheStrip(mate);
   }
 }
 
@@ -653,12 +666,7 @@ TEST(Repair, ASideMarkedAdmissibleOnTheBoundaryJoinsNothing)
   const int m = 20;
   const Strip strip(m);
   const vtkIdType n = 2 * m;
-  std::vector<vtkIdType> shifted(n, -1);
-  for (vtkIdType t = 1; t + 1 < n; t += 2)
-  {
-    shifted[t] = t + 1;
-    shifted[t + 1] = t;
-  }
+  const std::vector<vtkIdType> shifted = ShiftedStripPairing(n);
   const std::vector<unsigned char> everySide(n, 7);
   // Bounded searches that cannot reach along the path find nothing.
   std::vector<vtkIdType> mate = shifted;
@@ -666,12 +674,7 @@ TEST(Repair, ASideMarkedAdmissibleOnTheBoundaryJoinsNothing)
   EXPECT_EQ(mate, shifted);
   mate = shifted;
   EXPECT_EQ(tritoquad::RepairLeftovers(strip.Topology, everySide, mate), 1);
-  for (vtkIdType t = 0; t < n; ++t)
-  {
-    ASSERT_GE(mate[t], 0) << t;
-    EXPECT_EQ(mate[mate[t]], t);
-    EXPECT_EQ(std::abs(mate[t] - t), 1) << t;
-  }
+  ExpectPairedAlongTheStrip(mate);
 }
 
 TEST(Repair, PhasesReachAMaximumMatchingWherePathsAreLong)
