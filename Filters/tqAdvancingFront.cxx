@@ -13,11 +13,11 @@ namespace
 // 32-bit too).
 using Id = std::int32_t;
 
-void AdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<vtkIdType>& mateOut, Monitor* monitor)
+void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& quality,
+  LargeVector<vtkIdType>& mateOut, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
-  std::vector<Id> mate;
+  LargeVector<Id> mate;
   AssignLarge<Id>(mate, n, -1);
   // The neighbour across half-edge h: the triangle when joining the two is admissible, -2 - the
   // triangle when it is a manifold neighbour that may not be joined, -1 on the boundary (read
@@ -27,14 +27,14 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
     const vtkIdType twin = topology.Twin[h];
     return static_cast<Id>(twin < 0 ? -1 : (quality[h] >= 0.0f ? twin / 3 : -2 - twin / 3));
   };
-  std::vector<Id> front, next, forced;
-  std::vector<Id> byDegree[3];              // front triangles with 1, 2, 3 free neighbours
-  std::vector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
+  LargeVector<Id> front, next, forced;
+  LargeVector<Id> byDegree[3];              // front triangles with 1, 2, 3 free neighbours
+  LargeVector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
 
   // Unpaired admissible neighbours of each unpaired triangle, kept as pairs are made (join): the
   // front asks for it several times per triangle (its order, Karp and Sipser's forced moves), and
   // counting it each time read the neighbours' neighbours.
-  std::vector<unsigned char> degree;
+  LargeVector<unsigned char> degree;
   AssignLarge<unsigned char>(degree, n, 0);
   for (vtkIdType t = 0; t < n; ++t)
   {
@@ -211,8 +211,8 @@ void AdvancingFront(const MeshTopology& topology, const std::vector<float>& qual
 } // namespace
 
 //------------------------------------------------------------------------------
-void PairByAdvancingFront(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<vtkIdType>& mate, Monitor* monitor)
+void PairByAdvancingFront(const MeshTopology& topology, const LargeVector<float>& quality,
+  LargeVector<vtkIdType>& mate, Monitor* monitor)
 {
   AdvancingFront(topology, quality, mate, monitor);
 }

@@ -30,7 +30,7 @@ namespace tritoquad
  * unpaired admissible neighbour is paired with it at once (a forced move), before the wave goes on.
  */
 TRITOQUADFILTERS_EXPORT void PairByAdvancingFront(const MeshTopology& topology,
-  const std::vector<float>& quality, std::vector<vtkIdType>& mate, Monitor* monitor = nullptr);
+  const LargeVector<float>& quality, LargeVector<vtkIdType>& mate, Monitor* monitor = nullptr);
 
 } // namespace tritoquad
 

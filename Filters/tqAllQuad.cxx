@@ -21,7 +21,7 @@ class AllQuadBuilder
 {
 public:
   AllQuadBuilder(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,
-    const MeshTopology& topology, const std::vector<vtkIdType>& mate, const AllQuadOptions& options,
+    const MeshTopology& topology, const LargeVector<vtkIdType>& mate, const AllQuadOptions& options,
     AllQuadMesh& output, Monitor* monitor)
     : Points(points)
     , NumberOfPoints(numberOfPoints)
@@ -451,10 +451,10 @@ private:
   const double CosFeature; // cos(FeatureAngle): the fold a piece may have
 
   std::vector<unsigned char> Split;          // per edge: gets a midpoint
-  std::vector<std::int32_t> Midpoint;        // per edge: its midpoint's index in NewPoints, or -1
-  std::vector<unsigned char> Divided;        // per triangle: an isolated triangle being divided
-  std::vector<unsigned char> Consumed;       // per face: output with its split sides' midpoints
-  std::vector<unsigned char> Masks;          // per quad: the sides it is cut along (see CutSides)
+  LargeVector<std::int32_t> Midpoint;        // per edge: its midpoint's index in NewPoints, or -1
+  LargeVector<unsigned char> Divided;        // per triangle: an isolated triangle being divided
+  LargeVector<unsigned char> Consumed;       // per face: output with its split sides' midpoints
+  LargeVector<unsigned char> Masks;          // per quad: the sides it is cut along (see CutSides)
   std::vector<vtkIdType> AcrossForcedSplits; // the faces across the edges forced to split
   std::vector<vtkIdType> MidpointSides;      // per edge midpoint: the side it was made on
 };
@@ -462,7 +462,7 @@ private:
 
 //------------------------------------------------------------------------------
 void BuildAllQuadMesh(const double* points, vtkIdType numberOfPoints, const vtkIdType* tris,
-  const MeshTopology& topology, const std::vector<vtkIdType>& mate, const AllQuadOptions& options,
+  const MeshTopology& topology, const LargeVector<vtkIdType>& mate, const AllQuadOptions& options,
   AllQuadMesh& output, Monitor* monitor)
 {
   AllQuadBuilder(points, numberOfPoints, tris, topology, mate, options, output, monitor).Run();

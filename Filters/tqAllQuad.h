@@ -19,7 +19,7 @@
 
 #include "TriToQuadFiltersModule.h" // for the export macro
 #include "tqGeometry.h"             // for NewPoint
-#include "tqMemory.h"               // for IdBuffer
+#include "tqMemory.h"               // for IdBuffer, LargeVector
 #include "tqMeshTopology.h"         // for MeshTopology
 #include "tqMonitor.h"              // for Monitor
 #include "tqOptions.h"              // for AllQuadMode, InteriorPoint, CellOrigin
@@ -59,9 +59,9 @@ struct AllQuadMesh
   IdBuffer Connectivity;
   /// Per output cell: its parent triangle (the lower id of a pair), the other triangle of its
   /// pair or -1, and what it is (CellOrigin).
-  std::vector<vtkIdType> Parent;
-  std::vector<vtkIdType> Partner;
-  std::vector<unsigned char> Origin;
+  LargeVector<vtkIdType> Parent;
+  LargeVector<vtkIdType> Partner;
+  LargeVector<unsigned char> Origin;
 
   vtkIdType NumberOfDividedTriangles = 0;
   vtkIdType NumberOfSplitQuads = 0;
@@ -85,7 +85,7 @@ struct AllQuadMesh
  * numberOfPoints. Output cells are in the order of their face's lowest triangle id.
  */
 TRITOQUADFILTERS_EXPORT void BuildAllQuadMesh(const double* points, vtkIdType numberOfPoints,
-  const vtkIdType* tris, const MeshTopology& topology, const std::vector<vtkIdType>& mate,
+  const vtkIdType* tris, const MeshTopology& topology, const LargeVector<vtkIdType>& mate,
   const AllQuadOptions& options, AllQuadMesh& output, Monitor* monitor = nullptr);
 
 } // namespace tritoquad

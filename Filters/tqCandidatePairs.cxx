@@ -156,7 +156,7 @@ void ScoreBatch(CandidateBatch& batch, double cosFeature)
 
 //------------------------------------------------------------------------------
 void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const MeshTopology& topology,
-  const PairingOptions& options, std::vector<float>& quality)
+  const PairingOptions& options, LargeVector<float>& quality)
 {
   const vtkIdType numberOfHalfEdges = 3 * topology.NumberOfTriangles;
   AssignLarge(quality, numberOfHalfEdges, -1.0f);

@@ -47,7 +47,7 @@ TRITOQUADFILTERS_EXPORT double CandidateScore(const double* const corners[4], do
  * the result does not depend on the thread count.
  */
 TRITOQUADFILTERS_EXPORT void ScoreCandidatePairs(const double* points, const vtkIdType* tris,
-  const MeshTopology& topology, const PairingOptions& options, std::vector<float>& quality);
+  const MeshTopology& topology, const PairingOptions& options, LargeVector<float>& quality);
 
 } // namespace tritoquad
 

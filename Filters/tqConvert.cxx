@@ -7,7 +7,7 @@
 #include "tqGreedyPairing.h"  // PairGreedy
 #include "tqLeftoverRepair.h" // RepairLeftovers
 #include "tqLocality.h"       // RenumberForLocality, RestoreInputNumbering
-#include "tqMemory.h"         // ReleaseFreePages
+#include "tqMemory.h"         // ReleaseFreePages, LargeBlockScope
 #include "tqMeshTopology.h"   // BuildMeshTopology
 #include "tqOptimalPairing.h" // PairOptimal
 #include "tqSeams.h"          // PieceSeams, Communicator
@@ -54,8 +54,13 @@ public:
     const size_t k = this->Seconds.size();
     return StepRange(this->Progress, k == 0 ? 0.0 : StepEnd[k - 1], StepEnd[k]);
   }
-  /// The heap's free pages given back now, inside a step (as after each step).
-  void ReleaseFreeMemory() const { ReleaseFreePages(this->ReleaseAt); }
+  /// The heap's free pages, and the large mappings kept for reuse, given back now, inside a
+  /// step (the heap's as after each step).
+  void ReleaseFreeMemory() const
+  {
+    ReleaseFreePages(this->ReleaseAt);
+    ReleaseLargeBlocks();
+  }
   /// The next step is done: its time (the pages it freed given back included), its progress;
   /// false (and aborted set) when asked to stop.
   bool Done()
@@ -124,7 +129,7 @@ QuadMesh ConvertSteps(
   const vtkIdType* tris = mesh.Triangles; // re-divided where FlipWalks walked (step 5)
 
   // Step 0: which triangles may be joined or divided at all.
-  std::vector<unsigned char> usable;
+  LargeVector<unsigned char> usable;
   result.NumberOfUnusableTriangles = MarkUsableTriangles(points, tris, n, usable);
   if (!steps.Done())
   {
@@ -164,7 +169,7 @@ QuadMesh ConvertSteps(
   candidates.MinimumQuality = options.MinimumQuality;
   candidates.RegionLabels = mesh.RegionLabels;
   candidates.Usable = usable.data();
-  std::vector<float> quality;
+  LargeVector<float> quality;
   ScoreCandidatePairs(points, tris, topology, candidates, quality);
   if (!steps.Done())
   {
@@ -172,7 +177,7 @@ QuadMesh ConvertSteps(
   }
 
   // Step 3: stage 1, the pairing. Optimal needs LEMON; without it, the paper's front.
-  std::vector<vtkIdType> mate;
+  LargeVector<vtkIdType> mate;
   bool optimal = false;
   {
     StepRange progress = steps.Inside();
@@ -206,17 +211,17 @@ QuadMesh ConvertSteps(
   // Step 4: stage 1, the repair of the isolated triangles (an optimal pairing has none to
   // repair). It needs only which pairs are admissible: the qualities are released first.
   // pairable: per triangle, whether it has an admissible neighbour (for the seams, below).
-  std::vector<unsigned char> pairable;
+  LargeVector<unsigned char> pairable;
   if (options.RepairLeftovers && !optimal)
   {
     StepRange progress = steps.Inside();
-    std::vector<unsigned char> admissible;
+    LargeVector<unsigned char> admissible;
     AdmissibleSides(topology, quality, admissible);
-    std::vector<float>().swap(quality);
-    // The qualities and the front's own arrays are free in the heap now; given back before the
-    // repair maps its state (32 bytes a triangle, mapped afresh), they would be at the
-    // conversion's peak of memory with it, and the end of the step gives them back anyway
-    // (Gmsh's million-triangle frontal square: about 17 bytes a triangle).
+    LargeVector<float>().swap(quality);
+    // The qualities and the front's own arrays are free now (kept for reuse, or in the heap);
+    // not given back before the repair maps its state (32 bytes a triangle, larger than any of
+    // them), they would be at the conversion's peak of memory with it (Gmsh's million-triangle
+    // frontal square: about 17 bytes a triangle).
     steps.ReleaseFreeMemory();
     // In Conforming mode the triangles a maximum matching leaves on a closed part of the surface
     // are brought together two by two, so that their T-join paths are short. The geometry guides
@@ -236,7 +241,7 @@ QuadMesh ConvertSteps(
       progress.Get(), nullptr, options.Mode == AllQuadMode::Conforming, geometry);
     pairable.swap(admissible);
   }
-  std::vector<float>().swap(quality); // not needed any more: release before stage 2
+  LargeVector<float>().swap(quality); // not needed any more: release before stage 2
   if (!steps.Done() || stopTogether())
   {
     return result;
@@ -270,7 +275,7 @@ QuadMesh ConvertSteps(
     walk.Usable = usable.data();
     StepRange progress(stage2.Get(), 0.0, 0.5);
     // (The pairing and the surface's edge counts before the walks: see below.)
-    std::vector<vtkIdType> unwalked = mate;
+    LargeVector<vtkIdType> unwalked = mate;
     const vtkIdType* unwalkedTriangles = tris;
     const vtkIdType edgeCounts[3] = { topology.NumberOfBoundaryEdges,
       topology.NumberOfNonManifoldEdges, topology.NumberOfInconsistentEdges };
@@ -421,6 +426,7 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   // Around the steps: on a mesh large enough for its numbering to matter, they convert a copy
   // renumbered for locality and the result is numbered back (tqLocality.h).
   const auto start = std::chrono::steady_clock::now();
+  LargeBlockScope reuse; // the steps reuse each other's large mappings (tqMemory.h)
   std::unique_ptr<SharedStop> shared;
   if (options.Distributed)
   {

@@ -212,7 +212,7 @@ class Walker
 public:
   Walker(const double* points, const std::vector<vtkIdType>& tris, const MeshTopology& topology,
     const std::vector<unsigned char>& wall, const std::vector<NearestIsolated>& nearest,
-    const std::vector<vtkIdType>& mate, const FlipWalkOptions& options, double cap)
+    const LargeVector<vtkIdType>& mate, const FlipWalkOptions& options, double cap)
     : Points(points)
     , Tris(tris)
     , Topology(topology)
@@ -348,7 +348,7 @@ private:
   const MeshTopology& Topology;
   const std::vector<unsigned char>& Wall;      // per half-edge: no walk crosses it
   const std::vector<NearestIsolated>& Nearest; // per triangle, the two nearest isolated ones
-  const std::vector<vtkIdType>& Mate;
+  const LargeVector<vtkIdType>& Mate;
   const FlipWalkOptions& Options;
   const double CosFeature;
   const double Cap; // the quality a walk's quads need not exceed (see Floor)
@@ -633,7 +633,7 @@ vtkIdType Under(const double* points, const vtkIdType* tris, const std::vector<v
 // the region are made anew and those on its outline keep their outside halves. False (nothing
 // changed) when the new triangles do not fit the outline.
 bool Apply(const double* points, std::vector<vtkIdType>& tris, MeshTopology& topology,
-  std::vector<unsigned char>& wall, std::vector<vtkIdType>& mate, const Walk& walk,
+  std::vector<unsigned char>& wall, LargeVector<vtkIdType>& mate, const Walk& walk,
   std::vector<vtkIdType>& source, std::vector<vtkIdType>& slots)
 {
   slots.clear();
@@ -799,7 +799,7 @@ void MarkWalls(const double* points, const vtkIdType* t3, const MeshTopology& to
 
 //------------------------------------------------------------------------------
 bool WalkIsolatedTriangles(const double* points, const vtkIdType* input,
-  std::vector<vtkIdType>& tris, MeshTopology& topology, std::vector<vtkIdType>& mate,
+  std::vector<vtkIdType>& tris, MeshTopology& topology, LargeVector<vtkIdType>& mate,
   const FlipWalkOptions& options, std::vector<vtkIdType>& source, FlipWalkReport& report,
   Monitor* monitor)
 {

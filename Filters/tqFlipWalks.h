@@ -95,7 +95,7 @@ struct FlipWalkReport
  * (the mesh is then valid, with the walks applied so far).
  */
 TRITOQUADFILTERS_EXPORT bool WalkIsolatedTriangles(const double* points, const vtkIdType* input,
-  std::vector<vtkIdType>& tris, MeshTopology& topology, std::vector<vtkIdType>& mate,
+  std::vector<vtkIdType>& tris, MeshTopology& topology, LargeVector<vtkIdType>& mate,
   const FlipWalkOptions& options, std::vector<vtkIdType>& source, FlipWalkReport& report,
   Monitor* monitor = nullptr);
 

@@ -83,7 +83,7 @@ double QuadQuality(
 
 //------------------------------------------------------------------------------
 vtkIdType MarkUsableTriangles(const double* points, const vtkIdType* tris,
-  vtkIdType numberOfTriangles, std::vector<unsigned char>& usable)
+  vtkIdType numberOfTriangles, LargeVector<unsigned char>& usable)
 {
   usable.assign(numberOfTriangles, 1);
   vtkSMPTools::For(0, numberOfTriangles,

@@ -15,6 +15,7 @@
 #define tqGeometry_h
 
 #include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqMemory.h"               // for LargeVector
 #include "vtkType.h"                // for vtkIdType
 
 #include <algorithm> // for ArcSineOfRoot
@@ -203,7 +204,7 @@ TRITOQUADFILTERS_EXPORT double FaceScore(
  * vtkSMPTools.
  */
 TRITOQUADFILTERS_EXPORT vtkIdType MarkUsableTriangles(const double* points, const vtkIdType* tris,
-  vtkIdType numberOfTriangles, std::vector<unsigned char>& usable);
+  vtkIdType numberOfTriangles, LargeVector<unsigned char>& usable);
 
 /// A new point as a weighted sum of 1 to 3 input points (the weights sum to 1). Triangle is an
 /// input triangle that has those points as corners (for a midpoint: a triangle with that edge),

@@ -8,8 +8,8 @@ namespace tritoquad
 {
 
 //------------------------------------------------------------------------------
-void PairGreedy(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<vtkIdType>& mate, Monitor* monitor)
+void PairGreedy(const MeshTopology& topology, const LargeVector<float>& quality,
+  LargeVector<vtkIdType>& mate, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
   AssignLarge<vtkIdType>(mate, n, -1);

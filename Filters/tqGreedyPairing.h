@@ -20,7 +20,7 @@ namespace tritoquad
 
 /// Greedy by quality over the whole mesh: best admissible pair first (ties by half-edge id).
 TRITOQUADFILTERS_EXPORT void PairGreedy(const MeshTopology& topology,
-  const std::vector<float>& quality, std::vector<vtkIdType>& mate, Monitor* monitor = nullptr);
+  const LargeVector<float>& quality, LargeVector<vtkIdType>& mate, Monitor* monitor = nullptr);
 
 } // namespace tritoquad
 

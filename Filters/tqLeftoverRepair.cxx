@@ -46,8 +46,8 @@ class AugmentingPathSearch
 public:
   /// admissible: AdmissibleSides; mate: the pairing to repair, copied into the search's state
   /// (MateOf, CopyMatesTo).
-  AugmentingPathSearch(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
-    const std::vector<vtkIdType>& mate)
+  AugmentingPathSearch(const MeshTopology& topology, const LargeVector<unsigned char>& admissible,
+    const LargeVector<vtkIdType>& mate)
     : Twin(topology.Twin)
     , Closed(topology.NumberOfBoundaryEdges == 0 && topology.NumberOfNonManifoldEdges == 0)
   {
@@ -58,12 +58,9 @@ public:
     // 0.010-0.045 s.
     this->Size = topology.NumberOfTriangles;
     const size_t bytes = this->Size * sizeof(TriangleState);
-    // On a cache line of its own each (malloc's blocks start 16 bytes into one): 64 bytes more.
-    this->Storage.reset(static_cast<unsigned char*>(std::malloc(bytes + 64)));
-    if (!this->Storage)
-    {
-      throw std::bad_alloc();
-    }
+    // On a cache line of its own each (AllocateLarge's small blocks start 16 bytes into one): 64
+    // bytes more.
+    this->Storage.reset(static_cast<unsigned char*>(AllocateLarge(bytes + 64)));
     const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(this->Storage.get());
     this->Node = reinterpret_cast<TriangleState*>((start + 63) & ~std::uintptr_t(63));
     PrepareForWriting(this->Node, bytes);
@@ -243,7 +240,7 @@ public:
 
   /// The pairing as it stands: the mate of v, -1 for none.
   Id MateOf(vtkIdType v) const { return this->Node[v].Mate; }
-  void CopyMatesTo(std::vector<vtkIdType>& mate) const
+  void CopyMatesTo(LargeVector<vtkIdType>& mate) const
   {
     for (vtkIdType v = 0; v < this->Size; ++v)
     {
@@ -904,7 +901,7 @@ private:
   int Highest = 0;
   size_t Pending = 0;
   bool TreeExhausted = false;
-  const std::vector<std::int32_t>& Twin;
+  const LargeVector<std::int32_t>& Twin;
   // Whether the surface has neither boundary nor non-manifold edges (see GatherHoles).
   const bool Closed;
   std::uint32_t Search = 0;
@@ -935,7 +932,7 @@ private:
   std::vector<Id> Walk;
   struct FreeState
   {
-    void operator()(unsigned char* p) const { std::free(p); }
+    void operator()(unsigned char* p) const { FreeLarge(p); }
   };
   vtkIdType Size = 0;
   std::unique_ptr<unsigned char[], FreeState> Storage;
@@ -1127,8 +1124,8 @@ constexpr vtkIdType GuidedSearchLimit = 1024;
 constexpr double FirstPhaseReach = 1.5;
 
 //------------------------------------------------------------------------------
-vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>& admissible,
-  std::vector<vtkIdType>& mateOut, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
+vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>& admissible,
+  LargeVector<vtkIdType>& mateOut, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
   RepairReport* report, bool gatherHoles, const RepairGeometry& geometry)
 {
   auto start = std::chrono::steady_clock::now();
@@ -1274,8 +1271,8 @@ vtkIdType Repair(const MeshTopology& topology, const std::vector<unsigned char>&
 } // namespace
 
 //------------------------------------------------------------------------------
-void AdmissibleSides(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<unsigned char>& sides)
+void AdmissibleSides(const MeshTopology& topology, const LargeVector<float>& quality,
+  LargeVector<unsigned char>& sides)
 {
   const vtkIdType n = topology.NumberOfTriangles;
   AssignLarge<unsigned char>(sides, n, 0);
@@ -1294,7 +1291,7 @@ void AdmissibleSides(const MeshTopology& topology, const std::vector<float>& qua
 
 //------------------------------------------------------------------------------
 vtkIdType RepairLeftovers(const MeshTopology& topology,
-  const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate, vtkIdType searchLimit,
+  const LargeVector<unsigned char>& admissible, LargeVector<vtkIdType>& mate, vtkIdType searchLimit,
   bool longPaths, Monitor* monitor, RepairReport* report, bool gatherHoles,
   const RepairGeometry& geometry)
 {
@@ -1303,11 +1300,11 @@ vtkIdType RepairLeftovers(const MeshTopology& topology,
 }
 
 //------------------------------------------------------------------------------
-vtkIdType RepairLeftovers(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<vtkIdType>& mate, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
+vtkIdType RepairLeftovers(const MeshTopology& topology, const LargeVector<float>& quality,
+  LargeVector<vtkIdType>& mate, vtkIdType searchLimit, bool longPaths, Monitor* monitor,
   RepairReport* report, bool gatherHoles, const RepairGeometry& geometry)
 {
-  std::vector<unsigned char> admissible;
+  LargeVector<unsigned char> admissible;
   AdmissibleSides(topology, quality, admissible);
   return Repair(
     topology, admissible, mate, searchLimit, longPaths, monitor, report, gatherHoles, geometry);

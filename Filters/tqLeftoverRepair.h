@@ -27,7 +27,7 @@ namespace tritoquad
  * no more, and the driver releases the qualities before it.
  */
 TRITOQUADFILTERS_EXPORT void AdmissibleSides(const MeshTopology& topology,
-  const std::vector<float>& quality, std::vector<unsigned char>& sides);
+  const LargeVector<float>& quality, LargeVector<unsigned char>& sides);
 
 /**
  * What the repair did, for the benchmark that studies it (tritoquad_repair): the bounded searches
@@ -125,14 +125,14 @@ struct RepairGeometry
  * Returns the number of paths; report (optional) gets the figures of each step.
  */
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
-  const std::vector<unsigned char>& admissible, std::vector<vtkIdType>& mate,
+  const LargeVector<unsigned char>& admissible, LargeVector<vtkIdType>& mate,
   vtkIdType searchLimit = 4096, bool longPaths = true, Monitor* monitor = nullptr,
   RepairReport* report = nullptr, bool gatherHoles = false,
   const RepairGeometry& geometry = RepairGeometry());
 
 /// The same, from the qualities of the candidate pairs.
 TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
-  const std::vector<float>& quality, std::vector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
+  const LargeVector<float>& quality, LargeVector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
   bool longPaths = true, Monitor* monitor = nullptr, RepairReport* report = nullptr,
   bool gatherHoles = false, const RepairGeometry& geometry = RepairGeometry());
 

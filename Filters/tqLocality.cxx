@@ -31,7 +31,7 @@ std::uint32_t Spread(std::uint32_t x)
 
 // Each point's cell in the cube around the finite points (BitsPerAxis bits per axis; non-finite
 // coordinates: the last cell), so that the triangles' codes read 6 bytes per corner, not 24.
-void PointCells(const double* points, vtkIdType numberOfPoints, std::vector<std::uint16_t>& cells)
+void PointCells(const double* points, vtkIdType numberOfPoints, LargeVector<std::uint16_t>& cells)
 {
   double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
   double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
@@ -75,10 +75,10 @@ void PointCells(const double* points, vtkIdType numberOfPoints, std::vector<std:
 }
 
 // The Morton code of each point's cell and of each triangle's centroid (from its corners' cells).
-void MortonCodes(const TriangleMesh& mesh, std::vector<std::uint32_t>& pointCode,
-  std::vector<std::uint32_t>& triangleCode)
+void MortonCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCode,
+  LargeVector<std::uint32_t>& triangleCode)
 {
-  std::vector<std::uint16_t> cells;
+  LargeVector<std::uint16_t> cells;
   PointCells(mesh.Points, mesh.NumberOfPoints, cells);
   auto code = [](std::uint32_t x, std::uint32_t y, std::uint32_t z)
   { return Spread(x) | (Spread(y) << 1) | (Spread(z) << 2); };
@@ -122,10 +122,10 @@ void MortonCodes(const TriangleMesh& mesh, std::vector<std::uint32_t>& pointCode
 
 // The triangles in the order of their codes, ties in input order (a stable least-significant-
 // digit radix sort).
-void SortByCode(const std::vector<std::uint32_t>& code, std::vector<std::int32_t>& order)
+void SortByCode(const LargeVector<std::uint32_t>& code, LargeVector<std::int32_t>& order)
 {
   const vtkIdType n = static_cast<vtkIdType>(code.size());
-  std::vector<std::int32_t> next;
+  LargeVector<std::int32_t> next;
   ReserveLarge(order, n);
   order.resize(n);
   ReserveLarge(next, n);
@@ -172,7 +172,7 @@ bool IsNumberedLocally(const TriangleMesh& mesh)
   {
     return true;
   }
-  std::vector<vtkIdType> spans;
+  LargeVector<vtkIdType> spans;
   for (vtkIdType k = 0; k < Samples && k < windows; ++k)
   {
     const vtkIdType* first =
@@ -188,10 +188,10 @@ bool IsNumberedLocally(const TriangleMesh& mesh)
 //------------------------------------------------------------------------------
 void LocalMesh::ReleaseMesh()
 {
-  std::vector<vtkIdType>().swap(this->Triangles);
-  std::vector<double>().swap(this->Points);
-  std::vector<double>().swap(this->RegionLabels);
-  std::vector<unsigned char>().swap(this->PinnedPoints);
+  LargeVector<vtkIdType>().swap(this->Triangles);
+  LargeVector<double>().swap(this->Points);
+  LargeVector<double>().swap(this->RegionLabels);
+  LargeVector<unsigned char>().swap(this->PinnedPoints);
   this->Mesh = TriangleMesh();
 }
 
@@ -203,14 +203,14 @@ void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local)
   const vtkIdType* tris = mesh.Triangles;
   // Triangles and points along the curve.
   {
-    std::vector<std::uint32_t> pointCode, triangleCode;
+    LargeVector<std::uint32_t> pointCode, triangleCode;
     MortonCodes(mesh, pointCode, triangleCode);
     SortByCode(triangleCode, local.InputTriangle);
     SortByCode(pointCode, local.InputPoint);
   }
   // The copy: triangles (with their corners renumbered), coordinates and the per-element inputs
   // gathered in the new order.
-  std::vector<std::int32_t> rank;
+  LargeVector<std::int32_t> rank;
   ReserveLarge(rank, numberOfPoints);
   rank.resize(numberOfPoints);
   vtkSMPTools::For(0, numberOfPoints,
@@ -249,7 +249,7 @@ void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local)
         }
       }
     });
-  std::vector<std::int32_t>().swap(rank);
+  LargeVector<std::int32_t>().swap(rank);
   ReserveLarge(local.Points, 3 * numberOfPoints);
   local.Points.resize(3 * numberOfPoints);
   vtkSMPTools::For(0, numberOfPoints,
@@ -291,8 +291,8 @@ void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local)
 //------------------------------------------------------------------------------
 void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
 {
-  const std::vector<std::int32_t>& inputTriangle = local.InputTriangle;
-  const std::vector<std::int32_t>& inputPoint = local.InputPoint;
+  const LargeVector<std::int32_t>& inputTriangle = local.InputTriangle;
+  const LargeVector<std::int32_t>& inputPoint = local.InputPoint;
   const vtkIdType n = static_cast<vtkIdType>(inputTriangle.size());
   const vtkIdType numberOfPoints = static_cast<vtkIdType>(inputPoint.size());
   auto pointOf = [&](vtkIdType id) { return id < numberOfPoints ? inputPoint[id] : id; };
@@ -337,7 +337,7 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   // cell's parent becomes the lower input id of its pair and its corners input point ids (reading
   // the maps in the steps' order, which is near in memory); per parent, its face.
   const vtkIdType numberOfCells = result.GetNumberOfCells();
-  std::vector<vtkIdType> faceFirstCell, faceOfParent;
+  LargeVector<vtkIdType> faceFirstCell, faceOfParent;
   ReserveLarge(faceFirstCell, numberOfCells + 1);
   AssignLarge<vtkIdType>(faceOfParent, n, -1);
   for (vtkIdType c = 0, previous = -1; c < numberOfCells; ++c)
@@ -369,7 +369,7 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   const vtkIdType numberOfFaces = static_cast<vtkIdType>(faceFirstCell.size());
   faceFirstCell.push_back(numberOfCells);
   // Where each face goes: faces in the order of their parents (one read per face).
-  std::vector<vtkIdType> faceTo(numberOfFaces);
+  LargeVector<vtkIdType> faceTo(numberOfFaces);
   IdBuffer offsets;
   offsets.reserve(numberOfCells + 1);
   offsets.push_back(0);
@@ -401,7 +401,7 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
       offsets.push_back(offsets[cell] + result.Offsets[c + 1] - result.Offsets[c]);
     }
   }
-  std::vector<vtkIdType>().swap(faceOfParent);
+  LargeVector<vtkIdType>().swap(faceOfParent);
   // The cells written there, read in the steps' order (writes far apart cost less than reads).
   const size_t numberOfCorners = result.Connectivity.size();
   IdBuffer connectivity;
@@ -410,8 +410,8 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   {
     connectivity.push_back(0); // sized (the buffer has no resize)
   }
-  std::vector<vtkIdType> parents(numberOfCells), partners(numberOfCells);
-  std::vector<unsigned char> origins(numberOfCells);
+  LargeVector<vtkIdType> parents(numberOfCells), partners(numberOfCells);
+  LargeVector<unsigned char> origins(numberOfCells);
   vtkSMPTools::For(0, numberOfFaces,
     [&](vtkIdType begin, vtkIdType end)
     {
@@ -457,8 +457,8 @@ void NumberNewPointsByFirstUse(vtkIdType numberOfPoints, QuadMesh& result)
   {
     return;
   }
-  std::vector<vtkIdType> rank(count, -1);
-  std::vector<vtkIdType> byRank;
+  LargeVector<vtkIdType> rank(count, -1);
+  LargeVector<vtkIdType> byRank;
   byRank.reserve(count);
   const size_t corners = result.Connectivity.size();
   for (size_t k = 0; k < corners; ++k)

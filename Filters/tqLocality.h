@@ -20,6 +20,7 @@
 
 #include "TriToQuadFiltersModule.h" // for the export macro
 #include "tqConvert.h"              // for TriangleMesh, QuadMesh
+#include "tqMemory.h"               // for LargeVector
 
 #include <cstdint> // for the 32-bit maps
 #include <vector>  // for the renumbered arrays and the maps
@@ -32,14 +33,14 @@ struct LocalMesh
 {
   /// The copy as the steps take it (points into the arrays below).
   TriangleMesh Mesh;
-  std::vector<vtkIdType> Triangles;
-  std::vector<double> Points;
-  std::vector<double> RegionLabels;
-  std::vector<unsigned char> PinnedPoints;
+  LargeVector<vtkIdType> Triangles;
+  LargeVector<double> Points;
+  LargeVector<double> RegionLabels;
+  LargeVector<unsigned char> PinnedPoints;
   /// Per triangle and per point of the copy: its index in the input (32 bits: see
   /// CanRenumber).
-  std::vector<std::int32_t> InputTriangle;
-  std::vector<std::int32_t> InputPoint;
+  LargeVector<std::int32_t> InputTriangle;
+  LargeVector<std::int32_t> InputPoint;
 
   /// The copy's arrays, not the maps (the steps are done with them).
   void ReleaseMesh();

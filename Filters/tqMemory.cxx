@@ -2,7 +2,10 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <mutex>
 #include <new>
+#include <utility>
+#include <vector>
 
 #ifdef __GLIBC__
 #include <malloc.h> // mallinfo2, malloc_trim
@@ -100,6 +103,203 @@ void* AllocateForWriting(std::size_t bytes)
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// AllocateLarge's header, at the start of its block: where the mapping starts and its length
+// (0: the block is from malloc). 64 bytes, so that the data stays aligned to cache lines.
+struct alignas(64) LargeHeader
+{
+  void* Start;
+  std::size_t Length;
+};
+
+#if defined(__linux__)
+// The mappings FreeLarge gave back while a LargeBlockScope is open, for AllocateLarge to reuse:
+// their pages are mapped and in huge pages already, where a fresh mapping's pages are zeroed by
+// the kernel when first written (at a million triangles the steps map about 200 MB one after
+// the other, 0.02 s of zeroing). Unmapped when the last scope closes (and by
+// ReleaseLargeBlocks), so that no memory stays with the process after a conversion.
+struct BlockCache
+{
+  std::mutex Lock;
+  int Scopes = 0;
+  std::vector<std::pair<std::uintptr_t, std::size_t>> Blocks; // start, length
+};
+
+BlockCache& Cache()
+{
+  static BlockCache cache;
+  return cache;
+}
+
+void UnmapAll(std::vector<std::pair<std::uintptr_t, std::size_t>>& blocks)
+{
+  for (const auto& block : blocks)
+  {
+    munmap(reinterpret_cast<void*>(block.first), block.second);
+  }
+  blocks.clear();
+}
+
+// The whole cached block of the smallest length that holds `length` bytes, its first `length`
+// bytes taken and the rest kept (the rest starts on a huge page when length is a multiple of
+// one); 0 when none holds them.
+std::uintptr_t TakeCached(std::size_t length)
+{
+  BlockCache& cache = Cache();
+  std::lock_guard<std::mutex> guard(cache.Lock);
+  std::size_t best = cache.Blocks.size();
+  for (std::size_t i = 0; i < cache.Blocks.size(); ++i)
+  {
+    if (cache.Blocks[i].second >= length &&
+      (best == cache.Blocks.size() || cache.Blocks[i].second < cache.Blocks[best].second))
+    {
+      best = i;
+    }
+  }
+  if (best == cache.Blocks.size())
+  {
+    return 0;
+  }
+  const std::uintptr_t start = cache.Blocks[best].first;
+  if (cache.Blocks[best].second > length)
+  {
+    cache.Blocks[best].first += length;
+    cache.Blocks[best].second -= length;
+  }
+  else
+  {
+    cache.Blocks.erase(cache.Blocks.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  return start;
+}
+#endif
+} // namespace
+
+void* AllocateLarge(std::size_t bytes)
+{
+  const std::size_t total = sizeof(LargeHeader) + bytes;
+#if defined(__linux__)
+  static const std::size_t Page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  if (bytes >= LargeAllocationBytes && total > bytes)
+  {
+    std::size_t length = (total + Page - 1) & ~(Page - 1);
+    const std::size_t whole = (length + HugePage - 1) & ~(HugePage - 1);
+    if (whole - length <= length / 4)
+    {
+      length = whole;
+    }
+    std::uintptr_t start = TakeCached(length);
+    if (start == 0)
+    {
+      // Map a huge page more than needed, then give back what lies before the first huge page
+      // boundary and after the block.
+      void* raw = mmap(
+        nullptr, length + HugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (raw == MAP_FAILED)
+      {
+        throw std::bad_alloc();
+      }
+      const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(raw);
+      start = (begin + HugePage - 1) & ~(HugePage - 1);
+      if (start > begin)
+      {
+        munmap(raw, start - begin);
+      }
+      if (begin + HugePage > start)
+      {
+        munmap(reinterpret_cast<void*>(start + length), begin + HugePage - start);
+      }
+#if defined(MADV_HUGEPAGE)
+      madvise(reinterpret_cast<void*>(start), length, MADV_HUGEPAGE);
+#endif
+    }
+    LargeHeader* header = reinterpret_cast<LargeHeader*>(start);
+    header->Start = header;
+    header->Length = length;
+    return header + 1;
+  }
+#endif
+  void* data = std::malloc(total);
+  if (!data || total < bytes)
+  {
+    std::free(data);
+    throw std::bad_alloc();
+  }
+  // (malloc's blocks are aligned to 16 bytes: the header is found just before the data.)
+  LargeHeader* header = reinterpret_cast<LargeHeader*>(data);
+  header->Start = data;
+  header->Length = 0;
+  return header + 1;
+}
+
+void FreeLarge(void* data)
+{
+  if (!data)
+  {
+    return;
+  }
+  const LargeHeader* header = static_cast<const LargeHeader*>(data) - 1;
+#if defined(__linux__)
+  if (header->Length > 0)
+  {
+    const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(header->Start);
+    const std::size_t length = header->Length;
+    {
+      BlockCache& cache = Cache();
+      std::lock_guard<std::mutex> guard(cache.Lock);
+      if (cache.Scopes > 0)
+      {
+        cache.Blocks.emplace_back(start, length);
+        return;
+      }
+    }
+    munmap(header->Start, length);
+    return;
+  }
+#endif
+  std::free(header->Start);
+}
+
+void ReleaseLargeBlocks()
+{
+#if defined(__linux__)
+  std::vector<std::pair<std::uintptr_t, std::size_t>> blocks;
+  {
+    BlockCache& cache = Cache();
+    std::lock_guard<std::mutex> guard(cache.Lock);
+    blocks.swap(cache.Blocks);
+  }
+  UnmapAll(blocks);
+#endif
+}
+
+LargeBlockScope::LargeBlockScope()
+{
+#if defined(__linux__)
+  BlockCache& cache = Cache();
+  std::lock_guard<std::mutex> guard(cache.Lock);
+  ++cache.Scopes;
+#endif
+}
+
+LargeBlockScope::~LargeBlockScope()
+{
+#if defined(__linux__)
+  std::vector<std::pair<std::uintptr_t, std::size_t>> blocks;
+  {
+    BlockCache& cache = Cache();
+    std::lock_guard<std::mutex> guard(cache.Lock);
+    if (--cache.Scopes == 0)
+    {
+      blocks.swap(cache.Blocks);
+    }
+  }
+  UnmapAll(blocks);
+#endif
+}
+
+//------------------------------------------------------------------------------
 void ReleaseFreePages(std::size_t atLeast)
 {
 #if defined(__GLIBC__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33)
@@ -126,7 +326,7 @@ IdBuffer& IdBuffer::operator=(IdBuffer&& other) noexcept
 {
   if (this != &other)
   {
-    std::free(this->Data);
+    FreeLarge(this->Data);
     this->Data = other.Data;
     this->Size = other.Size;
     this->Capacity = other.Capacity;
@@ -138,7 +338,7 @@ IdBuffer& IdBuffer::operator=(IdBuffer&& other) noexcept
 
 IdBuffer::~IdBuffer()
 {
-  std::free(this->Data);
+  FreeLarge(this->Data);
 }
 
 void IdBuffer::Grow(size_t capacity, bool filling)
@@ -147,12 +347,10 @@ void IdBuffer::Grow(size_t capacity, bool filling)
   {
     return;
   }
-  void* grown = std::realloc(this->Data, capacity * sizeof(vtkIdType));
-  if (!grown)
-  {
-    throw std::bad_alloc();
-  }
-  this->Data = static_cast<vtkIdType*>(grown);
+  vtkIdType* grown = static_cast<vtkIdType*>(AllocateLarge(capacity * sizeof(vtkIdType)));
+  std::copy(this->Data, this->Data + this->Size, grown);
+  FreeLarge(this->Data);
+  this->Data = grown;
   // Only room that will be written is mapped now: a doubling's spare half may never be.
   vtkIdType* room = this->Data + this->Size;
   const size_t bytes = (capacity - this->Size) * sizeof(vtkIdType);

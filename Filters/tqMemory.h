@@ -43,6 +43,70 @@ TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
 TRITOQUADFILTERS_EXPORT void* AllocateForWriting(std::size_t bytes);
 
 /**
+ * Room for `bytes` in a mapping of its own that starts on a huge page and is advised for huge
+ * pages over its whole length (Linux; elsewhere, and below LargeAllocationBytes, std::malloc).
+ * The mapping's last part is rounded up to a whole huge page when that adds at most a quarter to
+ * it, so that the array's end is in huge pages too; otherwise it stays in small pages (no more
+ * memory than asked for). Where malloc serves a large array from its heap (once a process has
+ * freed a few large blocks, below 32 MiB), the array lies in pages the heap had mapped as 4 KiB
+ * pages, which on the virtual machines we measure on cost about 0.5 ns a byte to write even when
+ * mapped at once, and a TLB miss a page on every gather (see AllocateForWriting). FreeLarge gives
+ * it back. Throws std::bad_alloc when the memory is not there.
+ */
+TRITOQUADFILTERS_EXPORT void* AllocateLarge(std::size_t bytes);
+/// Frees what AllocateLarge returned (nullptr: nothing); inside a LargeBlockScope its mapping is
+/// kept for AllocateLarge to reuse.
+TRITOQUADFILTERS_EXPORT void FreeLarge(void* data);
+/// Unmaps the mappings kept for reuse (see LargeBlockScope).
+TRITOQUADFILTERS_EXPORT void ReleaseLargeBlocks();
+
+/**
+ * While one is open (a conversion), the mappings FreeLarge frees are kept and AllocateLarge
+ * reuses them (the smallest that holds a request, split when larger): their pages are mapped
+ * already, where a fresh mapping's are zeroed by the kernel on first write. When the last one
+ * closes, they are unmapped: nothing stays with the process. ReleaseLargeBlocks unmaps them
+ * earlier, where the memory they hold would count in the peak.
+ */
+class TRITOQUADFILTERS_EXPORT LargeBlockScope
+{
+public:
+  LargeBlockScope();
+  ~LargeBlockScope();
+  LargeBlockScope(const LargeBlockScope&) = delete;
+  LargeBlockScope& operator=(const LargeBlockScope&) = delete;
+};
+/// The size from which AllocateLarge maps huge pages.
+constexpr std::size_t LargeAllocationBytes = std::size_t(1) << 20;
+
+/// A std::allocator for the steps' large arrays: AllocateLarge's memory (see there).
+template <typename T>
+struct LargeAllocator
+{
+  using value_type = T;
+  LargeAllocator() = default;
+  template <typename U>
+  LargeAllocator(const LargeAllocator<U>&) noexcept
+  {
+  }
+  T* allocate(std::size_t n) { return static_cast<T*>(AllocateLarge(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t) noexcept { FreeLarge(p); }
+  template <typename U>
+  bool operator==(const LargeAllocator<U>&) const noexcept
+  {
+    return true;
+  }
+  template <typename U>
+  bool operator!=(const LargeAllocator<U>&) const noexcept
+  {
+    return false;
+  }
+};
+
+/// A vector for the steps' large arrays (per triangle, half-edge, edge or point).
+template <typename T>
+using LargeVector = std::vector<T, LargeAllocator<T>>;
+
+/**
  * When the heap holds at least `atLeast` bytes in no allocation, give its free pages back to the
  * system (glibc's mallinfo2 and malloc_trim; elsewhere nothing). glibc serves a request from its
  * heap, not from a mapping of its own, when it is below a threshold that rises to the size of the
@@ -74,12 +138,12 @@ inline void Prefetch(const void* p)
 constexpr int PrefetchDistance = 16;
 
 /// Room for n values in v, mapped at once; the values v holds are kept.
-template <typename T>
-void ReserveLarge(std::vector<T>& v, std::size_t n)
+template <typename T, typename A>
+void ReserveLarge(std::vector<T, A>& v, std::size_t n)
 {
   if (v.capacity() < n)
   {
-    std::vector<T> fresh;
+    std::vector<T, A> fresh;
     fresh.reserve(n);
     PrepareForWriting(fresh.data(), n * sizeof(T));
     fresh.insert(fresh.end(), v.begin(), v.end());
@@ -88,12 +152,12 @@ void ReserveLarge(std::vector<T>& v, std::size_t n)
 }
 
 /// v becomes n copies of value, its room mapped at once when it has to grow.
-template <typename T>
-void AssignLarge(std::vector<T>& v, std::size_t n, const T& value)
+template <typename T, typename A>
+void AssignLarge(std::vector<T, A>& v, std::size_t n, const T& value)
 {
   if (v.capacity() < n)
   {
-    std::vector<T>().swap(v);
+    std::vector<T, A>().swap(v);
     v.reserve(n);
     PrepareForWriting(v.data(), n * sizeof(T));
   }
@@ -101,9 +165,10 @@ void AssignLarge(std::vector<T>& v, std::size_t n, const T& value)
 }
 
 /**
- * A growable array of ids in memory from malloc, so that the VTK face can hand it over to a VTK
- * array without a copy (vtkAOSDataArrayTemplate::SetArray with VTK_DATA_ARRAY_FREE): on a
- * million-cell output that copy, and the fresh pages it needs, cost as much as building it.
+ * A growable array of ids in AllocateLarge's memory, so that the VTK face can hand it over to a
+ * VTK array without a copy (vtkAOSDataArrayTemplate::SetArray with VTK_DATA_ARRAY_USER_DEFINED
+ * and FreeLarge as its free function): on a million-cell output that copy, and the fresh pages it
+ * needs, cost as much as building it.
  */
 class TRITOQUADFILTERS_EXPORT IdBuffer
 {
@@ -141,7 +206,7 @@ public:
   vtkIdType operator[](size_t i) const { return this->Data[i]; }
   const vtkIdType* begin() const { return this->Data; }
   const vtkIdType* end() const { return this->Data + this->Size; }
-  /// Gives the memory up (the caller frees it with free()); the buffer is empty afterwards.
+  /// Gives the memory up (the caller frees it with FreeLarge); the buffer is empty afterwards.
   vtkIdType* release();
 
 private:

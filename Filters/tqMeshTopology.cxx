@@ -34,7 +34,7 @@ void BuildMeshTopology(
   auto low = [tris](vtkIdType h) { return std::min(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
   auto high = [tris](vtkIdType h)
   { return std::max(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
-  std::vector<std::int32_t> bucketStart;
+  LargeVector<std::int32_t> bucketStart;
   AssignLarge<std::int32_t>(bucketStart, numberOfPoints + 1, 0);
   for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
   {
@@ -44,9 +44,9 @@ void BuildMeshTopology(
   {
     bucketStart[p + 1] += bucketStart[p];
   }
-  std::vector<std::int32_t> uses; // half-edges, bucket by bucket
+  LargeVector<std::int32_t> uses; // half-edges, bucket by bucket
   AssignLarge<std::int32_t>(uses, numberOfHalfEdges, 0);
-  std::vector<std::int32_t> perBucket;
+  LargeVector<std::int32_t> perBucket;
   ReserveLarge(perBucket, numberOfPoints);
   perBucket.assign(bucketStart.begin(), bucketStart.end() - 1);
   for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)

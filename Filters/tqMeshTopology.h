@@ -15,6 +15,7 @@
 #define tqMeshTopology_h
 
 #include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqMemory.h"               // for LargeVector
 #include "vtkType.h"                // for vtkIdType
 
 #include <cstdint> // for the 32-bit ids
@@ -33,13 +34,13 @@ struct TRITOQUADFILTERS_EXPORT MeshTopology
   vtkIdType NumberOfEdges = 0;
   /// Half-edge -> unique edge id. Edges are numbered in the order of (lower, higher) point id.
   /// Empty when built without edge ids.
-  std::vector<std::int32_t> EdgeOf;
+  LargeVector<std::int32_t> EdgeOf;
   /// Half-edge -> the other half-edge of its edge when the edge is manifold, else -1.
-  std::vector<std::int32_t> Twin;
+  LargeVector<std::int32_t> Twin;
   /// Unique edge -> how many half-edges use it (saturated at 255: non-manifold is 3 or more).
   /// Only counts are kept, not the list of uses: a manifold edge's uses are h and Twin[h], and
   /// the rest of the method never walks a non-manifold edge's uses.
-  std::vector<unsigned char> UseCount;
+  LargeVector<unsigned char> UseCount;
 
   vtkIdType NumberOfBoundaryEdges = 0;
   vtkIdType NumberOfNonManifoldEdges = 0;

@@ -24,8 +24,8 @@ bool HaveOptimalPairing()
 }
 
 //------------------------------------------------------------------------------
-bool PairOptimal(const MeshTopology& topology, const std::vector<float>& quality,
-  std::vector<vtkIdType>& mate, Monitor* monitor)
+bool PairOptimal(const MeshTopology& topology, const LargeVector<float>& quality,
+  LargeVector<vtkIdType>& mate, Monitor* monitor)
 {
 #ifdef TRITOQUAD_HAVE_LEMON
   const vtkIdType n = topology.NumberOfTriangles;

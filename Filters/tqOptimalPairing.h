@@ -29,7 +29,7 @@ namespace tritoquad
  * untouched) or the monitor asked to stop.
  */
 TRITOQUADFILTERS_EXPORT bool PairOptimal(const MeshTopology& topology,
-  const std::vector<float>& quality, std::vector<vtkIdType>& mate, Monitor* monitor = nullptr);
+  const LargeVector<float>& quality, LargeVector<vtkIdType>& mate, Monitor* monitor = nullptr);
 
 /// Whether PairOptimal is available (the build found LEMON).
 TRITOQUADFILTERS_EXPORT bool HaveOptimalPairing();

@@ -20,7 +20,7 @@ namespace tritoquad
 
 /// The half-edge of triangle t that borders its mate, or -1 when t is unpaired.
 inline vtkIdType PairHalfEdge(
-  const MeshTopology& topology, const std::vector<vtkIdType>& mate, vtkIdType t)
+  const MeshTopology& topology, const LargeVector<vtkIdType>& mate, vtkIdType t)
 {
   const vtkIdType m = mate[t];
   if (m < 0)
@@ -39,8 +39,8 @@ inline vtkIdType PairHalfEdge(
 }
 
 /// Mates between the 64-bit form the steps exchange and the compact one they work on.
-template <typename To, typename From>
-void CopyMates(const std::vector<From>& from, std::vector<To>& to)
+template <typename To, typename ToAllocator, typename From, typename FromAllocator>
+void CopyMates(const std::vector<From, FromAllocator>& from, std::vector<To, ToAllocator>& to)
 {
   to.clear();
   ReserveLarge(to, from.size());

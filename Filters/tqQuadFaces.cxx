@@ -7,7 +7,7 @@ namespace tritoquad
 {
 
 //------------------------------------------------------------------------------
-QuadFaces::QuadFaces(const MeshTopology& topology, const std::vector<vtkIdType>& mate)
+QuadFaces::QuadFaces(const MeshTopology& topology, const LargeVector<vtkIdType>& mate)
   : Topology(topology)
   , Mate(mate)
 {

@@ -12,6 +12,7 @@
 #define tqQuadFaces_h
 
 #include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqMemory.h"               // for LargeVector
 #include "tqMeshTopology.h"         // for MeshTopology and the half-edge helpers
 
 #include <algorithm> // for std::min
@@ -24,7 +25,7 @@ class TRITOQUADFILTERS_EXPORT QuadFaces
 {
 public:
   /// mate: the pairing (mate[t] = paired triangle or -1); both must outlive the faces.
-  QuadFaces(const MeshTopology& topology, const std::vector<vtkIdType>& mate);
+  QuadFaces(const MeshTopology& topology, const LargeVector<vtkIdType>& mate);
 
   const MeshTopology& GetTopology() const { return this->Topology; }
   vtkIdType GetNumberOfTriangles() const { return this->Topology.NumberOfTriangles; }
@@ -100,8 +101,8 @@ public:
 
 private:
   const MeshTopology& Topology;
-  const std::vector<vtkIdType>& Mate;
-  std::vector<unsigned char> PairSlot; // per triangle: which of its edges borders its mate
+  const LargeVector<vtkIdType>& Mate;
+  LargeVector<unsigned char> PairSlot; // per triangle: which of its edges borders its mate
 };
 
 } // namespace tritoquad

@@ -317,8 +317,8 @@ std::vector<int> SeamEarDestinations(const PieceSeams& seams, const double* poin
 }
 
 //------------------------------------------------------------------------------
-vtkIdType CountIsolated(Communicator& comm, const std::vector<vtkIdType>& mate,
-  const std::vector<unsigned char>& pairable)
+vtkIdType CountIsolated(Communicator& comm, const LargeVector<vtkIdType>& mate,
+  const LargeVector<unsigned char>& pairable)
 {
   vtkIdType isolated = 0;
   for (size_t t = 0; t < mate.size(); ++t)

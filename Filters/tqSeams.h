@@ -32,6 +32,7 @@
 #define tqSeams_h
 
 #include "TriToQuadFiltersModule.h" // for the export macro
+#include "tqMemory.h"               // for LargeVector
 #include "tqMeshTopology.h"         // for MeshTopology
 
 #include <array>   // for the keys
@@ -152,7 +153,7 @@ TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(const PieceSeams& s
  * pair (pairable non-zero: an admissible neighbour, or at least usable).
  */
 TRITOQUADFILTERS_EXPORT vtkIdType CountIsolated(Communicator& comm,
-  const std::vector<vtkIdType>& mate, const std::vector<unsigned char>& pairable);
+  const LargeVector<vtkIdType>& mate, const LargeVector<unsigned char>& pairable);
 
 /**
  * Collective, stage 2 (b): split on this side every seam edge that some side splits.

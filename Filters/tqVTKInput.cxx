@@ -171,7 +171,7 @@ vtkSmartPointer<vtkPolyData> SurfaceCells(vtkUnstructuredGrid* grid, vtkIdType& 
   poly->GetPointData()->ShallowCopy(grid->GetPointData());
   poly->GetFieldData()->ShallowCopy(grid->GetFieldData());
   vtkNew<vtkCellArray> cells[4]; // verts, lines, polys, strips
-  std::vector<vtkIdType> sources[4];
+  LargeVector<vtkIdType> sources[4];
   vtkNew<vtkIdList> ids;
   skipped = 0;
   for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
@@ -236,7 +236,7 @@ PointIdReport CheckPointIds(vtkPolyData* input)
   auto outOfRange = [numberOfPoints](vtkIdType id)
   { return static_cast<std::uint64_t>(id) >= static_cast<std::uint64_t>(numberOfPoints); };
   PointIdReport report;
-  std::vector<unsigned char> used(numberOfPoints, 0);
+  LargeVector<unsigned char> used(numberOfPoints, 0);
   for (vtkCellArray* cells :
     { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
   {

@@ -12,6 +12,7 @@
 #define tqVTKInput_h
 
 #include "tqConvert.h" // for TriangleMesh
+#include "tqMemory.h"  // for LargeVector
 
 #include "vtkSmartPointer.h" // for SurfaceCells
 #include "vtkType.h"         // for vtkIdType
@@ -29,12 +30,12 @@ namespace tritoquad
 /// The triangles of the input, with the input cell each came from.
 struct InputTriangles
 {
-  std::vector<vtkIdType> Own; // 3 point ids per triangle, when not in place
+  LargeVector<vtkIdType> Own; // 3 point ids per triangle, when not in place
   const vtkIdType* InPlace = nullptr;
   vtkIdType InPlaceCount = 0;
   vtkIdType CellBase = 0;            // in place: triangle t is input cell CellBase + t
-  std::vector<vtkIdType> CellMap;    // otherwise: input cell id per triangle
-  std::vector<vtkIdType> OtherPolys; // input cell ids of non-triangle polygons, passed through
+  LargeVector<vtkIdType> CellMap;    // otherwise: input cell id per triangle
+  LargeVector<vtkIdType> OtherPolys; // input cell ids of non-triangle polygons, passed through
   vtkIdType NumberOfDropped = 0;     // triangles with a repeated point id
   vtkIdType NumberOfStrips = 0;
   const vtkIdType* MergeMap = nullptr; // point -> the point it is merged with, or null
@@ -56,12 +57,12 @@ struct VTKInput
 {
   InputTriangles Triangles;
   std::vector<vtkIdType> MergeMap;
-  std::vector<double> ConvertedPoints;
+  LargeVector<double> ConvertedPoints;
   const double* Points = nullptr;
   vtkIdType NumberOfPoints = 0;
-  std::vector<double> RegionLabels;
+  LargeVector<double> RegionLabels;
   /// Per point, 1 when a vertex, line or passed-through polygon uses it (empty when none does).
-  std::vector<unsigned char> PinnedPoints;
+  LargeVector<unsigned char> PinnedPoints;
 
   TriangleMesh Mesh() const;
 };

@@ -1,7 +1,7 @@
 #include "tqVTKOutput.h"
 
 #include "tqGeometry.h" // EvaluatePoint, FaceScore
-#include "tqMemory.h"   // AllocateForWriting
+#include "tqMemory.h"   // AllocateForWriting, FreeLarge
 
 #include "vtkAlgorithm.h"
 #include "vtkCellArray.h"
@@ -183,15 +183,18 @@ OutputCellCounts AddOutputCells(
   const vtkIdType numberOfOther = static_cast<vtkIdType>(triangles.OtherPolys.size());
   const vtkIdType numberOfCells = numberOfVertsAndLines + numberOfConverted + numberOfOther;
 
-  // The cells' arrays are handed over as they are (malloc'd memory, freed by VTK).
+  // The cells' arrays are handed over as they are (AllocateLarge's memory, which VTK frees with
+  // FreeLarge).
   vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetArray(
-    mesh.Offsets.release(), numberOfConverted + 1, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  offsets->SetArray(mesh.Offsets.release(), numberOfConverted + 1, 0,
+    vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  offsets->SetArrayFreeFunction(FreeLarge);
   const vtkIdType numberOfCorners = static_cast<vtkIdType>(mesh.Connectivity.size());
   if (numberOfCorners > 0)
   {
-    connectivity->SetArray(
-      mesh.Connectivity.release(), numberOfCorners, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+    connectivity->SetArray(mesh.Connectivity.release(), numberOfCorners, 0,
+      vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+    connectivity->SetArrayFreeFunction(FreeLarge);
   }
   // Counted now: passing other polygons through below may reallocate the arrays.
   OutputCellCounts counts;

@@ -1,6 +1,7 @@
 #include "vtkTriangleToQuadFilter.h"
 
 #include "tqConvert.h"       // the method
+#include "tqMemory.h"        // LargeBlockScope
 #include "tqQualityArrays.h" // ComputeQuality
 #include "tqVTKInput.h"      // the input as plain arrays
 #include "tqVTKOutput.h"     // the result as vtkPolyData
@@ -252,6 +253,8 @@ int vtkTriangleToQuadFilter::RequestData(
   // distributed run the other ranks then wait for this one in their next collective step.)
   try
   {
+    // The large arrays' mappings are reused from step to step, and all given back on return.
+    tritoquad::LargeBlockScope reuse;
     return this->Convert(inputVector, outputVector);
   }
   catch (const std::bad_alloc&)

@@ -43,7 +43,7 @@ namespace
 // Runs of the repair per mesh; the fastest one is printed.
 constexpr int Runs = 3;
 
-vtkIdType CountUnpaired(const std::vector<vtkIdType>& mate)
+vtkIdType CountUnpaired(const LargeVector<vtkIdType>& mate)
 {
   return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), vtkIdType(-1)));
 }
@@ -115,17 +115,17 @@ int main(int argc, char* argv[])
       RenumberForLocality(mesh, local);
       mesh = local.Mesh;
     }
-    std::vector<unsigned char> usable;
+    LargeVector<unsigned char> usable;
     MarkUsableTriangles(mesh.Points, mesh.Triangles, n, usable);
     MeshTopology topology;
     BuildMeshTopology(mesh.Triangles, n, topology, false);
     PairingOptions scoring;
     scoring.Usable = usable.data();
-    std::vector<float> quality;
+    LargeVector<float> quality;
     ScoreCandidatePairs(mesh.Points, mesh.Triangles, topology, scoring, quality);
-    std::vector<vtkIdType> front;
+    LargeVector<vtkIdType> front;
     PairByAdvancingFront(topology, quality, front);
-    std::vector<unsigned char> admissible;
+    LargeVector<unsigned char> admissible;
     AdmissibleSides(topology, quality, admissible);
 
     RepairReport best;
@@ -133,7 +133,7 @@ int main(int argc, char* argv[])
     vtkIdType left = 0;
     for (int run = 0; run < Runs; ++run)
     {
-      std::vector<vtkIdType> mate = front;
+      LargeVector<vtkIdType> mate = front;
       RepairReport report;
       // (As in the default Conforming mode, unless --quad-dominant: the holes of closed parts
       // gathered after the last phase, in its time.)

@@ -39,7 +39,8 @@ using namespace tqtest;
 namespace
 {
 // The edge (lower, higher point) of half-edge h.
-std::pair<vtkIdType, vtkIdType> EdgeOfHalfEdge(const std::vector<vtkIdType>& tris, vtkIdType h)
+std::pair<vtkIdType, vtkIdType> EdgeOfHalfEdge(
+  const tritoquad::LargeVector<vtkIdType>& tris, vtkIdType h)
 {
   const vtkIdType a = tritoquad::HalfEdgeStart(tris.data(), h);
   const vtkIdType b = tritoquad::HalfEdgeEnd(tris.data(), h);
@@ -50,7 +51,7 @@ std::pair<vtkIdType, vtkIdType> EdgeOfHalfEdge(const std::vector<vtkIdType>& tri
 TEST(Topology, BoundaryManifoldAndSharedEdges)
 {
   // Two triangles sharing edge 0-2, consistently oriented: 5 edges, 4 on the boundary.
-  const std::vector<vtkIdType> tris = { 0, 1, 2, 0, 2, 3 };
+  const tritoquad::LargeVector<vtkIdType> tris = { 0, 1, 2, 0, 2, 3 };
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(tris.data(), 2, topology);
   EXPECT_EQ(topology.GetNumberOfEdges(), 5);
@@ -95,7 +96,7 @@ TEST(Topology, BoundaryManifoldAndSharedEdges)
 TEST(Topology, NonManifoldAndInconsistentEdges)
 {
   // Three triangles on edge 0-1: non-manifold, no twins there, three uses.
-  const std::vector<vtkIdType> fan = { 0, 1, 2, 1, 0, 3, 0, 1, 4 };
+  const tritoquad::LargeVector<vtkIdType> fan = { 0, 1, 2, 1, 0, 3, 0, 1, 4 };
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(fan.data(), 3, topology);
   EXPECT_EQ(topology.NumberOfNonManifoldEdges, 1);
@@ -109,19 +110,19 @@ TEST(Topology, NonManifoldAndInconsistentEdges)
 
   // Two triangles running edge 0-1 the same way: manifold (twins) but inconsistent, so the pair
   // is never admissible.
-  const std::vector<vtkIdType> flipped = { 0, 1, 2, 0, 1, 3 };
+  const tritoquad::LargeVector<vtkIdType> flipped = { 0, 1, 2, 0, 1, 3 };
   const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0 };
   tritoquad::BuildMeshTopology(flipped.data(), 2, topology);
   EXPECT_EQ(topology.NumberOfInconsistentEdges, 1);
   EXPECT_EQ(topology.Twin[0], 3);
-  std::vector<float> quality;
+  tritoquad::LargeVector<float> quality;
   tritoquad::ScoreCandidatePairs(xyz.data(), flipped.data(), topology, {}, quality);
   for (float q : quality)
   {
     EXPECT_LT(q, 0.0f);
   }
   // The same pair consistently oriented is admissible (a kite).
-  const std::vector<vtkIdType> consistent = { 0, 1, 2, 1, 0, 3 };
+  const tritoquad::LargeVector<vtkIdType> consistent = { 0, 1, 2, 1, 0, 3 };
   tritoquad::BuildMeshTopology(consistent.data(), 2, topology);
   EXPECT_EQ(topology.NumberOfInconsistentEdges, 0);
   tritoquad::ScoreCandidatePairs(xyz.data(), consistent.data(), topology, {}, quality);
@@ -343,13 +344,13 @@ TEST(Geometry, ClosestPointOfATriangleBeatsEverySampleOfIt)
 namespace
 {
 // ScoreCandidatePairs on a mesh with the given options.
-std::vector<float> ScoredPairs(const CoreMesh& core, const tritoquad::MeshTopology& topology,
-  double featureAngle, double minimumQuality)
+tritoquad::LargeVector<float> ScoredPairs(const CoreMesh& core,
+  const tritoquad::MeshTopology& topology, double featureAngle, double minimumQuality)
 {
   tritoquad::PairingOptions options;
   options.FeatureAngle = featureAngle;
   options.MinimumQuality = minimumQuality;
-  std::vector<float> quality;
+  tritoquad::LargeVector<float> quality;
   tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, options, quality);
   return quality;
 }
@@ -375,7 +376,7 @@ TEST(CandidatePairs, AgreeWithAnIndependentAdmissibilityCheck)
     {
       for (double minimumQuality : { 0.0, 0.4 })
       {
-        const std::vector<float> quality =
+        const tritoquad::LargeVector<float> quality =
           ScoredPairs(core, topology, featureAngle, minimumQuality);
         std::vector<std::pair<vtkIdType, vtkIdType>> scored;
         for (vtkIdType h = 0; h < 3 * core.NumberOfTriangles; ++h)
@@ -417,7 +418,7 @@ TEST(CandidatePairs, BatchedScoresAreExactlyThoseOfEachPair)
     {
       for (double minimumQuality : { 0.0, 0.3 })
       {
-        const std::vector<float> quality =
+        const tritoquad::LargeVector<float> quality =
           ScoredPairs(core, topology, featureAngle, minimumQuality);
         const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(featureAngle));
         vtkIdType scored = 0, rejected = 0;
@@ -524,10 +525,10 @@ namespace
 // topology and the qualities of its candidate pairs (every neighbour admissible).
 struct Strip
 {
-  std::vector<vtkIdType> Tris;
+  tritoquad::LargeVector<vtkIdType> Tris;
   std::vector<double> XYZ;
   tritoquad::MeshTopology Topology;
-  std::vector<float> Quality;
+  tritoquad::LargeVector<float> Quality;
 
   explicit Strip(int m)
   {
@@ -550,9 +551,9 @@ struct Strip
 
 // A Strip's n triangles paired (1,2), (3,4), ...: triangles 0 and n - 1 are left, joined only by
 // the alternating path through all of them.
-std::vector<vtkIdType> ShiftedStripPairing(vtkIdType n)
+tritoquad::LargeVector<vtkIdType> ShiftedStripPairing(vtkIdType n)
 {
-  std::vector<vtkIdType> mate(n, -1);
+  tritoquad::LargeVector<vtkIdType> mate(n, -1);
   for (vtkIdType t = 1; t + 1 < n; t += 2)
   {
     mate[t] = t + 1;
@@ -562,7 +563,7 @@ std::vector<vtkIdType> ShiftedStripPairing(vtkIdType n)
 }
 
 // Every triangle of a Strip paired, symmetrically, with a neighbour along it.
-void ExpectPairedAlongTheStrip(const std::vector<vtkIdType>& mate)
+void ExpectPairedAlongTheStrip(const tritoquad::LargeVector<vtkIdType>& mate)
 {
   for (vtkIdType t = 0; t < static_cast<vtkIdType>(mate.size()); ++t)
   {
@@ -576,9 +577,9 @@ void ExpectPairedAlongTheStrip(const std::vector<vtkIdType>& mate)
 // (i+1,j) (i+1,j+1), and an upper one 2c + 1, (i,j) (i+1,j+1) (i,j+1); point(i, j) numbers the
 // corners (wrapping around for a torus).
 template <typename PointId>
-std::vector<vtkIdType> CellTriangles(vtkIdType m, vtkIdType rows, PointId point)
+tritoquad::LargeVector<vtkIdType> CellTriangles(vtkIdType m, vtkIdType rows, PointId point)
 {
-  std::vector<vtkIdType> tris;
+  tritoquad::LargeVector<vtkIdType> tris;
   for (vtkIdType j = 0; j < rows; ++j)
   {
     for (vtkIdType i = 0; i < m; ++i)
@@ -602,19 +603,20 @@ TEST(AdvancingFront, ForcedMovesPairAStripWhateverTheOrderAndTheQualities)
   const int m = 200;
   const Strip strip(m);
   const vtkIdType n = 2 * m;
-  std::vector<vtkIdType> position(n); // the shuffled triangle t lies at position[t] on the strip
+  tritoquad::LargeVector<vtkIdType> position(
+    n); // the shuffled triangle t lies at position[t] on the strip
   for (vtkIdType t = 0; t < n; ++t)
   {
     position[t] = (t * 151) % n; // 151 is prime to 400: a permutation
   }
-  std::vector<vtkIdType> tris(3 * n);
+  tritoquad::LargeVector<vtkIdType> tris(3 * n);
   for (vtkIdType t = 0; t < n; ++t)
   {
     std::copy_n(strip.Tris.begin() + 3 * position[t], 3, tris.begin() + 3 * t);
   }
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(tris.data(), n, topology);
-  std::vector<float> quality(3 * n, -1.0f);
+  tritoquad::LargeVector<float> quality(3 * n, -1.0f);
   for (vtkIdType h = 0; h < 3 * n; ++h)
   {
     const vtkIdType twin = topology.Twin[h];
@@ -624,7 +626,7 @@ TEST(AdvancingFront, ForcedMovesPairAStripWhateverTheOrderAndTheQualities)
       quality[h] = first % 2 == 0 ? 0.5f : 0.9f;
     }
   }
-  std::vector<vtkIdType> mate;
+  tritoquad::LargeVector<vtkIdType> mate;
   tritoquad::PairByAdvancingFront(topology, quality, mate);
   for (vtkIdType t = 0; t < n; ++t)
   {
@@ -640,11 +642,11 @@ TEST(Repair, SearchLimitBoundsTheSearchesAndThePhasesReachFurther)
   const int m = 60;
   const Strip strip(m);
   const tritoquad::MeshTopology& topology = strip.Topology;
-  const std::vector<float>& quality = strip.Quality;
+  const tritoquad::LargeVector<float>& quality = strip.Quality;
   const vtkIdType n = 2 * m;
-  const std::vector<vtkIdType> shifted = ShiftedStripPairing(n);
+  const tritoquad::LargeVector<vtkIdType> shifted = ShiftedStripPairing(n);
   // A search that may touch fewer triangles than the path has does not find it.
-  std::vector<vtkIdType> mate = shifted;
+  tritoquad::LargeVector<vtkIdType> mate = shifted;
   EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, mate, n / 2, false), 0);
   EXPECT_EQ(mate, shifted);
   // One that may touch them all does, and so do the phases from all leftovers at once after the
@@ -666,10 +668,10 @@ TEST(Repair, ASideMarkedAdmissibleOnTheBoundaryJoinsNothing)
   const int m = 20;
   const Strip strip(m);
   const vtkIdType n = 2 * m;
-  const std::vector<vtkIdType> shifted = ShiftedStripPairing(n);
-  const std::vector<unsigned char> everySide(n, 7);
+  const tritoquad::LargeVector<vtkIdType> shifted = ShiftedStripPairing(n);
+  const tritoquad::LargeVector<unsigned char> everySide(n, 7);
   // Bounded searches that cannot reach along the path find nothing.
-  std::vector<vtkIdType> mate = shifted;
+  tritoquad::LargeVector<vtkIdType> mate = shifted;
   EXPECT_EQ(tritoquad::RepairLeftovers(strip.Topology, everySide, mate, n / 2, false), 0);
   EXPECT_EQ(mate, shifted);
   mate = shifted;
@@ -684,12 +686,12 @@ TEST(Repair, PhasesReachAMaximumMatchingWherePathsAreLong)
   const int m = 3000;
   const Strip strip(m);
   const tritoquad::MeshTopology& topology = strip.Topology;
-  const std::vector<float>& quality = strip.Quality;
+  const tritoquad::LargeVector<float>& quality = strip.Quality;
   const vtkIdType n = 2 * m;
   // Segments of 1200 triangles, each paired shifted by one: its two ends are left. The bounded
   // searches join the ends of neighbouring segments; the first and the last triangle of the
   // strip are left, 6000 triangles apart.
-  std::vector<vtkIdType> mate(n, -1);
+  tritoquad::LargeVector<vtkIdType> mate(n, -1);
   for (vtkIdType start = 0; start < n; start += 1200)
   {
     for (vtkIdType t = start + 1; t + 2 < start + 1200; t += 2)
@@ -700,7 +702,7 @@ TEST(Repair, PhasesReachAMaximumMatchingWherePathsAreLong)
   }
   const vtkIdType leftBefore = std::count(mate.begin(), mate.end(), -1);
   ASSERT_EQ(leftBefore, 2 * (n / 1200));
-  std::vector<vtkIdType> bounded = mate;
+  tritoquad::LargeVector<vtkIdType> bounded = mate;
   EXPECT_EQ(tritoquad::RepairLeftovers(topology, quality, bounded, 256, false), leftBefore / 2 - 1);
   EXPECT_EQ(bounded.front(), -1);
   EXPECT_EQ(bounded.back(), -1);
@@ -744,7 +746,7 @@ TEST(Repair, ATriangleProvenUnpairableEndsTheSearchOnceTheLastPathIsFound)
   const int m = 2500;
   Strip strip(m);
   const vtkIdType n = 2 * m;
-  std::vector<float>& quality = strip.Quality;
+  tritoquad::LargeVector<float>& quality = strip.Quality;
   for (const vtkIdType t : { vtkIdType(99), vtkIdType(102) })
   {
     for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
@@ -756,7 +758,7 @@ TEST(Repair, ATriangleProvenUnpairableEndsTheSearchOnceTheLastPathIsFound)
       }
     }
   }
-  std::vector<vtkIdType> start(n, -1);
+  tritoquad::LargeVector<vtkIdType> start(n, -1);
   auto pairRun = [&start](vtkIdType first, vtkIdType last)
   {
     for (vtkIdType t = first; t < last; t += 2)
@@ -775,7 +777,7 @@ TEST(Repair, ATriangleProvenUnpairableEndsTheSearchOnceTheLastPathIsFound)
   // with the holes gathered (Conforming mode) or not.
   for (const bool gatherHoles : { false, true })
   {
-    std::vector<vtkIdType> mate = start;
+    tritoquad::LargeVector<vtkIdType> mate = start;
     tritoquad::RepairReport report;
     EXPECT_EQ(tritoquad::RepairLeftovers(
                 strip.Topology, quality, mate, 256, true, nullptr, &report, gatherHoles),
@@ -813,9 +815,9 @@ TEST(TJoinPaths, EveryQuadEndsWithAnEvenNumberOfSplitSides)
   const vtkIdType n = core.NumberOfTriangles;
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(core.Tris.data(), n, topology);
-  std::vector<float> quality;
+  tritoquad::LargeVector<float> quality;
   tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, {}, quality);
-  std::vector<vtkIdType> mate;
+  tritoquad::LargeVector<vtkIdType> mate;
   tritoquad::PairByAdvancingFront(topology, quality, mate);
   vtkIdType broken = 0;
   for (vtkIdType t = 0; t < n; ++t)
@@ -931,12 +933,12 @@ TEST(TJoinPaths, FarOddQuadsOnAClosedSurfaceGetACheapestPath)
   // (2 a turn) or goes the long way round the ring.
   const vtkIdType m = 100, rows = 10, k = 45;
   auto point = [](vtkIdType i, vtkIdType j) { return (j % rows) * m + i % m; };
-  const std::vector<vtkIdType> tris = CellTriangles(m, rows, point);
+  const tritoquad::LargeVector<vtkIdType> tris = CellTriangles(m, rows, point);
   const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(tris.data(), n, topology);
   ASSERT_EQ(topology.NumberOfBoundaryEdges, 0);
-  std::vector<vtkIdType> mate(n);
+  tritoquad::LargeVector<vtkIdType> mate(n);
   for (vtkIdType c = 0; c < n / 2; ++c)
   {
     mate[2 * c] = 2 * c + 1;
@@ -952,7 +954,7 @@ TEST(TJoinPaths, FarOddQuadsOnAClosedSurfaceGetACheapestPath)
   std::vector<unsigned char> marked(topology.GetNumberOfEdges(), 0);
   auto diagonal = [&topology](vtkIdType t) { return topology.EdgeOf[t % 2 ? 3 * t : 3 * t + 2]; };
   marked[diagonal(1)] = marked[diagonal(2 * k)] = 1;
-  std::vector<vtkIdType> oddQuads;
+  tritoquad::LargeVector<vtkIdType> oddQuads;
   for (vtkIdType t = 0; t < n; ++t)
   {
     if (faces.IsQuad(t) && faces.FaceOf(t) == t &&
@@ -1003,12 +1005,12 @@ TEST(TJoinPaths, AFarOddQuadOnAnOpenSurfaceGetsTheCheapestPathToTheBoundary)
   // (60, 0), the last one a boundary edge; any other path turns (2 a turn) or is longer.
   const vtkIdType m = 121, rows = 81, ci = 60, cj = 40;
   auto point = [](vtkIdType i, vtkIdType j) { return j * (m + 1) + i; };
-  const std::vector<vtkIdType> tris = CellTriangles(m, rows, point);
+  const tritoquad::LargeVector<vtkIdType> tris = CellTriangles(m, rows, point);
   const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(tris.data(), n, topology);
   ASSERT_EQ(topology.NumberOfBoundaryEdges, 2 * (m + rows));
-  std::vector<vtkIdType> mate(n);
+  tritoquad::LargeVector<vtkIdType> mate(n);
   for (vtkIdType c = 0; c < n / 2; ++c)
   {
     mate[2 * c] = 2 * c + 1;
@@ -1074,6 +1076,87 @@ TEST(Memory, AllocateForWritingGivesWritableRoomAlignedToHugePagesFromOne)
     EXPECT_EQ(wrong, 0u);
     std::free(data); // as VTK_DATA_ARRAY_FREE releases it
   }
+}
+
+TEST(Memory, AllocateLargeKeepsEveryByteAndReusesFreedMappingsInsideAScope)
+{
+  constexpr std::size_t MiB = std::size_t(1) << 20;
+  // Every byte of a block written and read back, with a pattern unique to the block; a block is
+  // aligned to cache lines from the size where it gets a mapping of its own.
+  auto fill = [](unsigned char* data, std::size_t bytes, unsigned seed)
+  {
+    for (std::size_t i = 0; i < bytes; ++i)
+    {
+      data[i] = static_cast<unsigned char>(i * 7 + seed);
+    }
+  };
+  auto wrong = [](const unsigned char* data, std::size_t bytes, unsigned seed)
+  {
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < bytes; ++i)
+    {
+      count += data[i] != static_cast<unsigned char>(i * 7 + seed) ? 1 : 0;
+    }
+    return count;
+  };
+  const std::size_t sizes[] = { 0, 100, tritoquad::LargeAllocationBytes - 1,
+    tritoquad::LargeAllocationBytes, 3 * MiB + 5, 8 * MiB };
+  {
+    tritoquad::LargeBlockScope scope;
+    // A large block freed inside the scope is handed out again (cut when larger), while the
+    // blocks still held keep their bytes.
+    auto* big = static_cast<unsigned char*>(tritoquad::AllocateLarge(12 * MiB));
+    auto* kept = static_cast<unsigned char*>(tritoquad::AllocateLarge(2 * MiB));
+    fill(kept, 2 * MiB, 3);
+    std::fill(big, big + 12 * MiB, static_cast<unsigned char>(0xAB));
+    tritoquad::FreeLarge(big);
+    std::vector<unsigned char*> blocks;
+    unsigned seed = 10;
+    for (const std::size_t bytes : sizes)
+    {
+      SCOPED_TRACE(bytes);
+      auto* data = static_cast<unsigned char*>(tritoquad::AllocateLarge(bytes));
+      ASSERT_NE(data, nullptr);
+#if defined(__linux__)
+      if (bytes >= tritoquad::LargeAllocationBytes)
+      {
+        EXPECT_EQ(reinterpret_cast<std::uintptr_t>(data) % 64, 0u);
+        // The first large block after the 12 MiB were freed is cut from them: it holds their
+        // bytes (a fresh mapping would hold zeros).
+        if (bytes == tritoquad::LargeAllocationBytes)
+        {
+          EXPECT_EQ(std::count(data, data + bytes, static_cast<unsigned char>(0xAB)),
+            static_cast<std::ptrdiff_t>(bytes))
+            << "not reused";
+        }
+      }
+#endif
+      fill(data, bytes, ++seed);
+      blocks.push_back(data);
+    }
+    seed = 10;
+    for (std::size_t k = 0; k < blocks.size(); ++k)
+    {
+      EXPECT_EQ(wrong(blocks[k], sizes[k], ++seed), 0u) << sizes[k];
+      tritoquad::FreeLarge(blocks[k]);
+    }
+    EXPECT_EQ(wrong(kept, 2 * MiB, 3), 0u);
+    tritoquad::FreeLarge(kept);
+    tritoquad::FreeLarge(nullptr);
+  }
+  // A vector of the steps' kind holds its values through growth and copies.
+  tritoquad::LargeVector<vtkIdType> values;
+  for (vtkIdType i = 0; i < 300000; ++i)
+  {
+    values.push_back(3 * i + 1);
+  }
+  const tritoquad::LargeVector<vtkIdType> copy = values;
+  vtkIdType mismatches = 0;
+  for (vtkIdType i = 0; i < 300000; ++i)
+  {
+    mismatches += copy[i] != 3 * i + 1 ? 1 : 0;
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 TEST(Driver, GivesTheFiltersCellsAndPoints)

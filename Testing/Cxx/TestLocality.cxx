@@ -127,11 +127,11 @@ struct FrontSteps
   }
   const CoreMesh Core;
   tritoquad::MeshTopology Topology;
-  std::vector<float> Quality;
-  std::vector<vtkIdType> Front;
+  tritoquad::LargeVector<float> Quality;
+  tritoquad::LargeVector<vtkIdType> Front;
 };
 
-vtkIdType Unpaired(const std::vector<vtkIdType>& mate)
+vtkIdType Unpaired(const tritoquad::LargeVector<vtkIdType>& mate)
 {
   return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), -1));
 }
@@ -278,8 +278,8 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
   vtkSmartPointer<vtkPolyData> input = Shuffled(PlanarDelaunay(12000, 21), 2);
   const FrontSteps steps(input);
   const tritoquad::MeshTopology& topology = steps.Topology;
-  const std::vector<float>& quality = steps.Quality;
-  const std::vector<vtkIdType>& front = steps.Front;
+  const tritoquad::LargeVector<float>& quality = steps.Quality;
+  const tritoquad::LargeVector<vtkIdType>& front = steps.Front;
   const vtkIdType n = steps.Core.NumberOfTriangles;
   const vtkIdType maximum = MaximumMatchingSize(input, 30.0, 0.0);
   ASSERT_GT(Unpaired(front), n - 2 * maximum) << "the front alone should leave more";
@@ -288,7 +288,7 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
   {
     for (const bool guided : { false, true })
     {
-      std::vector<vtkIdType> mate = front;
+      tritoquad::LargeVector<vtkIdType> mate = front;
       tritoquad::RepairLeftovers(topology, quality, mate, limit, true, nullptr, nullptr, false,
         guided ? geometry : tritoquad::RepairGeometry());
       EXPECT_EQ(Unpaired(mate), n - 2 * maximum) << limit << (guided ? " guided" : "");
@@ -317,12 +317,12 @@ TEST(Repair, GuidedSearchesPairAsManyAndTakeFarFewerTriangles)
   // straight to it. Both leave a maximum matching (the forest afterwards proves it).
   const FrontSteps steps(JitteredGrid(200000, false));
   const tritoquad::MeshTopology& topology = steps.Topology;
-  const std::vector<float>& quality = steps.Quality;
-  const std::vector<vtkIdType>& front = steps.Front;
+  const tritoquad::LargeVector<float>& quality = steps.Quality;
+  const tritoquad::LargeVector<vtkIdType>& front = steps.Front;
   const vtkIdType n = steps.Core.NumberOfTriangles;
   ASSERT_GT(Unpaired(front), 200) << "the front should leave isolated triangles to repair";
   const tritoquad::RepairGeometry geometry = steps.Geometry();
-  std::vector<vtkIdType> breadthFirst = front, guided = front;
+  tritoquad::LargeVector<vtkIdType> breadthFirst = front, guided = front;
   tritoquad::RepairReport breadthFirstReport, guidedReport;
   tritoquad::RepairLeftovers(
     topology, quality, breadthFirst, 4096, true, nullptr, &breadthFirstReport, false);

@@ -138,7 +138,7 @@ TEST(Optimal, SmallMeshMatchesExhaustiveEnumeration)
     }
   }
   vtkSmartPointer<vtkPolyData> mesh = MakeMesh(xyz, cells);
-  std::vector<vtkIdType> tris;
+  tritoquad::LargeVector<vtkIdType> tris;
   for (const auto& c : cells)
   {
     tris.insert(tris.end(), c.begin(), c.end());
@@ -146,11 +146,11 @@ TEST(Optimal, SmallMeshMatchesExhaustiveEnumeration)
   const vtkIdType n = static_cast<vtkIdType>(cells.size());
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(tris.data(), n, topology);
-  std::vector<float> quality;
+  tritoquad::LargeVector<float> quality;
   tritoquad::ScoreCandidatePairs(xyz.data(), tris.data(), topology, {}, quality);
 
   // Every matching of the admissible pairs, by recursion over the triangles.
-  std::vector<vtkIdType> mate(n, -1);
+  tritoquad::LargeVector<vtkIdType> mate(n, -1);
   int bestPairs = -1;
   double bestQuality = -1.0;
   std::function<void(vtkIdType, int, double)> enumerate = [&](vtkIdType t, int pairs, double q)
@@ -184,7 +184,7 @@ TEST(Optimal, SmallMeshMatchesExhaustiveEnumeration)
   enumerate(0, 0, 0.0);
   ASSERT_GT(bestPairs, 3);
 
-  std::vector<vtkIdType> optimal;
+  tritoquad::LargeVector<vtkIdType> optimal;
   ASSERT_TRUE(tritoquad::PairOptimal(topology, quality, optimal));
   int pairs = 0;
   double sum = 0.0;

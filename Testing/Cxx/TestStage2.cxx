@@ -292,7 +292,7 @@ TEST(AllQuadStrips, FarOddQuadIsJoinedAlongItsQuadStrip)
   const CoreMesh core = ToCore(input);
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
-  std::vector<vtkIdType> mate(core.NumberOfTriangles);
+  tritoquad::LargeVector<vtkIdType> mate(core.NumberOfTriangles);
   for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
   {
     mate[t] = t ^ 1;
@@ -345,7 +345,7 @@ TEST(AllQuadStrips, WindingStripIsNotSplitAllAround)
   tritoquad::MeshTopology topology;
   tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
   ASSERT_EQ(topology.NumberOfBoundaryEdges, 0);
-  std::vector<vtkIdType> mate(core.NumberOfTriangles);
+  tritoquad::LargeVector<vtkIdType> mate(core.NumberOfTriangles);
   for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
   {
     mate[t] = t ^ 1;
@@ -388,10 +388,10 @@ namespace
 // per part), and stage 2's cells conforming, with its two divided triangles, on the surface;
 // splitQuads: how many quads stage 2 split.
 void ConvertWithOneHolePerPart(const CoreMesh& core, vtkPolyData* input,
-  const tritoquad::MeshTopology& topology, const std::vector<vtkIdType>& mate,
+  const tritoquad::MeshTopology& topology, const tritoquad::LargeVector<vtkIdType>& mate,
   const std::vector<int>& part, vtkIdType& splitQuads)
 {
-  std::vector<vtkIdType> unpaired;
+  tritoquad::LargeVector<vtkIdType> unpaired;
   for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
   {
     if (mate[t] < 0)
@@ -435,12 +435,12 @@ TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
   }
   band[upperLeft(column, 0)] = 1;
   // Admissible: across a manifold edge inside a band.
-  std::vector<float> quality(3 * core.NumberOfTriangles);
+  tritoquad::LargeVector<float> quality(3 * core.NumberOfTriangles);
   for (vtkIdType h = 0; h < 3 * core.NumberOfTriangles; ++h)
   {
     quality[h] = band[h / 3] == band[topology.Twin[h] / 3] ? 1.0f : -1.0f;
   }
-  std::vector<vtkIdType> given(core.NumberOfTriangles);
+  tritoquad::LargeVector<vtkIdType> given(core.NumberOfTriangles);
   for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
   {
     given[t] = t ^ 1;
@@ -466,7 +466,7 @@ TEST(AllQuadStrips, UnpairedTrianglesOfAClosedSurfaceEndNextToEachOther)
   {
     const bool gather = run < 2;
     SCOPED_TRACE(run == 0 ? "gathered" : run == 1 ? "gathered, guided" : "not gathered");
-    std::vector<vtkIdType> mate = given;
+    tritoquad::LargeVector<vtkIdType> mate = given;
     tritoquad::RepairReport report;
     tritoquad::RepairLeftovers(topology, quality, mate, 4096, true, nullptr, &report, gather,
       run == 1 ? geometry : tritoquad::RepairGeometry());
@@ -518,13 +518,13 @@ TEST(AllQuadStrips, AnUnpairableTriangleAndAFarHoleEndNextToEachOther)
   {
     part[row(k)] = 1;
   }
-  std::vector<float> quality(3 * n);
+  tritoquad::LargeVector<float> quality(3 * n);
   for (vtkIdType h = 0; h < 3 * n; ++h)
   {
     quality[h] = part[h / 3] == part[topology.Twin[h] / 3] ? 1.0f : -1.0f;
   }
   // Cells paired with themselves but in row 0, which is paired along the row.
-  std::vector<vtkIdType> given(n);
+  tritoquad::LargeVector<vtkIdType> given(n);
   for (vtkIdType t = 0; t < n; ++t)
   {
     given[t] = t ^ 1;
@@ -553,7 +553,7 @@ TEST(AllQuadStrips, AnUnpairableTriangleAndAFarHoleEndNextToEachOther)
   for (const bool gather : { true, false })
   {
     SCOPED_TRACE(gather ? "gathered" : "not gathered");
-    std::vector<vtkIdType> mate = given;
+    tritoquad::LargeVector<vtkIdType> mate = given;
     tritoquad::RepairReport report;
     tritoquad::RepairLeftovers(
       topology, quality, mate, 256, true, nullptr, &report, gather, geometry);
