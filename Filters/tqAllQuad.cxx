@@ -456,7 +456,7 @@ private:
   LargeVector<unsigned char> Consumed;       // per face: output with its split sides' midpoints
   LargeVector<unsigned char> Masks;          // per quad: the sides it is cut along (see CutSides)
   std::vector<vtkIdType> AcrossForcedSplits; // the faces across the edges forced to split
-  std::vector<vtkIdType> MidpointSides;      // per edge midpoint: the side it was made on
+  LargeVector<vtkIdType> MidpointSides;      // per edge midpoint: the side it was made on
 };
 } // namespace
 

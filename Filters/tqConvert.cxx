@@ -239,6 +239,9 @@ QuadMesh ConvertSteps(
     }
     RepairLeftovers(topology, admissible, mate, options.RepairSearchLimit, options.RepairLongPaths,
       progress.Get(), nullptr, options.Mode == AllQuadMode::Conforming, geometry);
+    // Its state (the largest block) is kept for stage 2's arrays; its queues and lists, held
+    // for reuse, would be at the conversion's peak of memory with them.
+    ReleaseLargeBlocks(true);
     pairable.swap(admissible);
   }
   LargeVector<float>().swap(quality); // not needed any more: release before stage 2

@@ -81,7 +81,7 @@ public:
   /// most reach triangles from its queue: returns the number of paths applied; finished when the
   /// phase proves the pairing a maximum matching (see above).
   vtkIdType AugmentAll(
-    const std::vector<Id>& roots, size_t reach, bool regrow, bool& finished, Monitor* monitor)
+    const LargeVector<Id>& roots, size_t reach, bool regrow, bool& finished, Monitor* monitor)
   {
     finished = false;
     this->Regrow = regrow;
@@ -267,12 +267,12 @@ public:
    * order of their ids. A tree in a part of the surface with a boundary is left as it is: its
    * T-join path can end there; a tree that borders none left is not moved.
    */
-  void GatherHoles(const std::vector<Id>& roots, const std::vector<unsigned char>* open = nullptr)
+  void GatherHoles(const LargeVector<Id>& roots, const LargeVector<unsigned char>* open = nullptr)
   {
     // Per root: whether its tree is settled (its hole moved, or left where it is: see below).
     // The trees left and not settled: with fewer than two there is nothing to gather (and a
     // phase that ends once one tree is left has not grown it to its end).
-    std::vector<unsigned char> settled(roots.size(), 0);
+    LargeVector<unsigned char> settled(roots.size(), 0);
     auto treesLeft = [&]()
     {
       size_t left = 0;
@@ -356,7 +356,7 @@ public:
    * fewer than two holes are in closed parts of the surface (GatherHoles moves no other).
    * searchLimit: the bound of the searches that proved them unpairable.
    */
-  void GatherUnpairable(const std::vector<Id>& holes, const std::vector<Id>& unpairable,
+  void GatherUnpairable(const LargeVector<Id>& holes, const LargeVector<Id>& unpairable,
     vtkIdType searchLimit, Monitor* monitor)
   {
     if (holes.size() < 2)
@@ -373,7 +373,7 @@ public:
         return;
       }
     }
-    std::vector<unsigned char> open;
+    LargeVector<unsigned char> open;
     if (!this->Closed)
     {
       open = this->InOpenParts(holes, [](size_t) { return true; });
@@ -588,8 +588,8 @@ private:
       Id Triangle, Parent;
       unsigned char Label;
     };
-    std::vector<Record> tree;
-    std::vector<Id> ids;
+    LargeVector<Record> tree;
+    LargeVector<Id> ids;
     for (const Id q : this->Queue)
     {
       for (const Id t : { q, this->Node[q].Mate })
@@ -633,10 +633,10 @@ private:
   // manifold edges) has a boundary or a non-manifold edge (0 for the others). Each part is
   // flooded once, whatever the number of triangles in it.
   template <typename Include>
-  std::vector<unsigned char> InOpenParts(const std::vector<Id>& triangles, Include include) const
+  LargeVector<unsigned char> InOpenParts(const LargeVector<Id>& triangles, Include include) const
   {
-    std::vector<Id> part(this->Size, -1), stack;
-    std::vector<unsigned char> partIsOpen, open(triangles.size(), 0);
+    LargeVector<Id> part(this->Size, -1), stack;
+    LargeVector<unsigned char> partIsOpen, open(triangles.size(), 0);
     for (size_t i = 0; i < triangles.size(); ++i)
     {
       if (!include(i))
@@ -686,7 +686,7 @@ private:
     }
     return false;
   }
-  const std::vector<Id>* StopAt = nullptr;
+  const LargeVector<Id>* StopAt = nullptr;
   Id Contact = -1;
   Id ContactAcross = -1;
 
@@ -894,8 +894,8 @@ private:
     int Depth;
     Id Next;
   };
-  std::vector<Id> BucketHead;
-  std::vector<BucketEntry> Entries;
+  LargeVector<Id> BucketHead;
+  LargeVector<BucketEntry> Entries;
   int CurrentDepth = -1; // of the outer triangle searched from
   int Lowest = 0;
   int Highest = 0;
@@ -929,7 +929,7 @@ private:
     Id Neighbour[3];
   };
   static constexpr std::uint32_t StampLimit = 1u << 29;
-  std::vector<Id> Walk;
+  LargeVector<Id> Walk;
   struct FreeState
   {
     void operator()(unsigned char* p) const { FreeLarge(p); }
@@ -938,9 +938,9 @@ private:
   std::unique_ptr<unsigned char[], FreeState> Storage;
   TriangleState* Node = nullptr; // in Storage
   // In AugmentAll, per root: whether a path used its tree; the roots' triangles.
-  std::vector<unsigned char> Dead;
-  std::vector<Id> Roots;
-  std::vector<Id> Queue;
+  LargeVector<unsigned char> Dead;
+  LargeVector<Id> Roots;
+  LargeVector<Id> Queue;
   // In AugmentAll: whether the other trees grow into the triangles of the trees a path used, and
   // whether the monitor asked to stop.
   bool Regrow = true;
@@ -952,8 +952,8 @@ private:
     Id Triangle;
     Id Next;
   };
-  std::vector<Id> WaitHead;
-  std::vector<Wait> Waiting;
+  LargeVector<Id> WaitHead;
+  LargeVector<Wait> Waiting;
 };
 
 // The triangles the front left unpaired, in a grid of cubic cells over their centroids, for the
@@ -963,7 +963,7 @@ private:
 class NearestUnpaired
 {
 public:
-  NearestUnpaired(const RepairGeometry& geometry, const std::vector<Id>& triangles)
+  NearestUnpaired(const RepairGeometry& geometry, const LargeVector<Id>& triangles)
     : Geometry(geometry)
   {
     this->Entries.resize(triangles.size());
@@ -1098,7 +1098,7 @@ private:
     }
   }
   const RepairGeometry Geometry;
-  std::vector<Entry> Entries;
+  LargeVector<Entry> Entries;
   double Low[3] = { 0.0, 0.0, 0.0 };
   double Cell = 1.0;
   int Cells[3] = { 1, 1, 1 };
@@ -1150,7 +1150,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   std::unique_ptr<NearestUnpaired> nearest;
   if (geometry.Points && geometry.Triangles)
   {
-    std::vector<Id> unpaired;
+    LargeVector<Id> unpaired;
     for (vtkIdType s = 0; s < n; ++s)
     {
       if (leftToRepair(s))
@@ -1166,7 +1166,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   size_t searches = 0;
   // The unpaired triangles whose search grew its whole tree (in increasing order): no path will
   // ever pair them (see Exhausted).
-  std::vector<Id> unpairable;
+  LargeVector<Id> unpairable;
   for (vtkIdType s = 0; s < n && !stopped; ++s)
   {
     stopped = !KeepGoing(monitor, s, 2 * n);
@@ -1212,7 +1212,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   // (GatherUnpairable).
   if (longPaths && !stopped)
   {
-    std::vector<Id> roots;
+    LargeVector<Id> roots;
     for (vtkIdType s = 0; s < n; ++s)
     {
       if (leftToRepair(s) &&
@@ -1246,7 +1246,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
     // The holes of the triangles proven unpairable, gathered with the others.
     if (gatherHoles && !stopped && !unpairable.empty())
     {
-      std::vector<Id> holes;
+      LargeVector<Id> holes;
       for (vtkIdType s = 0; s < n; ++s)
       {
         if (leftToRepair(s))

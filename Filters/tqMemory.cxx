@@ -1,5 +1,6 @@
 #include "tqMemory.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <mutex>
@@ -67,39 +68,6 @@ void PrepareForWriting(void* data, std::size_t bytes)
     AdviseWholePages(data, bytes, Page, MADV_POPULATE_WRITE);
   }
 #endif
-}
-
-//------------------------------------------------------------------------------
-void* AllocateForWriting(std::size_t bytes)
-{
-  void* data = nullptr;
-#if defined(__linux__)
-  if (bytes >= HugePage)
-  {
-    // Its whole huge pages advised; the last part of one stays in small pages, so that the
-    // process holds no more than was asked for.
-    if (posix_memalign(&data, HugePage, bytes) != 0)
-    {
-      data = nullptr;
-    }
-#if defined(MADV_HUGEPAGE)
-    if (data)
-    {
-      madvise(data, bytes & ~(HugePage - 1), MADV_HUGEPAGE);
-    }
-#endif
-  }
-  else
-#endif
-  {
-    data = std::malloc(bytes > 0 ? bytes : 1);
-  }
-  if (!data)
-  {
-    throw std::bad_alloc();
-  }
-  PrepareForWriting(data, bytes);
-  return data;
 }
 
 //------------------------------------------------------------------------------
@@ -261,7 +229,7 @@ void FreeLarge(void* data)
   std::free(header->Start);
 }
 
-void ReleaseLargeBlocks()
+void ReleaseLargeBlocks(bool keepLargest)
 {
 #if defined(__linux__)
   std::vector<std::pair<std::uintptr_t, std::size_t>> blocks;
@@ -269,8 +237,18 @@ void ReleaseLargeBlocks()
     BlockCache& cache = Cache();
     std::lock_guard<std::mutex> guard(cache.Lock);
     blocks.swap(cache.Blocks);
+    if (keepLargest && !blocks.empty())
+    {
+      auto largest = std::max_element(blocks.begin(), blocks.end(),
+        [](const std::pair<std::uintptr_t, std::size_t>& a,
+          const std::pair<std::uintptr_t, std::size_t>& b) { return a.second < b.second; });
+      cache.Blocks.push_back(*largest);
+      blocks.erase(largest);
+    }
   }
   UnmapAll(blocks);
+#else
+  (void)keepLargest;
 #endif
 }
 

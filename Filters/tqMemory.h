@@ -3,16 +3,16 @@
  * @brief Memory helpers for the large arrays of the method's steps.
  *
  * A million-triangle mesh touches hundreds of megabytes of fresh memory, and with 4 KiB pages the
- * page faults alone cost as much as some of the steps. AdviseHugePages asks the kernel to back a
- * range with transparent huge pages (Linux madvise; elsewhere, and below a few megabytes, it does
+ * page faults alone cost as much as some of the steps. The steps' large arrays are LargeVectors:
+ * their memory comes from AllocateLarge, in mappings of their own in transparent huge pages, which
+ * a LargeBlockScope (one per conversion) reuses from step to step. AdviseHugePages asks the kernel
+ * to back a range with huge pages (Linux madvise; elsewhere, and below a few megabytes, it does
  * nothing). PrepareForWriting also maps the whole range (from 16 pages on) at once
  * (MADV_POPULATE_WRITE, Linux 5.14 and later; ignored elsewhere): one system call instead of a
- * fault per page, which matters in virtual machines and where huge pages are off. Only for ranges
- * that are about to be written in full (it commits the memory). AllocateForWriting returns such
- * memory aligned to huge pages, for arrays handed to VTK. ReserveLarge and AssignLarge size a
- * vector that way before it is written; IdBuffer is a growable id array that the VTK face hands to
- * VTK without a copy. ReleaseFreePages gives the heap's free pages back to the system between the
- * steps of a large conversion.
+ * fault per page. Only for ranges that are about to be written in full (it commits the memory).
+ * ReserveLarge and AssignLarge size a vector that way before it is written; IdBuffer is a
+ * growable id array that the VTK face hands to VTK without a copy. ReleaseFreePages gives the
+ * heap's free pages back to the system between the steps of a large conversion.
  */
 #ifndef tqMemory_h
 #define tqMemory_h
@@ -31,34 +31,23 @@ TRITOQUADFILTERS_EXPORT void AdviseHugePages(void* data, std::size_t bytes);
 TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
 
 /**
- * Room for `bytes` about to be written in full, mapped at once (PrepareForWriting), from the
- * malloc family (std::free releases it, as VTK_DATA_ARRAY_FREE does). From one huge page (2 MiB)
- * on it starts on a huge page and its whole huge pages are advised for them (the rest, under 2
- * MiB, stays in small pages: no more memory than asked for), where malloc's blocks start anywhere
- * in a huge page and AdviseHugePages leaves blocks below 4 MiB in 4 KiB pages. On the virtual
- * machines we measure on, a 4 KiB page traps on its first write even when it was mapped at once
- * (64 MiB of such pages: 0.068 s to write once, 0.0004 s in huge pages). Throws std::bad_alloc
- * when the memory is not there.
- */
-TRITOQUADFILTERS_EXPORT void* AllocateForWriting(std::size_t bytes);
-
-/**
  * Room for `bytes` in a mapping of its own that starts on a huge page and is advised for huge
  * pages over its whole length (Linux; elsewhere, and below LargeAllocationBytes, std::malloc).
  * The mapping's last part is rounded up to a whole huge page when that adds at most a quarter to
  * it, so that the array's end is in huge pages too; otherwise it stays in small pages (no more
- * memory than asked for). Where malloc serves a large array from its heap (once a process has
- * freed a few large blocks, below 32 MiB), the array lies in pages the heap had mapped as 4 KiB
- * pages, which on the virtual machines we measure on cost about 0.5 ns a byte to write even when
- * mapped at once, and a TLB miss a page on every gather (see AllocateForWriting). FreeLarge gives
- * it back. Throws std::bad_alloc when the memory is not there.
+ * memory than asked for). malloc's blocks start anywhere in a huge page, and where malloc serves
+ * a large array from its heap (once a process has freed a few large blocks, below 32 MiB) the
+ * array lies in pages the heap had mapped as 4 KiB pages: on the virtual machines we measure on,
+ * such a page costs about 0.5 ns a byte to write even when mapped at once (4 MiB: 2.2 ms, 0.16
+ * ms in huge pages), and a TLB miss on every gather. FreeLarge gives it back. Throws
+ * std::bad_alloc when the memory is not there.
  */
 TRITOQUADFILTERS_EXPORT void* AllocateLarge(std::size_t bytes);
 /// Frees what AllocateLarge returned (nullptr: nothing); inside a LargeBlockScope its mapping is
 /// kept for AllocateLarge to reuse.
 TRITOQUADFILTERS_EXPORT void FreeLarge(void* data);
-/// Unmaps the mappings kept for reuse (see LargeBlockScope).
-TRITOQUADFILTERS_EXPORT void ReleaseLargeBlocks();
+/// Unmaps the mappings kept for reuse (see LargeBlockScope); keepLargest: all but the largest.
+TRITOQUADFILTERS_EXPORT void ReleaseLargeBlocks(bool keepLargest = false);
 
 /**
  * While one is open (a conversion), the mappings FreeLarge frees are kept and AllocateLarge

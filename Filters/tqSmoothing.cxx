@@ -103,7 +103,7 @@ public:
     // Slots for the points that may move: all of them, or the new ones only.
     this->SlotBase = all ? 0 : this->NumberOfPoints;
     this->Slot.assign(total - this->SlotBase, -1);
-    std::vector<unsigned char> pinned(total, 0);
+    LargeVector<unsigned char> pinned(total, 0);
     const vtkIdType cells = this->Mesh.GetNumberOfCells();
     if (all)
     {
@@ -239,7 +239,7 @@ public:
       this->FaceStart[m + 1] += this->FaceStart[m];
     }
     this->FaceList.resize(this->FaceStart[movable]);
-    std::vector<vtkIdType> fill(this->FaceStart.begin(), this->FaceStart.end() - 1);
+    LargeVector<vtkIdType> fill(this->FaceStart.begin(), this->FaceStart.end() - 1);
     for (const vtkIdType c : this->Candidates)
     {
       for (vtkIdType i = this->Mesh.Offsets[c]; i < this->Mesh.Offsets[c + 1]; ++i)
@@ -252,8 +252,8 @@ public:
       }
     }
     // Colours.
-    std::vector<int> colour(movable, -1);
-    std::vector<int> seen;
+    LargeVector<int> colour(movable, -1);
+    LargeVector<int> seen;
     int colours = 0;
     for (size_t m = 0; m < movable; ++m)
     {
@@ -289,7 +289,7 @@ public:
       this->ColourStart[c + 1] += this->ColourStart[c];
     }
     this->ByColour.resize(movable);
-    std::vector<vtkIdType> next(this->ColourStart.begin(), this->ColourStart.end() - 1);
+    LargeVector<vtkIdType> next(this->ColourStart.begin(), this->ColourStart.end() - 1);
     for (size_t m = 0; m < movable; ++m)
     {
       this->ByColour[next[colour[m]]++] = static_cast<vtkIdType>(m);
@@ -303,7 +303,7 @@ public:
     // (steps counted as pass * colours + colour: the same on every backend).
     const size_t movable = this->Ids.size();
     const int colours = static_cast<int>(this->ColourStart.size()) - 1;
-    std::vector<int> movedAt(movable, -1), triedAt(movable, -1);
+    LargeVector<int> movedAt(movable, -1), triedAt(movable, -1);
     passes = 0;
     for (int it = 0; it < iterations; ++it)
     {
@@ -353,7 +353,7 @@ public:
     return true;
   }
 
-  bool NeighbourMovedSince(vtkIdType m, int step, const std::vector<int>& movedAt) const
+  bool NeighbourMovedSince(vtkIdType m, int step, const LargeVector<int>& movedAt) const
   {
     for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
     {
@@ -422,7 +422,7 @@ public:
   void ScoreChangeableFaces()
   {
     // (FaceList holds only candidates, and the candidates are in id order.)
-    std::vector<unsigned char> changeable(this->Mesh.GetNumberOfCells(), 0);
+    LargeVector<unsigned char> changeable(this->Mesh.GetNumberOfCells(), 0);
     for (const vtkIdType f : this->FaceList)
     {
       changeable[f] = 1;
@@ -471,18 +471,18 @@ public:
   }
 
   // The changeable faces' scores before the passes, and after them.
-  std::vector<float> ScoresBefore() const
+  LargeVector<float> ScoresBefore() const
   {
-    std::vector<float> before(this->Changeable.size());
+    LargeVector<float> before(this->Changeable.size());
     for (size_t i = 0; i < this->Changeable.size(); ++i)
     {
       before[i] = this->FaceScoreBefore[i];
     }
     return before;
   }
-  std::vector<float> ScoresAfter() const
+  LargeVector<float> ScoresAfter() const
   {
-    std::vector<float> after(this->Changeable.size());
+    LargeVector<float> after(this->Changeable.size());
     for (size_t i = 0; i < this->Changeable.size(); ++i)
     {
       after[i] = static_cast<float>(this->Score(this->Changeable[i], i));
@@ -493,7 +493,7 @@ public:
   // The mean and worst eta (0 when invalid) of the changeable quads, and how many are invalid,
   // from their scores (in the order of Changeable).
   void Measure(
-    const std::vector<float>& scores, double& mean, double& minimum, vtkIdType& invalid) const
+    const LargeVector<float>& scores, double& mean, double& minimum, vtkIdType& invalid) const
   {
     double total = 0.0;
     vtkIdType count = 0;
@@ -587,7 +587,7 @@ private:
   // AllPoints: an input point on exactly two walls that meet in a straight line slides along
   // them; other wall points (ends, branches, any turn), points of non-manifold edges and of
   // unusable triangles are pinned.
-  void ClassifyInputPoints(std::vector<unsigned char>& pinned)
+  void ClassifyInputPoints(LargeVector<unsigned char>& pinned)
   {
     this->WallCount.assign(this->NumberOfPoints, 0);
     this->WallEnds.assign(2 * this->NumberOfPoints, -1);
@@ -1168,35 +1168,35 @@ private:
 
   // Output point id - SlotBase -> movable index or -1 (SlotBase: 0 in AllPoints mode, else the
   // number of input points, which never move then).
-  std::vector<vtkIdType> Slot;
+  LargeVector<vtkIdType> Slot;
   vtkIdType SlotBase = 0;
   // Per movable point: its output id, its place, its coordinates.
-  std::vector<vtkIdType> Ids;
-  std::vector<Place> Places;
-  std::vector<double> X;
+  LargeVector<vtkIdType> Ids;
+  LargeVector<Place> Places;
+  LargeVector<double> X;
   // Per movable point, after the passes: 1 when it moved.
-  std::vector<unsigned char> HasMoved;
+  LargeVector<unsigned char> HasMoved;
   // The new points' coordinates before the stage (the fixed ones' for good).
-  std::vector<double> NewX;
+  LargeVector<double> NewX;
   // Per movable point, its faces.
-  std::vector<vtkIdType> FaceStart, FaceList;
-  std::vector<std::int32_t> FaceSlot; // per FaceList entry: its place in Changeable
+  LargeVector<vtkIdType> FaceStart, FaceList;
+  LargeVector<std::int32_t> FaceSlot; // per FaceList entry: its place in Changeable
   // Per face, its score before the stage (a float rounded down, so that a face that did not
   // change always keeps its floor).
-  std::vector<float> FaceScoreBefore;
+  LargeVector<float> FaceScoreBefore;
   // The faces that may change (see FindMovablePoints), in id order.
-  std::vector<vtkIdType> Candidates;
+  LargeVector<vtkIdType> Candidates;
   // The faces around movable points, in id order.
-  std::vector<vtkIdType> Changeable;
+  LargeVector<vtkIdType> Changeable;
   // Per face, the normal of the input triangles it came from.
-  std::vector<float> FaceReference;
+  LargeVector<float> FaceReference;
   // Per half-edge: 0 not known yet, 1 not a wall, 2 a wall.
   mutable std::vector<std::atomic<unsigned char>> WallState;
   // The movable points by colour.
-  std::vector<vtkIdType> ColourStart, ByColour;
+  LargeVector<vtkIdType> ColourStart, ByColour;
   // AllPoints: per input point, its walls.
-  std::vector<unsigned char> WallCount;
-  std::vector<vtkIdType> WallEnds, AnyTriangle;
+  LargeVector<unsigned char> WallCount;
+  LargeVector<vtkIdType> WallEnds, AnyTriangle;
 };
 } // namespace
 

@@ -58,8 +58,8 @@ public:
   bool Run(bool alongStrips, bool farSearches, const std::vector<vtkIdType>* lookAt)
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
-    std::vector<unsigned char> odd(n, 0);
-    std::vector<vtkIdType> oddQuads;
+    LargeVector<unsigned char> odd(n, 0);
+    LargeVector<vtkIdType> oddQuads;
     auto look = [&](vtkIdType t)
     {
       if (!odd[t] && this->Faces.IsQuad(t) && this->Faces.FaceOf(t) == t &&
@@ -98,10 +98,10 @@ public:
         return std::tie(this->Cost, this->A, this->B) < std::tie(o.Cost, o.A, o.B);
       }
     };
-    std::vector<Candidate> candidates;
+    LargeVector<Candidate> candidates;
     const vtkIdType numberOfOdd = static_cast<vtkIdType>(oddQuads.size());
-    std::vector<vtkIdType> boundaryCost(numberOfOdd, VTK_ID_MAX); // per odd quad, by index
-    std::vector<std::pair<vtkIdType, vtkIdType>> found;
+    LargeVector<vtkIdType> boundaryCost(numberOfOdd, VTK_ID_MAX); // per odd quad, by index
+    LargeVector<std::pair<vtkIdType, vtkIdType>> found;
     for (vtkIdType k = 0; k < numberOfOdd; ++k)
     {
       const vtkIdType s = oddQuads[k];
@@ -167,8 +167,8 @@ public:
     {
       this->Result.NumberOfUnresolvedQuads += odd[q];
     }
-    std::vector<unsigned char>().swap(this->ParentSide); // not needed for the cells
-    std::vector<vtkIdType>().swap(this->Settled);
+    LargeVector<unsigned char>().swap(this->ParentSide); // not needed for the cells
+    LargeVector<vtkIdType>().swap(this->Settled);
     return done;
   }
 
@@ -304,13 +304,13 @@ private:
   // cost: the search still finds a cheapest path, but settles only the states that can lie on
   // one (0.27 million there). A start that the numbering does not reach has no path.
   bool MeasureDistances(
-    vtkIdType s, const std::vector<unsigned char>& odd, const std::vector<vtkIdType>& oddQuads)
+    vtkIdType s, const LargeVector<unsigned char>& odd, const LargeVector<vtkIdType>& oddQuads)
   {
     if (this->Distance.empty())
     {
       AssignLarge<std::int32_t>(this->Distance, this->Topology.NumberOfTriangles, -1);
     }
-    std::vector<std::int32_t>& queue = this->DistanceQueue;
+    LargeVector<std::int32_t>& queue = this->DistanceQueue;
     for (std::int32_t q : queue) // forget the last numbering
     {
       this->Distance[q] = -1;
@@ -409,7 +409,7 @@ private:
   // or a boundary edge (at BoundaryPenalty extra). With maxCost, stops beyond that cost; with
   // collect, records the cheapest end at every odd quad instead of stopping.
   PathEnd Search(vtkIdType s, vtkIdType target, vtkIdType maxCost,
-    const std::vector<unsigned char>& odd, std::vector<std::pair<vtkIdType, vtkIdType>>* collect,
+    const LargeVector<unsigned char>& odd, LargeVector<std::pair<vtkIdType, vtkIdType>>* collect,
     vtkIdType* boundaryCost = nullptr)
   {
     this->ResetSearch();
@@ -448,7 +448,7 @@ private:
     const size_t numberOfFound = collect ? collect->size() : 0;
     for (vtkIdType rank = startRank, idle = 0; idle < NumberOfBuckets; ++rank)
     {
-      std::vector<QueueEntry>& bucket = this->Buckets[rank % NumberOfBuckets];
+      LargeVector<QueueEntry>& bucket = this->Buckets[rank % NumberOfBuckets];
       idle = bucket.empty() ? idle + 1 : 0;
       if (rank > maxCost || rank >= best.Cost)
       {
@@ -535,7 +535,7 @@ private:
   // pairs some (a quad made even no longer stops a walk). Walks that hit a triangle or a
   // non-manifold edge, or close on themselves, find nothing; the odd quads left after that are
   // the next step's.
-  void JoinAlongChords(std::vector<unsigned char>& odd, const std::vector<vtkIdType>& oddQuads)
+  void JoinAlongChords(LargeVector<unsigned char>& odd, const LargeVector<vtkIdType>& oddQuads)
   {
     struct Chord
     {
@@ -552,7 +552,7 @@ private:
     vtkIdType budget = 4 * this->Topology.NumberOfTriangles;
     const vtkIdType maxSteps = static_cast<vtkIdType>(
       MaximumWalkPerRootOfTriangles * std::sqrt(double(this->Topology.NumberOfTriangles)));
-    std::vector<Chord> chords;
+    LargeVector<Chord> chords;
     for (bool progress = true; progress && budget > 0;)
     {
       chords.clear();
@@ -642,7 +642,7 @@ private:
 
   // Each odd quad left, in turn, joined to the cheapest odd quad or boundary edge within maxCost;
   // those without one stay odd (with no limit: counted as unresolved).
-  bool JoinNearest(std::vector<unsigned char>& odd, const std::vector<vtkIdType>& oddQuads,
+  bool JoinNearest(LargeVector<unsigned char>& odd, const LargeVector<vtkIdType>& oddQuads,
     vtkIdType maxCost, double fromProgress, double toProgress)
   {
     const vtkIdType numberOfOdd = static_cast<vtkIdType>(oddQuads.size());
@@ -682,8 +682,8 @@ private:
         odd[end.Target] = 0;
       }
     }
-    std::vector<std::int32_t>().swap(this->Distance); // the next searches are not guided
-    std::vector<std::int32_t>().swap(this->DistanceQueue);
+    LargeVector<std::int32_t>().swap(this->Distance); // the next searches are not guided
+    LargeVector<std::int32_t>().swap(this->DistanceQueue);
     return true;
   }
 
@@ -700,18 +700,18 @@ private:
   const std::int32_t* SeamOf; // per edge: a seam with another piece (>= 0), or null
   // Search state, reused by every search: per state the entry side of its parent state
   // (Unsettled when no search since the last reset reached it), the states to reset, the queue.
-  std::vector<unsigned char> ParentSide;
-  std::vector<vtkIdType> Settled;
-  std::vector<QueueEntry> Buckets[NumberOfBuckets];
+  LargeVector<unsigned char> ParentSide;
+  LargeVector<vtkIdType> Settled;
+  LargeVector<QueueEntry> Buckets[NumberOfBuckets];
   // Guided searches: whether the search is, per triangle its quad's distance in quads to the
   // nearest target (-1: beyond the horizon, or not a quad), the quads numbered, and the estimate
   // beyond them.
   bool Guided = false;
-  std::vector<std::int32_t> Distance;
-  std::vector<std::int32_t> DistanceQueue;
+  LargeVector<std::int32_t> Distance;
+  LargeVector<std::int32_t> DistanceQueue;
   vtkIdType Horizon = 0;
   // The quads on the boundary, found once (FindBoundaryQuads).
-  std::vector<std::int32_t> BoundaryQuads;
+  LargeVector<std::int32_t> BoundaryQuads;
   bool HaveBoundaryQuads = false;
 };
 } // namespace

@@ -1,7 +1,7 @@
 #include "tqVTKOutput.h"
 
 #include "tqGeometry.h" // EvaluatePoint, FaceScore
-#include "tqMemory.h"   // AllocateForWriting, FreeLarge
+#include "tqMemory.h"   // AllocateLarge, FreeLarge
 
 #include "vtkAlgorithm.h"
 #include "vtkCellArray.h"
@@ -36,8 +36,9 @@ void AddFieldValue(vtkFieldData* fd, const char* name, T value)
 void AllocateTuples(vtkDataArray* array, vtkIdType tuples)
 {
   const vtkIdType values = tuples * array->GetNumberOfComponents();
-  array->SetVoidArray(AllocateForWriting(values * array->GetDataTypeSize()), values, 0,
-    vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  array->SetVoidArray(AllocateLarge(values * array->GetDataTypeSize()), values, 0,
+    vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  array->SetArrayFreeFunction(FreeLarge);
 }
 
 //------------------------------------------------------------------------------

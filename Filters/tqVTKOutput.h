@@ -26,9 +26,9 @@ namespace tritoquad
 {
 
 /// Gives `array` (one of VTK's arrays of structures) room for `tuples` tuples of its components,
-/// from tqMemory.h's AllocateForWriting (in huge pages; the array frees it), for values about to
-/// be written in full: VTK's own allocation sits in 4 KiB pages, which on the machines we measure
-/// on trap on their first write.
+/// from tqMemory.h's AllocateLarge (in huge pages; the array frees it with FreeLarge), for values
+/// about to be written in full: VTK's own allocation sits in 4 KiB pages, which on the machines we
+/// measure on trap on their first write.
 void AllocateTuples(vtkDataArray* array, vtkIdType tuples);
 
 /// Output points and point data; coords: the input's coordinates as doubles; precision:

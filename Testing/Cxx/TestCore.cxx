@@ -1048,36 +1048,6 @@ TEST(TJoinPaths, AFarOddQuadOnAnOpenSurfaceGetsTheCheapestPathToTheBoundary)
   }
 }
 
-TEST(Memory, AllocateForWritingGivesWritableRoomAlignedToHugePagesFromOne)
-{
-  constexpr std::size_t HugePage = std::size_t(1) << 21;
-  for (const std::size_t bytes :
-    { std::size_t(0), std::size_t(100), HugePage - 8, HugePage, 5 * HugePage + 3 })
-  {
-    SCOPED_TRACE(bytes);
-    auto* data = static_cast<unsigned char*>(tritoquad::AllocateForWriting(bytes));
-    ASSERT_NE(data, nullptr);
-#if defined(__linux__)
-    if (bytes >= HugePage)
-    {
-      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(data) % HugePage, 0u);
-    }
-#endif
-    // Every byte can be written and read back (the last ones too, past any rounding).
-    for (std::size_t i = 0; i < bytes; ++i)
-    {
-      data[i] = static_cast<unsigned char>(i * 7 + 1);
-    }
-    std::size_t wrong = 0;
-    for (std::size_t i = 0; i < bytes; ++i)
-    {
-      wrong += data[i] != static_cast<unsigned char>(i * 7 + 1) ? 1 : 0;
-    }
-    EXPECT_EQ(wrong, 0u);
-    std::free(data); // as VTK_DATA_ARRAY_FREE releases it
-  }
-}
-
 TEST(Memory, AllocateLargeKeepsEveryByteAndReusesFreedMappingsInsideAScope)
 {
   constexpr std::size_t MiB = std::size_t(1) << 20;
