@@ -416,8 +416,8 @@ private:
   // outputs no point there.
   void MarkSeamHangingNodes()
   {
-    const std::vector<std::int32_t>& seamOf = *this->Options.Seams.SeamOf;
-    std::vector<unsigned char> has(seamOf.size(), 0);
+    const LargeVector<std::int32_t>& seamOf = *this->Options.Seams.SeamOf;
+    LargeVector<unsigned char> has(seamOf.size(), 0);
     const vtkIdType numberOfHalfEdges = 3 * this->Topology.NumberOfTriangles;
     for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
     {
@@ -428,7 +428,7 @@ private:
         has[e] = 1;
       }
     }
-    const std::vector<unsigned char> missing = SeamPointsMissingElsewhere(this->Options.Seams, has);
+    const LargeVector<unsigned char> missing = SeamPointsMissingElsewhere(this->Options.Seams, has);
     this->Output.Hanging.resize(this->Output.NewPoints.size(), 0); // (an aborted build)
     for (size_t e = 0; e < missing.size(); ++e)
     {

@@ -315,7 +315,7 @@ QuadMesh ConvertSteps(
     }
   }
   // The seams, on the topology stage 2 builds on (re-divided where the walks walked).
-  std::vector<std::int32_t> seamOf;
+  LargeVector<std::int32_t> seamOf;
   const bool seamsInStage2 = seams && options.Mode != AllQuadMode::KeepTriangles;
   if (seamsInStage2)
   {
@@ -394,7 +394,7 @@ QuadMesh ConvertSteps(
     smoothing.Usable = usable.data();
     smoothing.PinnedPoints = mesh.PinnedPoints;
     // Seam points stay, so that both sides of a seam keep it where it is.
-    std::vector<unsigned char> seamPoints;
+    LargeVector<unsigned char> seamPoints;
     if (seamsInStage2)
     {
       seamPoints.assign(mesh.NumberOfPoints, 0);

@@ -39,7 +39,7 @@ EdgeKey KeyAt(const std::vector<std::int64_t>& keys, vtkIdType i)
 std::vector<std::pair<vtkIdType, std::int32_t>> SeamEdgeList(const SeamEdges& seams)
 {
   std::vector<std::pair<vtkIdType, std::int32_t>> list;
-  const std::vector<std::int32_t>& seamOf = *seams.SeamOf;
+  const LargeVector<std::int32_t>& seamOf = *seams.SeamOf;
   for (vtkIdType e = 0; e < static_cast<vtkIdType>(seamOf.size()); ++e)
   {
     if (seamOf[e] >= 0)
@@ -106,7 +106,7 @@ struct GatheredKeys
 };
 
 // Union-find with path halving, on face representatives.
-std::int32_t Find(std::vector<std::int32_t>& parent, std::int32_t x)
+std::int32_t Find(LargeVector<std::int32_t>& parent, std::int32_t x)
 {
   while (parent[x] != x)
   {
@@ -331,10 +331,10 @@ vtkIdType CountIsolated(Communicator& comm, const LargeVector<vtkIdType>& mate,
 }
 
 //------------------------------------------------------------------------------
-std::vector<std::int32_t> PieceSeams::MapEdges(
+LargeVector<std::int32_t> PieceSeams::MapEdges(
   const double* points, const vtkIdType* tris, const MeshTopology& topology) const
 {
-  std::vector<std::int32_t> seamOf(topology.GetNumberOfEdges(), -1);
+  LargeVector<std::int32_t> seamOf(topology.GetNumberOfEdges(), -1);
   const vtkIdType seams = this->GetNumberOfSeams();
   if (seams == 0)
   {
@@ -378,12 +378,12 @@ vtkIdType EvenSeamParity(
 {
   Communicator& comm = seams.Seams->GetCommunicator();
   const MeshTopology& topology = faces.GetTopology();
-  const std::vector<std::int32_t>& seamOf = *seams.SeamOf;
+  const LargeVector<std::int32_t>& seamOf = *seams.SeamOf;
   const vtkIdType n = topology.NumberOfTriangles;
 
   // (1) The groups of quads a T-join path can go through (joined by manifold edges), each with
   // the parity of its odd quads and whether it has a boundary edge of its own to end a path on.
-  std::vector<std::int32_t> parent(n); // (triangle ids fit 32 bits: MaximumNumberOfTriangles)
+  LargeVector<std::int32_t> parent(n); // (triangle ids fit 32 bits: MaximumNumberOfTriangles)
   std::iota(parent.begin(), parent.end(), 0);
   auto isQuadFace = [&faces](vtkIdType t) { return faces.IsQuad(t) && faces.FaceOf(t) == t; };
   for (vtkIdType f = 0; f < n; ++f)
@@ -408,7 +408,7 @@ vtkIdType EvenSeamParity(
       }
     }
   }
-  std::vector<std::int32_t> group(n, -1);
+  LargeVector<std::int32_t> group(n, -1);
   std::vector<std::int64_t> state; // per group: bit 0 odd, bit 1 has its own boundary
   for (vtkIdType f = 0; f < n; ++f)
   {
@@ -448,8 +448,8 @@ vtkIdType EvenSeamParity(
   // this side, by a breadth-first pass over the quads of the odd groups) makes the split land
   // near the odd quads whose parity it fixes, so that their T-join paths stay short.
   // (Only the odd groups without a boundary of their own need it: the others end a path there.)
-  std::vector<std::int32_t> distance;
-  std::vector<std::int32_t> via; // per quad reached: its side toward the quad it was reached from
+  LargeVector<std::int32_t> distance;
+  LargeVector<std::int32_t> via; // per quad reached: its side toward the quad it was reached from
   bool anyOdd = false;
   for (std::int64_t s : state)
   {
@@ -459,7 +459,7 @@ vtkIdType EvenSeamParity(
   {
     distance.assign(n, -1);
     via.assign(n, -1);
-    std::vector<vtkIdType> queue;
+    LargeVector<vtkIdType> queue;
     for (vtkIdType f = 0; f < n; ++f)
     {
       if (isQuadFace(f) && HasOddSplitSides(faces.SplitMask(f, split)) &&
@@ -641,8 +641,8 @@ vtkIdType EvenSeamParity(
 }
 
 //------------------------------------------------------------------------------
-std::vector<unsigned char> SeamPointsMissingElsewhere(
-  const SeamEdges& seams, const std::vector<unsigned char>& has)
+LargeVector<unsigned char> SeamPointsMissingElsewhere(
+  const SeamEdges& seams, const LargeVector<unsigned char>& has)
 {
   const auto list = SeamEdgeList(seams);
   std::vector<std::int64_t> count(seams.Seams->GetNumberOfSeams(), 0);
@@ -651,7 +651,7 @@ std::vector<unsigned char> SeamPointsMissingElsewhere(
     count[es.second] += has[es.first];
   }
   seams.Seams->GetCommunicator().AllSum(count);
-  std::vector<unsigned char> missing(has.size(), 0);
+  LargeVector<unsigned char> missing(has.size(), 0);
   for (const auto& es : list)
   {
     missing[es.first] =
@@ -662,8 +662,8 @@ std::vector<unsigned char> SeamPointsMissingElsewhere(
 
 //------------------------------------------------------------------------------
 void AssignGlobalPointIds(Communicator& comm, const std::vector<std::int64_t>& keys,
-  const std::vector<vtkIdType>& candidate, const std::vector<vtkIdType>& inputIds,
-  std::vector<vtkIdType>& globalIds, std::vector<unsigned char>& owned)
+  const LargeVector<vtkIdType>& candidate, const LargeVector<vtkIdType>& inputIds,
+  LargeVector<vtkIdType>& globalIds, LargeVector<unsigned char>& owned)
 {
   const int rank = comm.GetRank();
   const vtkIdType numberOfPoints = static_cast<vtkIdType>(candidate.size());

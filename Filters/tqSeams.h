@@ -97,7 +97,7 @@ public:
    * Per edge of topology (which must have edge ids, and may be rebuilt since Identify, for the
    * same points): its seam number, or -1 for an edge that is not a seam.
    */
-  std::vector<std::int32_t> MapEdges(
+  LargeVector<std::int32_t> MapEdges(
     const double* points, const vtkIdType* tris, const MeshTopology& topology) const;
 
   /// The ends of this piece's boundary half-edges (the points another piece may hold too), in
@@ -127,7 +127,7 @@ struct SeamEdges
 {
   const PieceSeams* Seams = nullptr;
   /// Per edge of stage 2's topology: its seam number or -1 (PieceSeams::MapEdges).
-  const std::vector<std::int32_t>* SeamOf = nullptr;
+  const LargeVector<std::int32_t>* SeamOf = nullptr;
 };
 
 /**
@@ -174,8 +174,8 @@ TRITOQUADFILTERS_EXPORT vtkIdType EvenSeamParity(
  * (has[edge]); returns per edge whether some other side outputs none, so that this side's point
  * there is a hanging node.
  */
-TRITOQUADFILTERS_EXPORT std::vector<unsigned char> SeamPointsMissingElsewhere(
-  const SeamEdges& seams, const std::vector<unsigned char>& has);
+TRITOQUADFILTERS_EXPORT LargeVector<unsigned char> SeamPointsMissingElsewhere(
+  const SeamEdges& seams, const LargeVector<unsigned char>& has);
 
 /**
  * Collective: global ids for the output points of every piece, and which of them this rank owns.
@@ -186,9 +186,9 @@ TRITOQUADFILTERS_EXPORT std::vector<unsigned char> SeamPointsMissingElsewhere(
  * ids above every kept one, unique over the ranks.
  */
 TRITOQUADFILTERS_EXPORT void AssignGlobalPointIds(Communicator& comm,
-  const std::vector<std::int64_t>& keys, const std::vector<vtkIdType>& candidate,
-  const std::vector<vtkIdType>& inputIds, std::vector<vtkIdType>& globalIds,
-  std::vector<unsigned char>& owned);
+  const std::vector<std::int64_t>& keys, const LargeVector<vtkIdType>& candidate,
+  const LargeVector<vtkIdType>& inputIds, LargeVector<vtkIdType>& globalIds,
+  LargeVector<unsigned char>& owned);
 
 /// The key of a point for the seams: the bits of its three coordinates.
 TRITOQUADFILTERS_EXPORT void PointKey(const double x[3], std::int64_t key[3]);

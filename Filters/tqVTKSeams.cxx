@@ -1,6 +1,7 @@
 #include "tqVTKSeams.h"
 
-#include "tqMemory.h" // AdviseHugePages
+#include "tqMemory.h"    // AdviseHugePages, LargeVector
+#include "tqVTKOutput.h" // AllocateTuples
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -73,7 +74,7 @@ void VTKCommunicator::AllSum(std::vector<std::int64_t>& values)
 }
 
 //------------------------------------------------------------------------------
-vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<vtkIdType>& kept)
+vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, LargeVector<vtkIdType>& kept)
 {
   kept.clear();
   vtkUnsignedCharArray* ghosts = input->GetCellGhostArray();
@@ -202,8 +203,8 @@ const char* const OriginRankName = "TriToQuadOriginRank";
 //------------------------------------------------------------------------------
 vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller, vtkPolyData* input,
   const InputTriangles& triangles, const std::vector<int>& destination,
-  const std::vector<vtkIdType>& boundaryPoints, std::vector<vtkIdType>& originId,
-  std::vector<int>& originRank)
+  const std::vector<vtkIdType>& boundaryPoints, LargeVector<vtkIdType>& originId,
+  LargeVector<int>& originRank)
 {
   const int rank = controller->GetLocalProcessId();
   const vtkIdType numberOfCells = input->GetNumberOfCells();
@@ -373,8 +374,8 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
   // 5. The cells, in polydata's order (verts, lines, polys, strips), the arrivals after the
   // piece's polygons; their data and origins.
   vtkNew<vtkIdList> keptCells;
-  std::vector<vtkIdType> newOriginId;
-  std::vector<int> newOriginRank;
+  LargeVector<vtkIdType> newOriginId;
+  LargeVector<int> newOriginRank;
   auto keep = [&](vtkIdType c)
   {
     keptCells->InsertNextId(c);
@@ -454,7 +455,7 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
 
 //------------------------------------------------------------------------------
 void RestoreInputCellIds(
-  const std::vector<vtkIdType>& originId, const std::vector<int>* originRank, vtkPolyData* output)
+  const LargeVector<vtkIdType>& originId, const LargeVector<int>* originRank, vtkPolyData* output)
 {
   const std::pair<const char*, const char*> names[] = {
     { "vtkOriginalCellIds", "vtkOriginalProcessIds" }, { "vtkPairedCellIds", "vtkPairedProcessIds" }
@@ -473,7 +474,7 @@ void RestoreInputCellIds(
     vtkIdType* id = ids->GetPointer(0);
     vtkNew<vtkIntArray> ranks;
     ranks->SetName(name.second);
-    ranks->SetNumberOfValues(originRank ? n : 0);
+    AllocateTuples(ranks, originRank ? n : 0);
     int* rank = ranks->GetPointer(0);
     vtkSMPTools::For(0, n,
       [&](vtkIdType begin, vtkIdType end)
@@ -503,12 +504,12 @@ void AddGlobalPointIds(Communicator& comm, vtkPolyData* input, vtkIdType numberO
   const vtkIdType numberOfPoints = output->GetNumberOfPoints();
   // The candidates: the ends of the piece's boundary edges, and the new points between two of
   // them (midpoints of seam edges among them).
-  std::vector<unsigned char> boundary(numberOfInputPoints, 0);
+  LargeVector<unsigned char> boundary(numberOfInputPoints, 0);
   for (vtkIdType p : mesh.PieceBoundaryPoints)
   {
     boundary[p] = 1;
   }
-  std::vector<vtkIdType> candidate(numberOfPoints, -1);
+  LargeVector<vtkIdType> candidate(numberOfPoints, -1);
   std::vector<std::int64_t> keys;
   auto addCandidate = [&](vtkIdType p)
   {
@@ -534,27 +535,37 @@ void AddGlobalPointIds(Communicator& comm, vtkPolyData* input, vtkIdType numberO
       addCandidate(numberOfInputPoints + static_cast<vtkIdType>(k));
     }
   }
-  // The input's global ids are kept for the input points.
-  std::vector<vtkIdType> inputIds(numberOfPoints, -1);
+  // The input's global ids are kept for the input points (read without a virtual call per
+  // point where they are ids, as the pieces ParaView writes and redistributes hold them).
+  LargeVector<vtkIdType> inputIds(numberOfPoints, -1);
   vtkDataArray* given = input->GetPointData()->GetGlobalIds();
-  for (vtkIdType p = 0; given && p < numberOfInputPoints; ++p)
+  if (auto* givenIds = vtkIdTypeArray::SafeDownCast(given))
   {
-    inputIds[p] = static_cast<vtkIdType>(given->GetTuple1(p));
+    std::copy(
+      givenIds->GetPointer(0), givenIds->GetPointer(0) + numberOfInputPoints, inputIds.begin());
   }
-  std::vector<vtkIdType> globalIds;
-  std::vector<unsigned char> owned;
+  else
+  {
+    for (vtkIdType p = 0; given && p < numberOfInputPoints; ++p)
+    {
+      inputIds[p] = static_cast<vtkIdType>(given->GetTuple1(p));
+    }
+  }
+  LargeVector<vtkIdType> globalIds;
+  LargeVector<unsigned char> owned;
   AssignGlobalPointIds(comm, keys, candidate, inputIds, globalIds, owned);
 
   vtkNew<vtkIdTypeArray> ids;
   ids->SetName(given && given->GetName() ? given->GetName() : "GlobalPointIds");
-  ids->SetNumberOfValues(numberOfPoints);
+  AllocateTuples(ids, numberOfPoints);
+  std::copy(globalIds.begin(), globalIds.end(), ids->GetPointer(0));
   vtkNew<vtkUnsignedCharArray> ghosts;
   ghosts->SetName(vtkDataSetAttributes::GhostArrayName());
-  ghosts->SetNumberOfValues(numberOfPoints);
+  AllocateTuples(ghosts, numberOfPoints);
+  unsigned char* ghost = ghosts->GetPointer(0);
   for (vtkIdType p = 0; p < numberOfPoints; ++p)
   {
-    ids->SetValue(p, globalIds[p]);
-    ghosts->SetValue(p, owned[p] ? 0 : vtkDataSetAttributes::DUPLICATEPOINT);
+    ghost[p] = owned[p] ? 0 : vtkDataSetAttributes::DUPLICATEPOINT;
   }
   vtkPointData* pd = output->GetPointData();
   pd->RemoveArray(ids->GetName());

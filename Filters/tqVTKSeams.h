@@ -7,6 +7,7 @@
 #define tqVTKSeams_h
 
 #include "tqConvert.h"  // for QuadMesh
+#include "tqMemory.h"   // for LargeVector
 #include "tqSeams.h"    // for Communicator
 #include "tqVTKInput.h" // for InputTriangles
 
@@ -42,7 +43,7 @@ private:
  * it has no ghost cell). Ghost cells belong to another piece: the rank that owns them converts
  * them.
  */
-vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<vtkIdType>& kept);
+vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, LargeVector<vtkIdType>& kept);
 
 /**
  * Collective: hands each triangle with a destination (per triangle of triangles, the collected
@@ -56,8 +57,8 @@ vtkSmartPointer<vtkPolyData> WithoutGhostCells(vtkPolyData* input, std::vector<v
  */
 vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller, vtkPolyData* input,
   const InputTriangles& triangles, const std::vector<int>& destination,
-  const std::vector<vtkIdType>& boundaryPoints, std::vector<vtkIdType>& originId,
-  std::vector<int>& originRank);
+  const std::vector<vtkIdType>& boundaryPoints, LargeVector<vtkIdType>& originId,
+  LargeVector<int>& originRank);
 
 /**
  * The output's vtkOriginalCellIds and vtkPairedCellIds, given as cells of the piece, rewritten
@@ -65,7 +66,7 @@ vtkSmartPointer<vtkPolyData> MoveSeamEars(vtkMultiProcessController* controller,
  * are added as vtkOriginalProcessIds and vtkPairedProcessIds (-1 where the id is).
  */
 void RestoreInputCellIds(
-  const std::vector<vtkIdType>& originId, const std::vector<int>* originRank, vtkPolyData* output);
+  const LargeVector<vtkIdType>& originId, const LargeVector<int>* originRank, vtkPolyData* output);
 
 /**
  * Collective: the output's global point ids (the input's, when it has them, for the input points;

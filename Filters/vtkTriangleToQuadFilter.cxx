@@ -338,7 +338,7 @@ int vtkTriangleToQuadFilter::Convert(
       << shortArrays << ".");
   }
   // Ghost cells belong to another piece: whoever holds that piece converts them.
-  std::vector<vtkIdType> kept;
+  tritoquad::LargeVector<vtkIdType> kept;
   const vtkPolyData* withGhosts = input;
   input = tritoquad::WithoutGhostCells(input, kept);
   if (input != withGhosts)
@@ -365,8 +365,8 @@ int vtkTriangleToQuadFilter::Convert(
   }
   // A piece of a distributed surface: originId and originRank, per cell of the piece, the input
   // cell (and rank) it stands for (cells may be handed over between ranks, below).
-  std::vector<vtkIdType> originId;
-  std::vector<int> originRank;
+  tritoquad::LargeVector<vtkIdType> originId;
+  tritoquad::LargeVector<int> originRank;
   if (comm)
   {
     if (kept.empty())

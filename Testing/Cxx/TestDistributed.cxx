@@ -623,13 +623,13 @@ TEST(Distributed, SharedPointsGetOneGlobalIdAndOneOwner)
   const std::vector<std::vector<double>> xs = { { 0, 1, 2, 3 }, { 2, 3, 4 }, { 3, 5 } };
   const std::vector<std::vector<vtkIdType>> given = { { 10, -1, -1, -1 }, { -1, -1, -1 },
     { -1, -1 } };
-  std::vector<std::vector<vtkIdType>> ids(3);
-  std::vector<std::vector<unsigned char>> owned(3);
+  std::vector<tritoquad::LargeVector<vtkIdType>> ids(3);
+  std::vector<tritoquad::LargeVector<unsigned char>> owned(3);
   RunTogether(3,
     [&](ThreadCommunicator& comm, int r)
     {
       std::vector<std::int64_t> keys;
-      std::vector<vtkIdType> candidate;
+      tritoquad::LargeVector<vtkIdType> candidate;
       for (double x : xs[r])
       {
         const double p[3] = { x, 0, 0 };
@@ -638,7 +638,7 @@ TEST(Distributed, SharedPointsGetOneGlobalIdAndOneOwner)
         keys.insert(keys.end(), k.begin(), k.end());
       }
       candidate.push_back(-1); // a point no other rank can hold
-      std::vector<vtkIdType> kept = given[r];
+      tritoquad::LargeVector<vtkIdType> kept(given[r].begin(), given[r].end());
       kept.push_back(-1);
       tritoquad::AssignGlobalPointIds(comm, keys, candidate, kept, ids[r], owned[r]);
     });
