@@ -54,13 +54,8 @@ public:
     const size_t k = this->Seconds.size();
     return StepRange(this->Progress, k == 0 ? 0.0 : StepEnd[k - 1], StepEnd[k]);
   }
-  /// The heap's free pages, and the large mappings kept for reuse, given back now, inside a
-  /// step (the heap's as after each step).
-  void ReleaseFreeMemory() const
-  {
-    ReleaseFreePages(this->ReleaseAt);
-    ReleaseLargeBlocks();
-  }
+  /// The heap's free pages given back now, inside a step (as after each step).
+  void ReleaseFreeMemory() const { ReleaseFreePages(this->ReleaseAt); }
   /// The next step is done: its time (the pages it freed given back included), its progress;
   /// false (and aborted set) when asked to stop.
   bool Done()
@@ -218,10 +213,10 @@ QuadMesh ConvertSteps(
     LargeVector<unsigned char> admissible;
     AdmissibleSides(topology, quality, admissible);
     LargeVector<float>().swap(quality);
-    // The qualities and the front's own arrays are free now (kept for reuse, or in the heap);
-    // not given back before the repair maps its state (32 bytes a triangle, larger than any of
-    // them), they would be at the conversion's peak of memory with it (Gmsh's million-triangle
-    // frontal square: about 17 bytes a triangle).
+    // The qualities and the front's own arrays are free in the heap now (those not in mappings
+    // of their own, which the repair's state reuses, tqMemory.h); given back before the repair
+    // maps its state, they would be at the conversion's peak of memory with it, and the end of
+    // the step gives them back anyway.
     steps.ReleaseFreeMemory();
     // In Conforming mode the triangles a maximum matching leaves on a closed part of the surface
     // are brought together two by two, so that their T-join paths are short. The geometry guides
@@ -239,9 +234,6 @@ QuadMesh ConvertSteps(
     }
     RepairLeftovers(topology, admissible, mate, options.RepairSearchLimit, options.RepairLongPaths,
       progress.Get(), nullptr, options.Mode == AllQuadMode::Conforming, geometry);
-    // Its state (the largest block) is kept for stage 2's arrays; its queues and lists, held
-    // for reuse, would be at the conversion's peak of memory with them.
-    ReleaseLargeBlocks(true);
     pairable.swap(admissible);
   }
   LargeVector<float>().swap(quality); // not needed any more: release before stage 2

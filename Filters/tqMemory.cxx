@@ -85,8 +85,11 @@ struct alignas(64) LargeHeader
 // The mappings FreeLarge gave back while a LargeBlockScope is open, for AllocateLarge to reuse:
 // their pages are mapped and in huge pages already, where a fresh mapping's pages are zeroed by
 // the kernel when first written (at a million triangles the steps map about 200 MB one after
-// the other, 0.02 s of zeroing). Unmapped when the last scope closes (and by
-// ReleaseLargeBlocks), so that no memory stays with the process after a conversion.
+// the other, 0.02 s of zeroing). Neighbouring blocks are joined (the kernel maps one after the
+// other down the address space), so that a later, larger array can take them together. A request
+// they cannot serve unmaps them all before mapping afresh: held on, they would add to the
+// conversion's peak of memory. Unmapped when the last scope closes, so that no memory stays with
+// the process after a conversion.
 struct BlockCache
 {
   std::mutex Lock;
@@ -109,10 +112,11 @@ void UnmapAll(std::vector<std::pair<std::uintptr_t, std::size_t>>& blocks)
   blocks.clear();
 }
 
-// The whole cached block of the smallest length that holds `length` bytes, its first `length`
-// bytes taken and the rest kept (the rest starts on a huge page when length is a multiple of
-// one); 0 when none holds them.
-std::uintptr_t TakeCached(std::size_t length)
+// The start of `length` bytes taken from the cached block of the smallest length that holds
+// them (the rest of it stays cached); 0 when none does, the cached blocks then taken out into
+// `unmap`.
+std::uintptr_t TakeCached(
+  std::size_t length, std::vector<std::pair<std::uintptr_t, std::size_t>>& unmap)
 {
   BlockCache& cache = Cache();
   std::lock_guard<std::mutex> guard(cache.Lock);
@@ -127,6 +131,7 @@ std::uintptr_t TakeCached(std::size_t length)
   }
   if (best == cache.Blocks.size())
   {
+    unmap.swap(cache.Blocks);
     return 0;
   }
   const std::uintptr_t start = cache.Blocks[best].first;
@@ -140,6 +145,27 @@ std::uintptr_t TakeCached(std::size_t length)
     cache.Blocks.erase(cache.Blocks.begin() + static_cast<std::ptrdiff_t>(best));
   }
   return start;
+}
+
+// Keeps the block [start, start + length) for reuse, joined with the cached blocks it touches.
+void KeepCached(std::vector<std::pair<std::uintptr_t, std::size_t>>& blocks, std::uintptr_t start,
+  std::size_t length)
+{
+  for (std::size_t i = 0; i < blocks.size();)
+  {
+    if (blocks[i].first + blocks[i].second == start || start + length == blocks[i].first)
+    {
+      start = std::min(start, blocks[i].first);
+      length += blocks[i].second;
+      blocks[i] = blocks.back();
+      blocks.pop_back();
+    }
+    else
+    {
+      ++i;
+    }
+  }
+  blocks.emplace_back(start, length);
 }
 #endif
 } // namespace
@@ -157,7 +183,9 @@ void* AllocateLarge(std::size_t bytes)
     {
       length = whole;
     }
-    std::uintptr_t start = TakeCached(length);
+    std::vector<std::pair<std::uintptr_t, std::size_t>> unmap;
+    std::uintptr_t start = TakeCached(length, unmap);
+    UnmapAll(unmap);
     if (start == 0)
     {
       // Map a huge page more than needed, then give back what lies before the first huge page
@@ -218,7 +246,7 @@ void FreeLarge(void* data)
       std::lock_guard<std::mutex> guard(cache.Lock);
       if (cache.Scopes > 0)
       {
-        cache.Blocks.emplace_back(start, length);
+        KeepCached(cache.Blocks, start, length);
         return;
       }
     }
@@ -227,29 +255,6 @@ void FreeLarge(void* data)
   }
 #endif
   std::free(header->Start);
-}
-
-void ReleaseLargeBlocks(bool keepLargest)
-{
-#if defined(__linux__)
-  std::vector<std::pair<std::uintptr_t, std::size_t>> blocks;
-  {
-    BlockCache& cache = Cache();
-    std::lock_guard<std::mutex> guard(cache.Lock);
-    blocks.swap(cache.Blocks);
-    if (keepLargest && !blocks.empty())
-    {
-      auto largest = std::max_element(blocks.begin(), blocks.end(),
-        [](const std::pair<std::uintptr_t, std::size_t>& a,
-          const std::pair<std::uintptr_t, std::size_t>& b) { return a.second < b.second; });
-      cache.Blocks.push_back(*largest);
-      blocks.erase(largest);
-    }
-  }
-  UnmapAll(blocks);
-#else
-  (void)keepLargest;
-#endif
 }
 
 LargeBlockScope::LargeBlockScope()

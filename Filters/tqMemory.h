@@ -46,15 +46,13 @@ TRITOQUADFILTERS_EXPORT void* AllocateLarge(std::size_t bytes);
 /// Frees what AllocateLarge returned (nullptr: nothing); inside a LargeBlockScope its mapping is
 /// kept for AllocateLarge to reuse.
 TRITOQUADFILTERS_EXPORT void FreeLarge(void* data);
-/// Unmaps the mappings kept for reuse (see LargeBlockScope); keepLargest: all but the largest.
-TRITOQUADFILTERS_EXPORT void ReleaseLargeBlocks(bool keepLargest = false);
 
 /**
- * While one is open (a conversion), the mappings FreeLarge frees are kept and AllocateLarge
- * reuses them (the smallest that holds a request, split when larger): their pages are mapped
- * already, where a fresh mapping's are zeroed by the kernel on first write. When the last one
- * closes, they are unmapped: nothing stays with the process. ReleaseLargeBlocks unmaps them
- * earlier, where the memory they hold would count in the peak.
+ * While one is open (a conversion), the mappings FreeLarge frees are kept, joined where they touch,
+ * and AllocateLarge reuses them (the smallest that holds a request, cut when larger): their pages
+ * are mapped already, where a fresh mapping's are zeroed by the kernel on first write. A request
+ * that none holds unmaps them first, so that they never add to the peak of memory; when the last
+ * scope closes they are unmapped: nothing stays with the process.
  */
 class TRITOQUADFILTERS_EXPORT LargeBlockScope
 {
