@@ -58,8 +58,8 @@ public:
     // 0.010-0.045 s.
     this->Size = topology.NumberOfTriangles;
     const size_t bytes = this->Size * sizeof(TriangleState);
-    // On a cache line of its own each (AllocateLarge's small blocks start 16 bytes into one): 64
-    // bytes more.
+    // On a cache line of its own each (AllocateLarge's blocks from malloc are aligned to 16
+    // bytes only): 64 bytes more.
     this->Storage.reset(static_cast<unsigned char*>(AllocateLarge(bytes + 64)));
     const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(this->Storage.get());
     this->Node = reinterpret_cast<TriangleState*>((start + 63) & ~std::uintptr_t(63));

@@ -74,18 +74,26 @@ void PrepareForWriting(void* data, std::size_t bytes)
 namespace
 {
 // AllocateLarge's header, at the start of its block: where the mapping starts and its length
-// (0: the block is from malloc). 64 bytes, so that the data stays aligned to cache lines.
-struct alignas(64) LargeHeader
+// (0: the block is from malloc). The data starts HeaderBytes after it, so that in a mapping it
+// stays aligned to cache lines (a block from malloc is aligned to 16 bytes only).
+struct LargeHeader
 {
   void* Start;
   std::size_t Length;
 };
+constexpr std::size_t HeaderBytes = 64;
+
+void* DataOf(LargeHeader* header)
+{
+  return reinterpret_cast<unsigned char*>(header) + HeaderBytes;
+}
 
 #if defined(__linux__)
 // The mappings FreeLarge gave back while a LargeBlockScope is open, for AllocateLarge to reuse:
 // their pages are mapped and in huge pages already, where a fresh mapping's pages are zeroed by
-// the kernel when first written (at a million triangles the steps map about 200 MB one after
-// the other, 0.02 s of zeroing). Neighbouring blocks are joined (the kernel maps one after the
+// the kernel when first written (Gmsh's million-triangle square, conforming: about 230 MB of
+// arrays one after the other, of which about 100 MB came from the cache before the blocks were
+// joined). Neighbouring blocks are joined (the kernel maps one after the
 // other down the address space), so that a later, larger array can take them together. A request
 // they cannot serve unmaps them all before mapping afresh: held on, they would add to the
 // conversion's peak of memory. Unmapped when the last scope closes, so that no memory stays with
@@ -172,7 +180,7 @@ void KeepCached(std::vector<std::pair<std::uintptr_t, std::size_t>>& blocks, std
 
 void* AllocateLarge(std::size_t bytes)
 {
-  const std::size_t total = sizeof(LargeHeader) + bytes;
+  const std::size_t total = HeaderBytes + bytes;
 #if defined(__linux__)
   static const std::size_t Page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
   if (bytes >= LargeAllocationBytes && total > bytes)
@@ -213,7 +221,7 @@ void* AllocateLarge(std::size_t bytes)
     LargeHeader* header = reinterpret_cast<LargeHeader*>(start);
     header->Start = header;
     header->Length = length;
-    return header + 1;
+    return DataOf(header);
   }
 #endif
   void* data = std::malloc(total);
@@ -222,11 +230,10 @@ void* AllocateLarge(std::size_t bytes)
     std::free(data);
     throw std::bad_alloc();
   }
-  // (malloc's blocks are aligned to 16 bytes: the header is found just before the data.)
   LargeHeader* header = reinterpret_cast<LargeHeader*>(data);
   header->Start = data;
   header->Length = 0;
-  return header + 1;
+  return DataOf(header);
 }
 
 void FreeLarge(void* data)
@@ -235,7 +242,8 @@ void FreeLarge(void* data)
   {
     return;
   }
-  const LargeHeader* header = static_cast<const LargeHeader*>(data) - 1;
+  const LargeHeader* header =
+    reinterpret_cast<const LargeHeader*>(static_cast<unsigned char*>(data) - HeaderBytes);
 #if defined(__linux__)
   if (header->Length > 0)
   {
