@@ -21,6 +21,7 @@
 #include "tqGeometry.h"
 #include "tqLeftoverRepair.h"
 #include "tqLocality.h"
+#include "tqMemory.h"
 #include "tqMeshTopology.h"
 #include "tqOptions.h"
 
@@ -131,6 +132,9 @@ int main(int argc, char* argv[])
     RepairReport best;
     double bestSeconds = -1.0;
     vtkIdType left = 0;
+    // As in a conversion, the repair's arrays reuse the mappings the runs before freed
+    // (tqMemory.h's LargeBlockScope), not fresh pages each run.
+    LargeBlockScope reuse;
     for (int run = 0; run < Runs; ++run)
     {
       LargeVector<vtkIdType> mate = front;
