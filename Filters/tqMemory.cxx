@@ -342,16 +342,11 @@ void IdBuffer::Grow(size_t capacity, bool filling)
   std::copy(this->Data, this->Data + this->Size, grown);
   FreeLarge(this->Data);
   this->Data = grown;
-  // Only room that will be written is mapped now: a doubling's spare half may never be.
-  vtkIdType* room = this->Data + this->Size;
-  const size_t bytes = (capacity - this->Size) * sizeof(vtkIdType);
+  // Only room that will be written is mapped now: a doubling's spare half may never be. (The
+  // huge pages are AllocateLarge's.)
   if (filling)
   {
-    PrepareForWriting(room, bytes);
-  }
-  else
-  {
-    AdviseHugePages(room, bytes);
+    PrepareForWriting(this->Data + this->Size, (capacity - this->Size) * sizeof(vtkIdType));
   }
   this->Capacity = capacity;
 }

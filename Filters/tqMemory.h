@@ -168,7 +168,7 @@ public:
   ~IdBuffer();
 
   /// Room for capacity ids, mapped at once (PrepareForWriting): for a buffer about to be filled
-  /// to that size. Growing by push_back or append only advises the new room for huge pages.
+  /// to that size. Growing by push_back or append maps nothing ahead of the writes.
   void reserve(size_t capacity) { this->Grow(capacity, true); }
   void push_back(vtkIdType id)
   {

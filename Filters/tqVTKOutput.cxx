@@ -30,15 +30,21 @@ void AddFieldValue(vtkFieldData* fd, const char* name, T value)
   array->InsertNextValue(static_cast<vtkIdType>(value));
   fd->AddArray(array);
 }
+
+// Gives `array` the `values` values at `data`, AllocateLarge's memory, for VTK to free with
+// FreeLarge.
+void HandOverLarge(vtkDataArray* array, void* data, vtkIdType values)
+{
+  array->SetVoidArray(data, values, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  array->SetArrayFreeFunction(FreeLarge);
+}
 } // namespace
 
 //------------------------------------------------------------------------------
 void AllocateTuples(vtkDataArray* array, vtkIdType tuples)
 {
   const vtkIdType values = tuples * array->GetNumberOfComponents();
-  array->SetVoidArray(AllocateLarge(values * array->GetDataTypeSize()), values, 0,
-    vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
-  array->SetArrayFreeFunction(FreeLarge);
+  HandOverLarge(array, AllocateLarge(values * array->GetDataTypeSize()), values);
 }
 
 //------------------------------------------------------------------------------
@@ -184,18 +190,13 @@ OutputCellCounts AddOutputCells(
   const vtkIdType numberOfOther = static_cast<vtkIdType>(triangles.OtherPolys.size());
   const vtkIdType numberOfCells = numberOfVertsAndLines + numberOfConverted + numberOfOther;
 
-  // The cells' arrays are handed over as they are (AllocateLarge's memory, which VTK frees with
-  // FreeLarge).
+  // The cells' arrays are handed over as they are (AllocateLarge's memory).
   vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetArray(mesh.Offsets.release(), numberOfConverted + 1, 0,
-    vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
-  offsets->SetArrayFreeFunction(FreeLarge);
+  HandOverLarge(offsets, mesh.Offsets.release(), numberOfConverted + 1);
   const vtkIdType numberOfCorners = static_cast<vtkIdType>(mesh.Connectivity.size());
   if (numberOfCorners > 0)
   {
-    connectivity->SetArray(mesh.Connectivity.release(), numberOfCorners, 0,
-      vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
-    connectivity->SetArrayFreeFunction(FreeLarge);
+    HandOverLarge(connectivity, mesh.Connectivity.release(), numberOfCorners);
   }
   // Counted now: passing other polygons through below may reallocate the arrays.
   OutputCellCounts counts;
