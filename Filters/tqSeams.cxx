@@ -104,17 +104,6 @@ struct GatheredKeys
   std::vector<vtkIdType> Order;
   vtkIdType First = 0; // this rank's first entry in All
 };
-
-// Union-find with path halving, on face representatives.
-std::int32_t Find(LargeVector<std::int32_t>& parent, std::int32_t x)
-{
-  while (parent[x] != x)
-  {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -382,58 +371,59 @@ vtkIdType EvenSeamParity(
   const vtkIdType n = topology.NumberOfTriangles;
 
   // (1) The groups of quads a T-join path can go through (joined by manifold edges), each with
-  // the parity of its odd quads and whether it has a boundary edge of its own to end a path on.
-  LargeVector<std::int32_t> parent(n); // (triangle ids fit 32 bits: MaximumNumberOfTriangles)
-  std::iota(parent.begin(), parent.end(), 0);
+  // the parity of its odd quads and whether it has a boundary edge of its own to end a path on:
+  // flooded from each quad not in a group yet, in id order (a group is numbered by its lowest
+  // quad), per quad its group. (A half-edge with a twin is on a manifold edge: only the others
+  // are read further.)
   auto isQuadFace = [&faces](vtkIdType t) { return faces.IsQuad(t) && faces.FaceOf(t) == t; };
-  for (vtkIdType f = 0; f < n; ++f)
+  LargeVector<std::int32_t> group; // (triangle ids fit 32 bits: MaximumNumberOfTriangles)
+  AssignLarge<std::int32_t>(group, n, -1);
+  std::vector<std::int64_t> state;    // per group: bit 0 odd, bit 1 has its own boundary
+  std::vector<std::int32_t> oddQuads; // the quads with an odd number of split sides
   {
-    if (!isQuadFace(f))
+    LargeVector<std::int32_t> flood;
+    for (vtkIdType first = 0; first < n; ++first)
     {
-      continue;
-    }
-    vtkIdType sides[4];
-    faces.Sides(f, sides);
-    for (vtkIdType h : sides)
-    {
-      if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 2 && topology.Twin[h] >= 0)
+      if (!isQuadFace(first) || group[first] >= 0)
       {
-        const vtkIdType g = faces.FaceOf(TriangleOf(topology.Twin[h]));
-        if (faces.IsQuad(g))
+        continue;
+      }
+      const std::int32_t g = static_cast<std::int32_t>(state.size());
+      std::int64_t s = 0;
+      group[first] = g;
+      flood.push_back(static_cast<std::int32_t>(first));
+      while (!flood.empty())
+      {
+        const vtkIdType f = flood.back();
+        flood.pop_back();
+        if (HasOddSplitSides(faces.SplitMask(f, split)))
         {
-          const std::int32_t a = Find(parent, static_cast<std::int32_t>(f));
-          const std::int32_t b = Find(parent, static_cast<std::int32_t>(g));
-          parent[std::max(a, b)] = std::min(a, b);
+          s ^= 1;
+          oddQuads.push_back(static_cast<std::int32_t>(f));
+        }
+        vtkIdType sides[4];
+        faces.Sides(f, sides);
+        for (vtkIdType h : sides)
+        {
+          if (topology.Twin[h] >= 0)
+          {
+            const vtkIdType q = faces.FaceOf(TriangleOf(topology.Twin[h]));
+            if (faces.IsQuad(q) && group[q] < 0)
+            {
+              group[q] = g;
+              flood.push_back(static_cast<std::int32_t>(q));
+            }
+          }
+          else if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 1 &&
+            seamOf[topology.EdgeOf[h]] < 0)
+          {
+            s |= 2;
+          }
         }
       }
+      state.push_back(s);
     }
-  }
-  LargeVector<std::int32_t> group(n, -1);
-  std::vector<std::int64_t> state; // per group: bit 0 odd, bit 1 has its own boundary
-  for (vtkIdType f = 0; f < n; ++f)
-  {
-    if (!isQuadFace(f))
-    {
-      continue;
-    }
-    const std::int32_t root = Find(parent, static_cast<std::int32_t>(f));
-    if (group[root] < 0)
-    {
-      group[root] = static_cast<std::int32_t>(state.size());
-      state.push_back(0);
-    }
-    std::int64_t& s = state[group[root]];
-    s ^= HasOddSplitSides(faces.SplitMask(f, split)) ? 1 : 0;
-    vtkIdType sides[4];
-    faces.Sides(f, sides);
-    for (vtkIdType h : sides)
-    {
-      const vtkIdType e = topology.EdgeOf[h];
-      if (topology.GetNumberOfUses(e) == 1 && seamOf[e] < 0)
-      {
-        s |= 2;
-      }
-    }
+    std::sort(oddQuads.begin(), oddQuads.end());
   }
   std::vector<std::int64_t> states, groupCounts;
   comm.AllGather(state, states, groupCounts);
@@ -460,10 +450,9 @@ vtkIdType EvenSeamParity(
     distance.assign(n, -1);
     via.assign(n, -1);
     LargeVector<vtkIdType> queue;
-    for (vtkIdType f = 0; f < n; ++f)
+    for (const vtkIdType f : oddQuads)
     {
-      if (isQuadFace(f) && HasOddSplitSides(faces.SplitMask(f, split)) &&
-        (state[group[Find(parent, static_cast<std::int32_t>(f))]] & 3) == 1)
+      if ((state[group[f]] & 3) == 1)
       {
         distance[f] = 0;
         queue.push_back(f);
@@ -477,10 +466,12 @@ vtkIdType EvenSeamParity(
     {
       vtkIdType sides[4];
       faces.Sides(queue[k], sides);
-      std::int32_t& reached = seamAt[group[Find(parent, static_cast<std::int32_t>(queue[k]))]];
+      std::int32_t& reached = seamAt[group[queue[k]]];
       for (vtkIdType h : sides)
       {
-        reached = reached < 0 && seamOf[topology.EdgeOf[h]] >= 0 ? distance[queue[k]] : reached;
+        reached = reached < 0 && topology.Twin[h] < 0 && seamOf[topology.EdgeOf[h]] >= 0
+          ? distance[queue[k]]
+          : reached;
       }
       if (reached >= 0 && distance[queue[k]] > reached + Beyond)
       {
@@ -488,7 +479,7 @@ vtkIdType EvenSeamParity(
       }
       for (vtkIdType h : sides)
       {
-        if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 2 && topology.Twin[h] >= 0)
+        if (topology.Twin[h] >= 0)
         {
           const vtkIdType g = faces.FaceOf(TriangleOf(topology.Twin[h]));
           if (faces.IsQuad(g) && distance[g] < 0)
@@ -504,13 +495,17 @@ vtkIdType EvenSeamParity(
   std::vector<std::int64_t> mine, ends, endCounts;
   for (vtkIdType h = 0; h < 3 * n; ++h)
   {
+    if (topology.Twin[h] >= 0)
+    {
+      continue; // (a seam edge is on this piece's boundary)
+    }
     const vtkIdType e = topology.EdgeOf[h];
     if (seamOf[e] >= 0 && seams.Seams->IsManifold(seamOf[e]) && !split[e] &&
       topology.GetNumberOfUses(e) == 1 && faces.IsQuad(TriangleOf(h)))
     {
       const vtkIdType f = faces.FaceOf(TriangleOf(h));
       mine.push_back(seamOf[e]);
-      mine.push_back(offset + group[Find(parent, static_cast<std::int32_t>(f))]);
+      mine.push_back(offset + group[f]);
       mine.push_back(distance.empty() ? 0 : distance[f] < 0 ? VTK_INT_MAX : distance[f]);
     }
   }
@@ -612,6 +607,10 @@ vtkIdType EvenSeamParity(
   std::vector<unsigned char> joined(state.size(), 0);
   for (vtkIdType h = 0; h < 3 * n; ++h)
   {
+    if (topology.Twin[h] >= 0)
+    {
+      continue;
+    }
     const vtkIdType e = topology.EdgeOf[h];
     if (seamOf[e] < 0 || !chosen[seamOf[e]] || split[e] || topology.GetNumberOfUses(e) != 1)
     {
@@ -624,7 +623,7 @@ vtkIdType EvenSeamParity(
     {
       continue;
     }
-    const std::int64_t g = group[Find(parent, static_cast<std::int32_t>(f))];
+    const std::int64_t g = group[f];
     if ((state[g] & 1) == 0 || joined[g] || distance.empty() || distance[f] < 0)
     {
       continue;
