@@ -421,6 +421,10 @@ private:
     const vtkIdType numberOfHalfEdges = 3 * this->Topology.NumberOfTriangles;
     for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
     {
+      if (this->Topology.Twin[h] >= 0)
+      {
+        continue; // (a seam edge is on the piece's boundary)
+      }
       const vtkIdType e = this->Topology.EdgeOf[h];
       if (seamOf[e] >= 0 && this->Midpoint[e] >= 0 &&
         this->Consumed[this->Faces.FaceOf(TriangleOf(h))])
