@@ -25,6 +25,13 @@ constexpr vtkIdType NearCost = 32;
 // quads than the cheapest path, which the last searches find instead (on a torus of 4 million
 // triangles: a walk of 69 thousand quads against a path of 1,300).
 constexpr double MaximumWalkPerRootOfTriangles = 2.0;
+// The walks that turn once, from one odd quad whose straight walks all find nothing: at most this
+// many times the square root of the number of triangles, in quads crossed (a bound: the search
+// they spare can number most of the mesh), turning at this many quads of each of its strips,
+// spread along it (at every quad, on the benchmark's planar grid of 4 million triangles: 67 split
+// quads fewer, stage 2 0.02 s longer).
+constexpr double TurnedWalksPerRoot = 256.0;
+constexpr vtkIdType TurnsPerStrip = 16;
 // The last searches (at any cost) are guided towards their targets (the odd quads and the
 // boundary) when at most this many odd quads are left: each guided search first numbers the
 // quads by their distance to the targets, out to the start's (MeasureDistances).
@@ -526,117 +533,213 @@ private:
     this->TogglePathTo(end.LastState);
   }
 
+  // A strip walk's end: from odd quad Start out through its side Side, Steps quads crossed after
+  // it (turning once, at the TurnAt-th of them, out through the side Turn places after its entry
+  // side, when TurnAt >= 0), to the boundary (Target -1) or odd quad Target.
+  struct Chord
+  {
+    vtkIdType Cost, Start;
+    int Side;
+    vtkIdType Steps;
+    vtkIdType Target;
+    vtkIdType TurnAt;
+    int Turn;
+    bool operator<(const Chord& o) const
+    {
+      return std::tie(this->Cost, this->Start, this->Side, this->TurnAt, this->Turn) <
+        std::tie(o.Cost, o.Start, o.Side, o.TurnAt, o.Turn);
+    }
+  };
+
+  // One walk from odd quad s (split sides mask) out through its side j: straight ahead through
+  // quads (in by one side, out by the opposite one: the quad strip or "chord" of that side), or
+  // with one turn at the turnAt-th quad (a turn costs 2, as in the searches), until the boundary
+  // or another odd quad; at most maxSteps quads, each taken from budget. True with the end in
+  // chord; false when it hits a triangle, a non-manifold edge or a seam, closes on itself, or
+  // runs out. In length: the quads it crossed.
+  bool Walk(const LargeVector<unsigned char>& odd, vtkIdType s, int mask, int j, vtkIdType turnAt,
+    int turn, vtkIdType maxSteps, vtkIdType maxCost, vtkIdType& budget, Chord& chord,
+    vtkIdType& length)
+  {
+    this->ResetSearch(); // the states of one walk, to see it close on itself
+    vtkIdType sides[4];
+    this->Faces.Sides(s, sides);
+    vtkIdType cost = EndCost(mask, j);
+    vtkIdType side = sides[j];
+    length = 0;
+    for (vtkIdType steps = 0; budget > 0 && steps <= maxSteps && cost < maxCost; ++steps, --budget)
+    {
+      const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[side]);
+      if (uses == 1 && this->IsSeam(side))
+      {
+        return false;
+      }
+      if (uses == 1)
+      {
+        chord = { cost + BoundaryPenalty, s, j, steps, -1, turnAt, turn };
+        return true;
+      }
+      const vtkIdType g = uses == 2 ? this->Faces.QuadAcross(side) : -1;
+      if (g < 0 || !this->Faces.IsQuad(g) || g == s)
+      {
+        return false; // a triangle or a non-manifold edge ahead, or back at the start
+      }
+      const int i = this->Faces.SideIndex(g, this->Topology.Twin[side]);
+      if (odd[g])
+      {
+        chord = { cost + EndCost(this->Faces.SplitMask(g, this->Split), i), s, j, steps, g, turnAt,
+          turn };
+        return true;
+      }
+      if (!this->Settle(4 * g + i, -1))
+      {
+        return false; // the strip closes on itself
+      }
+      length = steps + 1;
+      cost += steps == turnAt ? 2 : 1;
+      side = this->NextSide(g, i, steps == turnAt ? turn : 2);
+    }
+    return false;
+  }
+
+  // The side of quad g that a walk entering it through side i leaves by: turn places on (2:
+  // straight through).
+  vtkIdType NextSide(vtkIdType g, int i, int turn) const
+  {
+    vtkIdType sides[4];
+    this->Faces.Sides(g, sides);
+    return sides[(i + turn) % 4];
+  }
+
+  // Split every side the walk of c crossed.
+  void ApplyChord(const Chord& c)
+  {
+    vtkIdType sides[4];
+    this->Faces.Sides(c.Start, sides);
+    vtkIdType side = sides[c.Side];
+    for (vtkIdType steps = 0;; ++steps)
+    {
+      this->Split[this->Topology.EdgeOf[side]] ^= 1;
+      if (steps == c.Steps)
+      {
+        break;
+      }
+      const vtkIdType g = this->Faces.QuadAcross(side);
+      side = this->NextSide(
+        g, this->Faces.SideIndex(g, this->Topology.Twin[side]), steps == c.TurnAt ? c.Turn : 2);
+    }
+  }
+
   // The strip walks: the odd quads the local pairs left are mostly far apart, and a search for the
   // nearest partner would cover an area growing with the square of that distance. Instead each
-  // walks straight ahead through quads (in by one side, out by the opposite one: the quad strip
-  // or "chord" of that side) from each of its free sides, until the boundary or another odd quad
+  // walks straight ahead from each of its free sides, until the boundary or another odd quad
   // (cost: its length, the cheapest a path of that many quads can be). Such walks cost their
   // length only. Their ends are matched cheapest first, and the walks are repeated while that
   // pairs some (a quad made even no longer stops a walk). Walks that hit a triangle or a
-  // non-manifold edge, or close on themselves, find nothing; the odd quads left after that are
-  // the next step's.
+  // non-manifold edge, or close on themselves, find nothing. An odd quad whose straight walks all
+  // find nothing then tries walks that turn once, at quads spread along its own strips (a strip
+  // of a quad-dominant mesh can close on itself: on the benchmark's planar grid of 4 million
+  // triangles, the last odd quad's two strips were one loop of 116 quads, and the search that
+  // joined it to the boundary numbered most of the mesh first, 0.12 s of stage 2's 0.24; with the
+  // turned walks stage 2 took 0.12-0.13 s, for 225 more split quads than the cheapest path gave:
+  // 7,756 against 7,531, of 2 million cells). The odd quads left after that are the next step's.
   void JoinAlongChords(LargeVector<unsigned char>& odd, const LargeVector<vtkIdType>& oddQuads)
   {
-    struct Chord
-    {
-      vtkIdType Cost, Start;
-      int Side;
-      vtkIdType Steps;  // quads crossed after the start
-      vtkIdType Target; // the odd quad reached, or -1 for the boundary
-      bool operator<(const Chord& o) const
-      {
-        return std::tie(this->Cost, this->Start, this->Side) < std::tie(o.Cost, o.Start, o.Side);
-      }
-    };
     // All walks together visit at most a few times the number of states, each at most maxSteps.
     vtkIdType budget = 4 * this->Topology.NumberOfTriangles;
-    const vtkIdType maxSteps = static_cast<vtkIdType>(
-      MaximumWalkPerRootOfTriangles * std::sqrt(double(this->Topology.NumberOfTriangles)));
+    const double root = std::sqrt(double(this->Topology.NumberOfTriangles));
+    const vtkIdType maxSteps = static_cast<vtkIdType>(MaximumWalkPerRootOfTriangles * root);
     LargeVector<Chord> chords;
-    for (bool progress = true; progress && budget > 0;)
+    for (bool turning : { false, true })
     {
-      chords.clear();
-      for (vtkIdType s : oddQuads)
+      for (bool progress = true; progress && budget > 0;)
       {
-        if (!odd[s])
+        chords.clear();
+        for (vtkIdType s : oddQuads)
         {
-          continue;
+          if (odd[s])
+          {
+            this->WalksFrom(odd, s, turning, maxSteps, root, budget, chords);
+          }
         }
-        const int mask = this->Faces.SplitMask(s, this->Split);
-        vtkIdType sides[4];
-        this->Faces.Sides(s, sides);
-        for (int j = 0; j < 4 && budget > 0; ++j)
+        std::sort(chords.begin(), chords.end());
+        progress = false;
+        for (const Chord& c : chords)
         {
-          if (mask & (1 << j))
+          if (!odd[c.Start] || (c.Target >= 0 && !odd[c.Target]))
           {
             continue;
           }
-          this->ResetSearch(); // the states of one walk, to see it close on itself
-          vtkIdType cost = EndCost(mask, j);
-          vtkIdType side = sides[j];
-          for (vtkIdType steps = 0; budget > 0 && steps <= maxSteps; ++steps, --budget)
+          this->ApplyChord(c);
+          odd[c.Start] = 0;
+          if (c.Target >= 0)
           {
-            const int uses = this->Topology.GetNumberOfUses(this->Topology.EdgeOf[side]);
-            if (uses == 1 && this->IsSeam(side))
-            {
-              break;
-            }
-            if (uses == 1)
-            {
-              chords.push_back({ cost + BoundaryPenalty, s, j, steps, -1 });
-              break;
-            }
-            const vtkIdType g = uses == 2 ? this->Faces.QuadAcross(side) : -1;
-            if (g < 0 || !this->Faces.IsQuad(g) || g == s)
-            {
-              break; // a triangle or a non-manifold edge ahead, or back at the start
-            }
-            const int i = this->Faces.SideIndex(g, this->Topology.Twin[side]);
-            if (odd[g])
-            {
-              chords.push_back(
-                { cost + EndCost(this->Faces.SplitMask(g, this->Split), i), s, j, steps, g });
-              break;
-            }
-            if (!this->Settle(4 * g + i, -1))
-            {
-              break; // the strip closes on itself
-            }
-            cost += 1;
-            side = this->Faces.OppositeSide(g, i);
+            odd[c.Target] = 0;
           }
+          ++this->Result.NumberOfStripPaths;
+          progress = true;
         }
       }
-      std::sort(chords.begin(), chords.end());
-      progress = false;
-      for (const Chord& c : chords)
+    }
+  }
+
+  // The walks from odd quad s into chords: straight from each free side, or (turning) the
+  // cheapest walk that turns once, when no straight one ends, within TurnedWalksPerRoot * root
+  // quads of budget.
+  void WalksFrom(const LargeVector<unsigned char>& odd, vtkIdType s, bool turning,
+    vtkIdType maxSteps, double root, vtkIdType& budget, LargeVector<Chord>& chords)
+  {
+    const int mask = this->Faces.SplitMask(s, this->Split);
+    Chord chord;
+    vtkIdType lengths[4] = { 0, 0, 0, 0 };
+    bool straight = false;
+    for (int j = 0; j < 4 && budget > 0; ++j)
+    {
+      if (!(mask & (1 << j)) &&
+        this->Walk(odd, s, mask, j, -1, 2, maxSteps, VTK_ID_MAX, budget, chord, lengths[j]))
       {
-        if (!odd[c.Start] || (c.Target >= 0 && !odd[c.Target]))
+        straight = true;
+        chords.push_back(chord);
+      }
+    }
+    if (!turning || straight)
+    {
+      return;
+    }
+    // Turning at the t-th quad of a strip costs at least t + 2 more than its start: the turns
+    // are tried nearest first, at TurnsPerStrip quads of each strip spread along it, until none
+    // can beat the best found; a walk gives up once it costs as much as that best.
+    vtkIdType own = std::min(budget, static_cast<vtkIdType>(TurnedWalksPerRoot * root));
+    budget -= own;
+    bool found = false;
+    Chord best;
+    const vtkIdType longest = *std::max_element(lengths, lengths + 4);
+    for (vtkIdType t = 0; t < longest && own > 0 && (!found || best.Cost > t + 2); ++t)
+    {
+      for (int j = 0; j < 4; ++j)
+      {
+        const vtkIdType every = std::max<vtkIdType>(1, lengths[j] / TurnsPerStrip);
+        if ((mask & (1 << j)) || t >= lengths[j] || t % every != 0)
         {
           continue;
         }
-        // Split the strip: every side the walk crossed.
-        vtkIdType sides[4];
-        this->Faces.Sides(c.Start, sides);
-        vtkIdType side = sides[c.Side];
-        for (vtkIdType steps = 0;; ++steps)
+        for (const int turn : { 1, 3 })
         {
-          this->Split[this->Topology.EdgeOf[side]] ^= 1;
-          if (steps == c.Steps)
+          vtkIdType ignored;
+          if (this->Walk(odd, s, mask, j, t, turn, maxSteps, found ? best.Cost : VTK_ID_MAX, own,
+                chord, ignored) &&
+            (!found || chord < best))
           {
-            break;
+            best = chord;
+            found = true;
           }
-          const vtkIdType g = this->Faces.QuadAcross(side);
-          side = this->Faces.OppositeSide(g, this->Faces.SideIndex(g, this->Topology.Twin[side]));
         }
-        odd[c.Start] = 0;
-        if (c.Target >= 0)
-        {
-          odd[c.Target] = 0;
-        }
-        ++this->Result.NumberOfStripPaths;
-        progress = true;
       }
+    }
+    budget += own;
+    if (found)
+    {
+      chords.push_back(best);
     }
   }
 

@@ -1048,6 +1048,69 @@ TEST(TJoinPaths, AFarOddQuadOnAnOpenSurfaceGetsTheCheapestPathToTheBoundary)
   }
 }
 
+TEST(TJoinPaths, AnOddQuadWhoseStripsAreAllBlockedTurnsOnceInsteadOfAFarSearch)
+{
+  // The grid of the test above, with the same odd quad (60, 39) below the unpaired cell (60, 40),
+  // and three more unpaired cells across its other strips: (60, 35) below it, (50, 39) to its
+  // left, (70, 39) to its right. Every straight walk from it ends on a triangle, and the boundary
+  // is beyond the near searches, so without turned walks only the last search (which numbers most
+  // of the mesh first) would join it. A walk that turns once does: left into (59, 39), down to the
+  // bottom boundary, the cheapest path there is (the last search finds one of the same cost).
+  const vtkIdType m = 121, rows = 81, ci = 60, cj = 40;
+  auto point = [](vtkIdType i, vtkIdType j) { return j * (m + 1) + i; };
+  const tritoquad::LargeVector<vtkIdType> tris = CellTriangles(m, rows, point);
+  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
+  tritoquad::MeshTopology topology;
+  tritoquad::BuildMeshTopology(tris.data(), n, topology);
+  tritoquad::LargeVector<vtkIdType> mate(n);
+  for (vtkIdType c = 0; c < n / 2; ++c)
+  {
+    mate[2 * c] = 2 * c + 1;
+    mate[2 * c + 1] = 2 * c;
+  }
+  for (const auto& cell : { std::make_pair(ci, cj), std::make_pair(ci, cj - 5),
+         std::make_pair(ci - 10, cj - 1), std::make_pair(ci + 10, cj - 1) })
+  {
+    const vtkIdType c = cell.second * m + cell.first;
+    mate[2 * c] = mate[2 * c + 1] = -1;
+  }
+  const tritoquad::QuadFaces faces(topology, mate);
+  auto bottom = [&topology](vtkIdType i, vtkIdType j)
+  { return topology.EdgeOf[3 * 2 * (j * m + i)]; };
+  std::vector<unsigned char> marked(topology.GetNumberOfEdges(), 0);
+  marked[bottom(ci, cj)] = 1;
+  vtkIdType added[2] = { 0, 0 };
+  for (bool alongStrips : { true, false })
+  {
+    SCOPED_TRACE(alongStrips ? "along strips" : "cheapest paths");
+    std::vector<unsigned char> split = marked;
+    tritoquad::TJoinResult result;
+    ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result, nullptr, alongStrips));
+    EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
+    EXPECT_EQ(result.NumberOfStripPaths, alongStrips ? 1 : 0);
+    EXPECT_EQ(result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
+    vtkIdType boundary = 0;
+    for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
+    {
+      EXPECT_TRUE(split[e] || !marked[e]);
+      added[alongStrips] += split[e] && !marked[e] ? 1 : 0;
+      boundary += split[e] && topology.GetNumberOfUses(e) == 1 ? 1 : 0;
+    }
+    EXPECT_EQ(boundary, 1); // the path ends on the boundary
+    for (vtkIdType t = 0; t < n; ++t)
+    {
+      if (faces.IsQuad(t) && faces.FaceOf(t) == t)
+      {
+        EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
+      }
+    }
+  }
+  // Into (59, 39) through its right side, out through its bottom, then the bottom sides of
+  // (59, 38) .. (59, 0): 1 + 39 + 1 sides, the last one on the boundary.
+  EXPECT_EQ(added[true], 41);
+  EXPECT_EQ(added[true], added[false]);
+}
+
 TEST(Memory, AllocateLargeKeepsEveryByteAndReusesFreedMappingsInsideAScope)
 {
   constexpr std::size_t MiB = std::size_t(1) << 20;
