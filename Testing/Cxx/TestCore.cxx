@@ -591,6 +591,78 @@ tritoquad::LargeVector<vtkIdType> CellTriangles(vtkIdType m, vtkIdType rows, Poi
   }
   return tris;
 }
+
+// Every quad of faces has an even number of sides split.
+void ExpectEveryQuadEven(const tritoquad::QuadFaces& faces, const std::vector<unsigned char>& split)
+{
+  for (vtkIdType t = 0; t < faces.GetNumberOfTriangles(); ++t)
+  {
+    if (faces.IsQuad(t) && faces.FaceOf(t) == t)
+    {
+      EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
+    }
+  }
+}
+
+// MakeSplitSidesEven from the sides marked split: its result, the split (every marked side
+// kept: checked), the sides it split besides, how many of those are boundary edges; and every
+// quad even (checked).
+struct EvenedSides
+{
+  std::vector<unsigned char> Split;
+  tritoquad::TJoinResult Result;
+  vtkIdType Added = 0, OnBoundary = 0;
+};
+EvenedSides MakeEven(
+  const tritoquad::QuadFaces& faces, const std::vector<unsigned char>& marked, bool alongStrips)
+{
+  EvenedSides evened;
+  evened.Split = marked;
+  EXPECT_TRUE(
+    tritoquad::MakeSplitSidesEven(faces, evened.Split, evened.Result, nullptr, alongStrips));
+  const tritoquad::MeshTopology& topology = faces.GetTopology();
+  for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
+  {
+    EXPECT_TRUE(evened.Split[e] || !marked[e]);
+    const bool added = evened.Split[e] && !marked[e];
+    evened.Added += added ? 1 : 0;
+    evened.OnBoundary += added && topology.GetNumberOfUses(e) == 1 ? 1 : 0;
+  }
+  ExpectEveryQuadEven(faces, evened.Split);
+  return evened;
+}
+
+// A structured grid of 121 x 81 cells with a boundary, each cell's two triangles paired but the
+// cells unpaired (Unpair); Bottom(i, j): the edge id of cell (i, j)'s bottom side.
+struct PairedCellGrid
+{
+  static constexpr vtkIdType M = 121, Rows = 81;
+  PairedCellGrid()
+    : Tris(CellTriangles(M, Rows, [](vtkIdType i, vtkIdType j) { return j * (M + 1) + i; }))
+    , N(static_cast<vtkIdType>(Tris.size() / 3))
+  {
+    tritoquad::BuildMeshTopology(this->Tris.data(), this->N, this->Topology);
+    this->Mate.resize(this->N);
+    for (vtkIdType c = 0; c < this->N / 2; ++c)
+    {
+      this->Mate[2 * c] = 2 * c + 1;
+      this->Mate[2 * c + 1] = 2 * c;
+    }
+  }
+  void Unpair(vtkIdType i, vtkIdType j)
+  {
+    const vtkIdType c = j * M + i;
+    this->Mate[2 * c] = this->Mate[2 * c + 1] = -1;
+  }
+  vtkIdType Bottom(vtkIdType i, vtkIdType j) const
+  {
+    return this->Topology.EdgeOf[3 * 2 * (j * M + i)];
+  }
+  tritoquad::LargeVector<vtkIdType> Tris;
+  vtkIdType N;
+  tritoquad::MeshTopology Topology;
+  tritoquad::LargeVector<vtkIdType> Mate;
+};
 } // namespace
 
 TEST(AdvancingFront, ForcedMovesPairAStripWhateverTheOrderAndTheQualities)
@@ -890,13 +962,7 @@ TEST(TJoinPaths, EveryQuadEndsWithAnEvenNumberOfSplitSides)
       extra += split[e] && !forced[e] ? 1 : 0;
     }
     EXPECT_GT(extra, 0); // the paths split edges of their own
-    for (vtkIdType t = 0; t < n; ++t)
-    {
-      if (faces.IsQuad(t) && faces.FaceOf(t) == t)
-      {
-        EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
-      }
-    }
+    ExpectEveryQuadEven(faces, split);
     // Told only the faces across the divided triangles' edges (as stage 2 tells it; here in
     // reverse order and some twice), it splits the same edges as when it looks at every quad.
     std::vector<vtkIdType> across;
@@ -967,29 +1033,14 @@ TEST(TJoinPaths, FarOddQuadsOnAClosedSurfaceGetACheapestPath)
   for (bool alongStrips : { false, true })
   {
     SCOPED_TRACE(alongStrips ? "along strips" : "cheapest paths");
-    std::vector<unsigned char> split = marked;
-    tritoquad::TJoinResult result;
-    ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result, nullptr, alongStrips));
-    EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
-    EXPECT_EQ(result.NumberOfStripPaths, alongStrips ? 1 : 0);
-    EXPECT_EQ(result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
-    vtkIdType added = 0;
-    for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
-    {
-      EXPECT_TRUE(split[e] || !marked[e]);
-      added += split[e] && !marked[e] ? 1 : 0;
-    }
-    EXPECT_EQ(added, k - 1);
+    const EvenedSides evened = MakeEven(faces, marked, alongStrips);
+    EXPECT_EQ(evened.Result.NumberOfUnresolvedQuads, 0);
+    EXPECT_EQ(evened.Result.NumberOfStripPaths, alongStrips ? 1 : 0);
+    EXPECT_EQ(evened.Result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
+    EXPECT_EQ(evened.Added, k - 1);
     for (vtkIdType i = 1; i < k; ++i) // the diagonals between the ends, the strip's
     {
-      EXPECT_TRUE(split[diagonal(2 * i)]) << "cell " << i;
-    }
-    for (vtkIdType t = 0; t < n; ++t)
-    {
-      if (faces.IsQuad(t) && faces.FaceOf(t) == t)
-      {
-        EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
-      }
+      EXPECT_TRUE(evened.Split[diagonal(2 * i)]) << "cell " << i;
     }
   }
 }
@@ -1003,48 +1054,21 @@ TEST(TJoinPaths, AFarOddQuadOnAnOpenSurfaceGetsTheCheapestPathToTheBoundary)
   // near searches reach, so the last search joins it to the boundary, guided towards it. The
   // cheapest path goes straight down, splitting the bottom edges of the 40 cells (60, 39) to
   // (60, 0), the last one a boundary edge; any other path turns (2 a turn) or is longer.
-  const vtkIdType m = 121, rows = 81, ci = 60, cj = 40;
-  auto point = [](vtkIdType i, vtkIdType j) { return j * (m + 1) + i; };
-  const tritoquad::LargeVector<vtkIdType> tris = CellTriangles(m, rows, point);
-  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
-  tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(tris.data(), n, topology);
-  ASSERT_EQ(topology.NumberOfBoundaryEdges, 2 * (m + rows));
-  tritoquad::LargeVector<vtkIdType> mate(n);
-  for (vtkIdType c = 0; c < n / 2; ++c)
-  {
-    mate[2 * c] = 2 * c + 1;
-    mate[2 * c + 1] = 2 * c;
-  }
-  const vtkIdType hole = cj * m + ci;
-  mate[2 * hole] = mate[2 * hole + 1] = -1;
-  const tritoquad::QuadFaces faces(topology, mate);
-  // The bottom edge of cell (i, j): the first half-edge of its lower triangle.
-  auto bottom = [&topology](vtkIdType i, vtkIdType j)
-  { return topology.EdgeOf[3 * 2 * (j * m + i)]; };
+  const vtkIdType ci = 60, cj = 40;
+  PairedCellGrid grid;
+  const tritoquad::MeshTopology& topology = grid.Topology;
+  ASSERT_EQ(topology.NumberOfBoundaryEdges, 2 * (PairedCellGrid::M + PairedCellGrid::Rows));
+  grid.Unpair(ci, cj);
+  const tritoquad::QuadFaces faces(topology, grid.Mate);
   std::vector<unsigned char> marked(topology.GetNumberOfEdges(), 0);
-  marked[bottom(ci, cj)] = 1;
-  std::vector<unsigned char> split = marked;
-  tritoquad::TJoinResult result;
-  ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result, nullptr, false));
-  EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
-  EXPECT_EQ(result.NumberOfGuidedSearches, 1);
-  vtkIdType added = 0;
-  for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
-  {
-    added += split[e] && !marked[e] ? 1 : 0;
-  }
-  EXPECT_EQ(added, cj);
+  marked[grid.Bottom(ci, cj)] = 1;
+  const EvenedSides evened = MakeEven(faces, marked, false);
+  EXPECT_EQ(evened.Result.NumberOfUnresolvedQuads, 0);
+  EXPECT_EQ(evened.Result.NumberOfGuidedSearches, 1);
+  EXPECT_EQ(evened.Added, cj);
   for (vtkIdType j = 0; j < cj; ++j)
   {
-    EXPECT_TRUE(split[bottom(ci, j)]) << "cell (" << ci << ", " << j << ")";
-  }
-  for (vtkIdType t = 0; t < n; ++t)
-  {
-    if (faces.IsQuad(t) && faces.FaceOf(t) == t)
-    {
-      EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
-    }
+    EXPECT_TRUE(evened.Split[grid.Bottom(ci, j)]) << "cell (" << ci << ", " << j << ")";
   }
 }
 
@@ -1056,54 +1080,26 @@ TEST(TJoinPaths, AnOddQuadWhoseStripsAreAllBlockedTurnsOnceInsteadOfAFarSearch)
   // is beyond the near searches, so without turned walks only the last search (which numbers most
   // of the mesh first) would join it. A walk that turns once does: left into (59, 39), down to the
   // bottom boundary, the cheapest path there is (the last search finds one of the same cost).
-  const vtkIdType m = 121, rows = 81, ci = 60, cj = 40;
-  auto point = [](vtkIdType i, vtkIdType j) { return j * (m + 1) + i; };
-  const tritoquad::LargeVector<vtkIdType> tris = CellTriangles(m, rows, point);
-  const vtkIdType n = static_cast<vtkIdType>(tris.size() / 3);
-  tritoquad::MeshTopology topology;
-  tritoquad::BuildMeshTopology(tris.data(), n, topology);
-  tritoquad::LargeVector<vtkIdType> mate(n);
-  for (vtkIdType c = 0; c < n / 2; ++c)
-  {
-    mate[2 * c] = 2 * c + 1;
-    mate[2 * c + 1] = 2 * c;
-  }
-  for (const auto& cell : { std::make_pair(ci, cj), std::make_pair(ci, cj - 5),
-         std::make_pair(ci - 10, cj - 1), std::make_pair(ci + 10, cj - 1) })
-  {
-    const vtkIdType c = cell.second * m + cell.first;
-    mate[2 * c] = mate[2 * c + 1] = -1;
-  }
-  const tritoquad::QuadFaces faces(topology, mate);
-  auto bottom = [&topology](vtkIdType i, vtkIdType j)
-  { return topology.EdgeOf[3 * 2 * (j * m + i)]; };
+  const vtkIdType ci = 60, cj = 40;
+  PairedCellGrid grid;
+  const tritoquad::MeshTopology& topology = grid.Topology;
+  grid.Unpair(ci, cj);
+  grid.Unpair(ci, cj - 5);
+  grid.Unpair(ci - 10, cj - 1);
+  grid.Unpair(ci + 10, cj - 1);
+  const tritoquad::QuadFaces faces(topology, grid.Mate);
   std::vector<unsigned char> marked(topology.GetNumberOfEdges(), 0);
-  marked[bottom(ci, cj)] = 1;
+  marked[grid.Bottom(ci, cj)] = 1;
   vtkIdType added[2] = { 0, 0 };
   for (bool alongStrips : { true, false })
   {
     SCOPED_TRACE(alongStrips ? "along strips" : "cheapest paths");
-    std::vector<unsigned char> split = marked;
-    tritoquad::TJoinResult result;
-    ASSERT_TRUE(tritoquad::MakeSplitSidesEven(faces, split, result, nullptr, alongStrips));
-    EXPECT_EQ(result.NumberOfUnresolvedQuads, 0);
-    EXPECT_EQ(result.NumberOfStripPaths, alongStrips ? 1 : 0);
-    EXPECT_EQ(result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
-    vtkIdType boundary = 0;
-    for (vtkIdType e = 0; e < topology.GetNumberOfEdges(); ++e)
-    {
-      EXPECT_TRUE(split[e] || !marked[e]);
-      added[alongStrips] += split[e] && !marked[e] ? 1 : 0;
-      boundary += split[e] && topology.GetNumberOfUses(e) == 1 ? 1 : 0;
-    }
-    EXPECT_EQ(boundary, 1); // the path ends on the boundary
-    for (vtkIdType t = 0; t < n; ++t)
-    {
-      if (faces.IsQuad(t) && faces.FaceOf(t) == t)
-      {
-        EXPECT_FALSE(tritoquad::HasOddSplitSides(faces.SplitMask(t, split))) << "quad " << t;
-      }
-    }
+    const EvenedSides evened = MakeEven(faces, marked, alongStrips);
+    EXPECT_EQ(evened.Result.NumberOfUnresolvedQuads, 0);
+    EXPECT_EQ(evened.Result.NumberOfStripPaths, alongStrips ? 1 : 0);
+    EXPECT_EQ(evened.Result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
+    EXPECT_EQ(evened.OnBoundary, 1); // the path ends on the boundary
+    added[alongStrips] = evened.Added;
   }
   // Into (59, 39) through its right side, out through its bottom, then the bottom sides of
   // (59, 38) .. (59, 0): 1 + 39 + 1 sides, the last one on the boundary.
