@@ -78,12 +78,13 @@ public:
     return this->FaceOf(TriangleOf(this->Topology.Twin[h]));
   }
 
-  /// The side half-edge opposite side i of quad g (where a straight path through g leaves it).
-  vtkIdType OppositeSide(vtkIdType g, int i) const
+  /// The side half-edge of quad g `turn` places on from its side i: 2, the opposite side (where a
+  /// straight path through g leaves it), 1 or 3, one beside it (where a path turns).
+  vtkIdType SideAfter(vtkIdType g, int i, int turn) const
   {
     vtkIdType sides[4];
     this->Sides(g, sides);
-    return sides[(i + 2) % 4];
+    return sides[(i + turn) % 4];
   }
 
   /// Bit i set: side i of quad f is split (split: one flag per edge).

@@ -597,18 +597,9 @@ private:
       }
       length = steps + 1;
       cost += steps == turnAt ? 2 : 1;
-      side = this->NextSide(g, i, steps == turnAt ? turn : 2);
+      side = this->Faces.SideAfter(g, i, steps == turnAt ? turn : 2);
     }
     return false;
-  }
-
-  // The side of quad g that a walk entering it through side i leaves by: turn places on (2:
-  // straight through).
-  vtkIdType NextSide(vtkIdType g, int i, int turn) const
-  {
-    vtkIdType sides[4];
-    this->Faces.Sides(g, sides);
-    return sides[(i + turn) % 4];
   }
 
   // Split every side the walk of c crossed.
@@ -625,7 +616,7 @@ private:
         break;
       }
       const vtkIdType g = this->Faces.QuadAcross(side);
-      side = this->NextSide(
+      side = this->Faces.SideAfter(
         g, this->Faces.SideIndex(g, this->Topology.Twin[side]), steps == c.TurnAt ? c.Turn : 2);
     }
   }
