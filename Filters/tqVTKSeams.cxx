@@ -1,6 +1,6 @@
 #include "tqVTKSeams.h"
 
-#include "tqMemory.h"    // AdviseHugePages, LargeVector
+#include "tqMemory.h"    // LargeVector
 #include "tqVTKOutput.h" // AllocateTuples
 
 #include "vtkCellArray.h"
@@ -147,10 +147,8 @@ struct CellArrayBuilder
 {
   CellArrayBuilder(vtkIdType cells, vtkIdType connectivity)
   {
-    this->Offsets->SetNumberOfValues(cells + 1);
-    this->Connectivity->SetNumberOfValues(connectivity);
-    AdviseHugePages(this->Offsets->GetPointer(0), (cells + 1) * sizeof(vtkIdType));
-    AdviseHugePages(this->Connectivity->GetPointer(0), connectivity * sizeof(vtkIdType));
+    AllocateTuples(this->Offsets, cells + 1);
+    AllocateTuples(this->Connectivity, connectivity);
     this->Offset = this->Offsets->GetPointer(0);
     *this->Offset = 0;
     this->Next = this->Connectivity->GetPointer(0);
