@@ -974,13 +974,31 @@ void PlaceOnInputTriangles(const double* points, const vtkIdType* input,
     }
   }
   std::sort(byCorner.begin(), byCorner.end());
-  auto around = [&byCorner](vtkIdType p, std::vector<vtkIdType>& out)
+  // Every input triangle by corner, for the midpoints of input edges that no re-divided triangle
+  // has (made when first needed: on meshes whose walks keep to their region, never).
+  std::vector<std::pair<vtkIdType, vtkIdType>> allByCorner;
+  auto around = [](const std::vector<std::pair<vtkIdType, vtkIdType>>& corners, vtkIdType p,
+                  std::vector<vtkIdType>& out)
   {
-    auto it = std::lower_bound(byCorner.begin(), byCorner.end(), std::make_pair(p, vtkIdType(-1)));
-    for (; it != byCorner.end() && it->first == p; ++it)
+    auto it = std::lower_bound(corners.begin(), corners.end(), std::make_pair(p, vtkIdType(-1)));
+    for (; it != corners.end() && it->first == p; ++it)
     {
       out.push_back(it->second);
     }
+  };
+  // An input triangle of corners that has the edge (a, b), or -1.
+  auto withEdge = [&](const std::vector<std::pair<vtkIdType, vtkIdType>>& corners, vtkIdType a,
+                    vtkIdType b, std::vector<vtkIdType>& scratch)
+  {
+    scratch.clear();
+    around(corners, a, scratch);
+    const auto edge = std::find_if(scratch.begin(), scratch.end(),
+      [&](vtkIdType u)
+      {
+        const vtkIdType* c = input + 3 * u;
+        return c[0] == b || c[1] == b || c[2] == b;
+      });
+    return edge != scratch.end() ? *edge : vtkIdType(-1);
   };
   std::vector<vtkIdType> candidates;
   for (NewPoint& np : newPoints)
@@ -990,28 +1008,39 @@ void PlaceOnInputTriangles(const double* points, const vtkIdType* input,
     {
       continue; // placed in a slot that holds its input triangle: on it already
     }
-    candidates.clear();
     if (np.NumberOfIds == 2)
     {
-      // The midpoint of an input edge: stored on an input triangle of that edge.
-      around(np.Ids[0], candidates);
-      const auto edge = std::find_if(candidates.begin(), candidates.end(),
-        [&](vtkIdType u)
-        {
-          const vtkIdType* c = input + 3 * u;
-          return c[0] == np.Ids[1] || c[1] == np.Ids[1] || c[2] == np.Ids[1];
-        });
-      if (edge != candidates.end())
+      // The midpoint of an input edge: stored on an input triangle of that edge, a re-divided
+      // one, else any (an input whose triangles repeat or overlap: the edge of a walk's border
+      // that only triangles outside the walk have). Moved onto another triangle it would leave
+      // the edge, and the seam between the faces on its two sides.
+      vtkIdType u = withEdge(byCorner, np.Ids[0], np.Ids[1], candidates);
+      if (u < 0)
       {
-        np.Triangle = *edge;
+        if (allByCorner.empty())
+        {
+          for (vtkIdType t = 0; t < n; ++t)
+          {
+            for (int j = 0; j < 3; ++j)
+            {
+              allByCorner.emplace_back(input[3 * t + j], t);
+            }
+          }
+          std::sort(allByCorner.begin(), allByCorner.end());
+        }
+        u = withEdge(allByCorner, np.Ids[0], np.Ids[1], candidates);
+      }
+      if (u >= 0)
+      {
+        np.Triangle = u;
         continue;
       }
-      candidates.clear();
     }
+    candidates.clear();
     // The input triangles around: at the corners of the re-divided triangle, and next to those.
     for (int j = 0; j < 3; ++j)
     {
-      around(walked[3 * s + j], candidates);
+      around(byCorner, walked[3 * s + j], candidates);
     }
     const size_t atCorners = candidates.size();
     for (size_t k = 0; k < atCorners; ++k)
