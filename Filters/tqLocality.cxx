@@ -120,45 +120,57 @@ void MortonCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCode
     });
 }
 
-// The triangles in the order of their codes, ties in input order (a stable least-significant-
-// digit radix sort).
+// The elements in the order of their codes, ties in input order (a stable least-significant-
+// digit radix sort). Each element is sorted as one 64-bit word, its code above its index, so that
+// every pass reads its input in order and only its writes are spread (over the 2^DigitBits
+// digits). Sorting the indices alone read each code through the order of the pass before, one
+// read far away per element: on Gmsh's shuffled 4-million-triangle frontal square the triangles'
+// sort took 0.038 s that way, 0.028-0.030 s this way (at a million, 0.006 s either way).
 void SortByCode(const LargeVector<std::uint32_t>& code, LargeVector<std::int32_t>& order)
 {
   const vtkIdType n = static_cast<vtkIdType>(code.size());
-  LargeVector<std::int32_t> next;
-  ReserveLarge(order, n);
-  order.resize(n);
+  constexpr int Passes = (3 * BitsPerAxis + DigitBits - 1) / DigitBits;
+  constexpr std::uint64_t DigitMask = (std::uint64_t(1) << DigitBits) - 1;
+  LargeVector<std::uint64_t> word, next;
+  ReserveLarge(word, n);
+  word.resize(n);
   ReserveLarge(next, n);
   next.resize(n);
+  // The words and, in the same pass, how many of them have each digit in each pass.
+  std::vector<vtkIdType> start(Passes << DigitBits, 0);
   for (vtkIdType t = 0; t < n; ++t)
   {
-    order[t] = static_cast<std::int32_t>(t);
-  }
-  std::vector<vtkIdType> start(vtkIdType(1) << DigitBits);
-  for (int shift = 0; shift < 3 * BitsPerAxis; shift += DigitBits)
-  {
-    auto digit = [&](vtkIdType t) { return (code[t] >> shift) & ((1u << DigitBits) - 1); };
-    std::fill(start.begin(), start.end(), 0);
-    for (vtkIdType t = 0; t < n; ++t)
+    const std::uint64_t w = (std::uint64_t(code[t]) << 32) | std::uint64_t(t);
+    word[t] = w;
+    for (int pass = 0; pass < Passes; ++pass)
     {
-      ++start[digit(t)];
+      ++start[(pass << DigitBits) + ((w >> (32 + pass * DigitBits)) & DigitMask)];
     }
+  }
+  for (int pass = 0; pass < Passes; ++pass)
+  {
+    vtkIdType* first = start.data() + (pass << DigitBits);
     vtkIdType sum = 0;
-    for (vtkIdType& s : start)
+    for (vtkIdType d = 0; d <= vtkIdType(DigitMask); ++d)
     {
-      const vtkIdType count = s;
-      s = sum;
+      const vtkIdType count = first[d];
+      first[d] = sum;
       sum += count;
     }
+    const int shift = 32 + pass * DigitBits;
     for (vtkIdType i = 0; i < n; ++i)
     {
-      if (shift > 0 && i + PrefetchDistance < n) // after the first pass, the codes in sort order
-      {
-        Prefetch(&code[order[i + PrefetchDistance]]);
-      }
-      next[start[digit(order[i])]++] = order[i];
+      const std::uint64_t w = word[i];
+      next[first[(w >> shift) & DigitMask]++] = w;
     }
-    order.swap(next);
+    word.swap(next);
+  }
+  LargeVector<std::uint64_t>().swap(next);
+  ReserveLarge(order, n);
+  order.resize(n);
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    order[t] = static_cast<std::int32_t>(word[t] & 0xFFFFFFFFu);
   }
 }
 } // namespace

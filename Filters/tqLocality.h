@@ -10,7 +10,7 @@
  * took 3 to 4 times as long as on a mesh numbered row by row, and the front's ties, broken by
  * triangle id, left four times as many isolated triangles. So the driver converts a copy whose
  * triangles are in the order of a space-filling curve (Morton order of their centroids) and whose
- * points are in the order of their first use by those triangles, then maps the result back:
+ * points are in the order of the same curve (their own cells), then maps the result back:
  * output cells, point ids and parent triangles are as they would be for the input's numbering
  * (tqConvert.h), and the result does not depend on how the input was numbered, up to triangles
  * with the same curve cell.
@@ -68,8 +68,8 @@ inline bool CanRenumber(const TriangleMesh& mesh)
 
 /**
  * The copy of mesh in locality order: triangles by the Morton code of their centroid (10 bits
- * per axis in the cube of the points' bounds; ties in input order), points by first use (points
- * no triangle uses last, in input order).
+ * per axis in the cube of the points' bounds; ties in input order), points by the Morton code of
+ * their own cell (ties in input order).
  */
 TRITOQUADFILTERS_EXPORT void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local);
 
