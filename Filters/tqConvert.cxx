@@ -231,6 +231,7 @@ QuadMesh ConvertSteps(
     {
       geometry.Points = points;
       geometry.Triangles = tris;
+      geometry.NumberOfPoints = mesh.NumberOfPoints;
     }
     RepairLeftovers(topology, admissible, mate, options.RepairSearchLimit, options.RepairLongPaths,
       progress.Get(), nullptr, options.Mode == AllQuadMode::Conforming, geometry);

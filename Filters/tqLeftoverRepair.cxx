@@ -41,6 +41,17 @@ using Id = std::int32_t;
 // the half of Gmsh's million-triangle frontal square: 4 phases and 0.145 s, 2 phases and 0.12 s.)
 constexpr size_t FewRoots = 8;
 
+// The weight of the distance to the nearest odd cycle in a guided phase's order (see
+// GuideTowardsOddCycles): a pair step costs 2, and a step that takes the tree 2 triangles nearer
+// an odd cycle costs 2 - 2 * 4, so the tree takes it at once; a step away costs 10. Measured
+// with tritoquad_repair, queue entries per triangle of the phases on Gmsh's frontal squares of 1
+// and 4 million triangles: weight 1: 0.96 / 0.83; 2: 0.64 / 0.75; 3: 0.57 / 0.68; 4: 0.51 /
+// 0.62; 6: 0.43 / 0.56 (breadth-first: 0.63 / 1.76). With 6 the paths are longer (251 pairs in
+// the mean at a million triangles, against 237 with 4 and 217 breadth-first: each pair a path
+// swaps replaces one the front chose for its quality). From 7 on, a step away would cost more
+// than the 16 keys of Later hold.
+constexpr std::ptrdiff_t OddCycleWeight = 4;
+
 class AugmentingPathSearch
 {
 public:
@@ -69,6 +80,7 @@ public:
       TriangleState& node = this->Node[v];
       node.Stamp = 0;
       node.Walked = 0;
+      node.Distance = Unreached;
       node.Mate = static_cast<Id>(mate[v]);
       for (int i = 0; i < 3; ++i)
       {
@@ -97,13 +109,23 @@ public:
       this->Node[r].Root = static_cast<Id>(i);
       this->Queue.push_back(r);
     }
+    for (std::vector<Id>& later : this->Later)
+    {
+      later.clear();
+    }
+    this->LaterCount = 0;
+    size_t key = 0; // (guided: the key of the outer triangles in the queue from head on)
     vtkIdType paths = 0;
     // An augmenting path joins two unpaired triangles: once at most one tree is left, none is
     // left to find (Berge), however far that last tree could still grow.
     size_t alive = roots.size();
     size_t head = 0;
-    for (; head < this->Queue.size(); ++head)
+    for (;; ++head)
     {
+      if (head == this->Queue.size() && !this->TakeLater(key))
+      {
+        break;
+      }
       if (alive <= 1)
       {
         finished = true;
@@ -229,7 +251,7 @@ public:
         this->Refresh(next);
         this->Node[next].Label = Outer;
         this->Node[next].Root = this->Node[v].Root;
-        this->Queue.push_back(next);
+        this->PushGrown(next, v, key);
       }
     }
     // Nothing left to grow: with the used trees' triangles free to grow into, or with no tree
@@ -249,6 +271,93 @@ public:
   }
 
   bool WasStopped() const { return this->Stopped; }
+
+  /**
+   * From now on the phases (AugmentAll) take their outer triangles towards the nearest odd
+   * cycle first: by depth plus OddCycleWeight times the triangle's distance (in steps across
+   * admissible edges) to the nearest triangle with a corner of odd degree, instead of by depth
+   * alone (Edmonds' search may take its outer triangles in any order). Returns false, and the
+   * order stays breadth-first, where such corners are too common for the distances to tell
+   * anything: more than one triangle in 16 has one. See RepairLeftovers for why and what it
+   * saves.
+   */
+  bool GuideTowardsOddCycles()
+  {
+    const vtkIdType* tris = this->Geometry.Triangles;
+    if (!tris)
+    {
+      return false;
+    }
+    vtkIdType numberOfPoints = this->Geometry.NumberOfPoints;
+    if (numberOfPoints <= 0)
+    {
+      for (vtkIdType k = 0; k < 3 * this->Size; ++k)
+      {
+        numberOfPoints = std::max(numberOfPoints, tris[k] + 1);
+      }
+    }
+    // Which points have an odd number of triangles.
+    LargeVector<unsigned char> odd;
+    AssignLarge<unsigned char>(odd, numberOfPoints, 0);
+    for (vtkIdType k = 0; k < 3 * this->Size; ++k)
+    {
+      odd[tris[k]] ^= 1;
+    }
+    // The triangles with an odd corner (distance 0) start a breadth-first pass, one distance
+    // after the other (only two at a time are held: a wave's length, not the mesh).
+    LargeVector<Id> wave, next;
+    const size_t most = static_cast<size_t>(this->Size / 16);
+    for (vtkIdType t = 0; t < this->Size; ++t)
+    {
+      if (odd[tris[3 * t]] | odd[tris[3 * t + 1]] | odd[tris[3 * t + 2]])
+      {
+        if (wave.size() == most)
+        {
+          return false;
+        }
+        wave.push_back(static_cast<Id>(t));
+      }
+    }
+    LargeVector<unsigned char>().swap(odd);
+    for (const Id t : wave)
+    {
+      this->Node[t].Distance = 0;
+    }
+    for (std::uint32_t distance = 1; !wave.empty();
+         distance = std::min(distance + 1, Unreached - 1), wave.swap(next))
+    {
+      next.clear();
+      const size_t size = wave.size();
+      for (size_t i = 0; i < size; ++i)
+      {
+        // (Read in the order the pass reaches them, far apart: as in AugmentAll.)
+        if (i + PrefetchDistance < size)
+        {
+          Prefetch(&this->Node[wave[i + PrefetchDistance]]);
+        }
+        if (i + PrefetchDistance / 2 < size)
+        {
+          for (const Id u : this->Node[wave[i + PrefetchDistance / 2]].Neighbour)
+          {
+            if (u >= 0)
+            {
+              Prefetch(&this->Node[u]);
+            }
+          }
+        }
+        for (const Id u : this->Node[wave[i]].Neighbour)
+        {
+          if (u >= 0 && this->Node[u].Distance == Unreached)
+          {
+            this->Node[u].Distance = distance;
+            next.push_back(u);
+          }
+        }
+      }
+    }
+    this->Guided = true;
+    return true;
+  }
 
   /**
    * After a phase that proved the matching maximum (AugmentAll set finished): with two trees or
@@ -690,6 +799,44 @@ private:
   Id Contact = -1;
   Id ContactAcross = -1;
 
+  // In AugmentAll: next became outer through the pair of a neighbour of v (key: v's). Guided, a
+  // step away from the odd cycles waits in Later, a step towards them is taken now.
+  void PushGrown(Id next, Id v, size_t key)
+  {
+    if (this->Guided)
+    {
+      const std::ptrdiff_t step = 2 +
+        OddCycleWeight *
+          (std::ptrdiff_t(this->Node[next].Distance) - std::ptrdiff_t(this->Node[v].Distance));
+      if (step > 0)
+      {
+        this->Later[(key + step) % 16].push_back(next);
+        ++this->LaterCount;
+        return;
+      }
+    }
+    this->Queue.push_back(next);
+  }
+
+  // In AugmentAll, guided: the queue ran out; the outer triangles of the next key that has any
+  // go to it. False when none is left.
+  bool TakeLater(size_t& key)
+  {
+    if (this->LaterCount == 0)
+    {
+      return false;
+    }
+    do
+    {
+      ++key;
+    } while (this->Later[key % 16].empty());
+    std::vector<Id>& later = this->Later[key % 16];
+    this->Queue.insert(this->Queue.end(), later.begin(), later.end());
+    this->LaterCount -= later.size();
+    later.clear();
+    return true;
+  }
+
   // A triangle that became outer in Augment: to be searched from.
   void PushOuter(Id v)
   {
@@ -921,14 +1068,23 @@ private:
   // frontal square the conversion's repair step took 0.42-0.44 s, now 0.36-0.38.)
   struct TriangleState
   {
-    std::uint32_t Stamp : 29;
+    std::uint32_t Stamp : 17;
     std::uint32_t Label : 2;
     std::uint32_t Walked : 1;
+    std::uint32_t Distance : 12; // to an odd cycle (GuideTowardsOddCycles), else Unreached
     Id Parent, Base, Root;
     Id Mate;
     Id Neighbour[3];
   };
-  static constexpr std::uint32_t StampLimit = 1u << 29;
+  // (A search per unpaired triangle: 131,072 of them before the stamps wrap around and every
+  // triangle's stamp is reset once.)
+  static constexpr std::uint32_t StampLimit = 1u << 17;
+  static constexpr std::uint32_t Unreached = (1u << 12) - 1;
+  // In AugmentAll with the guidance: the outer triangles to search from later (see
+  // GuideTowardsOddCycles), by key modulo their number, and how many they hold.
+  std::vector<Id> Later[16];
+  size_t LaterCount = 0;
+  bool Guided = false;
   LargeVector<Id> Walk;
   struct FreeState
   {
@@ -1220,6 +1376,12 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
       {
         roots.push_back(static_cast<Id>(s));
       }
+    }
+    // Many trees far apart: guided towards odd cycles (see GuideTowardsOddCycles).
+    if (nearest && geometry.GuidePhases && roots.size() > FewRoots &&
+      search.GuideTowardsOddCycles() && report)
+    {
+      report->Guided = true;
     }
     for (bool finished = false, first = true; !finished && roots.size() >= 2 && !stopped;
          first = false)

@@ -54,6 +54,8 @@ struct RepairReport
   Step Bounded;
   /// Triangles whose bounded search grew its whole tree without a path: proven unpairable.
   std::size_t Unpairable = 0;
+  /// Whether the phases were guided towards odd cycles (see RepairLeftovers).
+  bool Guided = false;
   std::vector<Step> Phases;
 };
 
@@ -65,6 +67,11 @@ struct RepairGeometry
 {
   const double* Points = nullptr;
   const vtkIdType* Triangles = nullptr;
+  /// The number of points (0: one more than the highest id in Triangles).
+  vtkIdType NumberOfPoints = 0;
+  /// Whether the phases may be guided towards odd cycles (see RepairLeftovers); off, they are
+  /// breadth-first (for comparison).
+  bool GuidePhases = true;
 };
 
 /**
@@ -98,10 +105,32 @@ struct RepairGeometry
  * such a phase finds). A phase also ends as soon as at most one tree is left: a path needs two
  * unpaired ends. Any of these ends proves the pairing a maximum matching of the admissible pairs
  * (Berge's theorem): the number of pairs the Optimal strategy finds. Measured on Gmsh's
- * frontal-Delaunay squares after the front's forced moves (tritoquad_repair): at a million
- * triangles the first phase ends (0.87 queue entries per triangle in all, 0.031 s); at 4
- * million, 3 phases (1.96 entries per triangle, 0.34 s; 0.38-0.40 s before the search's state
- * of a triangle held its admissible neighbours: tqLeftoverRepair.cxx).
+ * frontal-Delaunay squares after the front's forced moves (tritoquad_repair, breadth-first
+ * phases): at a million triangles the first phase ends (0.87 queue entries per triangle in all,
+ * 0.031 s); at 4 million, 3 phases (1.96 entries per triangle, 0.29-0.34 s; 0.38-0.40 s before
+ * the search's state of a triangle held its admissible neighbours: tqLeftoverRepair.cxx).
+ *
+ * With the geometry and more than 8 trees, the phases are guided towards odd cycles. Where
+ * every vertex has an even number of triangles (a frontal mesher's rows of near-equilateral
+ * triangles: every inner vertex has 6), the triangles fall into two classes that alternate
+ * across every edge; the front leaves its isolated triangles in one class where fronts from two
+ * sides met, and an alternating path joins two of one class only through an odd cycle. The
+ * cycle of triangles around a vertex is odd where the vertex's degree is, and on Gmsh's frontal
+ * squares such vertices are only near the boundary: the paths run from the isolated triangles
+ * to it and back (450 pairs in the mean at 4 million triangles), and a breadth-first tree grows
+ * as a disc around its root until it gets there. So one breadth-first pass measures each
+ * triangle's distance (steps across admissible edges) to the nearest triangle with a corner of
+ * odd degree, and the phases take their outer triangles by depth plus 4 times that distance:
+ * the trees head for the nearest (Edmonds' search may take its outer triangles in any order;
+ * the matching is as large). Measured with tritoquad_repair (the phases' queue entries per
+ * triangle; repair time), breadth-first against guided: a million triangles 0.63 and 0.51
+ * (0.031 and 0.045 s: the pass costs 0.015 s), 4 million 1.76 in 3 phases and 0.62 in one
+ * (0.290 and 0.209 s), the shuffled 4 million 1.58 and 0.69 (0.269 and 0.219 s). The paths
+ * are longer (at a million triangles 237 pairs in the mean against 217). Where more than one
+ * triangle in 16 has a corner of odd degree (Delaunay meshes of scattered points; Gmsh's torus,
+ * 10%), the distances tell nothing and the pass is skipped; on the halves of the million-
+ * triangle square (2 ranks) the guidance neither gains nor loses (0.022 and 0.046 s against
+ * 0.024 and 0.044).
  *
  * A bounded search that grows its whole tree within its bound without finding a path proves its
  * triangle unpairable for the rest of the repair (no path swapped elsewhere opens one from it:

@@ -1,9 +1,10 @@
 // What the leftover repair (step 4 of the method) does on given meshes: the figures of each of its
 // steps, for the work on its cost (README, "Speed and memory").
 //
-//   tritoquad_repair [--unguided] [--quad-dominant] MESH ...
+//   tritoquad_repair [--unguided] [--breadth-first-phases] [--quad-dominant] MESH ...
 //       (.vtp files of pure triangle meshes; grid:N and curved:N for the speed benchmark's planar
-//       and curved grids of N triangles; --unguided: bounded searches without the geometry;
+//       and curved grids of N triangles; --unguided: no geometry, so bounded searches and phases
+//       breadth-first; --breadth-first-phases: the phases not guided towards odd cycles;
 //       --quad-dominant: as the Keep Triangles mode, which does not gather the holes of closed
 //       parts)
 //
@@ -63,25 +64,30 @@ void PrintStep(const char* mesh, vtkIdType triangles, const char* step,
 
 int main(int argc, char* argv[])
 {
-  // --unguided: breadth-first bounded searches, as without the geometry (for comparison);
-  // --quad-dominant: the holes of closed parts not gathered (Keep Triangles mode).
+  // --unguided: breadth-first bounded searches and phases, as without the geometry (for
+  // comparison); --breadth-first-phases: the same for the phases only; --quad-dominant: the holes
+  // of closed parts not gathered (Keep Triangles mode).
   bool unguided = false;
+  bool breadthFirstPhases = false;
   bool gatherHoles = true;
   int first = 1;
   for (; first < argc && argv[first][0] == '-'; ++first)
   {
     const std::string option = argv[first];
-    if (option != "--unguided" && option != "--quad-dominant")
+    if (option != "--unguided" && option != "--breadth-first-phases" && option != "--quad-dominant")
     {
       std::fprintf(stderr, "tritoquad_repair: unknown option %s\n", option.c_str());
       return 1;
     }
     unguided = unguided || option == "--unguided";
+    breadthFirstPhases = breadthFirstPhases || option == "--breadth-first-phases";
     gatherHoles = gatherHoles && option != "--quad-dominant";
   }
   if (first == argc)
   {
-    std::fprintf(stderr, "usage: tritoquad_repair [--unguided] [--quad-dominant] MESH.vtp ...\n");
+    std::fprintf(stderr,
+      "usage: tritoquad_repair [--unguided] [--breadth-first-phases] [--quad-dominant] "
+      "MESH.vtp ...\n");
     return 1;
   }
   std::printf("| mesh | triangles | step | roots | regrow | paths | queue entries per triangle | "
@@ -144,6 +150,8 @@ int main(int argc, char* argv[])
       RepairGeometry geometry;
       geometry.Points = mesh.Points;
       geometry.Triangles = mesh.Triangles;
+      geometry.NumberOfPoints = mesh.NumberOfPoints;
+      geometry.GuidePhases = !breadthFirstPhases;
       RepairLeftovers(topology, admissible, mate, Options().RepairSearchLimit, true, nullptr,
         &report, gatherHoles, unguided ? RepairGeometry() : geometry);
       double seconds = report.Bounded.Seconds;
@@ -166,8 +174,9 @@ int main(int argc, char* argv[])
     PrintStep(name.c_str(), n, bounded.c_str(), best.Bounded, false);
     for (size_t k = 0; k < best.Phases.size(); ++k)
     {
-      const std::string step = best.Phases[k].Gathering ? std::string("gathering the holes")
-                                                        : "phase " + std::to_string(k + 1);
+      const std::string step = best.Phases[k].Gathering
+        ? std::string("gathering the holes")
+        : "phase " + std::to_string(k + 1) + (best.Guided ? " (guided)" : "");
       PrintStep(name.c_str(), n, step.c_str(), best.Phases[k], true);
     }
     size_t entries = best.Bounded.QueueEntries;

@@ -199,6 +199,93 @@ vtkSmartPointer<vtkPolyData> JitteredGrid(vtkIdType triangles, bool curved)
   return mesh;
 }
 
+vtkSmartPointer<vtkPolyData> EquilateralRows(int columns, int rows, int flips, int seed)
+{
+  const double h = std::sqrt(3.0) / 2.0;
+  std::vector<double> xyz;
+  for (int j = 0; j < rows; ++j)
+  {
+    for (int i = 0; i < columns; ++i)
+    {
+      xyz.insert(xyz.end(), { i + (j % 2 ? 0.5 : 0.0), j * h, 0.0 });
+    }
+  }
+  auto id = [columns](int i, int j) { return vtkIdType(j) * columns + i; };
+  std::vector<std::vector<vtkIdType>> cells;
+  for (int j = 0; j + 1 < rows; ++j)
+  {
+    for (int i = 0; i + 1 < columns; ++i)
+    {
+      if (j % 2 == 0)
+      {
+        cells.push_back({ id(i, j), id(i + 1, j), id(i, j + 1) });
+        cells.push_back({ id(i + 1, j), id(i + 1, j + 1), id(i, j + 1) });
+      }
+      else
+      {
+        cells.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
+        cells.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+      }
+    }
+  }
+  // The inner edges near the sides, each with its two triangles.
+  std::map<std::pair<vtkIdType, vtkIdType>, std::vector<size_t>> uses;
+  for (size_t t = 0; t < cells.size(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const vtkIdType a = cells[t][k], b = cells[t][(k + 1) % 3];
+      uses[{ std::min(a, b), std::max(a, b) }].push_back(t);
+    }
+  }
+  std::vector<std::pair<vtkIdType, vtkIdType>> near;
+  for (const auto& edge : uses)
+  {
+    const double x = 0.5 * (xyz[3 * edge.first.first] + xyz[3 * edge.first.second]);
+    const double side = std::min(x, columns - 1.5 - x);
+    if (edge.second.size() == 2 && side >= 1.0 && side <= 3.0)
+    {
+      near.push_back(edge.first);
+    }
+  }
+  vtkNew<vtkMinimalStandardRandomSequence> random;
+  random->SetSeed(seed);
+  std::vector<bool> flipped(cells.size(), false);
+  for (int done = 0, tries = 0; done < flips && tries < 100 * flips; ++tries)
+  {
+    random->Next();
+    const auto edge = near[static_cast<size_t>(random->GetValue() * near.size()) % near.size()];
+    const size_t t0 = uses[edge][0], t1 = uses[edge][1];
+    if (flipped[t0] || flipped[t1])
+    {
+      continue;
+    }
+    // t0 runs a -> b, t1 b -> a; their third corners c and e. The flipped pair keeps the
+    // orientation: (c, a, e) and (e, b, c).
+    const size_t k = std::find(cells[t0].begin(), cells[t0].end(), edge.first) - cells[t0].begin();
+    const bool forward = cells[t0][(k + 1) % 3] == edge.second;
+    const vtkIdType a = forward ? edge.first : edge.second;
+    const vtkIdType b = forward ? edge.second : edge.first;
+    auto third = [&](size_t t)
+    {
+      for (const vtkIdType p : cells[t])
+      {
+        if (p != a && p != b)
+        {
+          return p;
+        }
+      }
+      return vtkIdType(-1);
+    };
+    const vtkIdType c = third(t0), e = third(t1);
+    cells[t0] = { c, a, e };
+    cells[t1] = { e, b, c };
+    flipped[t0] = flipped[t1] = true;
+    ++done;
+  }
+  return MakeMesh(xyz, cells);
+}
+
 vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints, int seed)
 {
   vtkNew<vtkMinimalStandardRandomSequence> random;

@@ -25,6 +25,12 @@ vtkSmartPointer<vtkPolyData> PlanarDelaunay(int numberOfPoints, int seed);
 /// split along its shorter diagonal (a Delaunay-like mesh, points and cells in row order; fixed
 /// seed); curved: lifted onto a smooth bump (z = 0.15 sin 3x cos 2y).
 vtkSmartPointer<vtkPolyData> JitteredGrid(vtkIdType triangles, bool curved);
+/// Rows of equilateral triangles (columns x rows points, every other row shifted by half an
+/// edge), as a frontal mesher lays them in a rectangle: every inner vertex has 6 triangles. Then
+/// `flips` edges within 3 edge lengths of the left and right (zigzag) sides, picked at random
+/// (fixed seed) and no two in one triangle, are flipped: the vertices of odd degree a mesher
+/// leaves where its layers meet the sides.
+vtkSmartPointer<vtkPolyData> EquilateralRows(int columns, int rows, int flips, int seed);
 /// A mesh from explicit points (x, y, z triples) and triangles.
 vtkSmartPointer<vtkPolyData> MakeMesh(
   const std::vector<double>& xyz, const std::vector<std::vector<vtkIdType>>& cells);

@@ -123,6 +123,7 @@ struct FrontSteps
     tritoquad::RepairGeometry geometry;
     geometry.Points = this->Core.Coords.data();
     geometry.Triangles = this->Core.Tris.data();
+    geometry.NumberOfPoints = static_cast<vtkIdType>(this->Core.Coords.size() / 3);
     return geometry;
   }
   const CoreMesh Core;
@@ -289,9 +290,17 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
     for (const bool guided : { false, true })
     {
       tritoquad::LargeVector<vtkIdType> mate = front;
-      tritoquad::RepairLeftovers(topology, quality, mate, limit, true, nullptr, nullptr, false,
+      tritoquad::RepairReport report;
+      tritoquad::RepairLeftovers(topology, quality, mate, limit, true, nullptr, &report, false,
         guided ? geometry : tritoquad::RepairGeometry());
       EXPECT_EQ(Unpaired(mate), n - 2 * maximum) << limit << (guided ? " guided" : "");
+      // Vertices of odd degree everywhere: the phases stay breadth-first, even with many trees.
+      EXPECT_FALSE(report.Guided);
+      if (limit == 1)
+      {
+        ASSERT_FALSE(report.Phases.empty());
+        EXPECT_GT(report.Phases[0].Roots, 8u);
+      }
       for (vtkIdType t = 0; t < n; ++t)
       {
         if (mate[t] >= 0)
@@ -307,6 +316,53 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
       }
     }
   }
+}
+
+// Every pair of mate is a pair of neighbours, both ways.
+void ExpectNeighbourPairs(
+  const tritoquad::MeshTopology& topology, const tritoquad::LargeVector<vtkIdType>& mate)
+{
+  for (vtkIdType t = 0; t < static_cast<vtkIdType>(mate.size()); ++t)
+  {
+    if (mate[t] >= 0)
+    {
+      ASSERT_EQ(mate[mate[t]], t);
+      int neighbours = 0;
+      for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+      {
+        neighbours += topology.Twin[h] >= 0 && topology.Twin[h] / 3 == mate[t];
+      }
+      ASSERT_EQ(neighbours, 1) << t;
+    }
+  }
+}
+
+TEST(Repair, PhasesGuidedTowardsOddCyclesLeaveAMaximumMatching)
+{
+  // Rows of equilateral triangles whose only vertices of odd degree are on the boundary and near
+  // the sides: the front leaves isolated triangles that only paths through those can pair, and
+  // the phases are guided towards them. They leave a maximum matching, as breadth-first phases
+  // do.
+  vtkSmartPointer<vtkPolyData> input = EquilateralRows(200, 230, 120, 3);
+  const FrontSteps steps(input);
+  const vtkIdType n = steps.Core.NumberOfTriangles;
+  tritoquad::RepairGeometry geometry = steps.Geometry();
+  tritoquad::LargeVector<vtkIdType> guided = steps.Front, breadthFirst = steps.Front;
+  tritoquad::RepairReport guidedReport, breadthFirstReport;
+  tritoquad::RepairLeftovers(
+    steps.Topology, steps.Quality, guided, 4096, true, nullptr, &guidedReport, false, geometry);
+  geometry.GuidePhases = false;
+  tritoquad::RepairLeftovers(steps.Topology, steps.Quality, breadthFirst, 4096, true, nullptr,
+    &breadthFirstReport, false, geometry);
+  ASSERT_TRUE(guidedReport.Guided);
+  ASSERT_FALSE(breadthFirstReport.Guided);
+  ASSERT_FALSE(guidedReport.Phases.empty());
+  EXPECT_GT(guidedReport.Phases[0].Roots, 8u) << "few trees: the phases are not guided";
+  EXPECT_GT(guidedReport.Phases[0].Paths, 0) << "the phases should have paths to find";
+  const vtkIdType maximum = MaximumMatchingSize(input, 30.0, 0.0);
+  EXPECT_EQ(Unpaired(guided), n - 2 * maximum);
+  EXPECT_EQ(Unpaired(breadthFirst), n - 2 * maximum);
+  ExpectNeighbourPairs(steps.Topology, guided);
 }
 
 TEST(Repair, GuidedSearchesPairAsManyAndTakeFarFewerTriangles)
