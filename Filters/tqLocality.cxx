@@ -221,7 +221,7 @@ void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local)
     SortByCode(pointCode, local.InputPoint);
   }
   // The copy: triangles (with their corners renumbered), coordinates and the per-element inputs
-  // gathered in the new order.
+  // in the new order.
   LargeVector<std::int32_t> rank;
   ReserveLarge(rank, numberOfPoints);
   rank.resize(numberOfPoints);
@@ -261,21 +261,22 @@ void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local)
         }
       }
     });
-  LargeVector<std::int32_t>().swap(rank);
+  // The coordinates are read in the input's order and written to their ranks: spread writes
+  // cost less than spread reads here (on Gmsh's shuffled 4-million-triangle frontal square
+  // 0.015 s, gathered through InputPoint 0.022 s). For the triangles it makes no difference
+  // (0.049 s against 0.050-0.055) and would need the inverse of InputTriangle.
   ReserveLarge(local.Points, 3 * numberOfPoints);
   local.Points.resize(3 * numberOfPoints);
+  double* coordinates = local.Points.data();
   vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)
     {
       for (vtkIdType p = begin; p < end; ++p)
       {
-        if (p + PrefetchDistance < end)
-        {
-          Prefetch(mesh.Points + 3 * local.InputPoint[p + PrefetchDistance]);
-        }
-        std::copy_n(mesh.Points + 3 * local.InputPoint[p], 3, local.Points.data() + 3 * p);
+        std::copy_n(mesh.Points + 3 * p, 3, coordinates + 3 * vtkIdType(rank[p]));
       }
     });
+  LargeVector<std::int32_t>().swap(rank);
   if (mesh.RegionLabels)
   {
     local.RegionLabels.resize(n);
