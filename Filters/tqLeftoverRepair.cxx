@@ -1274,6 +1274,14 @@ private:
 // 1,024 0.062 (the Greedy strategy's hemisphere_uniform 0.017 and 0.013 of it).
 constexpr vtkIdType GuidedSearchLimit = 1024;
 
+// The bounded searches stop once this many have run and more than three in four of them ran
+// out of their bound without a path or a whole tree (when the forest follows). Measured with
+// tritoquad_repair on Gmsh's frontal squares, repair time: a million triangles 0.046 -> 0.040 s
+// (45 searches instead of 103, the same 11 paths), 4 million 0.208 -> 0.184 s (32 instead of
+// 319, 1 path instead of 9; the forest's queue entries 0.62 -> 0.63 per triangle). Elsewhere
+// nearly every search finds its path (the grids, the tori) or grows its whole tree.
+constexpr size_t SpentSearches = 32;
+
 // Queue entries of the repair's first phase, per triangle of the mesh (measured on Gmsh's frontal
 // squares: a million triangles need 1.2 in one phase; at 4 million, one phase took 11 passes of
 // the mesh and 12 s, phases after the first 1.5 passes 5.5 s).
@@ -1320,6 +1328,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   auto isUnpaired = [&search](Id t) { return search.MateOf(t) < 0; };
   bool stopped = false;
   size_t searches = 0;
+  size_t spent = 0;
   // The unpaired triangles whose search grew its whole tree (in increasing order): no path will
   // ever pair them (see Exhausted).
   LargeVector<Id> unpairable;
@@ -1342,6 +1351,14 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
       if (!found && search.Exhausted())
       {
         unpairable.push_back(static_cast<Id>(s));
+      }
+      // Where most searches run out of their bound (the paths are longer: Gmsh's frontal
+      // squares), the rest are left to the forest, which finds the same paths: a search that
+      // runs out changes nothing and costs its bound (see SpentSearches).
+      spent += !found && !search.Exhausted();
+      if (longPaths && searches >= SpentSearches && 4 * spent > 3 * searches)
+      {
+        break;
       }
     }
   }

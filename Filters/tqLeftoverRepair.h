@@ -92,7 +92,11 @@ struct RepairGeometry
  * left to the forest), of 4 million 2.29 and 1.39 (0.51 and 0.32 s); on Gmsh's frontal
  * squares, whose isolated triangles are far apart, most searches fail either way, and the
  * guided attempts cost 0.004 to 0.015 s more. The pairs change, not their number: the repair
- * still ends with a maximum matching.
+ * still ends with a maximum matching. With longPaths, once 32 searches have run and more than
+ * three in four of them ran out of their bound (neither a path nor a whole tree), the rest are
+ * left to the forest, which finds the same paths: a search that runs out changes nothing (on
+ * the frontal squares the repair took 0.046 -> 0.040 s at a million triangles, 0.208 -> 0.184 s
+ * at 4 million).
  *
  * Then, with longPaths, the same search grown from all the triangles still unpaired at once, in
  * one breadth-first queue (a forest of alternating trees, one per root): where two trees meet the

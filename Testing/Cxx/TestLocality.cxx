@@ -300,6 +300,13 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
       {
         ASSERT_FALSE(report.Phases.empty());
         EXPECT_GT(report.Phases[0].Roots, 8u);
+        // Every bounded search runs out of its bound: they stop after 32, the forest does the
+        // rest.
+        EXPECT_EQ(report.Bounded.Roots, 32u);
+      }
+      else
+      {
+        EXPECT_GT(report.Bounded.Roots, 32u);
       }
       for (vtkIdType t = 0; t < n; ++t)
       {
