@@ -136,6 +136,25 @@ vtkIdType Unpaired(const tritoquad::LargeVector<vtkIdType>& mate)
 {
   return static_cast<vtkIdType>(std::count(mate.begin(), mate.end(), -1));
 }
+
+// Every pair of mate is a pair of neighbours, both ways.
+void ExpectNeighbourPairs(
+  const tritoquad::MeshTopology& topology, const tritoquad::LargeVector<vtkIdType>& mate)
+{
+  for (vtkIdType t = 0; t < static_cast<vtkIdType>(mate.size()); ++t)
+  {
+    if (mate[t] >= 0)
+    {
+      ASSERT_EQ(mate[mate[t]], t);
+      int neighbours = 0;
+      for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+      {
+        neighbours += topology.Twin[h] >= 0 && topology.Twin[h] / 3 == mate[t];
+      }
+      ASSERT_EQ(neighbours, 1) << t;
+    }
+  }
+}
 } // namespace
 
 TEST(Locality, RenumberedStepsGiveTheInputsNumbering)
@@ -308,38 +327,7 @@ TEST(Repair, TheForestLeavesAMaximumMatchingOnAMeshersNumbering)
       {
         EXPECT_GT(report.Bounded.Roots, 32u);
       }
-      for (vtkIdType t = 0; t < n; ++t)
-      {
-        if (mate[t] >= 0)
-        {
-          ASSERT_EQ(mate[mate[t]], t);
-          int neighbours = 0;
-          for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
-          {
-            neighbours += topology.Twin[h] >= 0 && topology.Twin[h] / 3 == mate[t];
-          }
-          ASSERT_EQ(neighbours, 1) << t;
-        }
-      }
-    }
-  }
-}
-
-// Every pair of mate is a pair of neighbours, both ways.
-void ExpectNeighbourPairs(
-  const tritoquad::MeshTopology& topology, const tritoquad::LargeVector<vtkIdType>& mate)
-{
-  for (vtkIdType t = 0; t < static_cast<vtkIdType>(mate.size()); ++t)
-  {
-    if (mate[t] >= 0)
-    {
-      ASSERT_EQ(mate[mate[t]], t);
-      int neighbours = 0;
-      for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
-      {
-        neighbours += topology.Twin[h] >= 0 && topology.Twin[h] / 3 == mate[t];
-      }
-      ASSERT_EQ(neighbours, 1) << t;
+      ExpectNeighbourPairs(topology, mate);
     }
   }
 }
