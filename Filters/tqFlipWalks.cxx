@@ -964,16 +964,22 @@ void PlaceOnInputTriangles(const double* points, const vtkIdType* input,
   std::vector<NewPoint>& newPoints)
 {
   const vtkIdType n = inputTopology.NumberOfTriangles;
-  // The input triangles of the re-divided slots, by corner.
-  std::vector<std::pair<vtkIdType, vtkIdType>> byCorner;
-  for (vtkIdType s = 0; s < n; ++s)
+  // (corner, input triangle) pairs, sorted: of the re-divided slots only, or of every triangle.
+  auto indexByCorner = [&](bool everyTriangle)
   {
-    for (int j = 0; source[s] >= 0 && j < 3; ++j)
+    std::vector<std::pair<vtkIdType, vtkIdType>> corners;
+    for (vtkIdType s = 0; s < n; ++s)
     {
-      byCorner.emplace_back(input[3 * s + j], s);
+      for (int j = 0; (everyTriangle || source[s] >= 0) && j < 3; ++j)
+      {
+        corners.emplace_back(input[3 * s + j], s);
+      }
     }
-  }
-  std::sort(byCorner.begin(), byCorner.end());
+    std::sort(corners.begin(), corners.end());
+    return corners;
+  };
+  // The input triangles of the re-divided slots, by corner.
+  const std::vector<std::pair<vtkIdType, vtkIdType>> byCorner = indexByCorner(false);
   // Every input triangle by corner, for the midpoints of input edges that no re-divided triangle
   // has (made when first needed: on meshes whose walks keep to their region, never).
   std::vector<std::pair<vtkIdType, vtkIdType>> allByCorner;
@@ -1019,14 +1025,7 @@ void PlaceOnInputTriangles(const double* points, const vtkIdType* input,
       {
         if (allByCorner.empty())
         {
-          for (vtkIdType t = 0; t < n; ++t)
-          {
-            for (int j = 0; j < 3; ++j)
-            {
-              allByCorner.emplace_back(input[3 * t + j], t);
-            }
-          }
-          std::sort(allByCorner.begin(), allByCorner.end());
+          allByCorner = indexByCorner(true);
         }
         u = withEdge(allByCorner, np.Ids[0], np.Ids[1], candidates);
       }
