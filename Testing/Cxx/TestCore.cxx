@@ -632,6 +632,15 @@ EvenedSides MakeEven(
   return evened;
 }
 
+// Every quad was evened by one path: along strips a strip walk and no guided search, with the
+// cheapest paths one guided search and no strip walk.
+void ExpectOnePath(const EvenedSides& evened, bool alongStrips)
+{
+  EXPECT_EQ(evened.Result.NumberOfUnresolvedQuads, 0);
+  EXPECT_EQ(evened.Result.NumberOfStripPaths, alongStrips ? 1 : 0);
+  EXPECT_EQ(evened.Result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
+}
+
 // A structured grid of 121 x 81 cells with a boundary, each cell's two triangles paired but the
 // cells unpaired (Unpair); Bottom(i, j): the edge id of cell (i, j)'s bottom side.
 struct PairedCellGrid
@@ -1034,9 +1043,7 @@ TEST(TJoinPaths, FarOddQuadsOnAClosedSurfaceGetACheapestPath)
   {
     SCOPED_TRACE(alongStrips ? "along strips" : "cheapest paths");
     const EvenedSides evened = MakeEven(faces, marked, alongStrips);
-    EXPECT_EQ(evened.Result.NumberOfUnresolvedQuads, 0);
-    EXPECT_EQ(evened.Result.NumberOfStripPaths, alongStrips ? 1 : 0);
-    EXPECT_EQ(evened.Result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
+    ExpectOnePath(evened, alongStrips);
     EXPECT_EQ(evened.Added, k - 1);
     for (vtkIdType i = 1; i < k; ++i) // the diagonals between the ends, the strip's
     {
@@ -1095,9 +1102,7 @@ TEST(TJoinPaths, AnOddQuadWhoseStripsAreAllBlockedTurnsOnceInsteadOfAFarSearch)
   {
     SCOPED_TRACE(alongStrips ? "along strips" : "cheapest paths");
     const EvenedSides evened = MakeEven(faces, marked, alongStrips);
-    EXPECT_EQ(evened.Result.NumberOfUnresolvedQuads, 0);
-    EXPECT_EQ(evened.Result.NumberOfStripPaths, alongStrips ? 1 : 0);
-    EXPECT_EQ(evened.Result.NumberOfGuidedSearches, alongStrips ? 0 : 1);
+    ExpectOnePath(evened, alongStrips);
     EXPECT_EQ(evened.OnBoundary, 1); // the path ends on the boundary
     added[alongStrips] = evened.Added;
   }
