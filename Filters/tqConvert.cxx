@@ -227,11 +227,18 @@ QuadMesh ConvertSteps(
     // hemisphere with Greedy pairing the guided searches leave an odd number on the rim: one pair
     // the walks cannot join, 2 divided triangles against none.)
     RepairGeometry geometry;
+    std::vector<vtkIdType> seamPoints;
     if (options.Mode != AllQuadMode::FlipWalks)
     {
       geometry.Points = points;
       geometry.Triangles = tris;
       geometry.NumberOfPoints = mesh.NumberOfPoints;
+      if (seams)
+      {
+        seamPoints = seams->GetSeamPoints(points, tris, topology);
+        geometry.SeamPoints = seamPoints.data();
+        geometry.NumberOfSeamPoints = static_cast<vtkIdType>(seamPoints.size());
+      }
     }
     RepairLeftovers(topology, admissible, mate, options.RepairSearchLimit, options.RepairLongPaths,
       progress.Get(), nullptr, options.Mode == AllQuadMode::Conforming, geometry);

@@ -276,10 +276,11 @@ public:
    * From now on the phases (AugmentAll) take their outer triangles towards the nearest odd
    * cycle first: by depth plus OddCycleWeight times the triangle's distance (in steps across
    * admissible edges) to the nearest triangle with a corner of odd degree, instead of by depth
-   * alone (Edmonds' search may take its outer triangles in any order). Returns false, and the
-   * order stays breadth-first, where such corners are too common for the distances to tell
-   * anything: more than one triangle in 16 has one. See RepairLeftovers for why and what it
-   * saves.
+   * alone (Edmonds' search may take its outer triangles in any order). Seam points
+   * (RepairGeometry::SeamPoints) are not counted. Returns false, and the order stays
+   * breadth-first, where such corners are too common for the distances to tell anything (more
+   * than one triangle in 16 has one) or where there are none. See RepairLeftovers for why and
+   * what it saves.
    */
   bool GuideTowardsOddCycles()
   {
@@ -303,6 +304,10 @@ public:
     {
       odd[tris[k]] ^= 1;
     }
+    for (vtkIdType k = 0; k < this->Geometry.NumberOfSeamPoints; ++k)
+    {
+      odd[this->Geometry.SeamPoints[k]] = 0;
+    }
     // The triangles with an odd corner (distance 0) start a breadth-first pass, one distance
     // after the other (only two at a time are held: a wave's length, not the mesh).
     LargeVector<Id> wave, next;
@@ -319,6 +324,10 @@ public:
       }
     }
     LargeVector<unsigned char>().swap(odd);
+    if (wave.empty())
+    {
+      return false; // no odd cycle to head for (seams apart, the triangles make two classes)
+    }
     for (const Id t : wave)
     {
       this->Node[t].Distance = 0;

@@ -72,6 +72,11 @@ struct RepairGeometry
   /// Whether the phases may be guided towards odd cycles (see RepairLeftovers); off, they are
   /// breadth-first (for comparison).
   bool GuidePhases = true;
+  /// A piece of a distributed surface: the points on its seams with other pieces (ids, any
+  /// order). Their triangles go on in the other piece, so how many of them this piece has tells
+  /// nothing of an odd cycle: the guidance does not count them.
+  const vtkIdType* SeamPoints = nullptr;
+  vtkIdType NumberOfSeamPoints = 0;
 };
 
 /**
@@ -132,9 +137,11 @@ struct RepairGeometry
  * (0.290 and 0.209 s), the shuffled 4 million 1.58 and 0.69 (0.269 and 0.219 s). The paths
  * are longer (at a million triangles 237 pairs in the mean against 217). Where more than one
  * triangle in 16 has a corner of odd degree (Delaunay meshes of scattered points; Gmsh's torus,
- * 10%), the distances tell nothing and the pass is skipped; on the halves of the million-
- * triangle square (2 ranks) the guidance neither gains nor loses (0.022 and 0.046 s against
- * 0.024 and 0.044).
+ * 10%), the distances tell nothing and the pass is skipped. Points on the seams of a
+ * distributed piece are not counted (RepairGeometry::SeamPoints): the seam cuts through the rows,
+ * and the triangles a seam point has in its own piece are any number. Counted, they led the trees
+ * to the seams, where there is no odd cycle: on the halves of the million-triangle square (2
+ * ranks) the repair step took 0.030 and 0.051 s, and 0.024 and 0.041 s without them.
  *
  * A bounded search that grows its whole tree within its bound without finding a path proves its
  * triangle unpairable for the rest of the repair (no path swapped elsewhere opens one from it:

@@ -213,6 +213,29 @@ vtkIdType PieceSeams::SeamOf(const double* points, vtkIdType a, vtkIdType b) con
 }
 
 //------------------------------------------------------------------------------
+std::vector<vtkIdType> PieceSeams::GetSeamPoints(
+  const double* points, const vtkIdType* tris, const MeshTopology& topology) const
+{
+  std::vector<vtkIdType> ends;
+  const vtkIdType halfEdges = 3 * topology.NumberOfTriangles;
+  for (vtkIdType h = 0; h<halfEdges&& this->LocalSeams> 0; ++h)
+  {
+    if (topology.Twin[h] < 0)
+    {
+      const vtkIdType a = HalfEdgeStart(tris, h), b = HalfEdgeEnd(tris, h);
+      if (this->SeamOf(points, a, b) >= 0)
+      {
+        ends.push_back(a);
+        ends.push_back(b);
+      }
+    }
+  }
+  std::sort(ends.begin(), ends.end());
+  ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+  return ends;
+}
+
+//------------------------------------------------------------------------------
 std::vector<int> SeamEarDestinations(
   Communicator& comm, const double* points, const vtkIdType* tris, vtkIdType numberOfTriangles)
 {

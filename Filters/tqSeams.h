@@ -103,6 +103,10 @@ public:
   /// The ends of this piece's boundary half-edges (the points another piece may hold too), in
   /// ascending order.
   const std::vector<vtkIdType>& GetBoundaryPoints() const { return this->BoundaryEnds; }
+  /// The ends of this piece's seam edges (ids into points, ascending), from its boundary
+  /// half-edges in topology (twins needed).
+  std::vector<vtkIdType> GetSeamPoints(
+    const double* points, const vtkIdType* tris, const MeshTopology& topology) const;
   /// How many of this piece's boundary half-edges are seams.
   vtkIdType GetNumberOfLocalSeams() const { return this->LocalSeams; }
   /// Boundary edges of this piece that it has twice (between two pieces read by one rank, whose

@@ -360,6 +360,70 @@ TEST(Repair, PhasesGuidedTowardsOddCyclesLeaveAMaximumMatching)
   ExpectNeighbourPairs(steps.Topology, guided);
 }
 
+TEST(Repair, SeamPointsAreNoOddCycles)
+{
+  // Rows of equilateral triangles without flips, with 48 holes of one downward triangle each:
+  // every inner vertex has 6 triangles, and the triangles make two classes (upward, downward)
+  // that alternate across every edge, 48 more upward than downward ones. So a maximum matching
+  // leaves 48 or more triangles, and no alternating path joins two of them. Only the points on
+  // the boundary (the holes' corners have 5 triangles) have an odd number. Taken as a piece of a
+  // distributed surface whose boundary is all seam, those points are no odd cycles (their
+  // triangles go on in the other pieces): the phases have nothing to head for and stay
+  // breadth-first. Counted, they guide the phases. A maximum matching either way.
+  vtkSmartPointer<vtkPolyData> rows = EquilateralRows(200, 230, 0, 5);
+  std::vector<double> xyz;
+  for (vtkIdType p = 0; p < rows->GetNumberOfPoints(); ++p)
+  {
+    const double* x = rows->GetPoint(p);
+    xyz.insert(xyz.end(), x, x + 3);
+  }
+  std::vector<std::vector<vtkIdType>> cells;
+  const vtkIdType perRow = 2 * (200 - 1);
+  for (vtkIdType c = 0; c < rows->GetNumberOfCells(); ++c)
+  {
+    // (EquilateralRows gives each row's triangles upward, downward in turn.)
+    const vtkIdType row = c / perRow, column = c % perRow;
+    if (column % 2 == 1 && row % 28 == 14 && column % 66 == 33)
+    {
+      continue;
+    }
+    vtkIdType count;
+    const vtkIdType* ids;
+    rows->GetCellPoints(c, count, ids);
+    cells.emplace_back(ids, ids + count);
+  }
+  ASSERT_EQ(cells.size() + 48, static_cast<size_t>(rows->GetNumberOfCells()));
+  vtkSmartPointer<vtkPolyData> input = MakeMesh(xyz, cells);
+  const FrontSteps steps(input);
+  const vtkIdType n = steps.Core.NumberOfTriangles;
+  std::vector<vtkIdType> seamPoints;
+  for (vtkIdType h = 0; h < 3 * n; ++h)
+  {
+    if (steps.Topology.Twin[h] < 0)
+    {
+      seamPoints.push_back(steps.Core.Tris[h]);
+      seamPoints.push_back(steps.Core.Tris[tritoquad::NextHalfEdge(h)]);
+    }
+  }
+  tritoquad::RepairGeometry geometry = steps.Geometry();
+  tritoquad::LargeVector<vtkIdType> boundary = steps.Front, seam = steps.Front;
+  tritoquad::RepairReport boundaryReport, seamReport;
+  tritoquad::RepairLeftovers(
+    steps.Topology, steps.Quality, boundary, 4096, true, nullptr, &boundaryReport, false, geometry);
+  geometry.SeamPoints = seamPoints.data();
+  geometry.NumberOfSeamPoints = static_cast<vtkIdType>(seamPoints.size());
+  tritoquad::RepairLeftovers(
+    steps.Topology, steps.Quality, seam, 4096, true, nullptr, &seamReport, false, geometry);
+  ASSERT_FALSE(boundaryReport.Phases.empty());
+  EXPECT_GT(boundaryReport.Phases[0].Roots, 8u) << "few trees: the phases are not guided";
+  EXPECT_TRUE(boundaryReport.Guided);
+  EXPECT_FALSE(seamReport.Guided);
+  const vtkIdType maximum = MaximumMatchingSize(input, 30.0, 0.0);
+  EXPECT_EQ(Unpaired(boundary), n - 2 * maximum);
+  EXPECT_EQ(Unpaired(seam), n - 2 * maximum);
+  ExpectNeighbourPairs(steps.Topology, seam);
+}
+
 TEST(Repair, GuidedSearchesPairAsManyAndTakeFarFewerTriangles)
 {
   // On the speed benchmark's jittered grid the front leaves isolated triangles in close pairs
