@@ -348,17 +348,12 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
 
   // The faces (each a run of consecutive cells with the same parent) in the steps' order: each
   // cell's parent becomes the lower input id of its pair and its corners input point ids (reading
-  // the maps in the steps' order, which is near in memory); per parent, its face.
+  // the maps in the steps' order, which is near in memory).
   const vtkIdType numberOfCells = result.GetNumberOfCells();
-  LargeVector<vtkIdType> faceFirstCell, faceOfParent;
+  LargeVector<vtkIdType> faceFirstCell;
   ReserveLarge(faceFirstCell, numberOfCells + 1);
-  AssignLarge<vtkIdType>(faceOfParent, n, -1);
   for (vtkIdType c = 0, previous = -1; c < numberOfCells; ++c)
   {
-    if (c + PrefetchDistance < numberOfCells) // (written in the input's order: far apart)
-    {
-      Prefetch(&faceOfParent[inputTriangle[result.Parent[c + PrefetchDistance]]]);
-    }
     const vtkIdType face = result.Parent[c];
     vtkIdType parent = inputTriangle[face];
     vtkIdType partner = result.Partner[c] < 0 ? -1 : inputTriangle[result.Partner[c]];
@@ -368,7 +363,6 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
     }
     if (face != previous)
     {
-      faceOfParent[parent] = static_cast<vtkIdType>(faceFirstCell.size());
       faceFirstCell.push_back(c);
       previous = face;
     }
@@ -381,85 +375,126 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   }
   const vtkIdType numberOfFaces = static_cast<vtkIdType>(faceFirstCell.size());
   faceFirstCell.push_back(numberOfCells);
-  // Where each face goes: faces in the order of their parents (one read per face).
-  LargeVector<vtkIdType> faceTo(numberOfFaces);
-  IdBuffer offsets;
-  offsets.reserve(numberOfCells + 1);
-  offsets.push_back(0);
-  for (vtkIdType parent = 0, cell = 0; parent < n; ++parent)
+
+  // The faces in the order of their parents (their first cell's), ties in the steps' order. The
+  // parents of a shuffled input are in no order along the steps' faces, so moving each face
+  // straight to its place reads or writes far apart for every face (on Gmsh's shuffled
+  // 4-million-triangle frontal square 0.11 s, 5.6 times the million-triangle square's). Instead,
+  // in two passes that each read and write in order or within a few hundred kilobytes: first
+  // each face's cells are appended to the bucket of its parent (BucketShift bits of parents a
+  // bucket: the buckets' ends stay in the caches), then each bucket, whose cells go to one range
+  // of the output, is sorted there by its parents.
+  constexpr int BucketShift = 12;
+  const vtkIdType numberOfBuckets = (n >> BucketShift) + 1;
+  // A face's record: its number of cells, then per cell its parent, partner, number of corners
+  // with its origin above, and corners.
+  auto faceParent = [&](vtkIdType f) { return result.Parent[faceFirstCell[f]]; };
+  std::vector<vtkIdType> bucketWord(numberOfBuckets + 1, 0), bucketCell(numberOfBuckets + 1, 0),
+    bucketCorner(numberOfBuckets + 1, 0);
+  for (vtkIdType f = 0; f < numberOfFaces; ++f)
   {
-    // (The faces are read in their parents' order: far apart. Two steps ahead where a face
-    // starts, a step ahead its cells' offsets.)
-    const vtkIdType farAhead =
-      parent + 2 * PrefetchDistance < n ? faceOfParent[parent + 2 * PrefetchDistance] : -1;
-    if (farAhead >= 0)
-    {
-      Prefetch(&faceFirstCell[farAhead]);
-    }
-    const vtkIdType ahead =
-      parent + PrefetchDistance < n ? faceOfParent[parent + PrefetchDistance] : -1;
-    if (ahead >= 0)
-    {
-      Prefetch(&faceTo[ahead]);
-      Prefetch(&result.Offsets[faceFirstCell[ahead]]);
-    }
-    const vtkIdType f = faceOfParent[parent];
-    if (f < 0)
-    {
-      continue;
-    }
-    faceTo[f] = cell;
-    for (vtkIdType c = faceFirstCell[f]; c < faceFirstCell[f + 1]; ++c, ++cell)
-    {
-      offsets.push_back(offsets[cell] + result.Offsets[c + 1] - result.Offsets[c]);
-    }
+    const vtkIdType b = faceParent(f) >> BucketShift;
+    const vtkIdType cells = faceFirstCell[f + 1] - faceFirstCell[f];
+    const vtkIdType corners =
+      result.Offsets[faceFirstCell[f + 1]] - result.Offsets[faceFirstCell[f]];
+    bucketWord[b + 1] += 1 + 3 * cells + corners;
+    bucketCell[b + 1] += cells;
+    bucketCorner[b + 1] += corners;
   }
-  LargeVector<vtkIdType>().swap(faceOfParent);
-  // The cells written there, read in the steps' order (writes far apart cost less than reads).
-  const size_t numberOfCorners = result.Connectivity.size();
-  IdBuffer connectivity;
-  connectivity.reserve(numberOfCorners);
-  for (size_t k = 0; k < numberOfCorners; ++k)
+  for (vtkIdType b = 0; b < numberOfBuckets; ++b)
   {
-    connectivity.push_back(0); // sized (the buffer has no resize)
+    bucketWord[b + 1] += bucketWord[b];
+    bucketCell[b + 1] += bucketCell[b];
+    bucketCorner[b + 1] += bucketCorner[b];
   }
-  LargeVector<vtkIdType> parents(numberOfCells), partners(numberOfCells);
-  LargeVector<unsigned char> origins(numberOfCells);
-  vtkSMPTools::For(0, numberOfFaces,
-    [&](vtkIdType begin, vtkIdType end)
+  LargeVector<vtkIdType> records;
+  ReserveLarge(records, bucketWord[numberOfBuckets]);
+  records.resize(bucketWord[numberOfBuckets]);
+  {
+    std::vector<vtkIdType> end(bucketWord.begin(), bucketWord.end() - 1);
+    for (vtkIdType f = 0; f < numberOfFaces; ++f)
     {
-      for (vtkIdType f = begin; f < end; ++f)
+      vtkIdType& w = end[faceParent(f) >> BucketShift];
+      records[w++] = faceFirstCell[f + 1] - faceFirstCell[f];
+      for (vtkIdType c = faceFirstCell[f]; c < faceFirstCell[f + 1]; ++c)
       {
-        // (Written in the parents' order: far apart. Two steps ahead the offsets, a step ahead
-        // where the cells go.)
-        if (f + 2 * PrefetchDistance < end)
+        const vtkIdType begin = result.Offsets[c], count = result.Offsets[c + 1] - begin;
+        records[w++] = result.Parent[c];
+        records[w++] = result.Partner[c];
+        records[w++] = count | (vtkIdType(result.Origin[c]) << 32);
+        std::copy_n(&result.Connectivity[begin], count, &records[w]);
+        w += count;
+      }
+    }
+  }
+  LargeVector<vtkIdType>().swap(faceFirstCell);
+  // (The steps' arrays are done with: room for the output.)
+  result.Offsets = IdBuffer();
+  result.Connectivity = IdBuffer();
+  LargeVector<vtkIdType>().swap(result.Parent);
+  LargeVector<vtkIdType>().swap(result.Partner);
+  LargeVector<unsigned char>().swap(result.Origin);
+  IdBuffer offsets, connectivity;
+  offsets.resize_for_writing(numberOfCells + 1);
+  connectivity.resize_for_writing(bucketCorner[numberOfBuckets]);
+  ReserveLarge(result.Parent, numberOfCells);
+  result.Parent.resize(numberOfCells);
+  ReserveLarge(result.Partner, numberOfCells);
+  result.Partner.resize(numberOfCells);
+  ReserveLarge(result.Origin, numberOfCells);
+  result.Origin.resize(numberOfCells);
+  vtkSMPTools::For(0, numberOfBuckets,
+    [&](vtkIdType first, vtkIdType last)
+    {
+      std::vector<vtkIdType> start, order;
+      for (vtkIdType b = first; b < last; ++b)
+      {
+        // The bucket's faces by parent (a counting sort over its parents), then their cells
+        // written in that order from the bucket's first cell and corner on.
+        const vtkIdType base = b << BucketShift;
+        start.assign((vtkIdType(1) << BucketShift) + 1, 0);
+        auto next = [&](vtkIdType w)
         {
-          Prefetch(&offsets[faceTo[f + 2 * PrefetchDistance]]);
+          for (vtkIdType cells = records[w++]; cells > 0; --cells)
+          {
+            w += 3 + (records[w + 2] & 0xFFFFFFFF);
+          }
+          return w;
+        };
+        for (vtkIdType w = bucketWord[b]; w < bucketWord[b + 1]; w = next(w))
+        {
+          ++start[records[w + 1] - base + 1];
         }
-        if (f + PrefetchDistance < end)
+        for (size_t k = 0; k + 1 < start.size(); ++k)
         {
-          const vtkIdType ahead = faceTo[f + PrefetchDistance];
-          Prefetch(&connectivity[offsets[ahead]]);
-          Prefetch(&parents[ahead]);
-          Prefetch(&partners[ahead]);
-          Prefetch(&origins[ahead]);
+          start[k + 1] += start[k];
         }
-        vtkIdType to = faceTo[f];
-        for (vtkIdType c = faceFirstCell[f]; c < faceFirstCell[f + 1]; ++c, ++to)
+        order.resize(start.back());
+        for (vtkIdType w = bucketWord[b]; w < bucketWord[b + 1]; w = next(w))
         {
-          std::copy(result.Connectivity.begin() + result.Offsets[c],
-            result.Connectivity.begin() + result.Offsets[c + 1], &connectivity[offsets[to]]);
-          parents[to] = result.Parent[c];
-          partners[to] = result.Partner[c];
-          origins[to] = result.Origin[c];
+          order[start[records[w + 1] - base]++] = w;
+        }
+        vtkIdType cell = bucketCell[b], corner = bucketCorner[b];
+        for (const vtkIdType face : order)
+        {
+          vtkIdType w = face;
+          for (vtkIdType cells = records[w++]; cells > 0; --cells, ++cell)
+          {
+            const vtkIdType count = records[w + 2] & 0xFFFFFFFF;
+            offsets[cell] = corner;
+            result.Parent[cell] = records[w];
+            result.Partner[cell] = records[w + 1];
+            result.Origin[cell] = static_cast<unsigned char>(records[w + 2] >> 32);
+            std::copy_n(&records[w + 3], count, &connectivity[corner]);
+            corner += count;
+            w += 3 + count;
+          }
         }
       }
     });
+  offsets[numberOfCells] = bucketCorner[numberOfBuckets];
   result.Offsets = std::move(offsets);
   result.Connectivity = std::move(connectivity);
-  result.Parent.swap(parents);
-  result.Partner.swap(partners);
-  result.Origin.swap(origins);
 }
 
 //------------------------------------------------------------------------------

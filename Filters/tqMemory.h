@@ -170,6 +170,13 @@ public:
   /// Room for capacity ids, mapped at once (PrepareForWriting): for a buffer about to be filled
   /// to that size. Growing by push_back or append maps nothing ahead of the writes.
   void reserve(size_t capacity) { this->Grow(capacity, true); }
+  /// Sized to size ids, its room mapped at once: for a caller about to write every id (those
+  /// beyond the old size have no value until then).
+  void resize_for_writing(size_t size)
+  {
+    this->Grow(size, true);
+    this->Size = size;
+  }
   void push_back(vtkIdType id)
   {
     if (this->Size == this->Capacity)
