@@ -55,6 +55,10 @@ public:
     {
       // A seam edge that either side splits is split on both.
       ShareSeamSplits(seams, this->Split);
+      if (this->OddOnlyAcrossForcedSplits())
+      {
+        this->AddFacesOnSplitSeams();
+      }
     }
     // (c) No hanging node: the first half of the step's progress.
     if (this->Options.Mode == AllQuadMode::Conforming)
@@ -102,13 +106,34 @@ private:
   bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
   const double* P(vtkIdType id) const { return this->Points + 3 * id; }
 
-  // Whether the T-join paths are told that only the faces across the forced splits can be odd:
-  // in Conforming mode (the only one that lays paths), unless a seam (whose splits other faces
-  // share) or a non-manifold edge (whose other faces no twin leads to) can be split.
+  // Whether the T-join paths are told that only the faces across the forced splits (and, on a
+  // distributed piece, those with a seam side split) can be odd: in Conforming mode (the only
+  // one that lays paths), unless a non-manifold edge (whose other faces no twin leads to) can be
+  // split.
   bool OddOnlyAcrossForcedSplits() const
   {
-    return this->Options.Mode == AllQuadMode::Conforming && !this->Options.Seams.Seams &&
+    return this->Options.Mode == AllQuadMode::Conforming &&
       this->Topology.NumberOfNonManifoldEdges == 0;
+  }
+
+  // On a distributed piece, after ShareSeamSplits: the quads with a split seam side (split on
+  // this side, or by the piece across) may be odd too. (Without the list the T-join step looked
+  // at every quad: on the second half of Gmsh's million-triangle frontal square stage 2 took
+  // 0.030 s, with it 0.027 s.)
+  void AddFacesOnSplitSeams()
+  {
+    const LargeVector<std::int32_t>& seamOf = *this->Options.Seams.SeamOf;
+    for (vtkIdType h = 0; h < 3 * this->Topology.NumberOfTriangles; ++h)
+    {
+      if (this->Topology.Twin[h] < 0)
+      {
+        const vtkIdType e = this->Topology.EdgeOf[h];
+        if (seamOf[e] >= 0 && this->Split[e] && this->Faces.IsQuad(TriangleOf(h)))
+        {
+          this->AcrossForcedSplits.push_back(this->Faces.FaceOf(TriangleOf(h)));
+        }
+      }
+    }
   }
 
   // (a) The triangles stage 1 left isolated are the ones divided (unless stage 2 is off).
