@@ -1469,10 +1469,12 @@ void AdmissibleSides(const MeshTopology& topology, const LargeVector<float>& qua
     {
       for (vtkIdType t = begin; t < end; ++t)
       {
+        int bits = 0;
         for (int i = 0; i < 3; ++i)
         {
-          sides[t] |= (topology.Twin[3 * t + i] >= 0 && quality[3 * t + i] >= 0.0f) << i;
+          bits |= (topology.Twin[3 * t + i] >= 0 && quality[3 * t + i] >= 0.0f) << i;
         }
+        sides[t] = static_cast<unsigned char>(bits);
       }
     });
 }
