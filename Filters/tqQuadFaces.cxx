@@ -1,6 +1,6 @@
 #include "tqQuadFaces.h"
 
-#include "tqMemory.h"    // AssignLarge
+#include "tqMemory.h" // AssignLarge
 
 #include "vtkSMPTools.h"
 
