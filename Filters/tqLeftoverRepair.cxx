@@ -566,6 +566,30 @@ private:
       {
         return false; // (GatherPair: v is where the holes meet)
       }
+      // Each search starts in a part of the mesh no step has read for a while, so most of what
+      // it reads misses the caches, and each neighbour's reads wait for the one before (its
+      // state, then its mate's state and first point). Asked for first, the neighbours' are under
+      // way together (see Prefetch; the speed benchmark's million-triangle grids: the bounded
+      // searches 0.028 -> 0.027 s curved, 0.027 -> 0.025 s planar).
+      for (const Id to : this->Node[v].Neighbour)
+      {
+        if (to >= 0)
+        {
+          Prefetch(&this->Node[to]);
+        }
+      }
+      for (const Id to : this->Node[v].Neighbour)
+      {
+        const Id m = to >= 0 ? this->Node[to].Mate : -1;
+        if (m >= 0)
+        {
+          Prefetch(&this->Node[m]);
+          if (this->Guiding)
+          {
+            Prefetch(this->Geometry.Triangles + 3 * vtkIdType(m));
+          }
+        }
+      }
       Id blossom = this->Find(v); // (as in AugmentAll)
       for (vtkIdType h = 3 * vtkIdType(v); h < 3 * vtkIdType(v) + 3; ++h)
       {
@@ -1169,6 +1193,27 @@ public:
     }
     std::sort(this->Entries.begin(), this->Entries.end(),
       [](const Entry& a, const Entry& b) { return a.Key < b.Key; });
+    // Each occupied cell's first entry, in an open-addressing table (a lookup visits up to 729
+    // cells, most of them empty: a binary search over the entries for each took 0.004 s of the
+    // 2,816 lookups on the speed benchmark's curved million-triangle grid).
+    size_t slots = 16;
+    while (slots < 2 * this->Entries.size())
+    {
+      slots *= 2;
+    }
+    this->Slots.assign(slots, { -1, 0 });
+    for (size_t i = 0; i < this->Entries.size(); ++i)
+    {
+      if (i == 0 || this->Entries[i].Key != this->Entries[i - 1].Key)
+      {
+        size_t h = this->SlotOf(this->Entries[i].Key);
+        while (this->Slots[h].first >= 0)
+        {
+          h = (h + 1) & (slots - 1);
+        }
+        this->Slots[h] = { this->Entries[i].Key, static_cast<Id>(i) };
+      }
+    }
   }
 
   /// The centroid of the triangle nearest to s among those for which unpaired(t) holds (s
@@ -1208,9 +1253,17 @@ public:
               continue; // outside the grid, or in an inner ring
             }
             const std::int64_t key = Key(cell);
-            auto e = std::lower_bound(this->Entries.begin(), this->Entries.end(), key,
-              [](const Entry& a, std::int64_t k) { return a.Key < k; });
-            for (; e != this->Entries.end() && e->Key == key; ++e)
+            size_t h = this->SlotOf(key);
+            while (this->Slots[h].first >= 0 && this->Slots[h].first != key)
+            {
+              h = (h + 1) & (this->Slots.size() - 1);
+            }
+            if (this->Slots[h].first < 0)
+            {
+              continue; // no unpaired triangle in that cell
+            }
+            for (auto e = this->Entries.begin() + this->Slots[h].second;
+                 e != this->Entries.end() && e->Key == key; ++e)
             {
               const double dd = vtkMath::Distance2BetweenPoints(e->Centroid, centre);
               if ((best < 0.0 || dd < best) && e->Triangle != s && unpaired(e->Triangle))
@@ -1262,8 +1315,15 @@ private:
         3.0;
     }
   }
+  // The slot of a cell's key in Slots (a multiplicative hash of its bits).
+  size_t SlotOf(std::int64_t key) const
+  {
+    return static_cast<size_t>((static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> 32) &
+      (this->Slots.size() - 1);
+  }
   const RepairGeometry Geometry;
   LargeVector<Entry> Entries;
+  std::vector<std::pair<std::int64_t, Id>> Slots; // (cell key or -1, its first entry)
   double Low[3] = { 0.0, 0.0, 0.0 };
   double Cell = 1.0;
   int Cells[3] = { 1, 1, 1 };
@@ -1290,6 +1350,11 @@ constexpr vtkIdType GuidedSearchLimit = 1024;
 // 319, 1 path instead of 9; the forest's queue entries 0.62 -> 0.63 per triangle). Elsewhere
 // nearly every search finds its path (the grids, the tori) or grows its whole tree.
 constexpr size_t SpentSearches = 32;
+
+// The bound of the end-game searches (see Repair): a guided search between the few triangles the
+// bounded searches leave goes mostly straight from one to the other, and within this many
+// triangles finds paths far longer than the bounded searches reach.
+constexpr vtkIdType EndgameSearchLimit = 65536;
 
 // Queue entries of the repair's first phase, per triangle of the mesh (measured on Gmsh's frontal
 // squares: a million triangles need 1.2 in one phase; at 4 million, one phase took 11 passes of
@@ -1368,6 +1433,60 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
       if (longPaths && searches >= SpentSearches && 4 * spent > 3 * searches)
       {
         break;
+      }
+    }
+  }
+  // The end game: where the bounded searches leave few triangles (FewRoots or fewer; the speed
+  // benchmark's grids, 2 to 4 of the front's 5,600), each of them is searched from towards
+  // another one of them (the nearest still unpaired), guided, within EndgameSearchLimit
+  // triangles: their paths are too long for the bounded searches, and the forest grows
+  // breadth-first from every root at once, a pass over much of the mesh per path (on the
+  // curved million-triangle grid the last path, 450 pairs, took the forest 0.15 queue entries
+  // per triangle and 0.0105 of the conversion's 0.047 s of repair). The forest follows for what
+  // is left, and proves the matching maximum as before.
+  if (longPaths && nearest && !stopped)
+  {
+    auto isRoot = [&](Id t)
+    { return leftToRepair(t) && !std::binary_search(unpairable.begin(), unpairable.end(), t); };
+    LargeVector<Id> few;
+    for (vtkIdType s = 0; s < n && few.size() <= FewRoots; ++s)
+    {
+      if (isRoot(static_cast<Id>(s)))
+      {
+        few.push_back(static_cast<Id>(s));
+      }
+    }
+    for (size_t i = 0; few.size() >= 2 && few.size() <= FewRoots && i < few.size(); ++i)
+    {
+      if (!isRoot(few[i]))
+      {
+        continue; // paired by a path found before
+      }
+      const double* from = geometry.Points + 3 * geometry.Triangles[3 * vtkIdType(few[i])];
+      const double* target = nullptr;
+      double best = 0.0;
+      for (size_t j = 0; j < few.size(); ++j)
+      {
+        const double* to = geometry.Points + 3 * geometry.Triangles[3 * vtkIdType(few[j])];
+        const double d = vtkMath::Distance2BetweenPoints(from, to);
+        if (j != i && isRoot(few[j]) && (!target || d < best))
+        {
+          target = to;
+          best = d;
+        }
+      }
+      if (!target)
+      {
+        break; // the last one
+      }
+      ++searches;
+      if (search.Augment(few[i], std::min(n, EndgameSearchLimit), target))
+      {
+        ++paths;
+      }
+      else if (search.Exhausted())
+      {
+        unpairable.insert(std::lower_bound(unpairable.begin(), unpairable.end(), few[i]), few[i]);
       }
     }
   }

@@ -424,6 +424,27 @@ TEST(Repair, SeamPointsAreNoOddCycles)
   ExpectNeighbourPairs(steps.Topology, seam);
 }
 
+TEST(Repair, EndGameSearchesJoinTheLastFarTriangles)
+{
+  // On the speed benchmark's jittered grid the bounded searches pair all but a few of the
+  // front's isolated triangles; the last ones are too far apart for their bound. Searched from
+  // towards each other (the end game), they pair without the forest, whose phases would grow
+  // from every root over much of the mesh; the matching is maximum (Boost's count), and the
+  // pairs are neighbours.
+  vtkSmartPointer<vtkPolyData> input = JitteredGrid(50000, false);
+  const FrontSteps steps(input);
+  const vtkIdType n = steps.Core.NumberOfTriangles;
+  tritoquad::LargeVector<vtkIdType> mate = steps.Front;
+  tritoquad::RepairReport report;
+  tritoquad::RepairLeftovers(steps.Topology, steps.Quality, mate, 4096, true, nullptr, &report,
+    false, steps.Geometry());
+  ASSERT_GT(Unpaired(steps.Front), 100) << "the front should leave isolated triangles to repair";
+  EXPECT_GT(report.Bounded.Paths, Unpaired(steps.Front) / 2 - 5);
+  EXPECT_TRUE(report.Phases.empty()) << "the end game should have left the forest nothing";
+  EXPECT_EQ(Unpaired(mate), n - 2 * MaximumMatchingSize(input, 30.0, 0.0));
+  ExpectNeighbourPairs(steps.Topology, mate);
+}
+
 TEST(Repair, GuidedSearchesPairAsManyAndTakeFarFewerTriangles)
 {
   // On the speed benchmark's jittered grid the front leaves isolated triangles in close pairs
