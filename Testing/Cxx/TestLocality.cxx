@@ -436,8 +436,8 @@ TEST(Repair, EndGameSearchesJoinTheLastFarTriangles)
   const vtkIdType n = steps.Core.NumberOfTriangles;
   tritoquad::LargeVector<vtkIdType> mate = steps.Front;
   tritoquad::RepairReport report;
-  tritoquad::RepairLeftovers(steps.Topology, steps.Quality, mate, 4096, true, nullptr, &report,
-    false, steps.Geometry());
+  tritoquad::RepairLeftovers(
+    steps.Topology, steps.Quality, mate, 4096, true, nullptr, &report, false, steps.Geometry());
   ASSERT_GT(Unpaired(steps.Front), 100) << "the front should leave isolated triangles to repair";
   EXPECT_GT(report.Bounded.Paths, Unpaired(steps.Front) / 2 - 5);
   EXPECT_TRUE(report.Phases.empty()) << "the end game should have left the forest nothing";
