@@ -1355,6 +1355,12 @@ constexpr size_t SpentSearches = 32;
 // bounded searches leave goes mostly straight from one to the other, and within this many
 // triangles finds paths far longer than the bounded searches reach.
 constexpr vtkIdType EndgameSearchLimit = 65536;
+// The end game runs where the bounded searches leave at most this many triangles that can still
+// be paired: the speed benchmark's grids leave 2 to 4 at a million triangles, 8 and 10 at 4
+// million; Gmsh's meshes more (the tori 31 at 4 million, the frontal squares 92 and more), whose
+// paths a search towards the nearest other triangle does not find (they turn at odd cycles far
+// from both ends), and where each failing search would cost its bound.
+constexpr size_t EndgameRoots = 16;
 
 // Queue entries of the repair's first phase, per triangle of the mesh (measured on Gmsh's frontal
 // squares: a million triangles need 1.2 in one phase; at 4 million, one phase took 11 passes of
@@ -1436,11 +1442,11 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
       }
     }
   }
-  // The end game: where the bounded searches leave few triangles (FewRoots or fewer; the speed
-  // benchmark's grids, 2 to 4 of the front's 5,600), each of them is searched from towards
-  // another one of them (the nearest still unpaired), guided, within EndgameSearchLimit
-  // triangles: their paths are too long for the bounded searches, and the forest grows
-  // breadth-first from every root at once, a pass over much of the mesh per path (on the
+  // The end game: where the bounded searches leave few triangles (EndgameRoots or fewer; the
+  // speed benchmark's grids, 2 to 4 of the front's 5,600 at a million triangles), each of them is
+  // searched from towards another one of them (the nearest still unpaired), guided, within
+  // EndgameSearchLimit triangles: their paths are too long for the bounded searches, and the forest
+  // grows breadth-first from every root at once, a pass over much of the mesh per path (on the
   // curved million-triangle grid the last path, 450 pairs, took the forest 0.15 queue entries
   // per triangle and 0.0105 of the conversion's 0.047 s of repair). The forest follows for what
   // is left, and proves the matching maximum as before.
@@ -1449,14 +1455,14 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
     auto isRoot = [&](Id t)
     { return leftToRepair(t) && !std::binary_search(unpairable.begin(), unpairable.end(), t); };
     LargeVector<Id> few;
-    for (vtkIdType s = 0; s < n && few.size() <= FewRoots; ++s)
+    for (vtkIdType s = 0; s < n && few.size() <= EndgameRoots; ++s)
     {
       if (isRoot(static_cast<Id>(s)))
       {
         few.push_back(static_cast<Id>(s));
       }
     }
-    for (size_t i = 0; few.size() >= 2 && few.size() <= FewRoots && i < few.size(); ++i)
+    for (size_t i = 0; few.size() >= 2 && few.size() <= EndgameRoots && i < few.size(); ++i)
     {
       if (!isRoot(few[i]))
       {
