@@ -101,7 +101,7 @@ struct RepairGeometry
  * three in four of them ran out of their bound (neither a path nor a whole tree), the rest are
  * left to the forest, which finds the same paths: a search that runs out changes nothing (on
  * the frontal squares the repair took 0.046 -> 0.040 s at a million triangles, 0.208 -> 0.184 s
- * at 4 million). Where the bounded searches leave at most 8 triangles that can still be paired
+ * at 4 million). Where the bounded searches leave at most 16 triangles that can still be paired
  * (the speed benchmark's grids: 2 to 4 of the front's 5,600 at a million triangles), each is
  * searched from towards the nearest other one of them, guided, within 65,536 triangles (the end
  * game): the last paths there are too long for the bounded searches (450 pairs on the curved
