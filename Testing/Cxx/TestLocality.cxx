@@ -337,8 +337,9 @@ TEST(Repair, PhasesGuidedTowardsOddCyclesLeaveAMaximumMatching)
   // Rows of equilateral triangles whose only vertices of odd degree are on the boundary and near
   // the sides: the front leaves isolated triangles that only paths through those can pair, and
   // the phases are guided towards them. They leave a maximum matching, as breadth-first phases
-  // do.
-  vtkSmartPointer<vtkPolyData> input = EquilateralRows(200, 230, 120, 3);
+  // do. (Large enough that more than 8 trees are left for the phases after the bounded searches
+  // and the end game; on 230 rows of 200 the end game left too few for the phases to be guided.)
+  vtkSmartPointer<vtkPolyData> input = EquilateralRows(240, 280, 200, 3);
   const FrontSteps steps(input);
   const vtkIdType n = steps.Core.NumberOfTriangles;
   tritoquad::RepairGeometry geometry = steps.Geometry();
