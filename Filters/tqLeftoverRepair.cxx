@@ -1357,9 +1357,9 @@ constexpr size_t SpentSearches = 32;
 constexpr vtkIdType EndgameSearchLimit = 65536;
 // The end game runs where the bounded searches leave at most this many triangles that can still
 // be paired: the speed benchmark's grids leave 2 to 4 at a million triangles, 8 and 10 at 4
-// million; Gmsh's meshes more (the tori 31 at 4 million, the frontal squares 92 and more), whose
-// paths a search towards the nearest other triangle does not find (they turn at odd cycles far
-// from both ends), and where each failing search would cost its bound.
+// million, Gmsh's 100-thousand-triangle frontal square 16 and torus 2. Gmsh's meshes of a million
+// triangles and more leave more (the tori 31 at 4 million, the frontal squares 92 and more),
+// where every end-game search that failed would cost its bound.
 constexpr size_t EndgameRoots = 16;
 
 // Queue entries of the repair's first phase, per triangle of the mesh (measured on Gmsh's frontal
