@@ -1450,11 +1450,12 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   // curved million-triangle grid the last path, 450 pairs, took the forest 0.15 queue entries
   // per triangle and 0.0105 of the conversion's 0.047 s of repair). The forest follows for what
   // is left, and proves the matching maximum as before.
+  // (A root of the end game or the forest: unpaired, pairable, not proven unpairable.)
+  auto isRoot = [&](Id t)
+  { return leftToRepair(t) && !std::binary_search(unpairable.begin(), unpairable.end(), t); };
+  LargeVector<Id> few;
   if (longPaths && nearest && !stopped)
   {
-    auto isRoot = [&](Id t)
-    { return leftToRepair(t) && !std::binary_search(unpairable.begin(), unpairable.end(), t); };
-    LargeVector<Id> few;
     for (vtkIdType s = 0; s < n && few.size() <= EndgameRoots; ++s)
     {
       if (isRoot(static_cast<Id>(s)))
@@ -1462,18 +1463,24 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
         few.push_back(static_cast<Id>(s));
       }
     }
-    for (size_t i = 0; few.size() >= 2 && few.size() <= EndgameRoots && i < few.size(); ++i)
+  }
+  if (few.size() >= 2 && few.size() <= EndgameRoots)
+  {
+    // (A triangle's place: its first point, as the guided searches take it.)
+    auto firstPoint = [&geometry](Id t)
+    { return geometry.Points + 3 * geometry.Triangles[3 * vtkIdType(t)]; };
+    for (size_t i = 0; i < few.size(); ++i)
     {
       if (!isRoot(few[i]))
       {
         continue; // paired by a path found before
       }
-      const double* from = geometry.Points + 3 * geometry.Triangles[3 * vtkIdType(few[i])];
+      const double* from = firstPoint(few[i]);
       const double* target = nullptr;
       double best = 0.0;
       for (size_t j = 0; j < few.size(); ++j)
       {
-        const double* to = geometry.Points + 3 * geometry.Triangles[3 * vtkIdType(few[j])];
+        const double* to = firstPoint(few[j]);
         const double d = vtkMath::Distance2BetweenPoints(from, to);
         if (j != i && isRoot(few[j]) && (!target || d < best))
         {
@@ -1522,8 +1529,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
     LargeVector<Id> roots;
     for (vtkIdType s = 0; s < n; ++s)
     {
-      if (leftToRepair(s) &&
-        !std::binary_search(unpairable.begin(), unpairable.end(), static_cast<Id>(s)))
+      if (isRoot(static_cast<Id>(s)))
       {
         roots.push_back(static_cast<Id>(s));
       }
