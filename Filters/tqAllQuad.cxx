@@ -55,7 +55,7 @@ public:
     {
       // A seam edge that either side splits is split on both.
       ShareSeamSplits(seams, this->Split);
-      if (this->OddOnlyAcrossForcedSplits())
+      if (this->OddOnlyAmongCandidates())
       {
         this->AddFacesOnSplitSeams();
       }
@@ -71,8 +71,8 @@ public:
       // whole group before it failed.
       bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
         this->Options.PathsAlongStrips, seamOf, !distributed,
-        this->OddOnlyAcrossForcedSplits() ? &this->AcrossForcedSplits : nullptr);
-      std::vector<vtkIdType>().swap(this->AcrossForcedSplits);
+        this->OddOnlyAmongCandidates() ? &this->OddCandidates : nullptr);
+      std::vector<vtkIdType>().swap(this->OddCandidates);
       // No path may end on a seam: where groups of quads are left with odd quads, those with an
       // odd number are joined across seams, then the paths completed.
       if (distributed && seams.Seams->GetCommunicator().AnyRank(paths.NumberOfUnresolvedQuads > 0))
@@ -106,11 +106,11 @@ private:
   bool IsUsable(vtkIdType t) const { return !this->Options.Usable || this->Options.Usable[t]; }
   const double* P(vtkIdType id) const { return this->Points + 3 * id; }
 
-  // Whether the T-join paths are told that only the faces across the forced splits (and, on a
-  // distributed piece, those with a seam side split) can be odd: in Conforming mode (the only
-  // one that lays paths), unless a non-manifold edge (whose other faces no twin leads to) can be
-  // split.
-  bool OddOnlyAcrossForcedSplits() const
+  // Whether the T-join paths are told that only OddCandidates can be odd (the faces across the
+  // forced splits and, on a distributed piece, those with a seam side split): in Conforming mode
+  // (the only one that lays paths), unless a non-manifold edge (whose other faces no twin leads
+  // to) can be split.
+  bool OddOnlyAmongCandidates() const
   {
     return this->Options.Mode == AllQuadMode::Conforming &&
       this->Topology.NumberOfNonManifoldEdges == 0;
@@ -130,7 +130,7 @@ private:
         const vtkIdType e = this->Topology.EdgeOf[h];
         if (seamOf[e] >= 0 && this->Split[e] && this->Faces.IsQuad(TriangleOf(h)))
         {
-          this->AcrossForcedSplits.push_back(this->Faces.FaceOf(TriangleOf(h)));
+          this->OddCandidates.push_back(this->Faces.FaceOf(TriangleOf(h)));
         }
       }
     }
@@ -158,7 +158,7 @@ private:
   void MarkForcedSplits()
   {
     const bool all = this->Options.Mode == AllQuadMode::SubdivideAll;
-    const bool collect = this->OddOnlyAcrossForcedSplits();
+    const bool collect = this->OddOnlyAmongCandidates();
     for (vtkIdType t = 0; t < this->Topology.NumberOfTriangles; ++t)
     {
       if (this->Divided[t] || (all && this->Faces.IsQuad(t) && this->Faces.FaceOf(t) == t))
@@ -171,7 +171,7 @@ private:
           const vtkIdType twin = this->Topology.Twin[sides[i]];
           if (collect && twin >= 0)
           {
-            this->AcrossForcedSplits.push_back(this->Faces.FaceOf(TriangleOf(twin)));
+            this->OddCandidates.push_back(this->Faces.FaceOf(TriangleOf(twin)));
           }
         }
       }
@@ -479,13 +479,14 @@ private:
   ProgressReport Report;   // progress of the whole step
   const double CosFeature; // cos(FeatureAngle): the fold a piece may have
 
-  std::vector<unsigned char> Split;          // per edge: gets a midpoint
-  LargeVector<std::int32_t> Midpoint;        // per edge: its midpoint's index in NewPoints, or -1
-  LargeVector<unsigned char> Divided;        // per triangle: an isolated triangle being divided
-  LargeVector<unsigned char> Consumed;       // per face: output with its split sides' midpoints
-  LargeVector<unsigned char> Masks;          // per quad: the sides it is cut along (see CutSides)
-  std::vector<vtkIdType> AcrossForcedSplits; // the faces across the edges forced to split
-  LargeVector<vtkIdType> MidpointSides;      // per edge midpoint: the side it was made on
+  std::vector<unsigned char> Split;    // per edge: gets a midpoint
+  LargeVector<std::int32_t> Midpoint;  // per edge: its midpoint's index in NewPoints, or -1
+  LargeVector<unsigned char> Divided;  // per triangle: an isolated triangle being divided
+  LargeVector<unsigned char> Consumed; // per face: output with its split sides' midpoints
+  LargeVector<unsigned char> Masks;    // per quad: the sides it is cut along (see CutSides)
+  // The faces that can be odd: across the edges forced to split, and with a split seam side.
+  std::vector<vtkIdType> OddCandidates;
+  LargeVector<vtkIdType> MidpointSides; // per edge midpoint: the side it was made on
 };
 } // namespace
 

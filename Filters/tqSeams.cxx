@@ -217,8 +217,12 @@ std::vector<vtkIdType> PieceSeams::GetSeamPoints(
   const double* points, const vtkIdType* tris, const MeshTopology& topology) const
 {
   std::vector<vtkIdType> ends;
+  if (this->LocalSeams == 0)
+  {
+    return ends;
+  }
   const vtkIdType halfEdges = 3 * topology.NumberOfTriangles;
-  for (vtkIdType h = 0; h<halfEdges&& this->LocalSeams> 0; ++h)
+  for (vtkIdType h = 0; h < halfEdges; ++h)
   {
     if (topology.Twin[h] < 0)
     {
