@@ -409,8 +409,9 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
     bucketCorner[b + 1] += bucketCorner[b];
   }
   LargeVector<vtkIdType> records;
-  ReserveLarge(records, bucketWord[numberOfBuckets]);
-  records.resize(bucketWord[numberOfBuckets]);
+  AssignLarge<vtkIdType>(records, bucketWord[numberOfBuckets], 0);
+  // (The corners of the cell whose part of a record starts at w.)
+  auto cornersAt = [&records](vtkIdType w) { return records[w + 2] & 0xFFFFFFFF; };
   {
     std::vector<vtkIdType> end(bucketWord.begin(), bucketWord.end() - 1);
     for (vtkIdType f = 0; f < numberOfFaces; ++f)
@@ -438,12 +439,9 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
   IdBuffer offsets, connectivity;
   offsets.resize_for_writing(numberOfCells + 1);
   connectivity.resize_for_writing(bucketCorner[numberOfBuckets]);
-  ReserveLarge(result.Parent, numberOfCells);
-  result.Parent.resize(numberOfCells);
-  ReserveLarge(result.Partner, numberOfCells);
-  result.Partner.resize(numberOfCells);
-  ReserveLarge(result.Origin, numberOfCells);
-  result.Origin.resize(numberOfCells);
+  AssignLarge<vtkIdType>(result.Parent, numberOfCells, 0);
+  AssignLarge<vtkIdType>(result.Partner, numberOfCells, 0);
+  AssignLarge<unsigned char>(result.Origin, numberOfCells, 0);
   vtkSMPTools::For(0, numberOfBuckets,
     [&](vtkIdType first, vtkIdType last)
     {
@@ -458,7 +456,7 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
         {
           for (vtkIdType cells = records[w++]; cells > 0; --cells)
           {
-            w += 3 + (records[w + 2] & 0xFFFFFFFF);
+            w += 3 + cornersAt(w);
           }
           return w;
         };
@@ -481,7 +479,7 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
           vtkIdType w = face;
           for (vtkIdType cells = records[w++]; cells > 0; --cells, ++cell)
           {
-            const vtkIdType count = records[w + 2] & 0xFFFFFFFF;
+            const vtkIdType count = cornersAt(w);
             offsets[cell] = corner;
             result.Parent[cell] = records[w];
             result.Partner[cell] = records[w + 1];
