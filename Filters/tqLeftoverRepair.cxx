@@ -56,10 +56,11 @@ class AugmentingPathSearch
 {
 public:
   /// admissible: AdmissibleSides; mate: the pairing to repair, copied into the search's state
-  /// (MateOf, CopyMatesTo).
+  /// and changed with it (MateOf).
   AugmentingPathSearch(const MeshTopology& topology, const LargeVector<unsigned char>& admissible,
-    const LargeVector<vtkIdType>& mate)
+    LargeVector<vtkIdType>& mate)
     : Twin(topology.Twin)
+    , Out(mate.data())
     , Closed(topology.NumberOfBoundaryEdges == 0 && topology.NumberOfNonManifoldEdges == 0)
   {
     // Only the stamps (0: no search yet), the mates and the admissible neighbours need a value:
@@ -85,6 +86,10 @@ public:
       for (int i = 0; i < 3; ++i)
       {
         node.Neighbour[i] = (admissible[v] >> i) & 1 ? this->Across(3 * v + i) : Id(-1);
+      }
+      if (mate[v] < 0 && admissible[v] != 0)
+      {
+        this->Unpaired.push_back(static_cast<Id>(v));
       }
     }
   }
@@ -260,14 +265,24 @@ public:
     return paths;
   }
 
-  /// The pairing as it stands: the mate of v, -1 for none.
+  /// The pairing as it stands: the mate of v, -1 for none. (The pairing given to the
+  /// constructor changes with it.)
   Id MateOf(vtkIdType v) const { return this->Node[v].Mate; }
-  void CopyMatesTo(LargeVector<vtkIdType>& mate) const
+
+  /// The triangles that can be unpaired with an admissible side, in increasing order: those the
+  /// pairing given left so, and those a hole was moved to since (GatherHoles). A step that looks
+  /// for the triangles still unpaired reads these instead of every triangle's state (a pass of
+  /// 32 bytes a triangle: there were five of them in a repair).
+  const LargeVector<Id>& Candidates()
   {
-    for (vtkIdType v = 0; v < this->Size; ++v)
+    if (!this->UnpairedSorted)
     {
-      mate[v] = this->Node[v].Mate;
+      std::sort(this->Unpaired.begin(), this->Unpaired.end());
+      this->Unpaired.erase(
+        std::unique(this->Unpaired.begin(), this->Unpaired.end()), this->Unpaired.end());
+      this->UnpairedSorted = true;
     }
+    return this->Unpaired;
   }
 
   bool WasStopped() const { return this->Stopped; }
@@ -1034,6 +1049,9 @@ private:
     if (m >= 0)
     {
       this->Node[v].Mate = -1;
+      this->Out[v] = -1;
+      this->Unpaired.push_back(v);
+      this->UnpairedSorted = false;
       this->Flip(m);
     }
   }
@@ -1055,6 +1073,8 @@ private:
       const Id next = this->Node[pv].Mate;
       this->Node[v].Mate = pv;
       this->Node[pv].Mate = v;
+      this->Out[v] = pv;
+      this->Out[pv] = v;
       v = next;
     }
     return pairs;
@@ -1082,6 +1102,11 @@ private:
   size_t Pending = 0;
   bool TreeExhausted = false;
   const LargeVector<std::int32_t>& Twin;
+  // The pairing given, changed with the searches' (see MateOf), and the triangles that can be
+  // unpaired (see Candidates).
+  vtkIdType* Out;
+  LargeVector<Id> Unpaired;
+  bool UnpairedSorted = true;
   // Whether the surface has neither boundary nor non-manifold edges (see GatherHoles).
   const bool Closed;
   std::uint32_t Search = 0;
@@ -1394,15 +1419,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   std::unique_ptr<NearestUnpaired> nearest;
   if (geometry.Points && geometry.Triangles)
   {
-    LargeVector<Id> unpaired;
-    for (vtkIdType s = 0; s < n; ++s)
-    {
-      if (leftToRepair(s))
-      {
-        unpaired.push_back(static_cast<Id>(s));
-      }
-    }
-    nearest.reset(new NearestUnpaired(geometry, unpaired));
+    nearest.reset(new NearestUnpaired(geometry, search.Candidates()));
     search.SetGeometry(geometry);
   }
   auto isUnpaired = [&search](Id t) { return search.MateOf(t) < 0; };
@@ -1412,25 +1429,30 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   // The unpaired triangles whose search grew its whole tree (in increasing order): no path will
   // ever pair them (see Exhausted).
   LargeVector<Id> unpairable;
-  for (vtkIdType s = 0; s < n && !stopped; ++s)
+  // (A copy: the holes the phases move below join the candidates.) Progress and the monitor are
+  // asked once every 256 triangles.
+  const LargeVector<Id> candidates = search.Candidates();
+  const vtkIdType ticks = static_cast<vtkIdType>(candidates.size()) << 6;
+  for (size_t k = 0; k < candidates.size() && !stopped; ++k)
   {
-    stopped = !KeepGoing(monitor, s, 2 * n);
+    const Id s = candidates[k];
+    stopped = !KeepGoing(monitor, static_cast<vtkIdType>(k) << 6, 2 * ticks);
     if (!stopped && leftToRepair(s))
     {
       ++searches;
       double target[3];
-      const bool guided = nearest && nearest->Nearest(static_cast<Id>(s), isUnpaired, target);
+      const bool guided = nearest && nearest->Nearest(s, isUnpaired, target);
       // A guided search that has missed its way gives up early; the breadth-first one follows.
       const vtkIdType guidedLimit = std::min(searchLimit, GuidedSearchLimit);
-      bool found = guided && search.Augment(static_cast<Id>(s), guidedLimit, target);
+      bool found = guided && search.Augment(s, guidedLimit, target);
       if (!found && (!guided || (guidedLimit < searchLimit && !search.Exhausted())))
       {
-        found = search.Augment(static_cast<Id>(s), searchLimit);
+        found = search.Augment(s, searchLimit);
       }
       paths += found ? 1 : 0;
       if (!found && search.Exhausted())
       {
-        unpairable.push_back(static_cast<Id>(s));
+        unpairable.push_back(s);
       }
       // Where most searches run out of their bound (the paths are longer: Gmsh's frontal
       // squares), the rest are left to the forest, which finds the same paths: a search that
@@ -1456,11 +1478,11 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   LargeVector<Id> few;
   if (longPaths && nearest && !stopped)
   {
-    for (vtkIdType s = 0; s < n && few.size() <= EndgameRoots; ++s)
+    for (size_t k = 0; k < candidates.size() && few.size() <= EndgameRoots; ++k)
     {
-      if (isRoot(static_cast<Id>(s)))
+      if (isRoot(candidates[k]))
       {
-        few.push_back(static_cast<Id>(s));
+        few.push_back(candidates[k]);
       }
     }
   }
@@ -1527,11 +1549,11 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   if (longPaths && !stopped)
   {
     LargeVector<Id> roots;
-    for (vtkIdType s = 0; s < n; ++s)
+    for (const Id s : candidates)
     {
-      if (isRoot(static_cast<Id>(s)))
+      if (isRoot(s))
       {
-        roots.push_back(static_cast<Id>(s));
+        roots.push_back(s);
       }
     }
     // Many trees far apart: guided towards odd cycles (see GuideTowardsOddCycles).
@@ -1566,11 +1588,11 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
     if (gatherHoles && !stopped && !unpairable.empty())
     {
       LargeVector<Id> holes;
-      for (vtkIdType s = 0; s < n; ++s)
+      for (const Id s : search.Candidates()) // with the holes the phases moved
       {
         if (leftToRepair(s))
         {
-          holes.push_back(static_cast<Id>(s));
+          holes.push_back(s);
         }
       }
       search.GatherUnpairable(holes, unpairable, searchLimit, monitor);
@@ -1584,8 +1606,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
       }
     }
   }
-  search.CopyMatesTo(mateOut);
-  return paths;
+  return paths; // (mateOut changed with the searches' pairing)
 }
 } // namespace
 
