@@ -161,7 +161,17 @@ public:
     {
       return false;
     }
-    if (!this->JoinNearest(odd, oddQuads, NearCost, 0.5, 0.7))
+    // One odd quad left where no path can end on a boundary (a piece of a closed surface, whose
+    // boundary is all seams): every search would fail, and the ones along strips cover the
+    // strips through it (on each half of Gmsh's million-triangle torus, 0.015 s of stage 2).
+    const auto left =
+      std::count_if(oddQuads.begin(), oddQuads.end(), [&odd](vtkIdType q) { return odd[q]; });
+    if (left == 1 && !this->HasPathEnds())
+    {
+      alongStrips = false;
+      farSearches = false;
+    }
+    else if (!this->JoinNearest(odd, oddQuads, NearCost, 0.5, 0.7))
     {
       return false;
     }
@@ -779,6 +789,19 @@ private:
     LargeVector<std::int32_t>().swap(this->Distance); // the next searches are not guided
     LargeVector<std::int32_t>().swap(this->DistanceQueue);
     return true;
+  }
+
+  // Whether the surface has an edge a path can end on: a boundary edge that is no seam.
+  bool HasPathEnds() const
+  {
+    for (vtkIdType e = 0; e < this->Topology.GetNumberOfEdges(); ++e)
+    {
+      if (this->Topology.GetNumberOfUses(e) == 1 && !(this->SeamOf && this->SeamOf[e] >= 0))
+      {
+        return true;
+      }
+    }
+    return false;
   }
 
   bool IsSeam(vtkIdType h) const
