@@ -69,21 +69,29 @@ public:
       // On a piece, the far searches wait: a search for a partner that its group of quads does
       // not have (it has no boundary of its own, and an odd number of odd quads) would cover the
       // whole group before it failed.
+      const std::vector<vtkIdType>* candidates =
+        this->OddOnlyAmongCandidates() ? &this->OddCandidates : nullptr;
       bool done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
-        this->Options.PathsAlongStrips, seamOf, !distributed,
-        this->OddOnlyAmongCandidates() ? &this->OddCandidates : nullptr);
-      std::vector<vtkIdType>().swap(this->OddCandidates);
+        this->Options.PathsAlongStrips, seamOf, !distributed, candidates);
       // No path may end on a seam: where groups of quads are left with odd quads, those with an
-      // odd number are joined across seams, then the paths completed.
+      // odd number are joined across seams, then the paths completed. (A path leaves odd only
+      // quads that were, and a seam split makes odd only the quads on its edge: the candidates
+      // and the quads with a split seam side still hold every odd quad.)
       if (distributed && seams.Seams->GetCommunicator().AnyRank(paths.NumberOfUnresolvedQuads > 0))
       {
-        this->Output.NumberOfSeamSplits = EvenSeamParity(seams, this->Faces, this->Split);
+        this->Output.NumberOfSeamSplits =
+          EvenSeamParity(seams, this->Faces, this->Split, candidates);
+        if (candidates)
+        {
+          this->AddFacesOnSplitSeams();
+        }
         const vtkIdType strips = paths.NumberOfStripPaths;
         done = MakeSplitSidesEven(this->Faces, this->Split, paths, progress.Get(),
-                 this->Options.PathsAlongStrips, seamOf) &&
+                 this->Options.PathsAlongStrips, seamOf, true, candidates) &&
           done;
         paths.NumberOfStripPaths += strips;
       }
+      std::vector<vtkIdType>().swap(this->OddCandidates);
       this->Output.NumberOfUnresolvedQuads = paths.NumberOfUnresolvedQuads;
       this->Output.NumberOfStripPaths = paths.NumberOfStripPaths;
       if (!done)

@@ -389,8 +389,8 @@ void ShareSeamSplits(const SeamEdges& seams, std::vector<unsigned char>& split)
 }
 
 //------------------------------------------------------------------------------
-vtkIdType EvenSeamParity(
-  const SeamEdges& seams, const QuadFaces& faces, std::vector<unsigned char>& split)
+vtkIdType EvenSeamParity(const SeamEdges& seams, const QuadFaces& faces,
+  std::vector<unsigned char>& split, const std::vector<vtkIdType>* candidates)
 {
   Communicator& comm = seams.Seams->GetCommunicator();
   const MeshTopology& topology = faces.GetTopology();
@@ -398,59 +398,94 @@ vtkIdType EvenSeamParity(
   const vtkIdType n = topology.NumberOfTriangles;
 
   // (1) The groups of quads a T-join path can go through (joined by manifold edges), each with
-  // the parity of its odd quads and whether it has a boundary edge of its own to end a path on:
-  // flooded from each quad not in a group yet, in id order (a group is numbered by its lowest
-  // quad), per quad its group. (A half-edge with a twin is on a manifold edge: only the others
-  // are read further.)
+  // the parity of its odd quads and whether it has a boundary edge of its own to end a path on,
+  // numbered in the order of their lowest quad; per quad its group. Found by a union-find over
+  // the quads in id order whose links all point to a lower id, so that one more pass in that
+  // order numbers them (a flood from each quad not in a group yet, whose order jumps around the
+  // mesh, took 0.024-0.028 s on each half of Gmsh's million-triangle torus). (A half-edge with a
+  // twin is on a manifold edge: only the others are read further.)
   auto isQuadFace = [&faces](vtkIdType t) { return faces.IsQuad(t) && faces.FaceOf(t) == t; };
   LargeVector<std::int32_t> group; // (triangle ids fit 32 bits: MaximumNumberOfTriangles)
   AssignLarge<std::int32_t>(group, n, -1);
   std::vector<std::int64_t> state;    // per group: bit 0 odd, bit 1 has its own boundary
   std::vector<std::int32_t> oddQuads; // the quads with an odd number of split sides
   {
-    LargeVector<std::int32_t> flood;
-    for (vtkIdType first = 0; first < n; ++first)
+    auto root = [&group](std::int32_t x)
     {
-      if (!isQuadFace(first) || group[first] >= 0)
+      while (group[x] != x)
+      {
+        x = group[x] = group[group[x]];
+      }
+      return x;
+    };
+    std::vector<std::int32_t> ownBoundary; // quads with a boundary edge of their own
+    for (vtkIdType f = 0; f < n; ++f)
+    {
+      if (!isQuadFace(f))
       {
         continue;
       }
-      const std::int32_t g = static_cast<std::int32_t>(state.size());
-      std::int64_t s = 0;
-      group[first] = g;
-      flood.push_back(static_cast<std::int32_t>(first));
-      while (!flood.empty())
+      group[f] = static_cast<std::int32_t>(f);
+      vtkIdType sides[4];
+      faces.Sides(f, sides);
+      for (vtkIdType h : sides)
       {
-        const vtkIdType f = flood.back();
-        flood.pop_back();
-        if (HasOddSplitSides(faces.SplitMask(f, split)))
+        if (topology.Twin[h] >= 0)
         {
-          s ^= 1;
-          oddQuads.push_back(static_cast<std::int32_t>(f));
+          const vtkIdType q = faces.FaceOf(TriangleOf(topology.Twin[h]));
+          if (q < f && faces.IsQuad(q))
+          {
+            const std::int32_t a = root(static_cast<std::int32_t>(f));
+            const std::int32_t b = root(static_cast<std::int32_t>(q));
+            group[std::max(a, b)] = std::min(a, b);
+          }
         }
-        vtkIdType sides[4];
-        faces.Sides(f, sides);
-        for (vtkIdType h : sides)
+        else if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 1 &&
+          seamOf[topology.EdgeOf[h]] < 0)
         {
-          if (topology.Twin[h] >= 0)
-          {
-            const vtkIdType q = faces.FaceOf(TriangleOf(topology.Twin[h]));
-            if (faces.IsQuad(q) && group[q] < 0)
-            {
-              group[q] = g;
-              flood.push_back(static_cast<std::int32_t>(q));
-            }
-          }
-          else if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 1 &&
-            seamOf[topology.EdgeOf[h]] < 0)
-          {
-            s |= 2;
-          }
+          ownBoundary.push_back(static_cast<std::int32_t>(f));
         }
       }
-      state.push_back(s);
+    }
+    // (A quad's link is to a lower quad, numbered before it.)
+    std::int32_t groups = 0;
+    for (vtkIdType f = 0; f < n; ++f)
+    {
+      if (isQuadFace(f))
+      {
+        group[f] = group[f] == f ? groups++ : group[group[f]];
+      }
+    }
+    state.assign(groups, 0);
+    for (const std::int32_t f : ownBoundary)
+    {
+      state[group[f]] |= 2;
+    }
+    // The odd quads: among the candidates when given (see MakeSplitSidesEven), else every quad.
+    auto lookAt = [&](vtkIdType f)
+    {
+      if (isQuadFace(f) && HasOddSplitSides(faces.SplitMask(f, split)))
+      {
+        oddQuads.push_back(static_cast<std::int32_t>(f));
+      }
+    };
+    if (candidates)
+    {
+      std::for_each(candidates->begin(), candidates->end(), lookAt);
+    }
+    else
+    {
+      for (vtkIdType f = 0; f < n; ++f)
+      {
+        lookAt(f);
+      }
     }
     std::sort(oddQuads.begin(), oddQuads.end());
+    oddQuads.erase(std::unique(oddQuads.begin(), oddQuads.end()), oddQuads.end());
+    for (const std::int32_t f : oddQuads)
+    {
+      state[group[f]] ^= 1;
+    }
   }
   std::vector<std::int64_t> states, groupCounts;
   comm.AllGather(state, states, groupCounts);

@@ -169,9 +169,10 @@ TRITOQUADFILTERS_EXPORT void ShareSeamSplits(
  * Collective, stage 2 (c), Conforming mode: split the seam edges that make the number of odd
  * quads even in every group of quads (quads joined through manifold edges) that has no boundary
  * edge of its own for a T-join path to end on. Returns the number of seam edges it split.
+ * candidates: when given, the only quads that can be odd (as for MakeSplitSidesEven).
  */
-TRITOQUADFILTERS_EXPORT vtkIdType EvenSeamParity(
-  const SeamEdges& seams, const QuadFaces& faces, std::vector<unsigned char>& split);
+TRITOQUADFILTERS_EXPORT vtkIdType EvenSeamParity(const SeamEdges& seams, const QuadFaces& faces,
+  std::vector<unsigned char>& split, const std::vector<vtkIdType>* candidates = nullptr);
 
 /**
  * Collective, stage 2 (e): for each seam edge, whether this side outputs a point on it
