@@ -292,7 +292,8 @@ public:
    * cycle first: by depth plus OddCycleWeight times the triangle's distance (in steps across
    * admissible edges) to the nearest triangle with a corner of odd degree, instead of by depth
    * alone (Edmonds' search may take its outer triangles in any order). Seam points
-   * (RepairGeometry::SeamPoints) are not counted. Returns false, and the order stays
+   * (RepairGeometry::SeamPoints) are not counted, nor, where there are seam points, any other
+   * boundary point. Returns false, and the order stays
    * breadth-first, where such corners are too common for the distances to tell anything (more
    * than one triangle in 16 has one) or where there are none. See RepairLeftovers for why and
    * what it saves.
@@ -322,6 +323,24 @@ public:
     for (vtkIdType k = 0; k < this->Geometry.NumberOfSeamPoints; ++k)
     {
       odd[this->Geometry.SeamPoints[k]] = 0;
+    }
+    // On a piece with seams, no boundary point counts: measured on the pieces of Gmsh's
+    // million-triangle frontal square (2 ranks), the second half's phase took 1.57 queue entries
+    // per triangle with the surface's own boundary counted, and its repair step 0.049 s; without,
+    // 0.035 s (the first half's 0.026-0.029 -> 0.024 s). On a whole surface its boundary counts:
+    // Gmsh's inner points of odd degree lie in the rows next to it, and the boundary points give
+    // the trees a band of distance 0 all along it (the whole square without them: 0.77 entries
+    // per triangle against 0.51).
+    if (this->Geometry.NumberOfSeamPoints > 0)
+    {
+      for (vtkIdType h = 0; h < 3 * this->Size; ++h)
+      {
+        if (this->Twin[h] < 0)
+        {
+          odd[tris[h]] = 0;
+          odd[tris[NextHalfEdge(h)]] = 0;
+        }
+      }
     }
     // The triangles with an odd corner (distance 0) start a breadth-first pass, one distance
     // after the other (only two at a time are held: a wave's length, not the mesh).

@@ -370,7 +370,9 @@ TEST(Repair, SeamPointsAreNoOddCycles)
   // the boundary (the holes' corners have 5 triangles) have an odd number. Taken as a piece of a
   // distributed surface whose boundary is all seam, those points are no odd cycles (their
   // triangles go on in the other pieces): the phases have nothing to head for and stay
-  // breadth-first. Counted, they guide the phases. A maximum matching either way.
+  // breadth-first. Counted, they guide the phases. A maximum matching either way. Where only
+  // part of the boundary is seam (a piece with a boundary of its own), the rest of the boundary
+  // does not count either: no guidance then too.
   vtkSmartPointer<vtkPolyData> rows = EquilateralRows(200, 230, 0, 5);
   std::vector<double> xyz;
   for (vtkIdType p = 0; p < rows->GetNumberOfPoints(); ++p)
@@ -397,31 +399,52 @@ TEST(Repair, SeamPointsAreNoOddCycles)
   vtkSmartPointer<vtkPolyData> input = MakeMesh(xyz, cells);
   const FrontSteps steps(input);
   const vtkIdType n = steps.Core.NumberOfTriangles;
-  std::vector<vtkIdType> seamPoints;
+  // The boundary points, and those of its left side (x below the middle: a seam on one side).
+  std::vector<vtkIdType> seamPoints, leftPoints;
+  double middle = 0.0;
+  for (size_t k = 0; k < steps.Core.Coords.size(); k += 3)
+  {
+    middle = std::max(middle, 0.5 * steps.Core.Coords[k]);
+  }
   for (vtkIdType h = 0; h < 3 * n; ++h)
   {
     if (steps.Topology.Twin[h] < 0)
     {
-      seamPoints.push_back(steps.Core.Tris[h]);
-      seamPoints.push_back(steps.Core.Tris[tritoquad::NextHalfEdge(h)]);
+      for (const vtkIdType p : { steps.Core.Tris[h], steps.Core.Tris[tritoquad::NextHalfEdge(h)] })
+      {
+        seamPoints.push_back(p);
+        if (steps.Core.Coords[3 * p] < middle)
+        {
+          leftPoints.push_back(p);
+        }
+      }
     }
   }
+  ASSERT_FALSE(leftPoints.empty());
+  ASSERT_LT(leftPoints.size(), seamPoints.size());
   tritoquad::RepairGeometry geometry = steps.Geometry();
-  tritoquad::LargeVector<vtkIdType> boundary = steps.Front, seam = steps.Front;
-  tritoquad::RepairReport boundaryReport, seamReport;
+  tritoquad::LargeVector<vtkIdType> boundary = steps.Front, seam = steps.Front, left = steps.Front;
+  tritoquad::RepairReport boundaryReport, seamReport, leftReport;
   tritoquad::RepairLeftovers(
     steps.Topology, steps.Quality, boundary, 4096, true, nullptr, &boundaryReport, false, geometry);
   geometry.SeamPoints = seamPoints.data();
   geometry.NumberOfSeamPoints = static_cast<vtkIdType>(seamPoints.size());
   tritoquad::RepairLeftovers(
     steps.Topology, steps.Quality, seam, 4096, true, nullptr, &seamReport, false, geometry);
+  geometry.SeamPoints = leftPoints.data();
+  geometry.NumberOfSeamPoints = static_cast<vtkIdType>(leftPoints.size());
+  tritoquad::RepairLeftovers(
+    steps.Topology, steps.Quality, left, 4096, true, nullptr, &leftReport, false, geometry);
   ASSERT_FALSE(boundaryReport.Phases.empty());
   EXPECT_GT(boundaryReport.Phases[0].Roots, 8u) << "few trees: the phases are not guided";
   EXPECT_TRUE(boundaryReport.Guided);
   EXPECT_FALSE(seamReport.Guided);
+  EXPECT_FALSE(leftReport.Guided) << "the boundary beside the seam counted";
   const vtkIdType maximum = MaximumMatchingSize(input, 30.0, 0.0);
   EXPECT_EQ(Unpaired(boundary), n - 2 * maximum);
   EXPECT_EQ(Unpaired(seam), n - 2 * maximum);
+  EXPECT_EQ(Unpaired(left), n - 2 * maximum);
+  ExpectNeighbourPairs(steps.Topology, left);
   ExpectNeighbourPairs(steps.Topology, seam);
 }
 
