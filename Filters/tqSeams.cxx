@@ -421,23 +421,28 @@ vtkIdType EvenSeamParity(const SeamEdges& seams, const QuadFaces& faces,
     std::vector<std::int32_t> ownBoundary; // quads with a boundary edge of their own
     for (vtkIdType f = 0; f < n; ++f)
     {
-      if (!isQuadFace(f))
+      if (faces.MateOf(f) < f)
       {
-        continue;
+        continue; // no quad, or not its lower triangle
       }
-      group[f] = static_cast<std::int32_t>(f);
-      vtkIdType sides[4];
-      faces.Sides(f, sides);
+      // f's root as it is linked (to a lower one, or a higher one linked to it).
+      std::int32_t rf = static_cast<std::int32_t>(f);
+      group[f] = rf;
+      const vtkIdType pair = faces.PairEdge(f), across = topology.Twin[pair];
+      const vtkIdType sides[4] = { NextHalfEdge(pair), PrevHalfEdge(pair), NextHalfEdge(across),
+        PrevHalfEdge(across) };
       for (vtkIdType h : sides)
       {
-        if (topology.Twin[h] >= 0)
+        const vtkIdType twin = topology.Twin[h];
+        if (twin >= 0)
         {
-          const vtkIdType q = faces.FaceOf(TriangleOf(topology.Twin[h]));
-          if (q < f && faces.IsQuad(q))
+          // (The quad across, by its lower triangle, when there is one.)
+          const vtkIdType t = TriangleOf(twin), m = faces.MateOf(t);
+          if (m >= 0 && std::min(t, m) < f)
           {
-            const std::int32_t a = root(static_cast<std::int32_t>(f));
-            const std::int32_t b = root(static_cast<std::int32_t>(q));
-            group[std::max(a, b)] = std::min(a, b);
+            const std::int32_t rq = root(static_cast<std::int32_t>(std::min(t, m)));
+            group[std::max(rf, rq)] = std::min(rf, rq);
+            rf = std::min(rf, rq);
           }
         }
         else if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 1 &&
@@ -541,15 +546,15 @@ vtkIdType EvenSeamParity(const SeamEdges& seams, const QuadFaces& faces,
       }
       for (vtkIdType h : sides)
       {
-        if (topology.Twin[h] >= 0)
+        const vtkIdType twin = topology.Twin[h];
+        // (The quad across, by its lower triangle, when there is one.)
+        const vtkIdType t = twin >= 0 ? TriangleOf(twin) : 0, m = twin >= 0 ? faces.MateOf(t) : -1;
+        const vtkIdType g = std::min(t, m);
+        if (m >= 0 && distance[g] < 0)
         {
-          const vtkIdType g = faces.FaceOf(TriangleOf(topology.Twin[h]));
-          if (faces.IsQuad(g) && distance[g] < 0)
-          {
-            distance[g] = distance[queue[k]] + 1;
-            via[g] = topology.Twin[h];
-            queue.push_back(g);
-          }
+          distance[g] = distance[queue[k]] + 1;
+          via[g] = twin;
+          queue.push_back(g);
         }
       }
     }
