@@ -78,6 +78,16 @@ public:
     return this->FaceOf(TriangleOf(this->Topology.Twin[h]));
   }
 
+  /// The quad across half-edge h (by its lower triangle), or -1 where there is none: h has no
+  /// twin, or the triangle across is unpaired. (The triangle across has a mate exactly when it is
+  /// in a quad, so only its mate is read.)
+  vtkIdType QuadFaceAcross(vtkIdType h) const
+  {
+    const vtkIdType twin = this->Topology.Twin[h];
+    const vtkIdType t = twin < 0 ? 0 : TriangleOf(twin), m = twin < 0 ? -1 : this->Mate[t];
+    return m < 0 ? -1 : std::min(t, m);
+  }
+
   /// The side half-edge of quad g `turn` places on from its side i: 2, the opposite side (where a
   /// straight path through g leaves it), 1 or 3, one beside it (where a path turns).
   vtkIdType SideAfter(vtkIdType g, int i, int turn) const

@@ -428,24 +428,18 @@ vtkIdType EvenSeamParity(const SeamEdges& seams, const QuadFaces& faces,
       // f's root as it is linked (to a lower one, or a higher one linked to it).
       std::int32_t rf = static_cast<std::int32_t>(f);
       group[f] = rf;
-      const vtkIdType pair = faces.PairEdge(f), across = topology.Twin[pair];
-      const vtkIdType sides[4] = { NextHalfEdge(pair), PrevHalfEdge(pair), NextHalfEdge(across),
-        PrevHalfEdge(across) };
+      vtkIdType sides[4];
+      faces.Sides(f, sides);
       for (vtkIdType h : sides)
       {
-        const vtkIdType twin = topology.Twin[h];
-        if (twin >= 0)
+        const vtkIdType q = faces.QuadFaceAcross(h);
+        if (q >= 0 && q < f)
         {
-          // (The quad across, by its lower triangle, when there is one.)
-          const vtkIdType t = TriangleOf(twin), m = faces.MateOf(t);
-          if (m >= 0 && std::min(t, m) < f)
-          {
-            const std::int32_t rq = root(static_cast<std::int32_t>(std::min(t, m)));
-            group[std::max(rf, rq)] = std::min(rf, rq);
-            rf = std::min(rf, rq);
-          }
+          const std::int32_t rq = root(static_cast<std::int32_t>(q));
+          group[std::max(rf, rq)] = std::min(rf, rq);
+          rf = std::min(rf, rq);
         }
-        else if (topology.GetNumberOfUses(topology.EdgeOf[h]) == 1 &&
+        else if (topology.Twin[h] < 0 && topology.GetNumberOfUses(topology.EdgeOf[h]) == 1 &&
           seamOf[topology.EdgeOf[h]] < 0)
         {
           ownBoundary.push_back(static_cast<std::int32_t>(f));
@@ -546,14 +540,11 @@ vtkIdType EvenSeamParity(const SeamEdges& seams, const QuadFaces& faces,
       }
       for (vtkIdType h : sides)
       {
-        const vtkIdType twin = topology.Twin[h];
-        // (The quad across, by its lower triangle, when there is one.)
-        const vtkIdType t = twin >= 0 ? TriangleOf(twin) : 0, m = twin >= 0 ? faces.MateOf(t) : -1;
-        const vtkIdType g = std::min(t, m);
-        if (m >= 0 && distance[g] < 0)
+        const vtkIdType g = faces.QuadFaceAcross(h);
+        if (g >= 0 && distance[g] < 0)
         {
           distance[g] = distance[queue[k]] + 1;
-          via[g] = twin;
+          via[g] = topology.Twin[h];
           queue.push_back(g);
         }
       }
