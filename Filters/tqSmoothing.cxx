@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace tritoquad
 {
@@ -30,6 +31,18 @@ constexpr int CompassLevels = 2;
 constexpr int FinestCompassLevel = 4;
 // A move must raise the mean score of the faces around the point by more than this.
 constexpr double MeanTolerance = 1e-4;
+// AllPoints mode's group steps: a point moves at most GroupMove of its mean side length; a move
+// that breaks the rules is halved at most GroupHalvings times, then undone; a step is kept when
+// the faces' summed shortfall falls by more than GroupTolerance of it, and tried GroupTries
+// times (the common multiple of the moves a quarter each time); it lengthens no face's ratio of
+// longest to shortest side by more than GroupStretch. Beyond the passes the one-point moves
+// left, the steps go on while each lowers the summed shortfall by GroupGain of it.
+constexpr double GroupMove = 0.25;
+constexpr int GroupHalvings = 6;
+constexpr double GroupTolerance = 1e-6;
+constexpr int GroupTries = 2;
+constexpr double GroupStretch = 1.25;
+constexpr double GroupGain = 0.003;
 
 inline void Subtract(const double* a, const double* b, double* r)
 {
@@ -297,7 +310,8 @@ public:
   }
 
   // (d) The passes: every colour in turn, its points in parallel. Returns false when stopped.
-  bool Run(int iterations, ProgressReport& report, int& passes, vtkIdType& movedPoints)
+  bool Run(
+    int iterations, ProgressReport& report, int& passes, int& groupSteps, vtkIdType& movedPoints)
   {
     // A point is tried again only when it or a point of its faces moved since its last try
     // (steps counted as pass * colours + colour: the same on every backend).
@@ -305,6 +319,8 @@ public:
     const int colours = static_cast<int>(this->ColourStart.size()) - 1;
     LargeVector<int> movedAt(movable, -1), triedAt(movable, -1);
     passes = 0;
+    const bool all = this->Options.Mode == Smoothing::AllPoints;
+    const double share = all ? 0.5 : 1.0; // of the progress: the rest for the group steps
     for (int it = 0; it < iterations; ++it)
     {
       std::atomic<vtkIdType> accepted(0);
@@ -334,7 +350,7 @@ public:
           });
       }
       ++passes;
-      if (!report(double(it + 1) / iterations))
+      if (!report(share * (it + 1) / iterations))
       {
         return false;
       }
@@ -342,6 +358,14 @@ public:
       {
         break;
       }
+    }
+    // AllPoints: then steps that move all the points together.
+    groupSteps = 0;
+    if (all &&
+      !this->GroupSteps(
+        iterations, iterations - passes, passes * colours, movedAt, share, report, groupSteps))
+    {
+      return false;
     }
     movedPoints = 0;
     this->HasMoved.assign(movable, 0);
@@ -351,6 +375,440 @@ public:
       movedPoints += this->HasMoved[m];
     }
     return true;
+  }
+
+  // (d2) AllPoints mode: steps that move all the points together, after the one-point passes.
+  // Where every point alone is at its best a group can still gain: on a structured surface (the
+  // torus's rings of isosceles trapezoids) a point moved alone bends the rows through it more than
+  // it straightens its own faces, while whole rings moved towards the tube's equators improve
+  // every trapezoid. A step moves every movable point down the gradient of its faces' squared
+  // corner cosines (Gradient), by the same multiple of its squared side length for all (at most
+  // GroupMove of its side length). Then, round after round, each move that breaks the one-point
+  // rule (a face around the point below the worst of them before the step, or below its floor),
+  // raises the shortfall of the point's own faces, or stretches a face (GroupStretch) is halved,
+  // and after GroupHalvings halvings undone; the step is kept if the faces' summed shortfall
+  // fell, else tried again with a quarter of the common multiple. The same on every backend:
+  // each round's moves and checks read the positions the round before left. At most steps of
+  // them; past the leftSteps the one-point passes left unused, only while a step lowers the
+  // summed shortfall by GroupGain of it (on scattered meshes, whose passes keep moving points, one
+  // or two steps). Returns false when stopped.
+  bool GroupSteps(int steps, int leftSteps, int firstStep, LargeVector<int>& movedAt, double share,
+    ProgressReport& report, int& keptSteps)
+  {
+    const vtkIdType movable = this->NumberOfMovable();
+    const vtkIdType faces = static_cast<vtkIdType>(this->Changeable.size());
+    LargeVector<double> scores(faces), delta(3 * movable), normals(3 * movable), ratio(movable),
+      worst(movable), local(movable), by(movable), stretchBound(faces);
+    LargeVector<double> oldX;
+    LargeVector<Place> oldPlaces;
+    LargeVector<unsigned char> moving(movable), halvings(movable), broken(movable);
+    LargeVector<vtkIdType> check, next, touched;
+    this->ScoreFaces(faces, nullptr, scores);
+    // The steps stretch no face much: angles alone would trade its shape for its corners (on the
+    // torus, rings crowded at the tube's equators).
+    vtkSMPTools::For(0, faces,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        for (vtkIdType i = begin; i < end; ++i)
+        {
+          stretchBound[i] = GroupStretch * GroupStretch * this->Stretch(this->Changeable[i]);
+        }
+      });
+    // Point m moved by(m) delta from where the step started, along the surface.
+    auto place = [&](vtkIdType m)
+    {
+      const double* here = &oldX[3 * m];
+      if (by[m] == 0.0)
+      {
+        std::copy(here, here + 3, &this->X[3 * m]); // exactly where it was
+        this->Places[m] = oldPlaces[m];
+        moving[m] = 0;
+        return;
+      }
+      const double d[3] = { by[m] * delta[3 * m], by[m] * delta[3 * m + 1],
+        by[m] * delta[3 * m + 2] };
+      const double to[3] = { here[0] + d[0], here[1] + d[1], here[2] + d[2] };
+      const Place p = oldPlaces[m].OnWall ? this->Slide(oldPlaces[m], to)
+                                          : this->WalkAlong(oldPlaces[m], d, &normals[3 * m]);
+      double* x = &this->X[3 * m];
+      this->Evaluate(p, x);
+      this->Places[m] = p;
+      moving[m] = x[0] != here[0] || x[1] != here[1] || x[2] != here[2];
+    };
+    for (int step = 0; step < steps; ++step)
+    {
+      // The gradient at every point and the worst face around it.
+      vtkSMPTools::For(0, movable,
+        [&](vtkIdType begin, vtkIdType end)
+        {
+          for (vtkIdType m = begin; m < end; ++m)
+          {
+            double g[3], scale;
+            this->Gradient(m, g, scale, &normals[3 * m]);
+            worst[m] = this->WorstAround(m, scores);
+            local[m] = this->ShortfallAround(m, scores);
+            for (int k = 0; k < 3; ++k)
+            {
+              delta[3 * m + k] = -scale * scale * g[k];
+            }
+            ratio[m] = scale > 0.0 ? std::sqrt(Dot(&delta[3 * m], &delta[3 * m])) / scale : 0.0;
+          }
+        });
+      // The common multiple from the larger moves but not the largest (a few points where the
+      // faces kink would hold back all the others).
+      LargeVector<double> sorted;
+      for (const double r : ratio)
+      {
+        if (r > 0.0)
+        {
+          sorted.push_back(r);
+        }
+      }
+      const double objective = Shortfall(scores);
+      if (sorted.empty() || objective == 0.0)
+      {
+        break;
+      }
+      auto at = sorted.begin() + static_cast<std::ptrdiff_t>(0.9 * (sorted.size() - 1));
+      std::nth_element(sorted.begin(), at, sorted.end());
+      oldX = this->X;
+      oldPlaces = this->Places;
+      bool kept = false;
+      double after = objective;
+      double t = GroupMove / *at;
+      for (int tries = 0; tries < GroupTries && !kept; ++tries, t *= 0.25)
+      {
+        // Every point moved (by at most GroupMove of its side length).
+        vtkSMPTools::For(0, movable,
+          [&](vtkIdType begin, vtkIdType end)
+          {
+            for (vtkIdType m = begin; m < end; ++m)
+            {
+              by[m] = ratio[m] > 0.0 ? std::min(t, GroupMove / ratio[m]) : 0.0;
+              halvings[m] = 0;
+              place(m);
+            }
+          });
+        this->ScoreFaces(faces, nullptr, scores);
+        // The moves that break the rule halved, then undone, until none does: first every
+        // point is checked, then the moving points of the faces that changed.
+        check.clear();
+        for (vtkIdType m = 0; m < movable; ++m)
+        {
+          check.push_back(m);
+        }
+        while (!check.empty())
+        {
+          const vtkIdType count = static_cast<vtkIdType>(check.size());
+          vtkSMPTools::For(0, count,
+            [&](vtkIdType begin, vtkIdType end)
+            {
+              for (vtkIdType i = begin; i < end; ++i)
+              {
+                const vtkIdType m = check[i];
+                broken[m] = moving[m] &&
+                    (!this->KeepsTheRule(m, worst[m], scores, stretchBound) ||
+                      this->ShortfallAround(m, scores) > local[m])
+                  ? 1
+                  : 0;
+              }
+            });
+          next.clear();
+          for (const vtkIdType m : check)
+          {
+            if (broken[m])
+            {
+              next.push_back(m);
+            }
+          }
+          if (next.empty())
+          {
+            break;
+          }
+          // Halved or back where they were (each point by itself: no two share a slot).
+          vtkSMPTools::For(0, static_cast<vtkIdType>(next.size()),
+            [&](vtkIdType begin, vtkIdType end)
+            {
+              for (vtkIdType i = begin; i < end; ++i)
+              {
+                const vtkIdType m = next[i];
+                by[m] = ++halvings[m] > GroupHalvings ? 0.0 : 0.5 * by[m];
+                place(m);
+                broken[m] = 0;
+              }
+            });
+          // Their faces scored again; the moving points of those faces checked again.
+          touched.clear();
+          for (const vtkIdType m : next)
+          {
+            for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
+            {
+              touched.push_back(this->FaceSlot[j]);
+            }
+          }
+          std::sort(touched.begin(), touched.end());
+          touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+          this->ScoreFaces(static_cast<vtkIdType>(touched.size()), touched.data(), scores);
+          check.clear();
+          for (const vtkIdType slot : touched)
+          {
+            const vtkIdType f = this->Changeable[slot];
+            for (vtkIdType i = this->Mesh.Offsets[f]; i < this->Mesh.Offsets[f + 1]; ++i)
+            {
+              const vtkIdType other = this->SlotOf(this->Mesh.Connectivity[i]);
+              if (other >= 0 && moving[other])
+              {
+                check.push_back(other);
+              }
+            }
+          }
+          std::sort(check.begin(), check.end());
+          check.erase(std::unique(check.begin(), check.end()), check.end());
+        }
+        const bool any = std::find(moving.begin(), moving.end(), 1) != moving.end();
+        after = Shortfall(scores);
+        kept = any && after < objective * (1.0 - GroupTolerance);
+        if (!kept)
+        {
+          this->X = oldX;
+          this->Places = oldPlaces;
+        }
+      }
+      if (!kept)
+      {
+        this->ScoreFaces(faces, nullptr, scores); // as they were
+        break;
+      }
+      ++keptSteps;
+      for (vtkIdType m = 0; m < movable; ++m)
+      {
+        movedAt[m] = moving[m] ? firstStep + step : movedAt[m];
+      }
+      if (!report(share + (1.0 - share) * (step + 1) / steps))
+      {
+        return false;
+      }
+      if (step + 1 >= leftSteps && after > objective * (1.0 - GroupGain))
+      {
+        break; // past the passes the one-point moves left, only while the steps pay well
+      }
+    }
+    return true;
+  }
+
+  // The scores of the changeable faces in slots (count of them; all when slots is null).
+  void ScoreFaces(vtkIdType count, const vtkIdType* slots, LargeVector<double>& scores) const
+  {
+    vtkSMPTools::For(0, count,
+      [&](vtkIdType first, vtkIdType last)
+      {
+        for (vtkIdType i = first; i < last; ++i)
+        {
+          const vtkIdType slot = slots ? slots[i] : i;
+          scores[slot] = this->Score(this->Changeable[slot], slot);
+        }
+      });
+  }
+
+  // The faces' summed shortfall, as a one-point move weighs it (in slot order: the same sum on
+  // every backend).
+  static double Shortfall(const LargeVector<double>& scores)
+  {
+    double sum = 0.0;
+    for (const double q : scores)
+    {
+      const double shortfall = 1.0 - q;
+      sum += q < 0.0 ? 1.0 - 100.0 * q : shortfall * shortfall * shortfall;
+    }
+    return sum;
+  }
+
+  double ShortfallAround(vtkIdType m, const LargeVector<double>& scores) const
+  {
+    double sum = 0.0;
+    for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
+    {
+      const double q = scores[this->FaceSlot[j]];
+      const double shortfall = 1.0 - q;
+      sum += q < 0.0 ? 1.0 - 100.0 * q : shortfall * shortfall * shortfall;
+    }
+    return sum;
+  }
+
+  double WorstAround(vtkIdType m, const LargeVector<double>& scores) const
+  {
+    double worst = 1.0;
+    for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
+    {
+      worst = std::min(worst, scores[this->FaceSlot[j]]);
+    }
+    return worst;
+  }
+
+  // The one-point rule at m after a group step: no face around it below the worst of them
+  // before, every face at least its floor.
+  bool KeepsTheRule(vtkIdType m, double worstBefore, const LargeVector<double>& scores,
+    const LargeVector<double>& stretchBound) const
+  {
+    for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
+    {
+      const vtkIdType slot = this->FaceSlot[j];
+      const double q = scores[slot];
+      if (q < worstBefore || q < std::min<double>(this->FaceScoreBefore[slot], QualityFloor) ||
+        this->Stretch(this->FaceList[j]) > stretchBound[slot])
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Face f's longest side over its shortest, squared.
+  double Stretch(vtkIdType f) const
+  {
+    const vtkIdType first = this->Mesh.Offsets[f];
+    const int count = static_cast<int>(this->Mesh.Offsets[f + 1] - first);
+    double longest = 0.0, shortest = -1.0;
+    for (int i = 0; i < count; ++i)
+    {
+      double side[3];
+      Subtract(this->Position(this->Mesh.Connectivity[first + (i + 1) % count]),
+        this->Position(this->Mesh.Connectivity[first + i]), side);
+      const double l = Dot(side, side);
+      longest = std::max(longest, l);
+      shortest = shortest < 0.0 ? l : std::min(shortest, l);
+    }
+    return shortest > 0.0 ? longest / shortest : std::numeric_limits<double>::max();
+  }
+
+  // d taken into the plane of input triangle t: along normal when one is given (and not almost
+  // in the plane), else straight across. False when t is degenerate.
+  bool AlongNormalIntoPlane(
+    vtkIdType t, const double d[3], const double* normal, double in[3]) const
+  {
+    const vtkIdType* c = this->Tris + 3 * t;
+    double ab[3], ac[3], n[3];
+    Subtract(this->P(c[1]), this->P(c[0]), ab);
+    Subtract(this->P(c[2]), this->P(c[0]), ac);
+    Cross(ab, ac, n);
+    const double nn = Dot(n, n);
+    if (nn == 0.0)
+    {
+      return false;
+    }
+    const double along = normal ? Dot(normal, n) : 0.0;
+    const bool vertical = along > 0.5 * std::sqrt(nn);
+    const double off = vertical ? Dot(d, n) / along : Dot(d, n) / nn;
+    for (int k = 0; k < 3; ++k)
+    {
+      in[k] = d[k] - off * (vertical ? normal[k] : n[k]);
+    }
+    return true;
+  }
+
+  // A free point's walk by d, a move along the plane with the given normal: d is first taken
+  // into the plane of the input triangle it starts in along that normal, not across the plane,
+  // so that it keeps its direction along the surface (taken straight across, the part of d that
+  // leaves the triangle's plane, often the larger on a curved surface, would turn into a part
+  // sideways: a ring of points moved along a tube would also turn about it).
+  Place WalkAlong(const Place& start, const double d[3], const double normal[3]) const
+  {
+    double in[3];
+    const Place p = this->FanTriangleTowards(start, d, normal, in);
+    return this->Walk(p, in);
+  }
+
+  // The gradient at movable point m of its faces' summed squared corner cosines, less the
+  // ideal's (0 for a quad, 1/2 for a triangle): a smooth stand-in for eta, which only sees each
+  // face's worst corner. Also the mean length of the sides from m.
+  void Gradient(vtkIdType m, double g[3], double& scale, double normal[3]) const
+  {
+    g[0] = g[1] = g[2] = 0.0;
+    scale = 0.0;
+    const vtkIdType id = this->Ids[m];
+    const vtkIdType begin = this->FaceStart[m], end = this->FaceStart[m + 1];
+    for (vtkIdType j = begin; j < end; ++j)
+    {
+      const vtkIdType f = this->FaceList[j];
+      const vtkIdType first = this->Mesh.Offsets[f];
+      const int count = static_cast<int>(this->Mesh.Offsets[f + 1] - first);
+      int i = 0;
+      while (i < count && this->Mesh.Connectivity[first + i] != id)
+      {
+        ++i;
+      }
+      const double ideal = count == 4 ? 0.0 : 0.5;
+      // The corners m moves: its own and its two neighbours' (a triangle's three).
+      for (int k = -1; k <= 1; ++k)
+      {
+        const int corner = (i + k + count) % count;
+        const double* p = this->Position(this->Mesh.Connectivity[first + corner]);
+        const double* a =
+          this->Position(this->Mesh.Connectivity[first + (corner + count - 1) % count]);
+        const double* b = this->Position(this->Mesh.Connectivity[first + (corner + 1) % count]);
+        double u[3], w[3];
+        Subtract(a, p, u);
+        Subtract(b, p, w);
+        const double lu = std::sqrt(Dot(u, u)), lw = std::sqrt(Dot(w, w));
+        if (lu == 0.0 || lw == 0.0)
+        {
+          continue;
+        }
+        for (int q = 0; q < 3; ++q)
+        {
+          u[q] /= lu;
+          w[q] /= lw;
+        }
+        const double c = Dot(u, w);
+        const double weight = 2.0 * (c - ideal);
+        for (int q = 0; q < 3; ++q)
+        {
+          // d c / d a and d c / d b; d c / d p is minus their sum.
+          const double da = (w[q] - c * u[q]) / lu, db = (u[q] - c * w[q]) / lw;
+          g[q] += weight * (k == 0 ? -(da + db) : (k == 1 ? da : db));
+        }
+        if (k == 1)
+        {
+          scale += lu; // the side from m to its next corner
+        }
+      }
+    }
+    scale = end > begin ? scale / (end - begin) : 0.0;
+    // Only its part along the surface: about the mean of its faces' own normals (for a quad the
+    // cross product of its diagonals; not the input triangles', which a diagonal cuts unevenly,
+    // so that a point on a mirror plane of its faces moves in that plane).
+    normal[0] = normal[1] = normal[2] = 0.0;
+    for (vtkIdType j = begin; j < end; ++j)
+    {
+      const vtkIdType f = this->FaceList[j];
+      const vtkIdType first = this->Mesh.Offsets[f];
+      const int count = static_cast<int>(this->Mesh.Offsets[f + 1] - first);
+      const double* x0 = this->Position(this->Mesh.Connectivity[first]);
+      const double* x1 = this->Position(this->Mesh.Connectivity[first + 1]);
+      const double* x2 = this->Position(this->Mesh.Connectivity[first + 2]);
+      const double* x3 = count == 4 ? this->Position(this->Mesh.Connectivity[first + 3]) : x0;
+      double d0[3], d1[3], n[3];
+      Subtract(x2, x0, d0);
+      Subtract(x3, x1, d1);
+      Cross(d0, d1, n);
+      double reference[3];
+      this->CachedReference(this->FaceSlot[j], reference);
+      const double length = std::sqrt(Dot(n, n)) * (Dot(n, reference) < 0.0 ? -1.0 : 1.0);
+      for (int q = 0; length != 0.0 && q < 3; ++q)
+      {
+        normal[q] += n[q] / length;
+      }
+    }
+    const double length = std::sqrt(Dot(normal, normal));
+    for (int q = 0; q < 3; ++q)
+    {
+      normal[q] = length > 0.0 ? normal[q] / length : 0.0;
+    }
+    const double across = Dot(g, normal);
+    for (int q = 0; q < 3; ++q)
+    {
+      g[q] -= across * normal[q];
+    }
   }
 
   bool NeighbourMovedSince(vtkIdType m, int step, const LargeVector<int>& movedAt) const
@@ -793,12 +1251,81 @@ private:
     return p;
   }
 
+  // A free point at an input point (a corner of its triangle) starts its walk in the triangle of
+  // the fan around that point whose corner holds direction d (in that triangle's plane): crossing
+  // the fan's edges from another triangle would turn d about each of them, and could send the
+  // point far from where d points. Unchanged when it is not at a corner or no triangle holds d.
+  Place FanTriangleTowards(
+    const Place& p, const double d[3], const double* normal = nullptr, double* in = nullptr) const
+  {
+    double inPlane[3];
+    in = in ? in : inPlane;
+    if (!this->AlongNormalIntoPlane(p.Tri, d, normal, in))
+    {
+      return p;
+    }
+    int j = 0;
+    while (j < 3 && p.B[j] != 1.0)
+    {
+      ++j;
+    }
+    if (j == 3)
+    {
+      return p;
+    }
+    const vtkIdType v = this->Tris[3 * p.Tri + j];
+    vtkIdType t = p.Tri;
+    for (int around = 0; around < MaximumCrossings; ++around)
+    {
+      const vtkIdType* c = this->Tris + 3 * t;
+      const double* a = this->P(c[j]);
+      double ab[3], ac[3], n[3], side[3];
+      Subtract(this->P(c[(j + 1) % 3]), a, ab);
+      Subtract(this->P(c[(j + 2) % 3]), a, ac);
+      Cross(ab, ac, n);
+      // (Along a side, within rounding, counts as inside: the two triangles of that side
+      // could otherwise both refuse d.)
+      double e[3];
+      if (!this->AlongNormalIntoPlane(t, d, normal, e))
+      {
+        break;
+      }
+      const double dd = std::sqrt(Dot(e, e) * Dot(n, n));
+      if (dd == 0.0)
+      {
+        break;
+      }
+      Cross(ab, e, side);
+      const double first = Dot(side, n) / (dd * std::sqrt(Dot(ab, ab)));
+      Cross(e, ac, side);
+      const double second = Dot(side, n) / (dd * std::sqrt(Dot(ac, ac)));
+      if (first >= -1e-9 && second >= -1e-9 && Dot(e, ab) + Dot(e, ac) > 0.0)
+      {
+        Place q;
+        q.Tri = t;
+        q.B[j] = 1.0;
+        std::copy(e, e + 3, in);
+        return q;
+      }
+      // The next triangle around v: across the side that ends at v.
+      const vtkIdType twin = this->Topology.Twin[3 * t + (j + 2) % 3];
+      if (twin < 0 || HalfEdgeStart(this->Tris, twin) != v || TriangleOf(twin) == p.Tri)
+      {
+        break;
+      }
+      t = TriangleOf(twin);
+      j = static_cast<int>(twin % 3);
+    }
+    return p;
+  }
+
   // A free point walks by displacement d over the input triangles: straight in each (d in its
   // plane), the rest of d turned about the edge it crosses into the next triangle's plane; it
   // stops short of a wall, and after MaximumCrossings triangles.
   Place Walk(Place p, const double displacement[3]) const
   {
     double d[3] = { displacement[0], displacement[1], displacement[2] };
+    p = this->FanTriangleTowards(p, d);
     for (int crossing = 0; crossing <= MaximumCrossings; ++crossing)
     {
       const vtkIdType* c = this->Tris + 3 * p.Tri;
@@ -1227,8 +1754,8 @@ bool SmoothQuadMesh(const double* points, vtkIdType numberOfPoints, const vtkIdT
   smoother.Measure(
     smoother.ScoresBefore(), report.MeanBefore, report.MinimumBefore, report.InvalidBefore);
   ProgressReport progress(monitor);
-  const bool done =
-    smoother.Run(std::max(0, options.Iterations), progress, report.Iterations, report.MovedPoints);
+  const bool done = smoother.Run(std::max(0, options.Iterations), progress, report.Iterations,
+    report.GroupSteps, report.MovedPoints);
   smoother.Measure(
     smoother.ScoresAfter(), report.MeanAfter, report.MinimumAfter, report.InvalidAfter);
   smoother.WriteBack(moved);

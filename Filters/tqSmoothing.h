@@ -33,6 +33,13 @@
  * and half of each, and keeps the best admissible. Points are coloured so that no two of one
  * colour share a face; each colour is moved in parallel (vtkSMPTools), so the result is the same
  * on every backend and thread count. Linear in the number of movable points per iteration.
+ *
+ * AllPoints mode, group steps: once a pass moves no point, the passes left move all the points
+ * together, down the gradient of their faces' squared corner cosines, along the surface. A move
+ * that breaks the rule above, raises its point's own shortfall or stretches a face by more than
+ * a quarter is halved, then undone; the step is kept when the faces' summed shortfall fell. They
+ * find what no one-point move can: on a torus of parameter cells, whole rings moved towards the
+ * tube's equators.
  */
 #ifndef tqSmoothing_h
 #define tqSmoothing_h
@@ -88,6 +95,7 @@ struct SmoothingReport
   vtkIdType InvalidBefore = 0, InvalidAfter = 0;
   vtkIdType MovablePoints = 0, MovedPoints = 0;
   int Iterations = 0; ///< passes run
+  int GroupSteps = 0; ///< AllPoints: steps of all the points together kept
 };
 
 /**

@@ -311,6 +311,7 @@ void AddSummary(vtkPolyData* input, vtkIdType numberOfTriangles, const QuadMesh&
     fd->AddArray(quality);
     AddFieldValue(fd, "SmoothingMovedPoints", smoothing.MovedPoints);
     AddFieldValue(fd, "SmoothingPasses", smoothing.Iterations);
+    AddFieldValue(fd, "SmoothingGroupSteps", smoothing.GroupSteps);
     AddFieldValue(fd, "InvalidQuadsBefore", smoothing.InvalidBefore);
     AddFieldValue(fd, "InvalidQuadsAfter", smoothing.InvalidAfter);
   }

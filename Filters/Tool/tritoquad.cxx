@@ -372,8 +372,9 @@ int main(int argc, char* argv[])
               << smoothing->GetComponent(0, 1) << ", mean " << smoothing->GetComponent(0, 0)
               << "; after min " << smoothing->GetComponent(0, 3) << ", mean "
               << smoothing->GetComponent(0, 2) << "; " << FieldValue(result, "SmoothingMovedPoints")
-              << " points moved in " << FieldValue(result, "SmoothingPasses")
-              << " passes; invalid quads " << FieldValue(result, "InvalidQuadsBefore") << " -> "
+              << " points moved in " << FieldValue(result, "SmoothingPasses") << " passes and "
+              << FieldValue(result, "SmoothingGroupSteps") << " group steps; invalid quads "
+              << FieldValue(result, "InvalidQuadsBefore") << " -> "
               << FieldValue(result, "InvalidQuadsAfter") << "\n";
   }
   return 0;

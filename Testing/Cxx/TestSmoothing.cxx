@@ -513,3 +513,113 @@ TEST(Smoothing, BestQualitySettingsGiveConformingQuadsOfHigherShape)
   EXPECT_GT(meanEta, defaultMean + 0.15);
   EXPECT_GE(FieldValue(best, "AcceptableQuads"), 0.9 * quads);
 }
+
+namespace
+{
+// A torus (tube radius 0.35 about a circle of radius 1) cut into nu x nv cells along its
+// parameter lines, each split into two triangles by the same diagonal: paired, its quads are
+// the cells, isosceles trapezoids that no one-point move improves.
+vtkSmartPointer<vtkPolyData> StructuredTorus(int nu, int nv)
+{
+  std::vector<double> xyz;
+  for (int i = 0; i < nu; ++i)
+  {
+    for (int j = 0; j < nv; ++j)
+    {
+      const double u = 2.0 * vtkMath::Pi() * i / nu, v = 2.0 * vtkMath::Pi() * j / nv;
+      const double radius = 1.0 + 0.35 * std::cos(v);
+      xyz.insert(xyz.end(), { radius * std::cos(u), radius * std::sin(u), 0.35 * std::sin(v) });
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<vtkIdType>((i % nu) * nv + j % nv); };
+  std::vector<std::vector<vtkIdType>> cells;
+  for (int i = 0; i < nu; ++i)
+  {
+    for (int j = 0; j < nv; ++j)
+    {
+      cells.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
+      cells.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+    }
+  }
+  return MakeMesh(xyz, cells);
+}
+
+// Face c's longest side over its shortest.
+double SideRatio(vtkPolyData* mesh, vtkIdType c)
+{
+  vtkIdType npts;
+  const vtkIdType* pts;
+  mesh->GetCellPoints(c, npts, pts);
+  double longest = 0.0, shortest = VTK_DOUBLE_MAX;
+  for (vtkIdType i = 0; i < npts; ++i)
+  {
+    double a[3], b[3];
+    mesh->GetPoint(pts[i], a);
+    mesh->GetPoint(pts[(i + 1) % npts], b);
+    const double l = std::sqrt(vtkMath::Distance2BetweenPoints(a, b));
+    longest = std::max(longest, l);
+    shortest = std::min(shortest, l);
+  }
+  return longest / shortest;
+}
+} // namespace
+
+TEST(Smoothing, AllPointsMovesTheRingsOfAStructuredSurfaceTogether)
+{
+  // On a torus of parameter cells no point moved alone improves its quads, so the one-point
+  // passes stop at once; the group steps then move whole rings towards the tube's equators. The
+  // mean eta rises, every quad keeps its floor, the worst is no worse, no quad is stretched by
+  // more than 25%, every point stays on the input surface, and the output is the same on every
+  // backend.
+  const vtkSmartPointer<vtkPolyData> inputs[] = { ReadData("torus.vtp"), StructuredTorus(96, 48) };
+  for (vtkPolyData* input : inputs)
+  {
+    SCOPED_TRACE(std::to_string(input->GetNumberOfCells()) + " triangles");
+    vtkSmartPointer<vtkPolyData> off = Convert(
+      input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::SMOOTHING_OFF));
+    auto run = [&](const char* backend)
+    {
+      EXPECT_TRUE(vtkSMPTools::SetBackend(backend));
+      return Convert(
+        input, Settings(vtkTriangleToQuadFilter::CONFORMING, vtkTriangleToQuadFilter::ALL_POINTS));
+    };
+    vtkSmartPointer<vtkPolyData> on = run("Sequential");
+    EXPECT_GT(FieldValue(on, "SmoothingGroupSteps"), 0);
+    ASSERT_EQ(on->GetNumberOfCells(), off->GetNumberOfCells());
+    EXPECT_EQ(CountCells(on).Quads, on->GetNumberOfCells());
+    double worstOff = 1.0, worstOn = 1.0, sumOff = 0.0, sumOn = 0.0, stretch = 0.0;
+    vtkIdType worse = 0;
+    for (vtkIdType c = 0; c < on->GetNumberOfCells(); ++c)
+    {
+      const double before = Shape(off, c).Eta, after = Shape(on, c).Eta;
+      worse += after < std::min(before, 0.3) - 1e-6 ? 1 : 0;
+      worstOff = std::min(worstOff, before);
+      worstOn = std::min(worstOn, after);
+      sumOff += before;
+      sumOn += after;
+      stretch = std::max(stretch, SideRatio(on, c) / SideRatio(off, c));
+    }
+    const double cells = static_cast<double>(on->GetNumberOfCells());
+    EXPECT_EQ(worse, 0);
+    EXPECT_GE(worstOn, worstOff - 1e-9);
+    // (The cells' shortfall 1 - eta falls by a few percent: on the bundled torus 7%, from a mean
+    // eta of 0.973 to 0.975.)
+    EXPECT_LT(1.0 - sumOn / cells, 0.98 * (1.0 - sumOff / cells))
+      << "mean eta " << sumOff / cells << " -> " << sumOn / cells;
+    EXPECT_LE(stretch, 1.25 + 1e-6);
+    EXPECT_LE(MaxDistanceToSurface(on, input), 1e-9 * Diagonal(input));
+    const EdgeReport edges = CheckEdges(on);
+    EXPECT_EQ(edges.OverUsed, 0);
+    EXPECT_EQ(edges.Boundary, 0);
+    vtkSmartPointer<vtkPolyData> threaded = run("STDThread");
+    ASSERT_EQ(threaded->GetNumberOfPoints(), on->GetNumberOfPoints());
+    vtkIdType different = 0;
+    for (vtkIdType i = 0; i < on->GetNumberOfPoints(); ++i)
+    {
+      const double *a = on->GetPoint(i), *b = threaded->GetPoint(i);
+      different += (a[0] != b[0] || a[1] != b[1] || a[2] != b[2]) ? 1 : 0;
+    }
+    EXPECT_EQ(different, 0);
+  }
+  vtkSMPTools::SetBackend("Sequential");
+}
