@@ -223,7 +223,8 @@ public:
   ///@{
   /**
    * Passes of the quality stage over the movable points; it stops earlier when a pass moves no
-   * point. Default 5, range 0..1000.
+   * point. With All Points, then at most as many steps that move all the points together (the
+   * passes left unused, then while a step still pays). Default 5, range 0..1000.
    */
   vtkSetClampMacro(SmoothingIterations, int, 0, 1000);
   vtkGetMacro(SmoothingIterations, int);

@@ -189,7 +189,9 @@ only if the worst quad around the point gets no worse.
         <IntRangeDomain name="range" min="0" max="1000"/>
         <Documentation>
 Passes of the quality stage over the movable points (it stops earlier when
-a pass moves no point).
+a pass moves no point). With All Points, then at most as many steps that
+move all the points together (the passes left unused, then while a step
+still pays).
         </Documentation>
       </IntVectorProperty>
 
