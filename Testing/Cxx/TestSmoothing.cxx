@@ -623,3 +623,30 @@ TEST(Smoothing, AllPointsMovesTheRingsOfAStructuredSurfaceTogether)
   }
   vtkSMPTools::SetBackend("Sequential");
 }
+
+TEST(Smoothing, BestQualitySettingsGiveConformingQuadsOnEveryMesh)
+{
+  // The best-quality settings on every mesh of the README's comparison kind (the torus and the
+  // uniform hemisphere too): all quads, conforming, every quad valid, every point on the input.
+  auto meshes = UserMeshes();
+  meshes.push_back({ "torus", ReadData("torus.vtp") });
+  meshes.push_back({ "hemisphere_uniform", ReadData("hemisphere_uniform.vtp") });
+  for (const auto& named : meshes)
+  {
+    SCOPED_TRACE(named.first);
+    vtkSmartPointer<vtkPolyData> best = Convert(named.second,
+      [](vtkTriangleToQuadFilter* f)
+      {
+        f->SetPairingStrategy(vtkTriangleToQuadFilter::OPTIMAL);
+        f->SetAllQuadMode(vtkTriangleToQuadFilter::FLIP_WALKS);
+        f->SetSmoothing(vtkTriangleToQuadFilter::ALL_POINTS);
+        f->SetSmoothingIterations(20);
+      });
+    EXPECT_EQ(ConformingQuadsDefect(best), "");
+    const std::vector<double> jacobians = ScaledJacobians(best);
+    EXPECT_GT(*std::min_element(jacobians.begin(), jacobians.end()), 0.0);
+    EXPECT_EQ(FieldValue(best, "InvalidQuadsAfter"), 0);
+    const double rounding = named.second->GetPoints()->GetDataType() == VTK_FLOAT ? 1e-6 : 1e-9;
+    EXPECT_LE(MaxDistanceToSurface(best, named.second), rounding * Diagonal(named.second));
+  }
+}
