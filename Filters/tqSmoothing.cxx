@@ -44,6 +44,14 @@ constexpr int GroupTries = 2;
 constexpr double GroupStretch = 1.25;
 constexpr double GroupGain = 0.003;
 
+// What a face of score q costs a move: its shortfall cubed, which pays more for raising a poor
+// face than for polishing a good one (an invalid face: 100 times its violation more).
+inline double FaceShortfall(double q)
+{
+  const double shortfall = 1.0 - q;
+  return q < 0.0 ? 1.0 - 100.0 * q : shortfall * shortfall * shortfall;
+}
+
 inline void Subtract(const double* a, const double* b, double* r)
 {
   r[0] = a[0] - b[0];
@@ -617,8 +625,7 @@ public:
     double sum = 0.0;
     for (const double q : scores)
     {
-      const double shortfall = 1.0 - q;
-      sum += q < 0.0 ? 1.0 - 100.0 * q : shortfall * shortfall * shortfall;
+      sum += FaceShortfall(q);
     }
     return sum;
   }
@@ -628,9 +635,7 @@ public:
     double sum = 0.0;
     for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
     {
-      const double q = scores[this->FaceSlot[j]];
-      const double shortfall = 1.0 - q;
-      sum += q < 0.0 ? 1.0 - 100.0 * q : shortfall * shortfall * shortfall;
+      sum += FaceShortfall(scores[this->FaceSlot[j]]);
     }
     return sum;
   }
@@ -718,6 +723,23 @@ public:
     return this->Walk(p, in);
   }
 
+  // Face f's first entry in the connectivity, its number of corners, and which of them id is.
+  struct FaceCorner
+  {
+    vtkIdType First;
+    int Count, Index;
+  };
+  FaceCorner CornerIn(vtkIdType f, vtkIdType id) const
+  {
+    FaceCorner c{ this->Mesh.Offsets[f],
+      static_cast<int>(this->Mesh.Offsets[f + 1] - this->Mesh.Offsets[f]), 0 };
+    while (c.Index < c.Count && this->Mesh.Connectivity[c.First + c.Index] != id)
+    {
+      ++c.Index;
+    }
+    return c;
+  }
+
   // The gradient at movable point m of its faces' summed squared corner cosines, less the
   // ideal's (0 for a quad, 1/2 for a triangle): a smooth stand-in for eta, which only sees each
   // face's worst corner. Also the mean length of the sides from m.
@@ -729,14 +751,9 @@ public:
     const vtkIdType begin = this->FaceStart[m], end = this->FaceStart[m + 1];
     for (vtkIdType j = begin; j < end; ++j)
     {
-      const vtkIdType f = this->FaceList[j];
-      const vtkIdType first = this->Mesh.Offsets[f];
-      const int count = static_cast<int>(this->Mesh.Offsets[f + 1] - first);
-      int i = 0;
-      while (i < count && this->Mesh.Connectivity[first + i] != id)
-      {
-        ++i;
-      }
+      const FaceCorner at = this->CornerIn(this->FaceList[j], id);
+      const vtkIdType first = at.First;
+      const int count = at.Count, i = at.Index;
       const double ideal = count == 4 ? 0.0 : 0.5;
       // The corners m moves: its own and its two neighbours' (a triangle's three).
       for (int k = -1; k <= 1; ++k)
@@ -1500,8 +1517,7 @@ private:
       const double q = this->Score(f, slot);
       s.Minimum = std::min(s.Minimum, q);
       sum += q;
-      const double shortfall = 1.0 - q;
-      cubed += q < 0.0 ? 1.0 - 100.0 * q : shortfall * shortfall * shortfall;
+      cubed += FaceShortfall(q);
       s.Floors = s.Floors && q >= std::min<double>(this->FaceScoreBefore[slot], QualityFloor);
     }
     s.Mean = end > begin ? sum / (end - begin) : 0.0;
@@ -1522,14 +1538,9 @@ private:
     int faces = 0;
     for (vtkIdType j = this->FaceStart[m]; j < this->FaceStart[m + 1]; ++j)
     {
-      const vtkIdType f = this->FaceList[j];
-      const vtkIdType begin = this->Mesh.Offsets[f];
-      const int count = static_cast<int>(this->Mesh.Offsets[f + 1] - begin);
-      int i = 0;
-      while (i < count && this->Mesh.Connectivity[begin + i] != id)
-      {
-        ++i;
-      }
+      const FaceCorner at = this->CornerIn(this->FaceList[j], id);
+      const vtkIdType begin = at.First;
+      const int count = at.Count, i = at.Index;
       const double* next = this->Position(this->Mesh.Connectivity[begin + (i + 1) % count]);
       const double* prev = this->Position(this->Mesh.Connectivity[begin + (i + count - 1) % count]);
       if (count == 4)

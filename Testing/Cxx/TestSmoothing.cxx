@@ -111,6 +111,43 @@ std::vector<std::pair<vtkIdType, vtkIdType>> WallSegments(vtkPolyData* input, do
   return walls;
 }
 
+// The quads of two outputs with the same cells (the quality stage off, then on), face by face:
+// how many cells differ in their points, how many quads end below min(their eta before,
+// QualityFloor = 0.3), the worst and summed eta of each.
+struct FaceByFace
+{
+  vtkIdType Quads = 0, Worse = 0, Different = 0;
+  double WorstOff = 1.0, WorstOn = 1.0, SumOff = 0.0, SumOn = 0.0;
+};
+FaceByFace CompareQuads(vtkPolyData* off, vtkPolyData* on)
+{
+  FaceByFace r;
+  for (vtkIdType c = 0; c < on->GetNumberOfCells(); ++c)
+  {
+    vtkIdType n1, n2;
+    const vtkIdType *p1, *p2;
+    off->GetCellPoints(c, n1, p1);
+    on->GetCellPoints(c, n2, p2);
+    if (n1 != n2 || !std::equal(p1, p1 + n1, p2))
+    {
+      ++r.Different;
+      continue;
+    }
+    if (n1 != 4)
+    {
+      continue;
+    }
+    const double before = Shape(off, c).Eta, after = Shape(on, c).Eta;
+    r.Worse += after < std::min(before, 0.3) - 1e-6 ? 1 : 0;
+    r.WorstOff = std::min(r.WorstOff, before);
+    r.WorstOn = std::min(r.WorstOn, after);
+    r.SumOff += before;
+    r.SumOn += after;
+    ++r.Quads;
+  }
+  return r;
+}
+
 // The total length of the output's edges that lie on an input wall segment (both ends on the
 // same segment, within tolerance).
 double LengthOnWalls(vtkPolyData* output, vtkPolyData* input,
@@ -302,34 +339,15 @@ TEST(Smoothing, NeverWorseFaceByFace)
           std::to_string(smoothing));
         vtkSmartPointer<vtkPolyData> on = Convert(named.second, Settings(mode, smoothing));
         ASSERT_EQ(on->GetNumberOfCells(), off->GetNumberOfCells());
-        double worstOff = 1.0, worstOn = 1.0, sumOff = 0.0, sumOn = 0.0;
-        vtkIdType quads = 0, worse = 0;
-        for (vtkIdType c = 0; c < on->GetNumberOfCells(); ++c)
-        {
-          vtkIdType n1, n2;
-          const vtkIdType *p1, *p2;
-          off->GetCellPoints(c, n1, p1);
-          on->GetCellPoints(c, n2, p2);
-          ASSERT_EQ(n1, n2);
-          ASSERT_TRUE(std::equal(p1, p1 + n1, p2));
-          if (n1 != 4)
-          {
-            continue;
-          }
-          const double before = Shape(off, c).Eta, after = Shape(on, c).Eta;
-          worse += after < std::min(before, 0.3) - 1e-6 ? 1 : 0;
-          worstOff = std::min(worstOff, before);
-          worstOn = std::min(worstOn, after);
-          sumOff += before;
-          sumOn += after;
-          ++quads;
-        }
-        EXPECT_EQ(worse, 0);
-        EXPECT_GE(worstOn, worstOff - 1e-9);
-        EXPECT_GE(sumOn, sumOff);
+        const FaceByFace r = CompareQuads(off, on);
+        ASSERT_EQ(r.Different, 0);
+        EXPECT_EQ(r.Worse, 0);
+        EXPECT_GE(r.WorstOn, r.WorstOff - 1e-9);
+        EXPECT_GE(r.SumOn, r.SumOff);
         if (smoothing == vtkTriangleToQuadFilter::ALL_POINTS)
         {
-          EXPECT_GT(sumOn / quads, sumOff / quads + 0.03) << "mean eta " << sumOff / quads;
+          EXPECT_GT(r.SumOn / r.Quads, r.SumOff / r.Quads + 0.03)
+            << "mean eta " << r.SumOff / r.Quads;
         }
       }
     }
@@ -587,21 +605,16 @@ TEST(Smoothing, AllPointsMovesTheRingsOfAStructuredSurfaceTogether)
     EXPECT_GT(FieldValue(on, "SmoothingGroupSteps"), 0);
     ASSERT_EQ(on->GetNumberOfCells(), off->GetNumberOfCells());
     EXPECT_EQ(CountCells(on).Quads, on->GetNumberOfCells());
-    double worstOff = 1.0, worstOn = 1.0, sumOff = 0.0, sumOn = 0.0, stretch = 0.0;
-    vtkIdType worse = 0;
+    const FaceByFace r = CompareQuads(off, on);
+    ASSERT_EQ(r.Different, 0);
+    double stretch = 0.0;
     for (vtkIdType c = 0; c < on->GetNumberOfCells(); ++c)
     {
-      const double before = Shape(off, c).Eta, after = Shape(on, c).Eta;
-      worse += after < std::min(before, 0.3) - 1e-6 ? 1 : 0;
-      worstOff = std::min(worstOff, before);
-      worstOn = std::min(worstOn, after);
-      sumOff += before;
-      sumOn += after;
       stretch = std::max(stretch, SideRatio(on, c) / SideRatio(off, c));
     }
-    const double cells = static_cast<double>(on->GetNumberOfCells());
-    EXPECT_EQ(worse, 0);
-    EXPECT_GE(worstOn, worstOff - 1e-9);
+    const double cells = static_cast<double>(r.Quads), sumOn = r.SumOn, sumOff = r.SumOff;
+    EXPECT_EQ(r.Worse, 0);
+    EXPECT_GE(r.WorstOn, r.WorstOff - 1e-9);
     // (The cells' shortfall 1 - eta falls by a few percent: on the bundled torus 7%, from a mean
     // eta of 0.973 to 0.975.)
     EXPECT_LT(1.0 - sumOn / cells, 0.98 * (1.0 - sumOff / cells))
