@@ -185,11 +185,22 @@ void PrintHeader()
 
 int main(int argc, char* argv[])
 {
+  const char* usage =
+    "usage: tritoquad_speed [--all-points] [--flip-walks] [max triangles, default 4000000]\n"
+    "                       [min triangles, default 0] [backend ...]\n"
+    "       tritoquad_speed [--all-points] [--flip-walks] --files BACKEND MESH.vtp ...\n";
   for (; argc > 1 && std::string(argv[1]).rfind("--", 0) == 0 && std::string(argv[1]) != "--files";
        --argc, ++argv)
   {
-    AllPointsRows = AllPointsRows || std::string(argv[1]) == "--all-points";
-    FlipWalksRows = FlipWalksRows || std::string(argv[1]) == "--flip-walks";
+    const std::string option = argv[1];
+    AllPointsRows = AllPointsRows || option == "--all-points";
+    FlipWalksRows = FlipWalksRows || option == "--flip-walks";
+    if (option != "--all-points" && option != "--flip-walks")
+    {
+      // (An unknown option, --help among them, would otherwise run the whole benchmark.)
+      std::fputs(usage, option == "--help" ? stdout : stderr);
+      return option == "--help" ? 0 : 2;
+    }
   }
   if (argc > 2 && std::string(argv[1]) == "--files")
   {
