@@ -1272,15 +1272,23 @@ private:
   // the fan around that point whose corner holds direction d (in that triangle's plane): crossing
   // the fan's edges from another triangle would turn d about each of them, and could send the
   // point far from where d points. Unchanged when it is not at a corner or no triangle holds d.
+  // d is taken into a triangle's plane along normal when one is given (AlongNormalIntoPlane);
+  // in, when given, receives it so taken into the returned place's triangle.
   Place FanTriangleTowards(
     const Place& p, const double d[3], const double* normal = nullptr, double* in = nullptr) const
   {
     double inPlane[3];
     in = in ? in : inPlane;
-    if (!this->AlongNormalIntoPlane(p.Tri, d, normal, in))
+    // The point stays where it is: d taken into its own triangle's plane (d itself where that
+    // triangle is degenerate, where the walk does not move).
+    auto unchanged = [&]()
     {
+      if (!this->AlongNormalIntoPlane(p.Tri, d, normal, in))
+      {
+        std::copy(d, d + 3, in);
+      }
       return p;
-    }
+    };
     int j = 0;
     while (j < 3 && p.B[j] != 1.0)
     {
@@ -1288,7 +1296,7 @@ private:
     }
     if (j == 3)
     {
-      return p;
+      return unchanged();
     }
     const vtkIdType v = this->Tris[3 * p.Tri + j];
     vtkIdType t = p.Tri;
@@ -1333,7 +1341,7 @@ private:
       t = TriangleOf(twin);
       j = static_cast<int>(twin % 3);
     }
-    return p;
+    return unchanged();
   }
 
   // A free point walks by displacement d over the input triangles: straight in each (d in its
