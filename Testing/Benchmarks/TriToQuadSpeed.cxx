@@ -67,59 +67,48 @@ struct Measure
   vtkIdType Quads = 0;
 };
 
-Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, bool quality, int repeats)
+// One run of the filter: its time, stage times and output size, and the peak memory above what the
+// process held before the call.
+Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, bool quality)
 {
-  Measure best;
-  for (int repeat = 0; repeat < repeats; ++repeat)
+  Measure m;
+  malloc_trim(0); // so that the peak counts pages this call touches, not reused free ones
+  std::ofstream("/proc/self/clear_refs") << "5"; // reset VmHWM to the current RSS
+  const long before = StatusKB("VmRSS:");
+  const long fileBefore = StatusKB("RssFile:");
+  vtkNew<vtkTriangleToQuadFilter> filter;
+  filter->SetInputData(mesh);
+  filter->SetAllQuadMode(mode);
+  filter->SetSmoothing(smoothing);
+  filter->SetComputeQuality(quality);
+  const double start = vtkTimerLog::GetUniversalTime();
+  filter->Update();
+  m.Seconds = vtkTimerLog::GetUniversalTime() - start;
+  const long peak = StatusKB("VmHWM:");
+  // Not counted: the pages of the libraries' code and other files the call maps in, which a
+  // process reads in once, the first time a step runs (RssFile grows by about 0.9 MiB in the
+  // first conversion of a process, by nothing in the next ones), not per triangle.
+  const long filePages = std::max(0L, StatusKB("RssFile:") - fileBefore);
+  m.PeakMB = (peak - before - filePages) / 1024.0;
+  vtkDataArray* stages = filter->GetOutput()->GetFieldData()->GetArray("TriToQuadStageSeconds");
+  m.Stages.assign(stages->GetNumberOfComponents(), 0.0);
+  for (int k = 0; k < stages->GetNumberOfComponents(); ++k)
   {
-    malloc_trim(0); // so that the peak counts pages this call touches, not reused free ones
-    std::ofstream("/proc/self/clear_refs") << "5"; // reset VmHWM to the current RSS
-    const long before = StatusKB("VmRSS:");
-    const long fileBefore = StatusKB("RssFile:");
-    vtkNew<vtkTriangleToQuadFilter> filter;
-    filter->SetInputData(mesh);
-    filter->SetAllQuadMode(mode);
-    filter->SetSmoothing(smoothing);
-    filter->SetComputeQuality(quality);
-    const double start = vtkTimerLog::GetUniversalTime();
-    filter->Update();
-    const double seconds = vtkTimerLog::GetUniversalTime() - start;
-    const long peak = StatusKB("VmHWM:");
-    // Not counted: the pages of the libraries' code and other files the call maps in, which a
-    // process reads in once, the first time a step runs (RssFile grows by about 0.9 MiB in the
-    // first conversion of a process, by nothing in the next ones), not per triangle.
-    const long filePages = std::max(0L, StatusKB("RssFile:") - fileBefore);
-    // Time: the best run; memory: the worst (the heap's layout varies from run to run).
-    best.PeakMB = std::max(best.PeakMB, (peak - before - filePages) / 1024.0);
-    if (repeat == 0 || seconds < best.Seconds)
-    {
-      best.Seconds = seconds;
-      vtkDataArray* stages = filter->GetOutput()->GetFieldData()->GetArray("TriToQuadStageSeconds");
-      best.Stages.assign(stages->GetNumberOfComponents(), 0.0);
-      for (int k = 0; k < stages->GetNumberOfComponents(); ++k)
-      {
-        best.Stages[k] = stages->GetComponent(0, k);
-      }
-      best.Quads = filter->GetOutput()->GetNumberOfCells();
-    }
+    m.Stages[k] = stages->GetComponent(0, k);
   }
-  return best;
+  m.Quads = filter->GetOutput()->GetNumberOfCells();
+  return m;
 }
 
+// One run of vtkPolyDataNormals (defaults, splitting off): its time.
 double RunNormals(vtkPolyData* mesh)
 {
-  double best = 0.0;
-  for (int repeat = 0; repeat < Repeats; ++repeat)
-  {
-    vtkNew<vtkPolyDataNormals> normals;
-    normals->SetInputData(mesh);
-    normals->SplittingOff();
-    const double start = vtkTimerLog::GetUniversalTime();
-    normals->Update();
-    const double seconds = vtkTimerLog::GetUniversalTime() - start;
-    best = repeat == 0 ? seconds : std::min(best, seconds);
-  }
-  return best;
+  vtkNew<vtkPolyDataNormals> normals;
+  normals->SetInputData(mesh);
+  normals->SplittingOff();
+  const double start = vtkTimerLog::GetUniversalTime();
+  normals->Update();
+  return vtkTimerLog::GetUniversalTime() - start;
 }
 
 // With --all-points, a row conforming with Smoothing All Points too; with --flip-walks, a row in
@@ -132,7 +121,6 @@ bool FlipWalksRows = false;
 void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
 {
   const vtkIdType n = mesh->GetNumberOfCells();
-  const double normals = RunNormals(mesh);
   struct Row
   {
     int Mode, Smoothing;
@@ -157,11 +145,37 @@ void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
     rows.push_back({ vtkTriangleToQuadFilter::FLIP_WALKS, vtkTriangleToQuadFilter::NEW_POINTS,
       false, Repeats, "flip walks" });
   }
-  for (const Row& row : rows)
+  // Round by round, vtkPolyDataNormals and then one run of each row, so that both sides of a
+  // ratio are measured in the same periods of the machine (on the 2-core VM a slow period can
+  // last longer than the 7 runs of one row: measured one side after the other, the ratio of the
+  // planar grid's quad-dominant row read 0.35 in one run of the benchmark, 0.24 in the next).
+  // Time: the best run of each; memory: the worst (the heap's layout varies from run to run).
+  std::vector<Measure> best(rows.size());
+  double normals = 0.0;
+  for (int round = 0; round < Repeats; ++round)
   {
-    const Measure m = RunFilter(mesh, row.Mode, row.Smoothing, row.Quality, row.Repeats);
+    const double seconds = RunNormals(mesh);
+    normals = round == 0 ? seconds : std::min(normals, seconds);
+    for (size_t i = 0; i < rows.size(); ++i)
+    {
+      if (round >= rows[i].Repeats)
+      {
+        continue;
+      }
+      const Measure m = RunFilter(mesh, rows[i].Mode, rows[i].Smoothing, rows[i].Quality);
+      const double peak = std::max(best[i].PeakMB, m.PeakMB);
+      if (round == 0 || m.Seconds < best[i].Seconds)
+      {
+        best[i] = m;
+      }
+      best[i].PeakMB = peak;
+    }
+  }
+  for (size_t i = 0; i < rows.size(); ++i)
+  {
+    const Measure& m = best[i];
     std::printf(
-      "| %s | %s | %lld | %s |", backend, name.c_str(), static_cast<long long>(n), row.Label);
+      "| %s | %s | %lld | %s |", backend, name.c_str(), static_cast<long long>(n), rows[i].Label);
     for (size_t k = 0; k < 11; ++k)
     {
       std::printf(" %.3f |", k < m.Stages.size() ? m.Stages[k] : 0.0);
