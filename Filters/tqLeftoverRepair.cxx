@@ -587,6 +587,27 @@ public:
   /// every maximum matching that the repair can still reach.
   bool Exhausted() const { return this->TreeExhausted; }
 
+  /**
+   * The alternating tree of the unpaired triangle root grown towards target (as a guided
+   * Augment) until `wanted` of candidates (sorted) are outer in it, or it is exhausted or has
+   * touched limit triangles: those candidates, in the order the search took them (nearest
+   * first). The tree stays for MoveHole until the next search. (Should it find an augmenting
+   * path, which a maximum matching has none of, the path is swapped: root is paired then.)
+   */
+  std::vector<Id> GrowTowards(Id root, const std::vector<vtkIdType>& candidates, size_t wanted,
+    vtkIdType limit, const double* target)
+  {
+    this->Collect = &candidates;
+    this->CollectWanted = wanted;
+    this->Collected.clear();
+    this->Augment(root, limit, target);
+    this->Collect = nullptr;
+    return this->Collected;
+  }
+
+  /// Gives the hole of the last search's tree to v, an outer triangle of it (GrowTowards).
+  void GiveHoleTo(Id v) { this->MoveHole(v); }
+
 private:
   // Augment's search, from the outer triangles in the queue (or the buckets, when guiding).
   bool Grow(vtkIdType limit)
@@ -599,6 +620,15 @@ private:
       if (this->StopAt && this->BordersStopAt(v))
       {
         return false; // (GatherPair: v is where the holes meet)
+      }
+      if (this->Collect &&
+        std::binary_search(this->Collect->begin(), this->Collect->end(), vtkIdType(v)))
+      {
+        this->Collected.push_back(v);
+        if (this->Collected.size() >= this->CollectWanted)
+        {
+          return false; // (GrowTowards: enough of the candidates are outer)
+        }
       }
       // Each search starts in a part of the mesh no step has read for a while, so most of what
       // it reads misses the caches, and each neighbour's reads wait for the one before (its
@@ -865,6 +895,10 @@ private:
   const LargeVector<Id>* StopAt = nullptr;
   Id Contact = -1;
   Id ContactAcross = -1;
+  // GrowTowards: the candidates, how many of them to find outer, those found.
+  const std::vector<vtkIdType>* Collect = nullptr;
+  size_t CollectWanted = 0;
+  std::vector<Id> Collected;
 
   // In AugmentAll: next became outer through the pair of a neighbour of v (key: v's). Guided, a
   // step away from the odd cycles waits in Later, a step towards them is taken now.
@@ -1658,6 +1692,53 @@ vtkIdType RepairLeftovers(const MeshTopology& topology,
 {
   return Repair(
     topology, admissible, mate, searchLimit, longPaths, monitor, report, gatherHoles, geometry);
+}
+
+//------------------------------------------------------------------------------
+struct HoleMover::Internals
+{
+  Internals(const MeshTopology& topology, const LargeVector<unsigned char>& admissible,
+    LargeVector<vtkIdType>& mate)
+    : Search(topology, admissible, mate)
+  {
+  }
+  AugmentingPathSearch Search;
+};
+
+HoleMover::HoleMover(const MeshTopology& topology, const LargeVector<unsigned char>& admissible,
+  LargeVector<vtkIdType>& mate, const RepairGeometry& geometry)
+  : State(new Internals(topology, admissible, mate))
+{
+  this->State->Search.SetGeometry(geometry);
+}
+
+HoleMover::~HoleMover() = default;
+
+std::vector<vtkIdType> HoleMover::Grow(vtkIdType hole, const std::vector<vtkIdType>& candidates,
+  const double target[3], std::size_t wanted, vtkIdType limit)
+{
+  this->Hole = hole;
+  const std::vector<Id> outer =
+    this->State->Search.GrowTowards(static_cast<Id>(hole), candidates, wanted, limit, target);
+  this->Outer.assign(outer.begin(), outer.end());
+  return this->Outer;
+}
+
+bool HoleMover::Exhausted() const
+{
+  return this->State->Search.Exhausted();
+}
+
+bool HoleMover::GiveHoleTo(vtkIdType v)
+{
+  if (this->Hole < 0 || this->State->Search.MateOf(this->Hole) >= 0 ||
+    std::find(this->Outer.begin(), this->Outer.end(), v) == this->Outer.end())
+  {
+    return false;
+  }
+  this->State->Search.GiveHoleTo(static_cast<Id>(v));
+  this->Hole = v;
+  return true;
 }
 
 //------------------------------------------------------------------------------

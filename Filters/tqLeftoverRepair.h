@@ -16,6 +16,7 @@
 #include "tqMonitor.h"              // for Monitor
 
 #include <cstddef> // for std::size_t
+#include <memory>  // for HoleMover's state
 #include <vector>  // for the qualities and mates
 
 namespace tritoquad
@@ -180,6 +181,37 @@ TRITOQUADFILTERS_EXPORT vtkIdType RepairLeftovers(const MeshTopology& topology,
   const LargeVector<float>& quality, LargeVector<vtkIdType>& mate, vtkIdType searchLimit = 4096,
   bool longPaths = true, Monitor* monitor = nullptr, RepairReport* report = nullptr,
   bool gatherHoles = false, const RepairGeometry& geometry = RepairGeometry());
+
+/**
+ * An unpaired triangle (a hole) moved onto another triangle along an even alternating path: the
+ * pairs along it are swapped, as many as before and each still admissible, and the hole is then
+ * on that triangle (what the repair does to bring two holes together, here for a distributed
+ * piece: BringHolesToSeams, tqSeams.h). Grow grows the hole's alternating tree (Edmonds' search,
+ * as the repair's) towards target (geometry needed) until `wanted` of candidates (triangle ids,
+ * sorted) are outer in it, the triangles the hole can be given to, or until the tree is
+ * exhausted or has touched limit triangles, and returns those (in the order the search reached
+ * them: nearest first). GiveHoleTo then moves the hole to one of them (false, and nothing
+ * changes, for another triangle). A Grow ends the tree of the one before. The state is the
+ * repair's: 32 bytes a triangle.
+ */
+class TRITOQUADFILTERS_EXPORT HoleMover
+{
+public:
+  HoleMover(const MeshTopology& topology, const LargeVector<unsigned char>& admissible,
+    LargeVector<vtkIdType>& mate, const RepairGeometry& geometry);
+  ~HoleMover();
+  std::vector<vtkIdType> Grow(vtkIdType hole, const std::vector<vtkIdType>& candidates,
+    const double target[3], std::size_t wanted, vtkIdType limit);
+  /// Whether the last Grow's tree was grown to its end.
+  bool Exhausted() const;
+  bool GiveHoleTo(vtkIdType v);
+
+private:
+  struct Internals;
+  std::unique_ptr<Internals> State;
+  vtkIdType Hole = -1;
+  std::vector<vtkIdType> Outer;
+};
 
 } // namespace tritoquad
 
