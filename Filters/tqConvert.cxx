@@ -261,6 +261,18 @@ QuadMesh ConvertSteps(
     result.HandOverEars = true;
     return result;
   }
+  // A distributed piece closed but for its seams, with one hole: it and such a piece across a
+  // seam bring their holes onto the two sides of one seam edge, so that stage 2 joins the two
+  // there (tqSeams.h).
+  if (seams && options.Mode == AllQuadMode::Conforming)
+  {
+    RepairGeometry geometry;
+    geometry.Points = points;
+    geometry.Triangles = tris;
+    geometry.NumberOfPoints = mesh.NumberOfPoints;
+    result.HoleBroughtToSeam = BringHolesToSeams(
+      *seams, points, tris, topology, pairable.empty() ? nullptr : &pairable, mate, geometry);
+  }
 
   // Step 5: stage 2, the output cells and new points. In FlipWalks mode the isolated
   // triangles are first walked through the quads until two meet (re-dividing a copy of the

@@ -100,6 +100,9 @@ struct QuadMesh : AllQuadMesh
   /// hand it to (-1: it stays). Nothing else is set then but PieceBoundaryPoints and the seconds.
   bool HandOverEars = false;
   std::vector<int> EarDestinations;
+  /// Distributed, Conforming: whether this piece's one hole is on a seam edge where the hole of
+  /// the piece across is too (BringHolesToSeams, tqSeams.h).
+  bool HoleBroughtToSeam = false;
   /// The topology (step 1).
   vtkIdType NumberOfEdges = 0;
   vtkIdType NumberOfBoundaryEdges = 0;

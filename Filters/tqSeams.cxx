@@ -1,11 +1,16 @@
 #include "tqSeams.h"
 
-#include "tqQuadFaces.h"     // QuadFaces
-#include "tqQuadTemplates.h" // HasOddSplitSides
+#include "tqLeftoverRepair.h" // HoleMover, RepairGeometry
+#include "tqQuadFaces.h"      // QuadFaces
+#include "tqQuadTemplates.h"  // HasOddSplitSides
+
+#include "vtkMath.h"
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
+#include <memory>
 #include <numeric>
 
 namespace tritoquad
@@ -344,6 +349,272 @@ vtkIdType CountIsolated(Communicator& comm, const LargeVector<vtkIdType>& mate,
   std::vector<std::int64_t> total(1, isolated);
   comm.AllSum(total);
   return static_cast<vtkIdType>(total[0]);
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+std::int64_t Bits(double x)
+{
+  std::int64_t b;
+  std::memcpy(&b, &x, sizeof(b));
+  return b;
+}
+double FromBits(std::int64_t b)
+{
+  double x;
+  std::memcpy(&x, &b, sizeof(x));
+  return x;
+}
+// How many of the seam triangles the two sides' trees reach outer before they agree on one: the
+// triangles of a seam edge need not both be outer (where the mesh's triangles fall into two
+// classes, half of each side's are), and the two trees come to the seam from either side.
+constexpr std::size_t SeamHoleCandidates = 32;
+} // namespace
+
+bool BringHolesToSeams(const PieceSeams& seams, const double* points, const vtkIdType* tris,
+  const MeshTopology& topology, const LargeVector<unsigned char>* admissible,
+  LargeVector<vtkIdType>& mate, const RepairGeometry& geometry)
+{
+  Communicator& comm = seams.GetCommunicator();
+  const int rank = comm.GetRank();
+  const vtkIdType n = topology.NumberOfTriangles;
+  // (1) Whether this piece takes part: its boundary is all manifold seams, and one hole is left.
+  // Its record: taking part, the hole's first point, the ranks across its seams.
+  vtkIdType hole = -1;
+  if (admissible && n > 0 && topology.NumberOfNonManifoldEdges == 0 &&
+    topology.NumberOfBoundaryEdges > 0 &&
+    seams.GetNumberOfLocalSeams() == topology.NumberOfBoundaryEdges &&
+    seams.GetNumberOfCoincidentBoundaryEdges() == 0)
+  {
+    vtkIdType holes = 0;
+    for (vtkIdType t = 0; t < n && holes < 2; ++t)
+    {
+      if (mate[t] < 0 && (*admissible)[t] != 0)
+      {
+        hole = holes++ == 0 ? t : hole;
+      }
+    }
+    hole = holes == 1 ? hole : -1;
+  }
+  // Per boundary half-edge: its seam and the rank across (manifold seams only).
+  std::vector<std::pair<vtkIdType, vtkIdType>> seamSides; // (half-edge, seam)
+  std::vector<int> across;
+  if (hole >= 0)
+  {
+    for (vtkIdType h = 0; h < 3 * n; ++h)
+    {
+      if (topology.Twin[h] < 0)
+      {
+        const vtkIdType s = seams.SeamOf(points, HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h));
+        const int other = s >= 0 ? seams.GetOtherRank(s) : -1;
+        if (other >= 0)
+        {
+          seamSides.emplace_back(h, s);
+          across.push_back(other);
+        }
+      }
+    }
+    std::sort(across.begin(), across.end());
+    across.erase(std::unique(across.begin(), across.end()), across.end());
+  }
+  std::vector<std::int64_t> record(1, hole >= 0 ? 1 : 0);
+  if (hole >= 0)
+  {
+    const double* x = points + 3 * tris[3 * hole];
+    record.insert(record.end(), { Bits(x[0]), Bits(x[1]), Bits(x[2]) });
+    record.insert(record.end(), across.begin(), across.end());
+  }
+  std::vector<std::int64_t> all, counts;
+  comm.AllGather(record, all, counts);
+
+  // (2) The pairs of pieces that move their holes, the same on every rank: each piece taking
+  // part, in rank order, with the lowest-ranked piece across its seams that takes part and has
+  // no partner yet.
+  const int size = comm.GetSize();
+  std::vector<std::size_t> start(size + 1, 0);
+  for (int r = 0; r < size; ++r)
+  {
+    start[r + 1] = start[r] + static_cast<std::size_t>(counts[r]);
+  }
+  auto takesPart = [&](int r) { return counts[r] > 0 && all[start[r]] == 1; };
+  auto holeOf = [&](int r, double x[3])
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      x[c] = FromBits(all[start[r] + 1 + c]);
+    }
+  };
+  std::vector<int> partner(size, -1);
+  for (int r = 0; r < size; ++r)
+  {
+    for (std::size_t k = start[r] + 4; takesPart(r) && partner[r] < 0 && k < start[r + 1]; ++k)
+    {
+      const int q = static_cast<int>(all[k]);
+      if (q > r && takesPart(q) && partner[q] < 0)
+      {
+        partner[r] = q;
+        partner[q] = r;
+      }
+    }
+  }
+  const int other = hole >= 0 ? partner[rank] : -1;
+
+  // (3) Where to grow towards: the seam edge between the two whose midpoint is nearest both
+  // holes (the sum of the distances, the lower rank's first: the same bits on both sides), and
+  // the candidates: this piece's triangles on the seams with the other.
+  std::vector<vtkIdType> candidates;
+  double target[3] = { 0.0, 0.0, 0.0 };
+  if (other >= 0)
+  {
+    double low[3], high[3];
+    holeOf(std::min(rank, other), low);
+    holeOf(std::max(rank, other), high);
+    double best = 0.0;
+    vtkIdType bestSeam = -1;
+    for (const auto& side : seamSides)
+    {
+      if (seams.GetOtherRank(side.second) != other)
+      {
+        continue;
+      }
+      const double* a = points + 3 * HalfEdgeStart(tris, side.first);
+      const double* b = points + 3 * HalfEdgeEnd(tris, side.first);
+      const double mid[3] = { 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]) };
+      const double d = std::sqrt(vtkMath::Distance2BetweenPoints(mid, low)) +
+        std::sqrt(vtkMath::Distance2BetweenPoints(mid, high));
+      if (bestSeam < 0 || d < best || (d == best && side.second < bestSeam))
+      {
+        best = d;
+        bestSeam = side.second;
+        std::copy(mid, mid + 3, target);
+      }
+      // Only a triangle with one seam edge: dividing one with two would split a second seam
+      // edge, whose quad on the other side would be odd with no odd partner near it.
+      const vtkIdType t = TriangleOf(side.first);
+      int boundarySides = 0;
+      for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+      {
+        boundarySides += topology.Twin[h] < 0 ? 1 : 0;
+      }
+      if (boundarySides == 1)
+      {
+        candidates.push_back(t);
+      }
+    }
+  }
+
+  // (4) Each side's tree reaches some of its seam triangles as outer (those it can give its hole
+  // to); the two agree on a seam edge whose two triangles both are: of those, the one the two
+  // reached soonest in all (the sum of its places in the two lists; the lower seam number on a
+  // tie). Exchanged as each side's list of seam numbers in the order its tree reached them,
+  // after whether the tree was grown to its end.
+  auto seamOf = [&](vtkIdType t) -> std::int64_t
+  {
+    for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
+    {
+      auto it =
+        std::lower_bound(seamSides.begin(), seamSides.end(), std::make_pair(h, vtkIdType(-1)));
+      if (it != seamSides.end() && it->first == h)
+      {
+        return it->second;
+      }
+    }
+    return -1;
+  };
+  // The other's record of an exchange every rank takes part in (empty without a partner).
+  auto exchange = [&](const std::vector<std::int64_t>& mine)
+  {
+    std::vector<std::int64_t> every, lengths;
+    comm.AllGather(mine, every, lengths);
+    std::vector<std::int64_t> theirs;
+    if (other >= 0)
+    {
+      std::size_t from = 0;
+      for (int r = 0; r < other; ++r)
+      {
+        from += static_cast<std::size_t>(lengths[r]);
+      }
+      theirs.assign(every.begin() + from, every.begin() + from + lengths[other]);
+    }
+    return theirs;
+  };
+  std::unique_ptr<HoleMover> mover;
+  std::vector<std::int64_t> mine(1, 0); // exhausted, then the seams reached
+  std::vector<vtkIdType> reached;       // the triangles of those seams
+  if (other >= 0)
+  {
+    mover.reset(new HoleMover(topology, *admissible, mate, geometry));
+    reached = mover->Grow(hole, candidates, target, SeamHoleCandidates, n);
+    mine[0] = mover->Exhausted() ? 1 : 0;
+    for (const vtkIdType t : reached)
+    {
+      mine.push_back(seamOf(t));
+    }
+  }
+  const std::vector<std::int64_t> theirs = exchange(mine);
+  vtkIdType agreed = -1; // this side's triangle of the edge the two agree on
+  std::size_t bestScore = 0;
+  for (std::size_t i = 1; i < mine.size() && !theirs.empty(); ++i)
+  {
+    for (std::size_t j = 1; j < theirs.size(); ++j)
+    {
+      if (theirs[j] == mine[i] &&
+        (agreed < 0 || i + j < bestScore || (i + j == bestScore && mine[i] < seamOf(agreed))))
+      {
+        bestScore = i + j;
+        agreed = reached[i - 1];
+      }
+    }
+  }
+  // (5) No edge in common: one side keeps its tree (one grown to its end, whose hole can go
+  // nowhere else; else the shorter list's, else the lower rank's) and the other grows a new one
+  // towards the keeper's seam edges, until one of its own triangles there is outer.
+  const bool haveLists = mine.size() > 1 && theirs.size() > 1;
+  const bool keeper = agreed < 0 && haveLists &&
+    (mine[0] != theirs[0]
+        ? mine[0] == 1
+        : (mine.size() != theirs.size() ? mine.size() < theirs.size() : rank < other));
+  std::vector<std::int64_t> second;
+  if (agreed < 0 && haveLists && !keeper)
+  {
+    std::vector<vtkIdType> across; // this side's triangles of the keeper's seam edges
+    double toward[3] = { target[0], target[1], target[2] };
+    for (const auto& side : seamSides)
+    {
+      const vtkIdType t = TriangleOf(side.first);
+      if (std::find(theirs.begin() + 1, theirs.end(), side.second) != theirs.end() &&
+        std::binary_search(candidates.begin(), candidates.end(), t))
+      {
+        across.push_back(t);
+        if (side.second == theirs[1]) // towards the keeper's first (nearest its hole)
+        {
+          const double* a = points + 3 * HalfEdgeStart(tris, side.first);
+          const double* b = points + 3 * HalfEdgeEnd(tris, side.first);
+          for (int c = 0; c < 3; ++c)
+          {
+            toward[c] = 0.5 * (a[c] + b[c]);
+          }
+        }
+      }
+    }
+    std::sort(across.begin(), across.end());
+    const std::vector<vtkIdType> found = mover->Grow(hole, across, toward, 1, n);
+    if (!found.empty())
+    {
+      agreed = found[0];
+      second.push_back(seamOf(agreed));
+    }
+  }
+  const std::vector<std::int64_t> answer = exchange(second);
+  if (keeper && !answer.empty())
+  {
+    for (std::size_t i = 1; i < mine.size(); ++i)
+    {
+      agreed = mine[i] == answer[0] ? reached[i - 1] : agreed;
+    }
+  }
+  return agreed >= 0 && mover && mover->GiveHoleTo(agreed);
 }
 
 //------------------------------------------------------------------------------

@@ -42,6 +42,7 @@
 namespace tritoquad
 {
 class QuadFaces;
+struct RepairGeometry;
 
 /// The collective operations the seams need. Every rank must make the same calls in the same
 /// order.
@@ -158,6 +159,26 @@ TRITOQUADFILTERS_EXPORT std::vector<int> SeamEarDestinations(const PieceSeams& s
  */
 TRITOQUADFILTERS_EXPORT vtkIdType CountIsolated(Communicator& comm,
   const LargeVector<vtkIdType>& mate, const LargeVector<unsigned char>& pairable);
+
+/**
+ * Collective, after stage 1 in Conforming mode: a piece whose boundary is all seams (a band of a
+ * closed surface) and that stage 1 left with one isolated triangle (a hole: an odd number of
+ * triangles, say) has nowhere of its own to end that triangle's last T-join path; stage 2 then
+ * joins it to another such piece across a seam (EvenSeamParity), with a path from wherever the
+ * hole is to the seam, and a search over the piece's quads for it. So two such pieces that share
+ * a seam (taken in rank order) move their holes, along alternating paths that keep every pair
+ * (HoleMover, tqLeftoverRepair.h), onto the two triangles of one seam edge: stage 2 divides both,
+ * their midpoint on that edge is common, and each side's two other odd quads are next to each
+ * other, so no path has to cross the seam. The edge is chosen among those that both sides' trees
+ * reach first, grown towards the seam edge nearest both holes; only triangles with one seam edge
+ * (an ear's second seam edge would be split too). Returns whether this piece's hole is then on the
+ * edge the two agreed on (moved there, or there already).
+ * admissible: the repair's admissible sides (nullptr where the repair did not run: then this
+ * piece takes part in the collective calls only).
+ */
+TRITOQUADFILTERS_EXPORT bool BringHolesToSeams(const PieceSeams& seams, const double* points,
+  const vtkIdType* tris, const MeshTopology& topology, const LargeVector<unsigned char>* admissible,
+  LargeVector<vtkIdType>& mate, const RepairGeometry& geometry);
 
 /**
  * Collective, stage 2 (b): split on this side every seam edge that some side splits.

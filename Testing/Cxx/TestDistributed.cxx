@@ -27,6 +27,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <random>
 #include <set>
 #include <thread>
@@ -451,6 +452,41 @@ CoreMesh Torus(int m, int seed)
   return torus;
 }
 
+// A closed torus (radii 1 and 0.35) meshed as a frontal mesher meshes a band: nv rings of nu
+// points around the axis (nv even), every other ring turned by half a step, joined by strips of
+// near-equilateral triangles (2 nu nv of them, every point in 6): every pair of neighbours makes
+// a convex quad.
+CoreMesh RowTorus(int nu, int nv)
+{
+  CoreMesh torus;
+  for (int j = 0; j < nv; ++j)
+  {
+    const double v = 2 * vtkMath::Pi() * j / nv;
+    for (int i = 0; i < nu; ++i)
+    {
+      const double u = 2 * vtkMath::Pi() * (i + 0.5 * (j % 2)) / nu;
+      torus.Coords.insert(torus.Coords.end(),
+        { (1 + 0.35 * std::cos(v)) * std::cos(u), (1 + 0.35 * std::cos(v)) * std::sin(u),
+          0.35 * std::sin(v) });
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<vtkIdType>((j % nv) * nu + (i % nu)); };
+  for (int j = 0; j < nv; ++j)
+  {
+    for (int i = 0; i < nu; ++i)
+    {
+      // Ring j's points i, i+1 and ring j+1's: on an even ring the next ring's point i lies
+      // between i and i+1, on an odd one between i-1 and i.
+      const vtkIdType a = id(i, j), b = id(i + 1, j);
+      const vtkIdType c = j % 2 == 0 ? id(i, j + 1) : id(i + 1, j + 1);
+      const vtkIdType d = j % 2 == 0 ? id(i + 1, j + 1) : id(i + 2, j + 1);
+      torus.Tris.insert(torus.Tris.end(), { a, b, c, b, d, c });
+      torus.NumberOfTriangles += 2;
+    }
+  }
+  return torus;
+}
+
 // Partitions by triangle centroid.
 std::array<double, 3> Centroid(const CoreMesh& mesh, vtkIdType t)
 {
@@ -865,5 +901,50 @@ TEST(Distributed, EarsOfAJaggedCutChangeSidesAndPairThere)
     }
     EXPECT_GT(ears, 0);
     EXPECT_GT(moves, 0);
+  }
+}
+
+TEST(Distributed, TwoBandsOfAClosedSurfaceDivideTheirHolesAtOneSeamEdge)
+{
+  // A torus cut in two tubes with an odd number of triangles each: each piece keeps one isolated
+  // triangle, and neither has a boundary of its own to end its T-join path on. The two bring
+  // their holes onto the two sides of one seam edge (BringHolesToSeams), so that stage 2 divides
+  // them there: no seam edge split for parity, paths as short as beside a boundary.
+  for (int seed : { 0, 3, 4 })
+  {
+    SCOPED_TRACE("torus " + std::to_string(seed));
+    const CoreMesh torus = RowTorus(60 + seed, 30);
+    std::vector<vtkIdType> order(torus.NumberOfTriangles);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+      [&](vtkIdType a, vtkIdType b) { return Centroid(torus, a)[0] < Centroid(torus, b)[0]; });
+    const vtkIdType half = torus.NumberOfTriangles / 2;
+    const vtkIdType first = half % 2 == 1 ? half : half + 1; // odd, and so is the rest
+    std::vector<int> pieceOf(torus.NumberOfTriangles, 1);
+    for (vtkIdType k = 0; k < first; ++k)
+    {
+      pieceOf[order[k]] = 0;
+    }
+    std::vector<Piece> pieces = Split(torus, pieceOf, 2);
+    ASSERT_EQ(pieces[0].Mesh.NumberOfTriangles % 2, 1);
+    ASSERT_EQ(pieces[1].Mesh.NumberOfTriangles % 2, 1);
+    ConvertTogether(pieces, tritoquad::Options());
+    ExpectSeamless(torus, pieces, true);
+    for (const Piece& p : pieces)
+    {
+      EXPECT_TRUE(p.Result.HoleBroughtToSeam);
+      EXPECT_EQ(p.Result.NumberOfDividedTriangles, 1);
+      EXPECT_EQ(p.Result.NumberOfSeamSplits, 0);
+      EXPECT_EQ(p.Result.NumberOfUnresolvedQuads, 0);
+    }
+    // Serial: a perfect matching, every triangle in a quad. Here two triangles are divided (3
+    // quads each, one pair fewer: 5 cells more) and each side's T-join path joins its divided
+    // triangle's two other neighbours around a corner (measured: 17 to 19 cells more in all;
+    // with the holes where the fronts left them, a seam edge split for parity and paths from
+    // each hole to it: 33 to 48).
+    const vtkIdType serial =
+      tritoquad::Convert(torus.Mesh(), tritoquad::Options()).GetNumberOfCells();
+    EXPECT_EQ(serial, torus.NumberOfTriangles / 2);
+    EXPECT_LE(CellsOf(pieces), serial + 24);
   }
 }
