@@ -15,7 +15,10 @@
  *    a hanging node), so a group of quads that has an odd number of odd quads and no boundary of
  *    its own is joined to one across the seam by splitting one seam edge between them; which
  *    ones is a T-join on the small graph of quad groups and seam edges, solved identically on
- *    every rank from the same gathered data;
+ *    every rank from the same gathered data; before that, two bands of a closed surface
+ *    (pieces bounded by seams only) left with one isolated triangle each bring those onto the
+ *    two sides of one seam edge (BringHolesToSeams), where the two divided triangles share the
+ *    midpoint and no path or parity split is needed;
  *  - which seam midpoints are hanging nodes: those that the other side outputs no point on.
  * A seam point has the same coordinates on both sides (a seam midpoint is the mean of the edge's
  * two ends, which does not depend on their order), and the smoothing does not move seam points.
