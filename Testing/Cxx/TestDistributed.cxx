@@ -412,6 +412,14 @@ vtkIdType CellsOf(const std::vector<Piece>& pieces)
   return cells;
 }
 
+// The point at angles u (around the axis) and v (around the tube) of the torus of radii 1 and 0.35.
+void AddTorusPoint(CoreMesh& torus, double u, double v)
+{
+  torus.Coords.insert(torus.Coords.end(),
+    { (1 + 0.35 * std::cos(v)) * std::cos(u), (1 + 0.35 * std::cos(v)) * std::sin(u),
+      0.35 * std::sin(v) });
+}
+
 // A closed torus (radii 1 and 0.35) of about 2 m^2 triangles, its points jittered along the
 // surface so that the front leaves triangles to divide.
 CoreMesh Torus(int m, int seed)
@@ -426,9 +434,7 @@ CoreMesh Torus(int m, int seed)
     {
       const double u = 2 * vtkMath::Pi() * (i + jitter(random)) / nu;
       const double v = 2 * vtkMath::Pi() * (j + jitter(random)) / nv;
-      torus.Coords.insert(torus.Coords.end(),
-        { (1 + 0.35 * std::cos(v)) * std::cos(u), (1 + 0.35 * std::cos(v)) * std::sin(u),
-          0.35 * std::sin(v) });
+      AddTorusPoint(torus, u, v);
     }
   }
   auto id = [&](int i, int j) { return static_cast<vtkIdType>((i % nu) * nv + (j % nv)); };
@@ -465,9 +471,7 @@ CoreMesh RowTorus(int nu, int nv)
     for (int i = 0; i < nu; ++i)
     {
       const double u = 2 * vtkMath::Pi() * (i + 0.5 * (j % 2)) / nu;
-      torus.Coords.insert(torus.Coords.end(),
-        { (1 + 0.35 * std::cos(v)) * std::cos(u), (1 + 0.35 * std::cos(v)) * std::sin(u),
-          0.35 * std::sin(v) });
+      AddTorusPoint(torus, u, v);
     }
   }
   auto id = [&](int i, int j) { return static_cast<vtkIdType>((j % nv) * nu + (i % nu)); };
