@@ -354,12 +354,7 @@ vtkIdType CountIsolated(Communicator& comm, const LargeVector<vtkIdType>& mate,
 //------------------------------------------------------------------------------
 namespace
 {
-std::int64_t Bits(double x)
-{
-  std::int64_t b;
-  std::memcpy(&b, &x, sizeof(b));
-  return b;
-}
+// A coordinate of a point key (PointKey).
 double FromBits(std::int64_t b)
 {
   double x;
@@ -421,8 +416,8 @@ bool BringHolesToSeams(const PieceSeams& seams, const double* points, const vtkI
   std::vector<std::int64_t> record(1, hole >= 0 ? 1 : 0);
   if (hole >= 0)
   {
-    const double* x = points + 3 * tris[3 * hole];
-    record.insert(record.end(), { Bits(x[0]), Bits(x[1]), Bits(x[2]) });
+    record.resize(4);
+    PointKey(points + 3 * tris[3 * hole], &record[1]);
     record.insert(record.end(), across.begin(), across.end());
   }
   std::vector<std::int64_t> all, counts;
@@ -463,6 +458,15 @@ bool BringHolesToSeams(const PieceSeams& seams, const double* points, const vtkI
   // (3) Where to grow towards: the seam edge between the two whose midpoint is nearest both
   // holes (the sum of the distances, the lower rank's first: the same bits on both sides), and
   // the candidates: this piece's triangles on the seams with the other.
+  auto midpointOf = [&](vtkIdType h, double mid[3])
+  {
+    const double* a = points + 3 * HalfEdgeStart(tris, h);
+    const double* b = points + 3 * HalfEdgeEnd(tris, h);
+    for (int c = 0; c < 3; ++c)
+    {
+      mid[c] = 0.5 * (a[c] + b[c]);
+    }
+  };
   std::vector<vtkIdType> candidates;
   double target[3] = { 0.0, 0.0, 0.0 };
   if (other >= 0)
@@ -478,9 +482,8 @@ bool BringHolesToSeams(const PieceSeams& seams, const double* points, const vtkI
       {
         continue;
       }
-      const double* a = points + 3 * HalfEdgeStart(tris, side.first);
-      const double* b = points + 3 * HalfEdgeEnd(tris, side.first);
-      const double mid[3] = { 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]) };
+      double mid[3];
+      midpointOf(side.first, mid);
       const double d = std::sqrt(vtkMath::Distance2BetweenPoints(mid, low)) +
         std::sqrt(vtkMath::Distance2BetweenPoints(mid, high));
       if (bestSeam < 0 || d < best || (d == best && side.second < bestSeam))
@@ -589,12 +592,7 @@ bool BringHolesToSeams(const PieceSeams& seams, const double* points, const vtkI
         across.push_back(t);
         if (side.second == theirs[1]) // towards the keeper's first (nearest its hole)
         {
-          const double* a = points + 3 * HalfEdgeStart(tris, side.first);
-          const double* b = points + 3 * HalfEdgeEnd(tris, side.first);
-          for (int c = 0; c < 3; ++c)
-          {
-            toward[c] = 0.5 * (a[c] + b[c]);
-          }
+          midpointOf(side.first, toward);
         }
       }
     }
