@@ -28,8 +28,9 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
     return static_cast<Id>(twin < 0 ? -1 : (quality[h] >= 0.0f ? twin / 3 : -2 - twin / 3));
   };
   LargeVector<Id> front, next, forced;
-  LargeVector<Id> byDegree[3];              // front triangles with 1, 2, 3 free neighbours
-  LargeVector<unsigned char> inFront(n, 0); // set while a triangle is on the next front
+  LargeVector<Id> byDegree[3];        // front triangles with 1, 2, 3 free neighbours
+  LargeVector<unsigned char> inFront; // set while a triangle is on the next front
+  AssignLarge<unsigned char>(inFront, n, 0);
 
   // Unpaired admissible neighbours of each unpaired triangle, kept as pairs are made (join): the
   // front asks for it several times per triangle (its order, Karp and Sipser's forced moves), and

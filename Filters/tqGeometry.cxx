@@ -85,7 +85,7 @@ double QuadQuality(
 vtkIdType MarkUsableTriangles(const double* points, const vtkIdType* tris,
   vtkIdType numberOfTriangles, LargeVector<unsigned char>& usable)
 {
-  usable.assign(numberOfTriangles, 1);
+  AssignLarge<unsigned char>(usable, numberOfTriangles, 1);
   vtkSMPTools::For(0, numberOfTriangles,
     [&](vtkIdType begin, vtkIdType end)
     {

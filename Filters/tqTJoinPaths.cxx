@@ -65,7 +65,8 @@ public:
   bool Run(bool alongStrips, bool farSearches, const std::vector<vtkIdType>* lookAt)
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
-    LargeVector<unsigned char> odd(n, 0);
+    LargeVector<unsigned char> odd;
+    AssignLarge<unsigned char>(odd, n, 0);
     LargeVector<vtkIdType> oddQuads;
     auto look = [&](vtkIdType t)
     {

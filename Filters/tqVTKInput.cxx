@@ -236,7 +236,8 @@ PointIdReport CheckPointIds(vtkPolyData* input)
   auto outOfRange = [numberOfPoints](vtkIdType id)
   { return static_cast<std::uint64_t>(id) >= static_cast<std::uint64_t>(numberOfPoints); };
   PointIdReport report;
-  LargeVector<unsigned char> used(numberOfPoints, 0);
+  LargeVector<unsigned char> used;
+  AssignLarge<unsigned char>(used, numberOfPoints, 0);
   for (vtkCellArray* cells :
     { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
   {
