@@ -34,25 +34,32 @@ void BuildMeshTopology(
   auto low = [tris](vtkIdType h) { return std::min(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
   auto high = [tris](vtkIdType h)
   { return std::max(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
+  // (Triangle by triangle: a half-edge's place in its triangle is then a constant.)
+  auto forEachHalfEdgeLow = [tris, numberOfTriangles](auto&& visit)
+  {
+    for (vtkIdType t = 0; t < numberOfTriangles; ++t)
+    {
+      const vtkIdType a = tris[3 * t], b = tris[3 * t + 1], c = tris[3 * t + 2];
+      visit(3 * t, std::min(a, b));
+      visit(3 * t + 1, std::min(b, c));
+      visit(3 * t + 2, std::min(c, a));
+    }
+  };
   LargeVector<std::int32_t> bucketStart;
   AssignLarge<std::int32_t>(bucketStart, numberOfPoints + 1, 0);
-  for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
-  {
-    ++bucketStart[low(h) + 1];
-  }
+  forEachHalfEdgeLow([&](vtkIdType, vtkIdType low) { ++bucketStart[low + 1]; });
   for (vtkIdType p = 0; p < numberOfPoints; ++p)
   {
     bucketStart[p + 1] += bucketStart[p];
   }
   LargeVector<std::int32_t> uses; // half-edges, bucket by bucket
-  AssignLarge<std::int32_t>(uses, numberOfHalfEdges, 0);
+  ReserveLarge(uses, numberOfHalfEdges);
+  uses.resize(numberOfHalfEdges);
   LargeVector<std::int32_t> perBucket;
   ReserveLarge(perBucket, numberOfPoints);
   perBucket.assign(bucketStart.begin(), bucketStart.end() - 1);
-  for (vtkIdType h = 0; h < numberOfHalfEdges; ++h)
-  {
-    uses[perBucket[low(h)]++] = static_cast<std::int32_t>(h); // ascending h within each bucket
-  }
+  forEachHalfEdgeLow( // ascending h within each bucket
+    [&](vtkIdType h, vtkIdType low) { uses[perBucket[low]++] = static_cast<std::int32_t>(h); });
 
   // Within each bucket, order by the higher point (stable: ties stay in ascending half-edge
   // order), so that the uses of one edge are consecutive. Record for each half-edge its twin, and
@@ -148,7 +155,7 @@ void BuildMeshTopology(
   }
   ReserveLarge(topology.EdgeOf, numberOfHalfEdges);
   topology.EdgeOf.resize(numberOfHalfEdges);
-  topology.UseCount.assign(numberOfEdges, 0);
+  AssignLarge<unsigned char>(topology.UseCount, numberOfEdges, 0);
   vtkSMPTools::For(0, numberOfPoints,
     [&](vtkIdType begin, vtkIdType end)
     {
