@@ -19,7 +19,7 @@ constexpr int BitsPerAxis = 10;
 constexpr int DigitBits = 10;
 
 // The bits of x (BitsPerAxis of them) spread to every third bit.
-std::uint32_t Spread(std::uint32_t x)
+constexpr std::uint32_t Spread(std::uint32_t x)
 {
   x &= 0x3FF;
   x = (x | (x << 16)) & 0x030000FF;
@@ -28,6 +28,21 @@ std::uint32_t Spread(std::uint32_t x)
   x = (x | (x << 2)) & 0x09249249;
   return x;
 }
+
+// Spread of every cell coordinate, looked up (4 KiB): the codes of a million triangles and their
+// points are 4.5 million spreads.
+struct SpreadTable
+{
+  std::uint32_t Value[1 << BitsPerAxis] = {};
+  constexpr SpreadTable()
+  {
+    for (std::uint32_t x = 0; x < (1u << BitsPerAxis); ++x)
+    {
+      this->Value[x] = Spread(x);
+    }
+  }
+};
+constexpr SpreadTable Spreads;
 
 // Each point's cell in the cube around the finite points (BitsPerAxis bits per axis; non-finite
 // coordinates: the last cell), so that the triangles' codes read 6 bytes per corner, not 24.
@@ -81,7 +96,7 @@ void MortonCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCode
   LargeVector<std::uint16_t> cells;
   PointCells(mesh.Points, mesh.NumberOfPoints, cells);
   auto code = [](std::uint32_t x, std::uint32_t y, std::uint32_t z)
-  { return Spread(x) | (Spread(y) << 1) | (Spread(z) << 2); };
+  { return Spreads.Value[x] | (Spreads.Value[y] << 1) | (Spreads.Value[z] << 2); };
   ReserveLarge(pointCode, mesh.NumberOfPoints);
   pointCode.resize(mesh.NumberOfPoints);
   vtkSMPTools::For(0, mesh.NumberOfPoints,
