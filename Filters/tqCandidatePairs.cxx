@@ -163,8 +163,11 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
   const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(options.FeatureAngle));
 
   // Each manifold edge is scored once, from its lower half-edge, and written to both: its
-  // corners are gathered into a batch, and each full batch scored at once.
-  vtkSMPTools::For(0, numberOfHalfEdges,
+  // corners are gathered into a batch, and each full batch scored at once. The half-edges are
+  // taken triangle by triangle, so that a triangle's corners are read once for its three edges
+  // and a half-edge's place in its triangle is a constant, not a remainder.
+  constexpr int Next[3] = { 1, 2, 0 }, Previous[3] = { 2, 0, 1 };
+  vtkSMPTools::For(0, topology.NumberOfTriangles,
     [&](vtkIdType begin, vtkIdType end)
     {
       CandidateBatch batch;
@@ -182,40 +185,50 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
         }
         batch.Size = 0;
       };
-      for (vtkIdType h = begin; h < end; ++h)
+      for (vtkIdType t = begin; t < end; ++t)
       {
-        const vtkIdType twin = topology.Twin[h];
-        if (twin < h)
-        {
-          continue; // boundary, non-manifold, or scored from the twin
-        }
-        const vtkIdType t = TriangleOf(h);
-        const vtkIdType u = TriangleOf(twin);
-        if (options.Usable && (!options.Usable[t] || !options.Usable[u]))
+        if (options.Usable && !options.Usable[t])
         {
           continue;
         }
-        if (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u])
+        const vtkIdType* corners = tris + 3 * t;
+        const double* x[3] = { points + 3 * corners[0], points + 3 * corners[1],
+          points + 3 * corners[2] };
+        for (int i = 0; i < 3; ++i)
         {
-          continue;
-        }
-        // Consistent orientation: the neighbour runs the common edge the other way.
-        if (HalfEdgeStart(tris, h) != HalfEdgeEnd(tris, twin))
-        {
-          continue;
-        }
-        // The quad's corners: B, C, A of triangle t (its half-edge h runs from A to B) and W of
-        // u.
-        vtkIdType ids[4];
-        QuadCorners(tris, topology, h, ids);
-        for (int k = 0; k < 4; ++k)
-        {
-          batch.Set(batch.Size, k, points + 3 * ids[k]);
-        }
-        batch.HalfEdge[batch.Size++] = h;
-        if (batch.Size == BatchSize)
-        {
-          flush();
+          const vtkIdType h = 3 * t + i;
+          const vtkIdType twin = topology.Twin[h];
+          if (twin < h)
+          {
+            continue; // boundary, non-manifold, or scored from the twin
+          }
+          const vtkIdType u = TriangleOf(twin);
+          const int j = static_cast<int>(twin - 3 * u);
+          if (options.Usable && !options.Usable[u])
+          {
+            continue;
+          }
+          if (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u])
+          {
+            continue;
+          }
+          // Consistent orientation: the neighbour runs the common edge the other way.
+          const vtkIdType* other = tris + 3 * u;
+          if (corners[i] != other[Next[j]])
+          {
+            continue;
+          }
+          // The quad's corners (QuadCorners): B, C, A of triangle t (its half-edge h runs from A
+          // to B) and W of u.
+          batch.Set(batch.Size, 0, x[Next[i]]);
+          batch.Set(batch.Size, 1, x[Previous[i]]);
+          batch.Set(batch.Size, 2, x[i]);
+          batch.Set(batch.Size, 3, points + 3 * other[Previous[j]]);
+          batch.HalfEdge[batch.Size++] = h;
+          if (batch.Size == BatchSize)
+          {
+            flush();
+          }
         }
       }
       flush();
