@@ -7,6 +7,7 @@
 #include "vtkSMPTools.h"
 
 #include <cmath>
+#include <cstring> // for the lanes' loads
 
 #if defined(__SSE2__)
 #include <emmintrin.h> // x86-64's baseline: two doubles per operation
@@ -58,91 +59,93 @@ struct alignas(16) CandidateBatch : CornerLanes<BatchSize>
 };
 
 #if defined(__SSE2__)
-// CandidateScore of candidates j and j + 1, in the same operations in the same order (so the same
-// values to the last bit; tested), their branches as masks.
-void ScoreTwo(CandidateBatch& batch, int j, double cosFeature)
+// CandidateScore of the candidates j to j + lanes - 1 (V: lanes of doubles, tqGeometry.h), in
+// the same operations in the same order (so the same values to the last bit; tested), their
+// branches as masks.
+template <class V>
+inline void ScoreLanes(CandidateBatch& batch, int j, double cosFeature)
 {
-  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
-  __m128d p[4][3];
+  const V zero = LaneSplat<V>(0.0), one = LaneSplat<V>(1.0);
+  V p[4][3];
   for (int k = 0; k < 4; ++k)
   {
     for (int c = 0; c < 3; ++c)
     {
-      p[k][c] = _mm_load_pd(&batch.Corner[3 * k + c][j]);
+      std::memcpy(&p[k][c], &batch.Corner[3 * k + c][j], sizeof(V));
     }
   }
   // The feature test (CandidateScore).
-  __m128d ab[3], ac[3], ba[3], bw[3], nt[3], nu[3], n[3];
+  V ab[3], ac[3], ba[3], bw[3], nt[3], nu[3], n[3];
   for (int k = 0; k < 3; ++k)
   {
-    ab[k] = _mm_sub_pd(p[0][k], p[2][k]);
-    ac[k] = _mm_sub_pd(p[1][k], p[2][k]);
-    ba[k] = _mm_xor_pd(ab[k], _mm_set1_pd(-0.0)); // -ab, as CandidateScore
-    bw[k] = _mm_sub_pd(p[3][k], p[0][k]);
+    ab[k] = p[0][k] - p[2][k];
+    ac[k] = p[1][k] - p[2][k];
+    ba[k] = -ab[k];
+    bw[k] = p[3][k] - p[0][k];
   }
   LaneCross(ab, ac, nt);
   LaneCross(ba, bw, nu);
-  const __m128d lt = _mm_sqrt_pd(LaneDot(nt, nt));
-  const __m128d lu = _mm_sqrt_pd(LaneDot(nu, nu));
-  __m128d valid = _mm_and_pd(_mm_cmpgt_pd(lt, zero), _mm_cmpgt_pd(lu, zero));
-  valid = _mm_andnot_pd(
-    _mm_cmplt_pd(LaneDot(nt, nu), _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(cosFeature), lt), lu)), valid);
+  const V lt = LaneSqrt(LaneDot(nt, nt));
+  const V lu = LaneSqrt(LaneDot(nu, nu));
+  V valid = LaneAnd(LaneGreater(lt, zero), LaneGreater(lu, zero));
+  valid = LaneAndNot(LaneLess(LaneDot(nt, nu), (LaneSplat<V>(cosFeature) * lt) * lu), valid);
   for (int k = 0; k < 3; ++k)
   {
-    n[k] = _mm_add_pd(_mm_mul_pd(nt[k], lu), _mm_mul_pd(nu[k], lt));
+    n[k] = nt[k] * lu + nu[k] * lt;
   }
   // The shape (QuadQuality): every corner strictly convex about n, and the worst one's turn.
-  const __m128d normal2 = LaneDot(n, n);
-  valid = _mm_and_pd(valid, _mm_cmpgt_pd(normal2, zero));
-  __m128d side[4][3], length2[4];
+  const V normal2 = LaneDot(n, n);
+  valid = LaneAnd(valid, LaneGreater(normal2, zero));
+  V side[4][3], length2[4];
   for (int i = 0; i < 4; ++i)
   {
     for (int c = 0; c < 3; ++c)
     {
-      side[i][c] = _mm_sub_pd(p[(i + 1) % 4][c], p[i][c]);
+      side[i][c] = p[(i + 1) % 4][c] - p[i][c];
     }
     length2[i] = LaneDot(side[i], side[i]);
   }
-  const __m128d minimumSine2 = _mm_set1_pd(MinimumCornerSine * MinimumCornerSine);
-  __m128d worstDot2 = zero, worstLengths2 = one;
+  const V minimumSine2 = LaneSplat<V>(MinimumCornerSine * MinimumCornerSine);
+  V worstDot2 = zero, worstLengths2 = one;
   for (int i = 0; i < 4; ++i)
   {
     const int previous = (i + 3) % 4;
-    const __m128d lengths2 = _mm_mul_pd(length2[i], length2[previous]);
-    __m128d turnAxis[3];
+    const V lengths2 = length2[i] * length2[previous];
+    V turnAxis[3];
     LaneCross(side[previous], side[i], turnAxis);
-    const __m128d turn = LaneDot(turnAxis, n);
-    valid = _mm_and_pd(valid, _mm_cmpgt_pd(lengths2, zero));
-    valid = _mm_and_pd(valid, _mm_cmpgt_pd(turn, zero));
-    valid = _mm_and_pd(valid,
-      _mm_cmpgt_pd(
-        _mm_mul_pd(turn, turn), _mm_mul_pd(_mm_mul_pd(minimumSine2, lengths2), normal2)));
-    const __m128d d = LaneDot(side[i], side[previous]);
-    const __m128d dot2 = _mm_mul_pd(d, d);
-    const __m128d worse =
-      _mm_cmpgt_pd(_mm_mul_pd(dot2, worstLengths2), _mm_mul_pd(worstDot2, lengths2));
+    const V turn = LaneDot(turnAxis, n);
+    valid = LaneAnd(valid, LaneGreater(lengths2, zero));
+    valid = LaneAnd(valid, LaneGreater(turn, zero));
+    valid = LaneAnd(valid, LaneGreater(turn * turn, (minimumSine2 * lengths2) * normal2));
+    const V d = LaneDot(side[i], side[previous]);
+    const V dot2 = d * d;
+    const V worse = LaneGreater(dot2 * worstLengths2, worstDot2 * lengths2);
     worstDot2 = LaneSelect(worse, dot2, worstDot2);
     worstLengths2 = LaneSelect(worse, lengths2, worstLengths2);
   }
   // ArcSineOfRoot of min(1, worstDot2 / worstLengths2), and eta.
-  const __m128d deviation =
-    LaneArcSineOfRoot(_mm_min_pd(_mm_div_pd(worstDot2, worstLengths2), one));
-  const __m128d eta =
-    _mm_max_pd(_mm_sub_pd(one, _mm_mul_pd(deviation, _mm_set1_pd(2.0 / vtkMath::Pi()))), zero);
-  _mm_store_pd(&batch.Score[j], LaneSelect(valid, eta, _mm_set1_pd(-1.0)));
+  const V deviation = LaneArcSineOfRoot(LaneMin(worstDot2 / worstLengths2, one));
+  const V eta = LaneMax(one - deviation * LaneSplat<V>(2.0 / vtkMath::Pi()), zero);
+  const V score = LaneSelect(valid, eta, LaneSplat<V>(-1.0));
+  std::memcpy(&batch.Score[j], &score, sizeof(V));
+}
+
+// Scores of every candidate in a batch, lanes of V at once (the last ones padded).
+template <class V>
+inline void ScoreInLanes(CandidateBatch& batch, double cosFeature)
+{
+  constexpr int Lanes = static_cast<int>(sizeof(V) / sizeof(double));
+  batch.PadTo(Lanes); // (only the last batch of a range is not full)
+  for (int j = 0; j < batch.Size; j += Lanes)
+  {
+    ScoreLanes<V>(batch, j, cosFeature);
+  }
 }
 #endif
 
-// CandidateScore of every candidate in the batch.
-void ScoreBatch(CandidateBatch& batch, double cosFeature)
+// ... and one by one, where there are no lanes.
+inline void ScoreOneByOne(CandidateBatch& batch, double cosFeature)
 {
-#if defined(__SSE2__)
-  batch.PadToEven(); // (only the last batch of a range is odd)
-  for (int j = 0; j < batch.Size; j += 2)
-  {
-    ScoreTwo(batch, j, cosFeature);
-  }
-#else
   for (int j = 0; j < batch.Size; ++j)
   {
     double x[4][3];
@@ -150,9 +153,140 @@ void ScoreBatch(CandidateBatch& batch, double cosFeature)
     const double* const corners[4] = { x[0], x[1], x[2], x[3] };
     batch.Score[j] = CandidateScore(corners, cosFeature);
   }
-#endif
 }
+
+// What the scoring of a range of triangles reads and writes.
+struct CandidateJob
+{
+  const double* Points;
+  const vtkIdType* Triangles;
+  const MeshTopology& Topology;
+  const PairingOptions& Options;
+  double CosFeature;
+  LargeVector<float>& Quality;
+};
+
+// Each manifold edge of the triangles [begin, end) is scored once, from its lower half-edge, and
+// written to both: its corners are gathered into a batch, and each full batch scored at once
+// (scoreBatch). The half-edges are taken triangle by triangle, so that a triangle's corners are
+// read once for its three edges and a half-edge's place in its triangle is a constant, not a
+// remainder.
+template <class ScoreBatch>
+inline void ScoreRange(
+  const CandidateJob& job, vtkIdType begin, vtkIdType end, ScoreBatch&& scoreBatch)
+{
+  constexpr int Next[3] = { 1, 2, 0 }, Previous[3] = { 2, 0, 1 };
+  const double* points = job.Points;
+  const vtkIdType* tris = job.Triangles;
+  const MeshTopology& topology = job.Topology;
+  const PairingOptions& options = job.Options;
+  CandidateBatch batch;
+  auto flush = [&]()
+  {
+    scoreBatch(batch, job.CosFeature);
+    for (int j = 0; j < batch.Size; ++j)
+    {
+      const double eta = batch.Score[j];
+      if (eta >= 0.0 && eta >= options.MinimumQuality)
+      {
+        const vtkIdType h = batch.HalfEdge[j];
+        job.Quality[h] = job.Quality[topology.Twin[h]] = static_cast<float>(eta);
+      }
+    }
+    batch.Size = 0;
+  };
+  for (vtkIdType t = begin; t < end; ++t)
+  {
+    if (options.Usable && !options.Usable[t])
+    {
+      continue;
+    }
+    const vtkIdType* corners = tris + 3 * t;
+    const double* x[3] = { points + 3 * corners[0], points + 3 * corners[1],
+      points + 3 * corners[2] };
+    for (int i = 0; i < 3; ++i)
+    {
+      const vtkIdType h = 3 * t + i;
+      const vtkIdType twin = topology.Twin[h];
+      if (twin < h)
+      {
+        continue; // boundary, non-manifold, or scored from the twin
+      }
+      const vtkIdType u = TriangleOf(twin);
+      const int j = static_cast<int>(twin - 3 * u);
+      if (options.Usable && !options.Usable[u])
+      {
+        continue;
+      }
+      if (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u])
+      {
+        continue;
+      }
+      // Consistent orientation: the neighbour runs the common edge the other way.
+      const vtkIdType* other = tris + 3 * u;
+      if (corners[i] != other[Next[j]])
+      {
+        continue;
+      }
+      // The quad's corners (QuadCorners): B, C, A of triangle t (its half-edge h runs from A
+      // to B) and W of u.
+      batch.Set(batch.Size, 0, x[Next[i]]);
+      batch.Set(batch.Size, 1, x[Previous[i]]);
+      batch.Set(batch.Size, 2, x[i]);
+      batch.Set(batch.Size, 3, points + 3 * other[Previous[j]]);
+      batch.HalfEdge[batch.Size++] = h;
+      if (batch.Size == BatchSize)
+      {
+        flush();
+      }
+    }
+  }
+  flush();
+}
+
+#if defined(TRITOQUAD_HAVE_FOUR_LANES)
+// Four lanes at once where the processor has AVX2, eight where it has AVX-512 (chosen at run time
+// for the whole range; the build's baseline is SSE2): the same values, without FMA, whose fused
+// roundings would change them. On the 1M frontal square the candidates took 0.053 s in two
+// lanes, 0.049 s in four and 0.044 s in eight.
+__attribute__((target("avx2"), flatten)) void ScoreRangeInFourLanes(
+  const CandidateJob& job, vtkIdType begin, vtkIdType end)
+{
+  ScoreRange(job, begin, end, ScoreInLanes<FourLanes>);
+}
+__attribute__((target("avx512f"), flatten)) void ScoreRangeInEightLanes(
+  const CandidateJob& job, vtkIdType begin, vtkIdType end)
+{
+  ScoreRange(job, begin, end, ScoreInLanes<EightLanes>);
+}
+#endif
 } // namespace
+
+//------------------------------------------------------------------------------
+int ScoringLanes(int maximum)
+{
+  const int limit = maximum > 0 ? maximum : 8;
+#if defined(TRITOQUAD_HAVE_FOUR_LANES)
+  // (libgcc's checks include the system's support of the wider registers.)
+  static const bool avx512 = (__builtin_cpu_init(), __builtin_cpu_supports("avx512f"));
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (limit >= 8 && avx512)
+  {
+    return 8;
+  }
+  if (limit >= 4 && avx2)
+  {
+    return 4;
+  }
+#endif
+#if defined(__SSE2__)
+  if (limit >= 2)
+  {
+    return 2;
+  }
+#endif
+  return 1;
+}
 
 //------------------------------------------------------------------------------
 void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const MeshTopology& topology,
@@ -162,76 +296,31 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
   AssignLarge(quality, numberOfHalfEdges, -1.0f);
   const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(options.FeatureAngle));
 
-  // Each manifold edge is scored once, from its lower half-edge, and written to both: its
-  // corners are gathered into a batch, and each full batch scored at once. The half-edges are
-  // taken triangle by triangle, so that a triangle's corners are read once for its three edges
-  // and a half-edge's place in its triangle is a constant, not a remainder.
-  constexpr int Next[3] = { 1, 2, 0 }, Previous[3] = { 2, 0, 1 };
+  const CandidateJob job{ points, tris, topology, options, cosFeature, quality };
+  const int lanes = ScoringLanes(options.MaximumLanes);
   vtkSMPTools::For(0, topology.NumberOfTriangles,
     [&](vtkIdType begin, vtkIdType end)
     {
-      CandidateBatch batch;
-      auto flush = [&]()
+#if defined(TRITOQUAD_HAVE_FOUR_LANES)
+      if (lanes == 8)
       {
-        ScoreBatch(batch, cosFeature);
-        for (int j = 0; j < batch.Size; ++j)
-        {
-          const double eta = batch.Score[j];
-          if (eta >= 0.0 && eta >= options.MinimumQuality)
-          {
-            const vtkIdType h = batch.HalfEdge[j];
-            quality[h] = quality[topology.Twin[h]] = static_cast<float>(eta);
-          }
-        }
-        batch.Size = 0;
-      };
-      for (vtkIdType t = begin; t < end; ++t)
-      {
-        if (options.Usable && !options.Usable[t])
-        {
-          continue;
-        }
-        const vtkIdType* corners = tris + 3 * t;
-        const double* x[3] = { points + 3 * corners[0], points + 3 * corners[1],
-          points + 3 * corners[2] };
-        for (int i = 0; i < 3; ++i)
-        {
-          const vtkIdType h = 3 * t + i;
-          const vtkIdType twin = topology.Twin[h];
-          if (twin < h)
-          {
-            continue; // boundary, non-manifold, or scored from the twin
-          }
-          const vtkIdType u = TriangleOf(twin);
-          const int j = static_cast<int>(twin - 3 * u);
-          if (options.Usable && !options.Usable[u])
-          {
-            continue;
-          }
-          if (options.RegionLabels && options.RegionLabels[t] != options.RegionLabels[u])
-          {
-            continue;
-          }
-          // Consistent orientation: the neighbour runs the common edge the other way.
-          const vtkIdType* other = tris + 3 * u;
-          if (corners[i] != other[Next[j]])
-          {
-            continue;
-          }
-          // The quad's corners (QuadCorners): B, C, A of triangle t (its half-edge h runs from A
-          // to B) and W of u.
-          batch.Set(batch.Size, 0, x[Next[i]]);
-          batch.Set(batch.Size, 1, x[Previous[i]]);
-          batch.Set(batch.Size, 2, x[i]);
-          batch.Set(batch.Size, 3, points + 3 * other[Previous[j]]);
-          batch.HalfEdge[batch.Size++] = h;
-          if (batch.Size == BatchSize)
-          {
-            flush();
-          }
-        }
+        ScoreRangeInEightLanes(job, begin, end);
+        return;
       }
-      flush();
+      if (lanes == 4)
+      {
+        ScoreRangeInFourLanes(job, begin, end);
+        return;
+      }
+#endif
+#if defined(__SSE2__)
+      if (lanes == 2)
+      {
+        ScoreRange(job, begin, end, ScoreInLanes<__m128d>);
+        return;
+      }
+#endif
+      ScoreRange(job, begin, end, ScoreOneByOne);
     });
 }
 

@@ -30,13 +30,23 @@ struct PairingOptions
   const double* RegionLabels = nullptr;
   /// Optional per-triangle flags: only triangles with a non-zero flag are paired.
   const unsigned char* Usable = nullptr;
+  /// At most this many candidates scored at once (1, 2, 4 or 8; 0: as many as the processor
+  /// can, see ScoringLanes). The scores are the same whatever the width; the tests check each.
+  int MaximumLanes = 0;
 };
+
+/**
+ * How many candidates ScoreCandidatePairs scores at once when asked for at most maximum (0: no
+ * limit): 8 where the processor has AVX-512, 4 where it has AVX2 (both chosen at run time, GCC and
+ * Clang on x86-64), 2 with SSE2 (x86-64's baseline), else 1.
+ */
+TRITOQUADFILTERS_EXPORT int ScoringLanes(int maximum = 0);
 
 /**
  * The score of one candidate pair from its quad's corners (B, C, A, W: QuadCorners): its eta
  * (QuadQuality about the mean of the two triangles' normals) when the normals differ by at most
  * the feature angle (cosFeature: its cosine) and the quad is strictly convex, else -1.
- * ScoreCandidatePairs computes the same, two candidates at a time where SSE2 is there.
+ * ScoreCandidatePairs computes the same, several candidates at a time (ScoringLanes).
  */
 TRITOQUADFILTERS_EXPORT double CandidateScore(const double* const corners[4], double cosFeature);
 

@@ -26,6 +26,9 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h> // for LaneCross, LaneDot (x86-64's baseline)
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h> // for FourLanes (AVX2)
+#endif
 #endif
 
 namespace tritoquad
@@ -116,63 +119,199 @@ struct alignas(16) CornerLanes
       }
     }
   }
-  /// Room for the pairs: an odd count gets its last quad a second time (Size < N), uncounted.
-  void PadToEven()
+  /// Room for lanes of `lanes` quads (N a multiple of it): the last quad repeated up to the next
+  /// multiple of lanes (beyond Size, uncounted).
+  void PadTo(int lanes)
   {
-    if (this->Size % 2 == 1)
+    for (int j = this->Size; j % lanes != 0; ++j)
     {
       for (int k = 0; k < 12; ++k)
       {
-        this->Corner[k][this->Size] = this->Corner[k][this->Size - 1];
+        this->Corner[k][j] = this->Corner[k][this->Size - 1];
       }
     }
   }
 };
 
 #if defined(__SSE2__)
-/// vtkMath::Cross and vtkMath::Dot on two lanes at once (CornerLanes), in their operations and
-/// order: the same values as the one-by-one code.
-inline void LaneCross(const __m128d a[3], const __m128d b[3], __m128d out[3])
+/**
+ * Lanes of doubles as the compilers' vector types (GCC and Clang, whose __m128d is one of two
+ * lanes; four lanes where AVX is there, tqCandidatePairs.cxx), for the code that measures several
+ * quads at once: each operation on every lane in the operations and order of the one-by-one code,
+ * so the same values to the last bit. A mask has every bit of a lane set or none, as SSE2's
+ * comparisons give.
+ */
+template <size_t Bytes>
+struct LaneBitsOf;
+template <>
+struct LaneBitsOf<16>
 {
-  out[0] = _mm_sub_pd(_mm_mul_pd(a[1], b[2]), _mm_mul_pd(a[2], b[1]));
-  out[1] = _mm_sub_pd(_mm_mul_pd(a[2], b[0]), _mm_mul_pd(a[0], b[2]));
-  out[2] = _mm_sub_pd(_mm_mul_pd(a[0], b[1]), _mm_mul_pd(a[1], b[0]));
+  using Type = std::int64_t __attribute__((vector_size(16)));
+};
+template <>
+struct LaneBitsOf<32>
+{
+  using Type = std::int64_t __attribute__((vector_size(32)));
+};
+template <>
+struct LaneBitsOf<64>
+{
+  using Type = std::int64_t __attribute__((vector_size(64)));
+};
+template <class V>
+struct LaneBits : LaneBitsOf<sizeof(V)>
+{
+};
+template <class V>
+inline V LaneSplat(double x)
+{
+  V v;
+  for (size_t i = 0; i < sizeof(V) / sizeof(double); ++i)
+  {
+    v[i] = x;
+  }
+  return v;
 }
-inline __m128d LaneDot(const __m128d a[3], const __m128d b[3])
+template <class V>
+inline V LaneGreater(V a, V b)
 {
-  return _mm_add_pd(
-    _mm_add_pd(_mm_mul_pd(a[0], b[0]), _mm_mul_pd(a[1], b[1])), _mm_mul_pd(a[2], b[2]));
+  return reinterpret_cast<V>(a > b);
+}
+template <class V>
+inline V LaneLessEqual(V a, V b)
+{
+  return reinterpret_cast<V>(a <= b);
+}
+template <class V>
+inline V LaneLess(V a, V b)
+{
+  return reinterpret_cast<V>(a < b);
+}
+/// Per lane, a and b; (not a) and b.
+template <class V>
+inline V LaneAnd(V a, V b)
+{
+  using B = typename LaneBits<V>::Type;
+  return reinterpret_cast<V>(reinterpret_cast<B>(a) & reinterpret_cast<B>(b));
+}
+template <class V>
+inline V LaneAndNot(V a, V b)
+{
+  using B = typename LaneBits<V>::Type;
+  return reinterpret_cast<V>(~reinterpret_cast<B>(a) & reinterpret_cast<B>(b));
 }
 /// Per lane, a where mask is set, else b.
+template <class V>
+inline V LaneSelect(V mask, V a, V b)
+{
+  using B = typename LaneBits<V>::Type;
+  const B m = reinterpret_cast<B>(mask);
+  return reinterpret_cast<V>((m & reinterpret_cast<B>(a)) | (~m & reinterpret_cast<B>(b)));
+}
+/// As SSE2's min and max: a where it is less (greater) than b, else b (NaN included).
+template <class V>
+inline V LaneMin(V a, V b)
+{
+  return LaneSelect(LaneLess(a, b), a, b);
+}
+template <class V>
+inline V LaneMax(V a, V b)
+{
+  return LaneSelect(LaneGreater(a, b), a, b);
+}
+/// Two lanes (SSE2, every x86-64): the operations above as its own instructions, which keep the
+/// masks in the floating-point domain (the generic forms were 6 ms slower on a million-triangle
+/// mesh's candidates).
+template <>
+inline __m128d LaneSplat<__m128d>(double x)
+{
+  return _mm_set1_pd(x);
+}
+inline __m128d LaneGreater(__m128d a, __m128d b)
+{
+  return _mm_cmpgt_pd(a, b);
+}
+inline __m128d LaneLessEqual(__m128d a, __m128d b)
+{
+  return _mm_cmple_pd(a, b);
+}
+inline __m128d LaneLess(__m128d a, __m128d b)
+{
+  return _mm_cmplt_pd(a, b);
+}
+inline __m128d LaneAnd(__m128d a, __m128d b)
+{
+  return _mm_and_pd(a, b);
+}
+inline __m128d LaneAndNot(__m128d a, __m128d b)
+{
+  return _mm_andnot_pd(a, b);
+}
 inline __m128d LaneSelect(__m128d mask, __m128d a, __m128d b)
 {
   return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
 }
-/// ArcSineOfRoot on two lanes at once, in its operations and order (the same values), its pick
-/// as a mask.
-inline __m128d LaneArcSineOfRoot(__m128d q)
+inline __m128d LaneMin(__m128d a, __m128d b)
 {
-  const __m128d one = _mm_set1_pd(1.0);
-  const __m128d low = _mm_cmple_pd(q, _mm_set1_pd(0.5));
-  const __m128d z = LaneSelect(low, q, _mm_sub_pd(one, q));
-  const __m128d root = _mm_sqrt_pd(_mm_max_pd(z, _mm_setzero_pd()));
-  const __m128d z2 = _mm_mul_pd(z, z);
-  const __m128d z4 = _mm_mul_pd(z2, z2);
-  const __m128d z8 = _mm_mul_pd(z4, z4);
+  return _mm_min_pd(a, b);
+}
+inline __m128d LaneMax(__m128d a, __m128d b)
+{
+  return _mm_max_pd(a, b);
+}
+inline __m128d LaneSqrt(__m128d x)
+{
+  return _mm_sqrt_pd(x);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+/// Four lanes, for code compiled for AVX2 (target attribute) and run where the processor has it.
+#define TRITOQUAD_HAVE_FOUR_LANES
+using FourLanes = double __attribute__((vector_size(32)));
+__attribute__((target("avx2"))) inline FourLanes LaneSqrt(FourLanes x)
+{
+  return _mm256_sqrt_pd(x);
+}
+/// Eight, for AVX-512.
+using EightLanes = double __attribute__((vector_size(64)));
+__attribute__((target("avx512f"))) inline EightLanes LaneSqrt(EightLanes x)
+{
+  return _mm512_sqrt_pd(x);
+}
+#endif
+/// vtkMath::Cross and vtkMath::Dot on lanes, in their operations and order.
+template <class V>
+inline void LaneCross(const V a[3], const V b[3], V out[3])
+{
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+template <class V>
+inline V LaneDot(const V a[3], const V b[3])
+{
+  return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
+}
+/// ArcSineOfRoot on lanes, in its operations and order (the same values), its pick as a mask.
+template <class V>
+inline V LaneArcSineOfRoot(V q)
+{
+  const V one = LaneSplat<V>(1.0);
+  const V low = LaneLessEqual(q, LaneSplat<V>(0.5));
+  const V z = LaneSelect(low, q, one - q);
+  const V root = LaneSqrt(LaneMax(z, LaneSplat<V>(0.0)));
+  const V z2 = z * z;
+  const V z4 = z2 * z2;
+  const V z8 = z4 * z4;
   const double* t = ArcSineOfRootTerms;
-  auto plus = [&z](double a, double b)
-  { return _mm_add_pd(_mm_set1_pd(a), _mm_mul_pd(_mm_set1_pd(b), z)); };
-  auto minus = [&z](double a, double b)
-  { return _mm_sub_pd(_mm_set1_pd(a), _mm_mul_pd(_mm_set1_pd(b), z)); };
-  const __m128d b0 = _mm_add_pd(plus(t[0], t[1]), _mm_mul_pd(z2, plus(t[2], t[3])));
-  const __m128d b1 = _mm_add_pd(plus(t[4], t[5]), _mm_mul_pd(z2, plus(t[6], t[7])));
-  const __m128d b2 = _mm_add_pd(minus(t[8], t[9]), _mm_mul_pd(z2, minus(t[10], t[11])));
-  const __m128d b3 = _mm_add_pd(minus(t[12], t[13]), _mm_mul_pd(z2, minus(t[14], t[15])));
-  const __m128d f = _mm_add_pd(_mm_add_pd(b0, _mm_mul_pd(z4, b1)),
-    _mm_mul_pd(
-      z8, _mm_add_pd(_mm_add_pd(b2, _mm_mul_pd(z4, b3)), _mm_mul_pd(z8, _mm_set1_pd(t[16])))));
-  const __m128d a = _mm_mul_pd(root, f);
-  return LaneSelect(low, a, _mm_sub_pd(_mm_set1_pd(1.5707963267948966), a));
+  auto plus = [&z](double a, double b) { return LaneSplat<V>(a) + LaneSplat<V>(b) * z; };
+  auto minus = [&z](double a, double b) { return LaneSplat<V>(a) - LaneSplat<V>(b) * z; };
+  const V b0 = plus(t[0], t[1]) + z2 * plus(t[2], t[3]);
+  const V b1 = plus(t[4], t[5]) + z2 * plus(t[6], t[7]);
+  const V b2 = minus(t[8], t[9]) + z2 * minus(t[10], t[11]);
+  const V b3 = minus(t[12], t[13]) + z2 * minus(t[14], t[15]);
+  const V f = (b0 + z4 * b1) + z8 * ((b2 + z4 * b3) + z8 * LaneSplat<V>(t[16]));
+  const V a = root * f;
+  return LaneSelect(low, a, LaneSplat<V>(1.5707963267948966) - a);
 }
 #endif
 

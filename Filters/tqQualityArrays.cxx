@@ -324,7 +324,7 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
 void MeasureQuads(QuadBatch& batch, double* const values[5])
 {
 #if defined(__SSE2__)
-  batch.PadToEven(); // (the last batch of a range: its last quad twice, measured once)
+  batch.PadTo(2); // (the last batch of a range: its last quad twice, measured once)
   for (int j = 0; j < batch.Size; j += 2)
   {
     MeasureTwoQuads(batch, j, values);

@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <map>
 #include <set>
 #include <utility>
@@ -343,13 +344,15 @@ TEST(Geometry, ClosestPointOfATriangleBeatsEverySampleOfIt)
 
 namespace
 {
-// ScoreCandidatePairs on a mesh with the given options.
+// ScoreCandidatePairs on a mesh with the given options (lanes: at most that many at once).
 tritoquad::LargeVector<float> ScoredPairs(const CoreMesh& core,
-  const tritoquad::MeshTopology& topology, double featureAngle, double minimumQuality)
+  const tritoquad::MeshTopology& topology, double featureAngle, double minimumQuality,
+  int lanes = 0)
 {
   tritoquad::PairingOptions options;
   options.FeatureAngle = featureAngle;
   options.MinimumQuality = minimumQuality;
+  options.MaximumLanes = lanes;
   tritoquad::LargeVector<float> quality;
   tritoquad::ScoreCandidatePairs(core.Coords.data(), core.Tris.data(), topology, options, quality);
   return quality;
@@ -399,10 +402,28 @@ TEST(CandidatePairs, AgreeWithAnIndependentAdmissibilityCheck)
 
 TEST(CandidatePairs, BatchedScoresAreExactlyThoseOfEachPair)
 {
-  // ScoreCandidatePairs scores its candidates in batches, two at a time (SSE2), and must give
-  // each pair CandidateScore's value exactly, as stored (a float: the front's ties and every
-  // output depend on it):
+  // ScoreCandidatePairs scores its candidates in batches, several at a time (2 with SSE2, 4 with
+  // AVX2, 8 with AVX-512), and must give each pair CandidateScore's value exactly, as stored (a
+  // float: the front's ties and every output depend on it), at every width this processor has:
   // meshes with slivers, creases, strongly curved parts, non-convex and flat pairs, every edge.
+  std::vector<int> widths;
+  for (int maximum : { 1, 2, 4, 8 })
+  {
+    const int lanes = tritoquad::ScoringLanes(maximum);
+    ASSERT_LE(lanes, maximum);
+    if (std::find(widths.begin(), widths.end(), lanes) == widths.end())
+    {
+      widths.push_back(lanes);
+    }
+  }
+  EXPECT_EQ(widths.front(), 1);
+  EXPECT_EQ(tritoquad::ScoringLanes(), widths.back()); // (no limit: the widest)
+  std::cout << "scoring widths on this processor:";
+  for (int lanes : widths)
+  {
+    std::cout << " " << lanes;
+  }
+  std::cout << std::endl;
   const std::pair<const char*, vtkSmartPointer<vtkPolyData>> cases[] = {
     { "curved scattered disk", ScatteredDisk(3000, 3, true) },
     { "slivered CAD part", SliveredCadPart(48) }, { "cube", TriangulatedCube(5) },
@@ -414,12 +435,13 @@ TEST(CandidatePairs, BatchedScoresAreExactlyThoseOfEachPair)
     const CoreMesh core = ToCore(c.second);
     tritoquad::MeshTopology topology;
     tritoquad::BuildMeshTopology(core.Tris.data(), core.NumberOfTriangles, topology);
-    for (double featureAngle : { 30.0, 180.0 })
+    for (int lanes : widths)
     {
-      for (double minimumQuality : { 0.0, 0.3 })
+      for (const auto& [featureAngle, minimumQuality] : { std::make_pair(30.0, 0.0),
+             std::make_pair(30.0, 0.3), std::make_pair(180.0, 0.0), std::make_pair(180.0, 0.3) })
       {
         const tritoquad::LargeVector<float> quality =
-          ScoredPairs(core, topology, featureAngle, minimumQuality);
+          ScoredPairs(core, topology, featureAngle, minimumQuality, lanes);
         const double cosFeature = std::cos(vtkMath::RadiansFromDegrees(featureAngle));
         vtkIdType scored = 0, rejected = 0;
         for (vtkIdType h = 0; h < 3 * core.NumberOfTriangles; ++h)
@@ -446,7 +468,8 @@ TEST(CandidatePairs, BatchedScoresAreExactlyThoseOfEachPair)
             eta >= 0.0 && eta >= minimumQuality ? static_cast<float>(eta) : -1.0f;
           ASSERT_EQ(std::memcmp(&quality[h], &expected, sizeof(float)), 0)
             << c.first << ", half-edge " << h << ": " << quality[h] << " against " << expected
-            << ", feature angle " << featureAngle << ", minimum quality " << minimumQuality;
+            << ", feature angle " << featureAngle << ", minimum quality " << minimumQuality << ", "
+            << lanes << " at once";
           (expected >= 0.0f ? scored : rejected) += h < twin ? 1 : 0;
         }
         EXPECT_GT(scored, 0) << c.first;
