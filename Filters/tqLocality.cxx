@@ -423,8 +423,8 @@ void RestoreInputNumbering(const LocalMesh& local, QuadMesh& result)
     bucketCell[b + 1] += bucketCell[b];
     bucketCorner[b + 1] += bucketCorner[b];
   }
-  LargeVector<vtkIdType> records;
-  AssignLarge<vtkIdType>(records, bucketWord[numberOfBuckets], 0);
+  IdBuffer records; // (every word is written below: no values first)
+  records.resize_for_writing(bucketWord[numberOfBuckets]);
   // (The corners of the cell whose part of a record starts at w.)
   auto cornersAt = [&records](vtkIdType w) { return records[w + 2] & 0xFFFFFFFF; };
   {
