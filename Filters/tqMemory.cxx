@@ -94,10 +94,11 @@ void* DataOf(LargeHeader* header)
 // the kernel when first written (Gmsh's million-triangle square, conforming: about 230 MB of
 // arrays one after the other, of which about 100 MB came from the cache before the blocks were
 // joined). Neighbouring blocks are joined (the kernel maps one after the
-// other down the address space), so that a later, larger array can take them together. A request
-// they cannot serve unmaps them all before mapping afresh: held on, they would add to the
-// conversion's peak of memory. Unmapped when the last scope closes, so that no memory stays with
-// the process after a conversion.
+// other down the address space), so that a later, larger array can take them together. A large
+// request they cannot serve unmaps those larger than a huge page before mapping afresh: held on,
+// they would add to the conversion's peak of memory (the smaller ones, a few megabytes at most,
+// serve the blocks cut from huge pages: MidSizeAllocationBytes). Unmapped when the last scope
+// closes, so that no memory stays with the process after a conversion.
 struct BlockCache
 {
   std::mutex Lock;
@@ -122,9 +123,9 @@ void UnmapAll(std::vector<std::pair<std::uintptr_t, std::size_t>>& blocks)
 
 // The start of `length` bytes taken from the cached block of the smallest length that holds
 // them (the rest of it stays cached); 0 when none does, the cached blocks then taken out into
-// `unmap`.
+// `unmap` (a null `unmap`: they stay).
 std::uintptr_t TakeCached(
-  std::size_t length, std::vector<std::pair<std::uintptr_t, std::size_t>>& unmap)
+  std::size_t length, std::vector<std::pair<std::uintptr_t, std::size_t>>* unmap)
 {
   BlockCache& cache = Cache();
   std::lock_guard<std::mutex> guard(cache.Lock);
@@ -139,7 +140,14 @@ std::uintptr_t TakeCached(
   }
   if (best == cache.Blocks.size())
   {
-    unmap.swap(cache.Blocks);
+    if (unmap)
+    {
+      // (The blocks of a huge page or less stay, for the blocks cut from huge pages.)
+      auto small = std::partition(cache.Blocks.begin(), cache.Blocks.end(),
+        [](const std::pair<std::uintptr_t, std::size_t>& b) { return b.second <= HugePage; });
+      unmap->assign(small, cache.Blocks.end());
+      cache.Blocks.erase(small, cache.Blocks.end());
+    }
     return 0;
   }
   const std::uintptr_t start = cache.Blocks[best].first;
@@ -152,6 +160,33 @@ std::uintptr_t TakeCached(
   {
     cache.Blocks.erase(cache.Blocks.begin() + static_cast<std::ptrdiff_t>(best));
   }
+  return start;
+}
+
+// A fresh mapping of length bytes that starts on a huge page and is advised for huge pages: a
+// huge page more is mapped, then what lies before the first huge page boundary and after the
+// block is given back.
+std::uintptr_t MapHugePages(std::size_t length)
+{
+  void* raw =
+    mmap(nullptr, length + HugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED)
+  {
+    throw std::bad_alloc();
+  }
+  const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t start = (begin + HugePage - 1) & ~(HugePage - 1);
+  if (start > begin)
+  {
+    munmap(raw, start - begin);
+  }
+  if (begin + HugePage > start)
+  {
+    munmap(reinterpret_cast<void*>(start + length), begin + HugePage - start);
+  }
+#if defined(MADV_HUGEPAGE)
+  madvise(reinterpret_cast<void*>(start), length, MADV_HUGEPAGE);
+#endif
   return start;
 }
 
@@ -183,6 +218,32 @@ void* AllocateLarge(std::size_t bytes)
   const std::size_t total = HeaderBytes + bytes;
 #if defined(__linux__)
   static const std::size_t Page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  if (bytes >= MidSizeAllocationBytes && bytes < LargeAllocationBytes && total > bytes)
+  {
+    // Inside a scope, cut from a huge page of the cache (see MidSizeAllocationBytes).
+    const std::size_t length = (total + Page - 1) & ~(Page - 1);
+    bool inScope = false;
+    {
+      BlockCache& cache = Cache();
+      std::lock_guard<std::mutex> guard(cache.Lock);
+      inScope = cache.Scopes > 0;
+    }
+    if (inScope)
+    {
+      std::uintptr_t start = TakeCached(length, nullptr);
+      if (start == 0)
+      {
+        start = MapHugePages(HugePage);
+        BlockCache& cache = Cache();
+        std::lock_guard<std::mutex> guard(cache.Lock);
+        KeepCached(cache.Blocks, start + length, HugePage - length);
+      }
+      LargeHeader* header = reinterpret_cast<LargeHeader*>(start);
+      header->Start = header;
+      header->Length = length;
+      return DataOf(header);
+    }
+  }
   if (bytes >= LargeAllocationBytes && total > bytes)
   {
     std::size_t length = (total + Page - 1) & ~(Page - 1);
@@ -192,31 +253,11 @@ void* AllocateLarge(std::size_t bytes)
       length = whole;
     }
     std::vector<std::pair<std::uintptr_t, std::size_t>> unmap;
-    std::uintptr_t start = TakeCached(length, unmap);
+    std::uintptr_t start = TakeCached(length, &unmap);
     UnmapAll(unmap);
     if (start == 0)
     {
-      // Map a huge page more than needed, then give back what lies before the first huge page
-      // boundary and after the block.
-      void* raw = mmap(
-        nullptr, length + HugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-      if (raw == MAP_FAILED)
-      {
-        throw std::bad_alloc();
-      }
-      const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(raw);
-      start = (begin + HugePage - 1) & ~(HugePage - 1);
-      if (start > begin)
-      {
-        munmap(raw, start - begin);
-      }
-      if (begin + HugePage > start)
-      {
-        munmap(reinterpret_cast<void*>(start + length), begin + HugePage - start);
-      }
-#if defined(MADV_HUGEPAGE)
-      madvise(reinterpret_cast<void*>(start), length, MADV_HUGEPAGE);
-#endif
+      start = MapHugePages(length);
     }
     LargeHeader* header = reinterpret_cast<LargeHeader*>(start);
     header->Start = header;

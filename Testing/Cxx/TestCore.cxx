@@ -1216,6 +1216,61 @@ TEST(Memory, AllocateLargeKeepsEveryByteAndReusesFreedMappingsInsideAScope)
   EXPECT_EQ(mismatches, 0);
 }
 
+TEST(Memory, MidSizeBlocksShareHugePagesInsideAScopeAndOutliveIt)
+{
+  constexpr std::size_t KiB = std::size_t(1) << 10;
+  const std::size_t sizes[] = { tritoquad::MidSizeAllocationBytes, 200 * KiB, 700 * KiB,
+    tritoquad::LargeAllocationBytes - 1 };
+  std::vector<unsigned char*> outliving;
+  {
+    tritoquad::LargeBlockScope scope;
+    // Blocks held at once keep their own bytes (a pattern per block), are aligned to cache
+    // lines, and a freed one is handed out again (the same address for a block that fits).
+    std::vector<unsigned char*> blocks;
+    for (std::size_t k = 0; k < 4; ++k)
+    {
+      auto* data = static_cast<unsigned char*>(tritoquad::AllocateLarge(sizes[k]));
+      ASSERT_NE(data, nullptr);
+#if defined(__linux__)
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(data) % 64, 0u) << sizes[k];
+#endif
+      std::fill(data, data + sizes[k], static_cast<unsigned char>(k + 1));
+      blocks.push_back(data);
+    }
+    for (std::size_t k = 0; k < 4; ++k)
+    {
+      EXPECT_EQ(std::count(blocks[k], blocks[k] + sizes[k], static_cast<unsigned char>(k + 1)),
+        static_cast<std::ptrdiff_t>(sizes[k]))
+        << sizes[k];
+    }
+    unsigned char* const second = blocks[1];
+    tritoquad::FreeLarge(second);
+    auto* again = static_cast<unsigned char*>(tritoquad::AllocateLarge(150 * KiB));
+#if defined(__linux__)
+    EXPECT_EQ(again, second) << "a freed block of the scope is not reused";
+#endif
+    tritoquad::FreeLarge(again);
+    // A large block needing a fresh mapping leaves the small kept blocks as they are.
+    auto* large = static_cast<unsigned char*>(tritoquad::AllocateLarge(24 << 20));
+    std::fill(large, large + (24 << 20), static_cast<unsigned char>(9));
+    EXPECT_EQ(std::count(blocks[3], blocks[3] + sizes[3], static_cast<unsigned char>(4)),
+      static_cast<std::ptrdiff_t>(sizes[3]));
+    tritoquad::FreeLarge(large);
+    tritoquad::FreeLarge(blocks[0]);
+    tritoquad::FreeLarge(blocks[2]);
+    outliving.push_back(blocks[3]); // freed after the scope, as VTK frees the output's arrays
+  }
+  EXPECT_EQ(std::count(outliving[0], outliving[0] + sizes[3], static_cast<unsigned char>(4)),
+    static_cast<std::ptrdiff_t>(sizes[3]));
+  tritoquad::FreeLarge(outliving[0]);
+  // Outside a scope they come from malloc, and keep their bytes too.
+  auto* data = static_cast<unsigned char*>(tritoquad::AllocateLarge(300 * KiB));
+  std::fill(data, data + 300 * KiB, static_cast<unsigned char>(7));
+  EXPECT_EQ(std::count(data, data + 300 * KiB, static_cast<unsigned char>(7)),
+    static_cast<std::ptrdiff_t>(300 * KiB));
+  tritoquad::FreeLarge(data);
+}
+
 TEST(Driver, GivesTheFiltersCellsAndPoints)
 {
   // The driver on plain arrays and the filter on the same mesh: the same cells, parents and
