@@ -122,17 +122,17 @@ void UnmapAll(std::vector<std::pair<std::uintptr_t, std::size_t>>& blocks)
 }
 
 // The start of `length` bytes taken from the cached block of the smallest length that holds
-// them (the rest of it stays cached); 0 when none does, the cached blocks then taken out into
-// `unmap` (a null `unmap`: they stay).
-std::uintptr_t TakeCached(
-  std::size_t length, std::vector<std::pair<std::uintptr_t, std::size_t>>* unmap)
+// them, among those of at most `largest` bytes (the rest of it stays cached); 0 when none does,
+// the cached blocks then taken out into `unmap` (a null `unmap`: they stay).
+std::uintptr_t TakeCached(std::size_t length, std::size_t largest,
+  std::vector<std::pair<std::uintptr_t, std::size_t>>* unmap)
 {
   BlockCache& cache = Cache();
   std::lock_guard<std::mutex> guard(cache.Lock);
   std::size_t best = cache.Blocks.size();
   for (std::size_t i = 0; i < cache.Blocks.size(); ++i)
   {
-    if (cache.Blocks[i].second >= length &&
+    if (cache.Blocks[i].second >= length && cache.Blocks[i].second <= largest &&
       (best == cache.Blocks.size() || cache.Blocks[i].second < cache.Blocks[best].second))
     {
       best = i;
@@ -190,6 +190,17 @@ std::uintptr_t MapHugePages(std::size_t length)
   return start;
 }
 
+// A fresh mapping of length bytes in small pages.
+std::uintptr_t MapPages(std::size_t length)
+{
+  void* raw = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED)
+  {
+    throw std::bad_alloc();
+  }
+  return reinterpret_cast<std::uintptr_t>(raw);
+}
+
 // Keeps the block [start, start + length) for reuse, joined with the cached blocks it touches.
 void KeepCached(std::vector<std::pair<std::uintptr_t, std::size_t>>& blocks, std::uintptr_t start,
   std::size_t length)
@@ -230,10 +241,15 @@ void* AllocateLarge(std::size_t bytes)
     }
     if (inScope)
     {
-      std::uintptr_t start = TakeCached(length, nullptr);
+      // (Never cut from a larger block: a large array could not take it whole any more.)
+      std::uintptr_t start = TakeCached(length, HugePage, nullptr);
       if (start == 0)
       {
-        start = MapHugePages(HugePage);
+        // In a huge page for a block of an eighth of one or more: a huge page is committed whole
+        // when first written, and a small mesh's arrays would take several times their size
+        // (Gmsh's 10-thousand-triangle square: 225 bytes per triangle at its peak, 91-110 with
+        // small pages; at 100 thousand triangles the huge pages gain a fifth of the time).
+        start = length >= HugePage / 8 ? MapHugePages(HugePage) : MapPages(HugePage);
         BlockCache& cache = Cache();
         std::lock_guard<std::mutex> guard(cache.Lock);
         KeepCached(cache.Blocks, start + length, HugePage - length);
@@ -253,7 +269,7 @@ void* AllocateLarge(std::size_t bytes)
       length = whole;
     }
     std::vector<std::pair<std::uintptr_t, std::size_t>> unmap;
-    std::uintptr_t start = TakeCached(length, &unmap);
+    std::uintptr_t start = TakeCached(length, ~std::size_t(0), &unmap);
     UnmapAll(unmap);
     if (start == 0)
     {

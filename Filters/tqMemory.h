@@ -68,16 +68,17 @@ public:
 constexpr std::size_t LargeAllocationBytes = std::size_t(1) << 20;
 /**
  * The size from which AllocateLarge, inside a LargeBlockScope, cuts its blocks below
- * LargeAllocationBytes from huge pages the scope keeps: one is mapped when none of the kept
- * blocks has room, and its rest kept for the next (outside a scope, such a block comes from
- * malloc). The steps' flags per triangle or per point are such blocks (a byte each: under a
- * megabyte at a million triangles). From malloc they lay in pages fresh to the process, and on
- * the virtual machines we measure on the first write to a fresh 4 KiB page costs 4 to 9
- * microseconds even when the page was mapped at once (a small program: 64 MiB mapped at once and
- * written, 11 + 72 ms; faulted in page by page, 141 ms; in huge pages, 9 + 1.8 ms), against
- * about 0.3 ms for a fresh huge page of 2 MiB. On Gmsh's million-triangle frontal square the
- * conforming conversion took 0.254-0.258 s with them from malloc, 0.240-0.244 s cut from huge
- * pages (pvpython, best of 8, three processes each); its peak memory went from 121 to 119 MB.
+ * LargeAllocationBytes from mappings of a huge page's length that the scope keeps (in a huge
+ * page from an eighth of one on): one is mapped when none of the kept blocks of that length or
+ * less has room, and its rest kept for the next; a larger kept block is never cut for them
+ * (outside a scope, such a block comes from malloc). The steps' flags per triangle or per point are
+ * such blocks (a byte each: under a megabyte at a million triangles). From malloc they lay in pages
+ * fresh to the process, and on the virtual machines we measure on the first write to a fresh 4 KiB
+ * page costs 4 to 9 microseconds even when the page was mapped at once (a small program: 64 MiB
+ * mapped at once and written, 11 + 72 ms; faulted in page by page, 141 ms; in huge pages, 9 + 1.8
+ * ms), against about 0.3 ms for a fresh huge page of 2 MiB. On Gmsh's million-triangle frontal
+ * square the conforming conversion took 0.254-0.258 s with them from malloc, 0.240-0.244 s cut from
+ * huge pages (pvpython, best of 8, three processes each); its peak memory went from 121 to 119 MB.
  */
 constexpr std::size_t MidSizeAllocationBytes = std::size_t(1) << 16;
 
