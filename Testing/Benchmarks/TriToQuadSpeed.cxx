@@ -150,22 +150,28 @@ void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
   // last longer than the 7 runs of one row: measured one side after the other, the ratio of the
   // planar grid's quad-dominant row read 0.35 in one run of the benchmark, 0.24 in the next).
   // Time: the best run of each; memory: the worst (the heap's layout varies from run to run).
-  // The rows' order turns from round to round, so that no row always runs right after
-  // vtkPolyDataNormals: at 4 million triangles that takes 4 to 10 s here, long enough for the
-  // system to hand the memory a conversion freed back to the hypervisor, and the conversion after
-  // it writes fresh memory throughout (the first row of each round took 1.4 to 1.6 times as long
-  // as the same conversion right after another one: the grids' quad-dominant 4-million-triangle
-  // row 0.94-0.95 s against 0.64 in the order before, when normals ran 2.8 s).
+  // The rows run in another order in each round (the permutations in turn), so that every row
+  // runs after every other one, and not always right after vtkPolyDataNormals: at 4 million
+  // triangles that takes 4 to 10 s here, long enough for the system to hand the memory a
+  // conversion freed back to the hypervisor, and a conversion then writes fresh memory wherever
+  // it needs more than the one before it freed (in the fixed order, the grids' quad-dominant
+  // 4-million-triangle row, first after normals, took 0.94-0.95 s against 0.64-0.67 s in turned
+  // orders, and the conforming row, after the smaller quad-dominant one, 0.98-0.99 s against
+  // 0.86 s for the same conversion after the conforming one).
   std::vector<Measure> best(rows.size());
   std::vector<bool> measured(rows.size(), false);
+  std::vector<size_t> order(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i)
+  {
+    order[i] = i;
+  }
   double normals = 0.0;
-  for (int round = 0; round < Repeats; ++round)
+  for (int round = 0; round < Repeats; ++round, std::next_permutation(order.begin(), order.end()))
   {
     const double seconds = RunNormals(mesh);
     normals = round == 0 ? seconds : std::min(normals, seconds);
-    for (size_t k = 0; k < rows.size(); ++k)
+    for (const size_t i : order)
     {
-      const size_t i = (k + static_cast<size_t>(round)) % rows.size();
       if (round >= rows[i].Repeats)
       {
         continue;
