@@ -263,8 +263,11 @@ inline __m128d LaneSqrt(__m128d x)
 {
   return _mm_sqrt_pd(x);
 }
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 /// Four lanes, for code compiled for AVX2 (target attribute) and run where the processor has it.
+/// GCC only: Clang refuses the generic lane functions' wide arguments outside functions compiled
+/// for the wider instruction set, even where they are inlined into one (Clang builds score in
+/// SSE2's two lanes).
 #define TRITOQUAD_HAVE_FOUR_LANES
 using FourLanes = double __attribute__((vector_size(32)));
 __attribute__((target("avx2"))) inline FourLanes LaneSqrt(FourLanes x)
