@@ -248,7 +248,7 @@ inline void ScoreRange(
 // Four lanes at once where the processor has AVX2, eight where it has AVX-512 (chosen at run time
 // for the whole range; the build's baseline is SSE2): the same values, without FMA, whose fused
 // roundings would change them. On the 1M frontal square the candidates took 0.053 s in two
-// lanes, 0.049 s in four and 0.044 s in eight.
+// lanes, 0.046 s in four and 0.042 s in eight.
 __attribute__((target("avx2"), flatten)) void ScoreRangeInFourLanes(
   const CandidateJob& job, vtkIdType begin, vtkIdType end)
 {

@@ -37,8 +37,8 @@ struct PairingOptions
 
 /**
  * How many candidates ScoreCandidatePairs scores at once when asked for at most maximum (0: no
- * limit): 8 where the processor has AVX-512, 4 where it has AVX2 (both chosen at run time, GCC and
- * Clang on x86-64), 2 with SSE2 (x86-64's baseline), else 1.
+ * limit): 8 where the processor has AVX-512, 4 where it has AVX2 (both chosen at run time, GCC
+ * builds on x86-64), 2 with SSE2 (x86-64's baseline), else 1.
  */
 TRITOQUADFILTERS_EXPORT int ScoringLanes(int maximum = 0);
 

@@ -26,8 +26,8 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h> // for LaneCross, LaneDot (x86-64's baseline)
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#include <immintrin.h> // for FourLanes (AVX2)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h> // for FourLanes (AVX2) and EightLanes (AVX-512)
 #endif
 #endif
 
@@ -136,18 +136,13 @@ struct alignas(16) CornerLanes
 #if defined(__SSE2__)
 /**
  * Lanes of doubles as the compilers' vector types (GCC and Clang, whose __m128d is one of two
- * lanes; four lanes where AVX is there, tqCandidatePairs.cxx), for the code that measures several
- * quads at once: each operation on every lane in the operations and order of the one-by-one code,
- * so the same values to the last bit. A mask has every bit of a lane set or none, as SSE2's
- * comparisons give.
+ * lanes, with SSE2's own instructions below; four and eight lanes for GCC's AVX2 and AVX-512
+ * code, tqCandidatePairs.cxx), for the code that measures several quads at once: each operation
+ * on every lane in the operations and order of the one-by-one code, so the same values to the last
+ * bit. A mask has every bit of a lane set or none, as SSE2's comparisons give.
  */
 template <size_t Bytes>
 struct LaneBitsOf;
-template <>
-struct LaneBitsOf<16>
-{
-  using Type = std::int64_t __attribute__((vector_size(16)));
-};
 template <>
 struct LaneBitsOf<32>
 {

@@ -163,22 +163,27 @@ std::uintptr_t TakeCached(std::size_t length, std::size_t largest,
   return start;
 }
 
+// A fresh mapping of length bytes (in small pages unless advised otherwise).
+std::uintptr_t MapPages(std::size_t length)
+{
+  void* raw = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED)
+  {
+    throw std::bad_alloc();
+  }
+  return reinterpret_cast<std::uintptr_t>(raw);
+}
+
 // A fresh mapping of length bytes that starts on a huge page and is advised for huge pages: a
 // huge page more is mapped, then what lies before the first huge page boundary and after the
 // block is given back.
 std::uintptr_t MapHugePages(std::size_t length)
 {
-  void* raw =
-    mmap(nullptr, length + HugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED)
-  {
-    throw std::bad_alloc();
-  }
-  const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t begin = MapPages(length + HugePage);
   const std::uintptr_t start = (begin + HugePage - 1) & ~(HugePage - 1);
   if (start > begin)
   {
-    munmap(raw, start - begin);
+    munmap(reinterpret_cast<void*>(begin), start - begin);
   }
   if (begin + HugePage > start)
   {
@@ -190,15 +195,13 @@ std::uintptr_t MapHugePages(std::size_t length)
   return start;
 }
 
-// A fresh mapping of length bytes in small pages.
-std::uintptr_t MapPages(std::size_t length)
+// The block of `length` bytes from start (a mapping or part of one) with its header: its data.
+void* HeadedBlock(std::uintptr_t start, std::size_t length)
 {
-  void* raw = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED)
-  {
-    throw std::bad_alloc();
-  }
-  return reinterpret_cast<std::uintptr_t>(raw);
+  LargeHeader* header = reinterpret_cast<LargeHeader*>(start);
+  header->Start = header;
+  header->Length = length;
+  return DataOf(header);
 }
 
 // Keeps the block [start, start + length) for reuse, joined with the cached blocks it touches.
@@ -231,7 +234,8 @@ void* AllocateLarge(std::size_t bytes)
   static const std::size_t Page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
   if (bytes >= MidSizeAllocationBytes && bytes < LargeAllocationBytes && total > bytes)
   {
-    // Inside a scope, cut from a huge page of the cache (see MidSizeAllocationBytes).
+    // Inside a scope, cut from a mapping of a huge page's length the cache keeps (see
+    // MidSizeAllocationBytes).
     const std::size_t length = (total + Page - 1) & ~(Page - 1);
     bool inScope = false;
     {
@@ -254,10 +258,7 @@ void* AllocateLarge(std::size_t bytes)
         std::lock_guard<std::mutex> guard(cache.Lock);
         KeepCached(cache.Blocks, start + length, HugePage - length);
       }
-      LargeHeader* header = reinterpret_cast<LargeHeader*>(start);
-      header->Start = header;
-      header->Length = length;
-      return DataOf(header);
+      return HeadedBlock(start, length);
     }
   }
   if (bytes >= LargeAllocationBytes && total > bytes)
@@ -275,10 +276,7 @@ void* AllocateLarge(std::size_t bytes)
     {
       start = MapHugePages(length);
     }
-    LargeHeader* header = reinterpret_cast<LargeHeader*>(start);
-    header->Start = header;
-    header->Length = length;
-    return DataOf(header);
+    return HeadedBlock(start, length);
   }
 #endif
   void* data = std::malloc(total);

@@ -31,7 +31,6 @@ void BuildMeshTopology(
   {
     numberOfPoints = std::max(numberOfPoints, tris[i] + 1);
   }
-  auto low = [tris](vtkIdType h) { return std::min(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
   auto high = [tris](vtkIdType h)
   { return std::max(HalfEdgeStart(tris, h), HalfEdgeEnd(tris, h)); };
   // (Triangle by triangle: a half-edge's place in its triangle is then a constant.)
@@ -53,8 +52,7 @@ void BuildMeshTopology(
     bucketStart[p + 1] += bucketStart[p];
   }
   LargeVector<std::int32_t> uses; // half-edges, bucket by bucket
-  ReserveLarge(uses, numberOfHalfEdges);
-  uses.resize(numberOfHalfEdges);
+  AssignLarge<std::int32_t>(uses, numberOfHalfEdges, 0);
   LargeVector<std::int32_t> perBucket;
   ReserveLarge(perBucket, numberOfPoints);
   perBucket.assign(bucketStart.begin(), bucketStart.end() - 1);

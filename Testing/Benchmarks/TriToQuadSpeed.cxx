@@ -36,6 +36,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <malloc.h> // malloc_trim: return freed heap pages before measuring
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -161,10 +162,7 @@ void PrintRows(const char* backend, const std::string& name, vtkPolyData* mesh)
   std::vector<Measure> best(rows.size());
   std::vector<bool> measured(rows.size(), false);
   std::vector<size_t> order(rows.size());
-  for (size_t i = 0; i < rows.size(); ++i)
-  {
-    order[i] = i;
-  }
+  std::iota(order.begin(), order.end(), size_t(0));
   double normals = 0.0;
   for (int round = 0; round < Repeats; ++round, std::next_permutation(order.begin(), order.end()))
   {

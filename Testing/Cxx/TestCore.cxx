@@ -1221,7 +1221,7 @@ TEST(Memory, MidSizeBlocksShareHugePagesInsideAScopeAndOutliveIt)
   constexpr std::size_t KiB = std::size_t(1) << 10;
   const std::size_t sizes[] = { tritoquad::MidSizeAllocationBytes, 200 * KiB, 700 * KiB,
     tritoquad::LargeAllocationBytes - 1 };
-  std::vector<unsigned char*> outliving;
+  unsigned char* outliving = nullptr;
   {
     tritoquad::LargeBlockScope scope;
     // Blocks held at once keep their own bytes (a pattern per block), are aligned to cache
@@ -1250,19 +1250,25 @@ TEST(Memory, MidSizeBlocksShareHugePagesInsideAScopeAndOutliveIt)
     EXPECT_EQ(again, second) << "a freed block of the scope is not reused";
 #endif
     tritoquad::FreeLarge(again);
-    // A large block needing a fresh mapping leaves the small kept blocks as they are.
+    // A large block needing a fresh mapping leaves the small kept blocks as they are: the freed
+    // one is handed out again after it, and the held ones keep their bytes.
     auto* large = static_cast<unsigned char*>(tritoquad::AllocateLarge(24 << 20));
     std::fill(large, large + (24 << 20), static_cast<unsigned char>(9));
+    auto* afterLarge = static_cast<unsigned char*>(tritoquad::AllocateLarge(150 * KiB));
+#if defined(__linux__)
+    EXPECT_EQ(afterLarge, second) << "a large request unmapped the small kept blocks";
+#endif
+    tritoquad::FreeLarge(afterLarge);
     EXPECT_EQ(std::count(blocks[3], blocks[3] + sizes[3], static_cast<unsigned char>(4)),
       static_cast<std::ptrdiff_t>(sizes[3]));
     tritoquad::FreeLarge(large);
     tritoquad::FreeLarge(blocks[0]);
     tritoquad::FreeLarge(blocks[2]);
-    outliving.push_back(blocks[3]); // freed after the scope, as VTK frees the output's arrays
+    outliving = blocks[3]; // freed after the scope, as VTK frees the output's arrays
   }
-  EXPECT_EQ(std::count(outliving[0], outliving[0] + sizes[3], static_cast<unsigned char>(4)),
+  EXPECT_EQ(std::count(outliving, outliving + sizes[3], static_cast<unsigned char>(4)),
     static_cast<std::ptrdiff_t>(sizes[3]));
-  tritoquad::FreeLarge(outliving[0]);
+  tritoquad::FreeLarge(outliving);
   // Outside a scope they come from malloc, and keep their bytes too.
   auto* data = static_cast<unsigned char*>(tritoquad::AllocateLarge(300 * KiB));
   std::fill(data, data + 300 * KiB, static_cast<unsigned char>(7));
