@@ -1434,11 +1434,19 @@ constexpr size_t SpentSearches = 32;
 // triangles finds paths far longer than the bounded searches reach.
 constexpr vtkIdType EndgameSearchLimit = 65536;
 // The end game runs where the bounded searches leave at most this many triangles that can still
-// be paired: the speed benchmark's grids leave 2 to 4 at a million triangles, 8 and 10 at 4
-// million, Gmsh's 100-thousand-triangle frontal square 16 and torus 2. Gmsh's meshes of a million
-// triangles and more leave more (the tori 31 at 4 million, the frontal squares 92 and more),
-// where every end-game search that failed would cost its bound.
+// be paired (the speed benchmark's grids leave 2 to 4 at a million triangles, 8 and 10 at 4
+// million, Gmsh's 100-thousand-triangle frontal square 16 and torus 2), or more on a large mesh
+// as long as their searches' bounds add up to at most a pass of the mesh (EndgameRootsFor), what
+// a phase of the forest costs: Gmsh's 4-million-triangle torus leaves 31, and its end game finds
+// the 15 paths the forest's phase found, in about 0.003 s against the phase's 0.073 s
+// (tritoquad_repair: the repair 0.103 -> 0.035 s, the same 2 triangles left). The frontal
+// squares leave 92 and more from a million triangles on, where every end-game search that failed
+// would cost its bound.
 constexpr size_t EndgameRoots = 16;
+size_t EndgameRootsFor(vtkIdType numberOfTriangles)
+{
+  return std::max(EndgameRoots, static_cast<size_t>(numberOfTriangles / EndgameSearchLimit));
+}
 
 // Queue entries of the repair's first phase, per triangle of the mesh (measured on Gmsh's frontal
 // squares: a million triangles need 1.2 in one phase; at 4 million, one phase took 11 passes of
@@ -1517,7 +1525,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
       }
     }
   }
-  // The end game: where the bounded searches leave few triangles (EndgameRoots or fewer; the
+  // The end game: where the bounded searches leave few triangles (EndgameRootsFor; the
   // speed benchmark's grids, 2 to 4 of the front's 5,600 at a million triangles), each of them is
   // searched from towards another one of them (the nearest still unpaired), guided, within
   // EndgameSearchLimit triangles: their paths are too long for the bounded searches, and the forest
@@ -1529,9 +1537,10 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
   auto isRoot = [&](Id t)
   { return leftToRepair(t) && !std::binary_search(unpairable.begin(), unpairable.end(), t); };
   LargeVector<Id> few;
+  const size_t endgameRoots = EndgameRootsFor(n);
   if (longPaths && nearest && !stopped)
   {
-    for (size_t k = 0; k < candidates.size() && few.size() <= EndgameRoots; ++k)
+    for (size_t k = 0; k < candidates.size() && few.size() <= endgameRoots; ++k)
     {
       if (isRoot(candidates[k]))
       {
@@ -1539,7 +1548,7 @@ vtkIdType Repair(const MeshTopology& topology, const LargeVector<unsigned char>&
       }
     }
   }
-  if (few.size() >= 2 && few.size() <= EndgameRoots)
+  if (few.size() >= 2 && few.size() <= endgameRoots)
   {
     // (A triangle's place: its first point, as the guided searches take it.)
     auto firstPoint = [&geometry](Id t)
