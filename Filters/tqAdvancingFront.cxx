@@ -1,6 +1,6 @@
 #include "tqAdvancingFront.h"
 
-#include "tqMemory.h"    // AssignLarge
+#include "tqMemory.h"    // AssignLarge, Prefetch
 #include "tqPairGraph.h" // CopyMates
 
 #include <cstdint>
@@ -167,12 +167,27 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
 
     // Triangles with the fewest remaining options are paired first: they are the ones a
     // neighbour's choice would isolate. Ties go in front order (a counting sort: linear).
+    // (Here and in the pairing below, each front triangle's data is asked for PrefetchDistance
+    // triangles ahead: a wave crosses the rows of a grid's numbering and the runs of the
+    // renumbering, and waited for its triangles one after the other. On the speed benchmark's
+    // grids the front took 0.048-0.051 s at a million triangles and 0.211-0.216 s at 4 million,
+    // with the data asked for ahead 0.042-0.044 and 0.183-0.189 s; on Gmsh's 4-million-triangle
+    // frontal square 0.116-0.123 s, then 0.110-0.112, 0.026-0.027 s at a million either way.)
     for (auto& bucket : byDegree)
     {
       bucket.clear();
     }
-    for (const Id t : front)
+    for (size_t k = 0; k < front.size(); ++k)
     {
+      if (k + PrefetchDistance < front.size())
+      {
+        const Id ahead = front[k + PrefetchDistance];
+        Prefetch(&mate[ahead]);
+        Prefetch(&degree[ahead]);
+        Prefetch(&topology.Twin[3 * vtkIdType(ahead)]);
+        Prefetch(&quality[3 * vtkIdType(ahead)]);
+      }
+      const Id t = front[k];
       const int degree = mate[t] < 0 ? freeDegree(t) : 0;
       if (degree > 0)
       {
@@ -183,8 +198,16 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
     // Pair each front triangle with its best unpaired neighbour: the common edge is deleted.
     for (const auto& bucket : byDegree)
     {
-      for (const Id t : bucket)
+      for (size_t k = 0; k < bucket.size(); ++k)
       {
+        if (k + PrefetchDistance < bucket.size())
+        {
+          const Id ahead = bucket[k + PrefetchDistance];
+          Prefetch(&mate[ahead]);
+          Prefetch(&topology.Twin[3 * vtkIdType(ahead)]);
+          Prefetch(&quality[3 * vtkIdType(ahead)]);
+        }
+        const Id t = bucket[k];
         if (mate[t] >= 0)
         {
           continue;
