@@ -61,12 +61,13 @@ vtk_module_add_module(TriToQuad::Filters
   SOURCES         ${sources}
   PRIVATE_HEADERS ${private_headers})
 
-# The candidates are scored several at a time (four or eight where the processor has AVX2 or
-# AVX-512, in functions compiled for it) and must give one-by-one scoring's values to the last
-# bit: no fused multiply-adds. (-Wno-psabi: the wide lanes never cross a call, their functions are
-# inlined into those compiled for the wider instruction set.)
+# The candidates are scored, and the quality arrays' quads measured, several at a time (four or
+# eight where the processor has AVX2 or AVX-512, in functions compiled for it) and must give the
+# one-by-one code's values to the last bit: no fused multiply-adds. (-Wno-psabi: the wide lanes
+# never cross a call, their functions are inlined into those compiled for the wider instruction
+# set.)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(tqCandidatePairs.cxx
+  set_source_files_properties(tqCandidatePairs.cxx tqQualityArrays.cxx
     PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
 endif ()
 

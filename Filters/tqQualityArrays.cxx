@@ -1,7 +1,8 @@
 #include "tqQualityArrays.h"
 
-#include "tqGeometry.h"  // FaceScore
-#include "tqVTKOutput.h" // AllocateTuples
+#include "tqCandidatePairs.h" // ScoringLanes
+#include "tqGeometry.h"       // FaceScore, the lanes
+#include "tqVTKOutput.h"      // AllocateTuples
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -20,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring> // for the lanes' loads
 
 #if defined(__SSE2__)
 #include <emmintrin.h> // x86-64's baseline: two doubles per operation
@@ -208,9 +210,9 @@ namespace
 {
 
 // Quads measured together: the arithmetic of QuadMeasures up to its two arc cosines, on two quads
-// at a time (SSE2, the x86-64 baseline), in its very operations and order (the same values; the
-// arc cosines, eta and the clamps stay one quad at a time). One by one, each quad waited for its
-// chain of roots and divisions (7 and 9 of them).
+// at a time (SSE2, the x86-64 baseline), four (AVX2) or eight (AVX-512), in its very operations
+// and order (the same values; the arc cosines, eta and the clamps stay one quad at a time). One by
+// one, each quad waited for its chain of roots and divisions (7 and 9 of them).
 constexpr int QuadBatchSize = 16;
 struct alignas(16) QuadBatch : CornerLanes<QuadBatchSize>
 {
@@ -218,81 +220,77 @@ struct alignas(16) QuadBatch : CornerLanes<QuadBatchSize>
 };
 
 #if defined(__SSE2__)
-// The measures of quads j and j + 1 of the batch into values (5 arrays per cell).
-void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
+// The measures of quads j to j + lanes - 1 of the batch into values (5 arrays per cell; V: lanes
+// of doubles, tqGeometry.h).
+template <class V>
+inline void MeasureLanes(const QuadBatch& batch, int j, double* const values[5])
 {
-  __m128d p[4][3], edges[4][3], length[4];
+  constexpr int Lanes = static_cast<int>(sizeof(V) / sizeof(double));
+  V p[4][3], edges[4][3], length[4];
   for (int k = 0; k < 4; ++k)
   {
     for (int c = 0; c < 3; ++c)
     {
-      p[k][c] = _mm_load_pd(&batch.Corner[3 * k + c][j]);
+      std::memcpy(&p[k][c], &batch.Corner[3 * k + c][j], sizeof(V));
     }
   }
   for (int i = 0; i < 4; ++i)
   {
     for (int c = 0; c < 3; ++c)
     {
-      edges[i][c] = _mm_sub_pd(p[(i + 1) % 4][c], p[i][c]);
+      edges[i][c] = p[(i + 1) % 4][c] - p[i][c];
     }
-    length[i] = _mm_sqrt_pd(LaneDot(edges[i], edges[i]));
+    length[i] = LaneSqrt(LaneDot(edges[i], edges[i]));
   }
-  __m128d normals[4][3], axes[2][3], centre[3];
+  V normals[4][3], axes[2][3], centre[3];
   for (int i = 0; i < 4; ++i)
   {
     LaneCross(edges[(i + 3) % 4], edges[i], normals[i]);
   }
   for (int c = 0; c < 3; ++c)
   {
-    axes[0][c] = _mm_sub_pd(edges[0][c], edges[2][c]);
-    axes[1][c] = _mm_sub_pd(edges[1][c], edges[3][c]);
+    axes[0][c] = edges[0][c] - edges[2][c];
+    axes[1][c] = edges[1][c] - edges[3][c];
   }
   LaneCross(axes[0], axes[1], centre);
-  const __m128d magnitude = _mm_sqrt_pd(LaneDot(centre, centre));
-  for (__m128d& x : centre)
+  const V magnitude = LaneSqrt(LaneDot(centre, centre));
+  for (V& x : centre)
   {
-    x = _mm_div_pd(x, magnitude);
+    x = x / magnitude;
   }
-  __m128d areas[4];
-  __m128d jacobian = _mm_set1_pd(VerdictMaximum);
+  V areas[4];
+  V jacobian = LaneSplat<V>(VerdictMaximum);
   for (int i = 0; i < 4; ++i)
   {
     areas[i] = LaneDot(centre, normals[i]);
-    jacobian =
-      _mm_min_pd(_mm_div_pd(areas[i], _mm_mul_pd(length[i], length[(i + 3) % 4])), jacobian);
+    jacobian = LaneMin(areas[i] / (length[i] * length[(i + 3) % 4]), jacobian);
   }
-  const __m128d longest =
-    _mm_max_pd(_mm_max_pd(length[3], length[2]), _mm_max_pd(length[1], length[0]));
-  __m128d ab[3], cd[3];
+  const V longest = LaneMax(LaneMax(length[3], length[2]), LaneMax(length[1], length[0]));
+  V ab[3], cd[3];
   LaneCross(edges[0], edges[1], ab);
   LaneCross(edges[2], edges[3], cd);
-  const __m128d denominator =
-    _mm_add_pd(_mm_sqrt_pd(LaneDot(ab, ab)), _mm_sqrt_pd(LaneDot(cd, cd)));
-  const __m128d perimeter =
-    _mm_add_pd(_mm_add_pd(_mm_add_pd(length[0], length[1]), length[2]), length[3]);
-  const __m128d ratio =
-    _mm_div_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(.5), longest), perimeter), denominator);
-  __m128d largestCosine = _mm_set1_pd(-VerdictMaximum),
-          smallestCosine = _mm_set1_pd(VerdictMaximum);
+  const V denominator = LaneSqrt(LaneDot(ab, ab)) + LaneSqrt(LaneDot(cd, cd));
+  const V perimeter = ((length[0] + length[1]) + length[2]) + length[3];
+  const V ratio = ((LaneSplat<V>(.5) * longest) * perimeter) / denominator;
+  V largestCosine = LaneSplat<V>(-VerdictMaximum), smallestCosine = LaneSplat<V>(VerdictMaximum);
   for (int i = 0; i < 4; ++i)
   {
     const int k = (i + 1) % 4;
-    const __m128d cosine = _mm_div_pd(
-      _mm_xor_pd(LaneDot(edges[i], edges[k]), _mm_set1_pd(-0.0)), _mm_mul_pd(length[i], length[k]));
-    largestCosine = _mm_max_pd(cosine, largestCosine);
-    smallestCosine = _mm_min_pd(cosine, smallestCosine);
+    const V cosine = -LaneDot(edges[i], edges[k]) / (length[i] * length[k]);
+    largestCosine = LaneMax(cosine, largestCosine);
+    smallestCosine = LaneMin(cosine, smallestCosine);
   }
   // Each quad's end, one at a time; the quads that QuadMeasures treats apart (a side of length
   // 0 or below Verdict's minimum, which a collapsed quad has, a flat centre normal, a non-finite
   // corner) by QuadMeasures.
-  alignas(16) double lane[14][2];
-  const __m128d stored[14] = { length[0], length[1], length[2], length[3], areas[0], areas[1],
-    areas[2], areas[3], magnitude, jacobian, denominator, ratio, largestCosine, smallestCosine };
+  alignas(64) double lane[14][Lanes];
+  const V stored[14] = { length[0], length[1], length[2], length[3], areas[0], areas[1], areas[2],
+    areas[3], magnitude, jacobian, denominator, ratio, largestCosine, smallestCosine };
   for (int r = 0; r < 14; ++r)
   {
-    _mm_store_pd(lane[r], stored[r]);
+    std::memcpy(lane[r], &stored[r], sizeof(V));
   }
-  for (int l = 0; l < 2 && j + l < batch.Size; ++l)
+  for (int l = 0; l < Lanes && j + l < batch.Size; ++l)
   {
     const vtkIdType cell = batch.Cell[j + l];
     double v[5];
@@ -318,18 +316,24 @@ void MeasureTwoQuads(const QuadBatch& batch, int j, double* const values[5])
     }
   }
 }
+
+// The measures of every quad of the batch, lanes of V at once (the last ones padded).
+template <class V>
+inline void MeasureInLanes(QuadBatch& batch, double* const values[5])
+{
+  constexpr int Lanes = static_cast<int>(sizeof(V) / sizeof(double));
+  batch.PadTo(Lanes); // (the last batch of a range: its last quad repeated, measured once)
+  for (int j = 0; j < batch.Size; j += Lanes)
+  {
+    MeasureLanes<V>(batch, j, values);
+  }
+  batch.Size = 0;
+}
 #endif
 
-// The measures of every quad of the batch.
-void MeasureQuads(QuadBatch& batch, double* const values[5])
+// ... and one by one, where there are no lanes.
+inline void MeasureOneByOne(QuadBatch& batch, double* const values[5])
 {
-#if defined(__SSE2__)
-  batch.PadTo(2); // (the last batch of a range: its last quad twice, measured once)
-  for (int j = 0; j < batch.Size; j += 2)
-  {
-    MeasureTwoQuads(batch, j, values);
-  }
-#else
   for (int j = 0; j < batch.Size; ++j)
   {
     double x[4][3], v[5];
@@ -340,7 +344,6 @@ void MeasureQuads(QuadBatch& batch, double* const values[5])
       values[k][batch.Cell[j]] = v[k];
     }
   }
-#endif
   batch.Size = 0;
 }
 
@@ -375,107 +378,169 @@ const double* RawCoordinates(vtkDataArray*)
   return nullptr;
 }
 
-// The five measures of every cell, one pass per cell over its corners (read straight from the
-// connectivity when it is stored in vtkIdType, through a vtkIdList per thread otherwise).
+// What the measures of a range of cells read and write (see Measure).
 template <typename PointArray>
-void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays[5])
+struct MeasureJob
+{
+  vtkIdType PolyBase;
+  vtkCellArray* Polys;
+  const vtkIdType* Offsets;      // (the connectivity stored in vtkIdType; else null)
+  const vtkIdType* Connectivity; // (the same)
+  PointArray* Points;
+  double* Values[5];
+  vtkSMPThreadLocalObject<vtkIdList>* LocalIds;
+};
+
+// The measures of the cells begin to end, their quads in batches measured by measureBatch.
+template <typename PointArray, typename MeasureBatch>
+void MeasureRange(
+  const MeasureJob<PointArray>& job, vtkIdType begin, vtkIdType end, MeasureBatch measureBatch)
+{
+  const auto points = vtk::DataArrayTupleRange<3>(job.Points);
+  const auto* raw = RawCoordinates(job.Points);
+  const vtkIdType* offsets = job.Offsets;
+  const vtkIdType* connectivity = job.Connectivity;
+  double* const* values = job.Values;
+  const double nan = vtkMath::Nan();
+  vtkIdList* idList = job.LocalIds->Local();
+  QuadBatch batch;
+  for (vtkIdType c = begin; c < end; ++c)
+  {
+    double v[5] = { nan, nan, nan, nan, nan };
+    vtkIdType size = 0;
+    const vtkIdType* ids = nullptr;
+    if (c >= job.PolyBase && offsets)
+    {
+      ids = connectivity + offsets[c - job.PolyBase];
+      size = offsets[c - job.PolyBase + 1] - offsets[c - job.PolyBase];
+#if defined(__GNUC__)
+      // The output's cells are in the input's order, whose corners are anywhere in the
+      // points: ask for those of a cell a few ahead.
+      constexpr vtkIdType Ahead = 8;
+      if (raw && c + Ahead < end)
+      {
+        const vtkIdType* next = connectivity + offsets[c - job.PolyBase + Ahead];
+        const vtkIdType nextSize =
+          offsets[c - job.PolyBase + Ahead + 1] - offsets[c - job.PolyBase + Ahead];
+        for (vtkIdType i = 0; i < nextSize && i < 4; ++i)
+        {
+          __builtin_prefetch(raw + 3 * next[i]);
+        }
+      }
+#endif
+    }
+    else if (c >= job.PolyBase)
+    {
+      job.Polys->GetCellAtId(c - job.PolyBase, idList);
+      ids = idList->GetPointer(0);
+      size = idList->GetNumberOfIds();
+    }
+    if (size == 3 || size == 4)
+    {
+      double p[4][3];
+      for (vtkIdType i = 0; i < size; ++i)
+      {
+        const auto x = points[ids[i]];
+        p[i][0] = x[0];
+        p[i][1] = x[1];
+        p[i][2] = x[2];
+      }
+      // A quad waits in the batch (which measures the ones QuadMeasures treats apart, a
+      // collapsed one among them, by QuadMeasures).
+      if (size == 4)
+      {
+        for (int k = 0; k < 4; ++k)
+        {
+          batch.Set(batch.Size, k, p[k]);
+        }
+        batch.Cell[batch.Size++] = c;
+        if (batch.Size == QuadBatchSize)
+        {
+          measureBatch(batch, values);
+        }
+        continue;
+      }
+      MeasureCell(p, size, v);
+    }
+    for (int k = 0; k < 5; ++k)
+    {
+      values[k][c] = v[k];
+    }
+  }
+  if (batch.Size > 0)
+  {
+    measureBatch(batch, values);
+  }
+}
+
+#if defined(TRITOQUAD_HAVE_FOUR_LANES)
+// Four quads at once where the processor has AVX2, eight where it has AVX-512 (chosen at run
+// time for the whole range, as the candidates' scores: tqCandidatePairs.cxx), to the same values.
+template <typename PointArray>
+__attribute__((target("avx2"), flatten)) void MeasureRangeInFourLanes(
+  const MeasureJob<PointArray>& job, vtkIdType begin, vtkIdType end)
+{
+  MeasureRange(job, begin, end, MeasureInLanes<FourLanes>);
+}
+template <typename PointArray>
+__attribute__((target("avx512f"), flatten)) void MeasureRangeInEightLanes(
+  const MeasureJob<PointArray>& job, vtkIdType begin, vtkIdType end)
+{
+  MeasureRange(job, begin, end, MeasureInLanes<EightLanes>);
+}
+#endif
+
+// The five measures of every cell, one pass per cell over its corners (read straight from the
+// connectivity when it is stored in vtkIdType, through a vtkIdList per thread otherwise), in
+// lanes of `lanes` quads (ScoringLanes).
+template <typename PointArray>
+void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays[5], int lanes)
 {
   const vtkIdType n = output->GetNumberOfCells();
-  const vtkIdType polyBase = output->GetNumberOfVerts() + output->GetNumberOfLines();
-  vtkCellArray* polys = output->GetPolys();
-  const vtkIdType* offsets = nullptr;
-  const vtkIdType* connectivity = nullptr;
-  if (polys->IsStorage64Bit() && sizeof(vtkIdType) == 8)
+  vtkSMPThreadLocalObject<vtkIdList> localIds;
+  MeasureJob<PointArray> job{ output->GetNumberOfVerts() + output->GetNumberOfLines(),
+    output->GetPolys(), nullptr, nullptr, pointArray, {}, &localIds };
+  if (job.Polys->IsStorage64Bit() && sizeof(vtkIdType) == 8)
   {
-    offsets = reinterpret_cast<const vtkIdType*>(polys->GetOffsetsArray64()->GetPointer(0));
-    connectivity =
-      reinterpret_cast<const vtkIdType*>(polys->GetConnectivityArray64()->GetPointer(0));
+    job.Offsets = reinterpret_cast<const vtkIdType*>(job.Polys->GetOffsetsArray64()->GetPointer(0));
+    job.Connectivity =
+      reinterpret_cast<const vtkIdType*>(job.Polys->GetConnectivityArray64()->GetPointer(0));
   }
-  const auto points = vtk::DataArrayTupleRange<3>(pointArray);
-  const auto* raw = RawCoordinates(pointArray);
-  double* values[5];
   for (int k = 0; k < 5; ++k)
   {
-    values[k] = arrays[k]->GetPointer(0);
+    job.Values[k] = arrays[k]->GetPointer(0);
   }
-  vtkSMPThreadLocalObject<vtkIdList> localIds;
   vtkSMPTools::For(0, n,
     [&](vtkIdType begin, vtkIdType end)
     {
-      const double nan = vtkMath::Nan();
-      vtkIdList* idList = localIds.Local();
-      QuadBatch batch;
-      for (vtkIdType c = begin; c < end; ++c)
+#if defined(TRITOQUAD_HAVE_FOUR_LANES)
+      if (lanes == 8)
       {
-        double v[5] = { nan, nan, nan, nan, nan };
-        vtkIdType size = 0;
-        const vtkIdType* ids = nullptr;
-        if (c >= polyBase && offsets)
-        {
-          ids = connectivity + offsets[c - polyBase];
-          size = offsets[c - polyBase + 1] - offsets[c - polyBase];
-#if defined(__GNUC__)
-          // The output's cells are in the input's order, whose corners are anywhere in the
-          // points: ask for those of a cell a few ahead.
-          constexpr vtkIdType Ahead = 8;
-          if (raw && c + Ahead < end)
-          {
-            const vtkIdType* next = connectivity + offsets[c - polyBase + Ahead];
-            const vtkIdType nextSize =
-              offsets[c - polyBase + Ahead + 1] - offsets[c - polyBase + Ahead];
-            for (vtkIdType i = 0; i < nextSize && i < 4; ++i)
-            {
-              __builtin_prefetch(raw + 3 * next[i]);
-            }
-          }
-#endif
-        }
-        else if (c >= polyBase)
-        {
-          polys->GetCellAtId(c - polyBase, idList);
-          ids = idList->GetPointer(0);
-          size = idList->GetNumberOfIds();
-        }
-        if (size == 3 || size == 4)
-        {
-          double p[4][3];
-          for (vtkIdType i = 0; i < size; ++i)
-          {
-            const auto x = points[ids[i]];
-            p[i][0] = x[0];
-            p[i][1] = x[1];
-            p[i][2] = x[2];
-          }
-          // A quad waits in the batch (which measures the ones QuadMeasures treats apart, a
-          // collapsed one among them, by QuadMeasures).
-          if (size == 4)
-          {
-            for (int k = 0; k < 4; ++k)
-            {
-              batch.Set(batch.Size, k, p[k]);
-            }
-            batch.Cell[batch.Size++] = c;
-            if (batch.Size == QuadBatchSize)
-            {
-              MeasureQuads(batch, values);
-            }
-            continue;
-          }
-          MeasureCell(p, size, v);
-        }
-        for (int k = 0; k < 5; ++k)
-        {
-          values[k][c] = v[k];
-        }
+        MeasureRangeInEightLanes(job, begin, end);
+        return;
       }
-      MeasureQuads(batch, values);
+      if (lanes == 4)
+      {
+        MeasureRangeInFourLanes(job, begin, end);
+        return;
+      }
+#endif
+#if defined(__SSE2__)
+      if (lanes == 2)
+      {
+        MeasureRange(job, begin, end, MeasureInLanes<__m128d>);
+        return;
+      }
+#endif
+      MeasureRange(job, begin, end, MeasureOneByOne);
     });
 }
 } // namespace
 
 //------------------------------------------------------------------------------
-void AddQualityArrays(vtkPolyData* output)
+void AddQualityArrays(vtkPolyData* output, int maximumLanes)
 {
+  const int lanes = ScoringLanes(maximumLanes);
   const vtkIdType n = output->GetNumberOfCells();
   const char* names[5] = { "QuadQuality", "ScaledJacobian", "AspectRatio", "MinimumAngle",
     "MaximumAngle" };
@@ -494,15 +559,15 @@ void AddQualityArrays(vtkPolyData* output)
   vtkDataArray* coordinates = output->GetPoints()->GetData();
   if (auto* d = vtkDoubleArray::FastDownCast(coordinates))
   {
-    Measure(output, d, raw);
+    Measure(output, d, raw, lanes);
   }
   else if (auto* f = vtkFloatArray::FastDownCast(coordinates))
   {
-    Measure(output, f, raw);
+    Measure(output, f, raw, lanes);
   }
   else
   {
-    Measure(output, coordinates, raw);
+    Measure(output, coordinates, raw, lanes);
   }
   double etaMin = VTK_DOUBLE_MAX, etaSum = 0.0, jacobianMin = VTK_DOUBLE_MAX;
   vtkIdType quads = 0, acceptable = 0;

@@ -19,11 +19,13 @@ class vtkPolyData;
 namespace tritoquad
 {
 
-TRITOQUADFILTERS_EXPORT void AddQualityArrays(vtkPolyData* output);
+/// maximumLanes: at most that many quads measured at once (0: as many as the processor can, see
+/// ScoringLanes); the values are the same whatever the width, the tests check each.
+TRITOQUADFILTERS_EXPORT void AddQualityArrays(vtkPolyData* output, int maximumLanes = 0);
 
 /// The five measures of one quad from its corners (QuadQuality, ScaledJacobian, AspectRatio,
-/// MinimumAngle, MaximumAngle), as AddQualityArrays computes them; it measures most quads two at
-/// a time (SSE2) to the same values.
+/// MinimumAngle, MaximumAngle), as AddQualityArrays computes them; it measures most quads several
+/// at a time to the same values.
 TRITOQUADFILTERS_EXPORT void QuadMeasures(const double p[4][3], double v[5]);
 
 } // namespace tritoquad

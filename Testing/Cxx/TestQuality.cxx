@@ -1,5 +1,6 @@
 // The optional quality arrays agree with vtkMeshQuality run on the same output.
 #include "TestHelpers.h"
+#include "tqCandidatePairs.h" // ScoringLanes
 #include "tqQualityArrays.h"
 
 #include "vtkCellData.h"
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -91,10 +93,11 @@ TEST(Quality, ArraysAgreeWithVtkMeshQuality)
 
 TEST(Quality, BatchedQuadMeasuresAreThoseOfEachQuad)
 {
-  // AddQualityArrays measures quads two at a time (SSE2) and must give every quad QuadMeasures'
-  // values exactly: the outputs of scattered, slivered and shuffled meshes in every mode, and a
-  // mesh of quads that QuadMeasures treats apart (collapsed, a side of length 0, flat, with a
-  // non-finite corner, reflex), each among ordinary quads, in every position of a batch.
+  // AddQualityArrays measures quads several at a time (2 with SSE2, 4 with AVX2, 8 with
+  // AVX-512) and must give every quad QuadMeasures' values exactly, at every width this processor
+  // has: the outputs of scattered, slivered and shuffled meshes in every mode, and a mesh of quads
+  // that QuadMeasures treats apart (collapsed, a side of length 0, flat, with a non-finite corner,
+  // reflex), each among ordinary quads, in every position of a batch.
   std::vector<vtkSmartPointer<vtkPolyData>> outputs;
   for (vtkSmartPointer<vtkPolyData> mesh : { ReadData("hemisphere_scattered.vtp"),
          SliveredCadPart(48), Shuffled(JitteredGrid(20000, true), 2) })
@@ -135,10 +138,25 @@ TEST(Quality, BatchedQuadMeasuresAreThoseOfEachQuad)
   }
   const char* names[5] = { "QuadQuality", "ScaledJacobian", "AspectRatio", "MinimumAngle",
     "MaximumAngle" };
-  for (size_t o = 0; o < outputs.size(); ++o)
+  std::vector<int> widths;
+  for (int maximum : { 1, 2, 4, 8 })
   {
-    vtkPolyData* out = outputs[o];
-    tritoquad::AddQualityArrays(out);
+    const int lanes = tritoquad::ScoringLanes(maximum);
+    if (std::find(widths.begin(), widths.end(), lanes) == widths.end())
+    {
+      widths.push_back(lanes);
+    }
+  }
+  ASSERT_EQ(widths.front(), 1);
+  for (size_t w = 0; w < widths.size() * outputs.size(); ++w)
+  {
+    const int lanes = widths[w / outputs.size()];
+    const size_t o = w % outputs.size();
+    SCOPED_TRACE(lanes);
+    vtkNew<vtkPolyData> out;
+    out->ShallowCopy(outputs[o]); // (the arrays of each width on a copy of their own)
+    out->GetCellData()->Initialize();
+    tritoquad::AddQualityArrays(out, lanes);
     vtkIdType measured = 0;
     for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
     {
