@@ -16,7 +16,8 @@
 #include "tqMeshTopology.h"         // for MeshTopology and the half-edge helpers
 
 #include <algorithm> // for std::min
-#include <vector>    // for the mates and slots
+#include <cstdint>   // for PairEdge
+#include <vector>    // for the mates
 
 namespace tritoquad
 {
@@ -32,8 +33,19 @@ public:
   vtkIdType MateOf(vtkIdType t) const { return this->Mate[t]; }
 
   bool IsQuad(vtkIdType t) const { return this->Mate[t] >= 0; }
-  /// The half-edge of quad triangle t that borders its mate (the removed diagonal).
-  vtkIdType PairEdge(vtkIdType t) const { return 3 * t + this->PairSlot[t]; }
+  /// The half-edge of quad triangle t that borders its mate (the removed diagonal): the side of t
+  /// whose twin is a half-edge of the mate, 0 to 2 past the mate's first, found without a branch
+  /// (which side it is varies from one triangle to the next, and a branch on it mispredicted
+  /// about once a triangle). Found when asked, from the twins that the caller reads next anyway:
+  /// a slot per triangle, filled beforehand, cost stage 2 a pass over the mates and the twins
+  /// (0.004 s on the speed benchmark's million-triangle grid).
+  vtkIdType PairEdge(vtkIdType t) const
+  {
+    const vtkIdType first = 3 * this->Mate[t];
+    const std::int32_t* twins = this->Topology.Twin.data() + 3 * t;
+    auto matesSide = [&](int i) { return static_cast<std::uint64_t>(twins[i] - first) < 3; };
+    return 3 * t + (matesSide(1) ? 1 : matesSide(2) ? 2 : 0);
+  }
   /// The face triangle t belongs to, by its representative (the lower id of a pair).
   vtkIdType FaceOf(vtkIdType t) const
   {
@@ -113,7 +125,6 @@ public:
 private:
   const MeshTopology& Topology;
   const LargeVector<vtkIdType>& Mate;
-  LargeVector<unsigned char> PairSlot; // per triangle: which of its edges borders its mate
 };
 
 } // namespace tritoquad
