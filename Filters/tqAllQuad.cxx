@@ -350,23 +350,42 @@ private:
     // sides kept for the output (found again there, they took about 0.004 s more of the
     // million-triangle grid's conforming conversion).
     vtkIdType cells = 0, corners = 0;
-    if (!this->Split.empty())
+    const bool listed = this->Split.empty();
+    if (listed)
+    {
+      // No side is split (Keep Triangles): each face is one cell, and the faces' first
+      // triangles are listed, both without a branch, then emitted from the list: a triangle is
+      // its face's first or not about as often as not, and the branches on it mispredicted (Gmsh's
+      // million-triangle frontal square, quad-dominant: stage 2 0.0162 -> 0.0113 s).
+      ReserveLarge(this->FirstOfFace, n);
+      this->FirstOfFace.resize(n);
+      for (vtkIdType t = 0; t < n; ++t)
+      {
+        const vtkIdType m = this->Faces.MateOf(t);
+        const vtkIdType first = (m < 0) | (t < m);
+        this->FirstOfFace[cells] = static_cast<std::int32_t>(t);
+        cells += first;
+        corners += first * (m < 0 ? 3 : 4);
+      }
+      this->FirstOfFace.resize(cells);
+    }
+    else
     {
       AssignLarge<unsigned char>(this->Masks, n, 0);
-    }
-    for (vtkIdType t = 0; t < n; ++t)
-    {
-      if (this->Faces.FaceOf(t) == t)
+      for (vtkIdType t = 0; t < n; ++t)
       {
-        const bool quad = this->Faces.IsQuad(t);
-        const int mask = quad ? this->CutSides(t) : 0;
-        if (mask != 0)
+        if (this->Faces.FaceOf(t) == t)
         {
-          this->Masks[t] = static_cast<unsigned char>(mask);
+          const bool quad = this->Faces.IsQuad(t);
+          const int mask = quad ? this->CutSides(t) : 0;
+          if (mask != 0)
+          {
+            this->Masks[t] = static_cast<unsigned char>(mask);
+          }
+          const vtkIdType pieces = quad ? NumberOfPieces(mask) : (this->Divided[t] ? 3 : 1);
+          cells += pieces;
+          corners += quad || this->Divided[t] ? 4 * pieces : 3;
         }
-        const vtkIdType pieces = quad ? NumberOfPieces(mask) : (this->Divided[t] ? 3 : 1);
-        cells += pieces;
-        corners += quad || this->Divided[t] ? 4 * pieces : 3;
       }
     }
     this->Output.Offsets.reserve(cells + 1);
@@ -374,6 +393,33 @@ private:
     ReserveLarge(this->Output.Parent, cells);
     ReserveLarge(this->Output.Partner, cells);
     ReserveLarge(this->Output.Origin, cells);
+    if (listed)
+    {
+      const vtkIdType faces = static_cast<vtkIdType>(this->FirstOfFace.size());
+      for (vtkIdType k = 0; k < faces; ++k)
+      {
+        if ((k & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * k / faces))
+        {
+          return;
+        }
+        if (k + PrefetchDistance < faces)
+        {
+          const vtkIdType ahead = this->FirstOfFace[k + PrefetchDistance];
+          Prefetch(this->Tris + 3 * std::max(ahead, this->Faces.MateOf(ahead)));
+        }
+        const vtkIdType t = this->FirstOfFace[k];
+        if (this->Faces.IsQuad(t))
+        {
+          this->EmitQuad(t);
+        }
+        else
+        {
+          this->AddCell(3, this->Tris + 3 * t, t, -1, KeptTriangle);
+        }
+      }
+      LargeVector<std::int32_t>().swap(this->FirstOfFace);
+      return;
+    }
     for (vtkIdType t = 0; t < n; ++t)
     {
       if ((t & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * t / n))
@@ -487,11 +533,12 @@ private:
   ProgressReport Report;   // progress of the whole step
   const double CosFeature; // cos(FeatureAngle): the fold a piece may have
 
-  std::vector<unsigned char> Split;    // per edge: gets a midpoint
-  LargeVector<std::int32_t> Midpoint;  // per edge: its midpoint's index in NewPoints, or -1
-  LargeVector<unsigned char> Divided;  // per triangle: an isolated triangle being divided
-  LargeVector<unsigned char> Consumed; // per face: output with its split sides' midpoints
-  LargeVector<unsigned char> Masks;    // per quad: the sides it is cut along (see CutSides)
+  std::vector<unsigned char> Split;      // per edge: gets a midpoint
+  LargeVector<std::int32_t> Midpoint;    // per edge: its midpoint's index in NewPoints, or -1
+  LargeVector<unsigned char> Divided;    // per triangle: an isolated triangle being divided
+  LargeVector<unsigned char> Consumed;   // per face: output with its split sides' midpoints
+  LargeVector<unsigned char> Masks;      // per quad: the sides it is cut along (see CutSides)
+  LargeVector<std::int32_t> FirstOfFace; // Keep Triangles: the faces by their first triangle
   // The faces that can be odd: across the edges forced to split, and with a split seam side.
   std::vector<vtkIdType> OddCandidates;
   LargeVector<vtkIdType> MidpointSides; // per edge midpoint: the side it was made on
