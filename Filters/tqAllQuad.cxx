@@ -350,13 +350,17 @@ private:
     // sides kept for the output (found again there, they took about 0.004 s more of the
     // million-triangle grid's conforming conversion).
     vtkIdType cells = 0, corners = 0;
-    const bool listed = this->Split.empty();
+    const bool listed =
+      std::none_of(this->Split.begin(), this->Split.end(), [](unsigned char s) { return s != 0; });
     if (listed)
     {
-      // No side is split (Keep Triangles): each face is one cell, and the faces' first
-      // triangles are listed, both without a branch, then emitted from the list: a triangle is
-      // its face's first or not about as often as not, and the branches on it mispredicted (Gmsh's
-      // million-triangle frontal square, quad-dominant: stage 2 0.0162 -> 0.0113 s).
+      // No side is split (Keep Triangles, or no triangle divided and so no path laid: the
+      // repair left none): each face is one cell, and the faces' first triangles are listed,
+      // both without a branch, then emitted from the list. A triangle is its face's first or not
+      // about as often as not, and the branches on it mispredicted; and a quad's sides were read
+      // for a mask that could only be 0. (Gmsh's million-triangle frontal square: stage 2
+      // quad-dominant 0.0162 -> 0.0113 s, conforming 0.0246 -> 0.0127 s; the torus conforming
+      // 0.028 -> 0.014 s.)
       ReserveLarge(this->FirstOfFace, n);
       this->FirstOfFace.resize(n);
       for (vtkIdType t = 0; t < n; ++t)
