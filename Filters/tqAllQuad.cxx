@@ -361,15 +361,24 @@ private:
       // for a mask that could only be 0. (Gmsh's million-triangle frontal square: stage 2
       // quad-dominant 0.0162 -> 0.0113 s, conforming 0.0246 -> 0.0127 s; the torus conforming
       // 0.028 -> 0.014 s.)
-      ReserveLarge(this->FirstOfFace, n);
-      this->FirstOfFace.resize(n);
+      // (Counted first, so that the list takes its length only: at the conversion's peak of
+      // memory, with the output's arrays.)
       for (vtkIdType t = 0; t < n; ++t)
       {
         const vtkIdType m = this->Faces.MateOf(t);
         const vtkIdType first = (m < 0) | (t < m);
-        this->FirstOfFace[cells] = static_cast<std::int32_t>(t);
         cells += first;
         corners += first * (m < 0 ? 3 : 4);
+      }
+      ReserveLarge(this->FirstOfFace, cells + 1);
+      this->FirstOfFace.resize(cells + 1); // (one more: a triangle that is not first is written
+                                           // past the faces listed so far)
+      std::int32_t* list = this->FirstOfFace.data();
+      for (vtkIdType t = 0, k = 0; t < n; ++t)
+      {
+        const vtkIdType m = this->Faces.MateOf(t);
+        list[k] = static_cast<std::int32_t>(t);
+        k += (m < 0) | (t < m);
       }
       this->FirstOfFace.resize(cells);
     }
