@@ -346,59 +346,52 @@ private:
   void EmitCells()
   {
     const vtkIdType n = this->Topology.NumberOfTriangles;
-    // Count first, so that the output arrays are allocated once, at their size; each quad's cut
-    // sides kept for the output (found again there, they took about 0.004 s more of the
-    // million-triangle grid's conforming conversion).
-    vtkIdType cells = 0, corners = 0;
-    const bool listed =
-      std::none_of(this->Split.begin(), this->Split.end(), [](unsigned char s) { return s != 0; });
-    if (listed)
+    // The faces by their first triangle, listed without a branch, and every later pass over the
+    // faces taken from the list: a triangle is its face's first or not about as often as not, and
+    // branching on it for every triangle mispredicted. (Gmsh's million-triangle frontal square:
+    // stage 2 quad-dominant 0.0162 -> 0.0113 s, conforming 0.0246 -> 0.0127 s; the torus
+    // conforming 0.028 -> 0.014 s.) Counted first, so that the list takes its length only: it is
+    // at the conversion's peak of memory, with the output's arrays.
+    vtkIdType faces = 0, quads = 0;
+    for (vtkIdType t = 0; t < n; ++t)
     {
-      // No side is split (Keep Triangles, or no triangle divided and so no path laid: the
-      // repair left none): each face is one cell, and the faces' first triangles are listed,
-      // both without a branch, then emitted from the list. A triangle is its face's first or not
-      // about as often as not, and the branches on it mispredicted; and a quad's sides were read
-      // for a mask that could only be 0. (Gmsh's million-triangle frontal square: stage 2
-      // quad-dominant 0.0162 -> 0.0113 s, conforming 0.0246 -> 0.0127 s; the torus conforming
-      // 0.028 -> 0.014 s.)
-      // (Counted first, so that the list takes its length only: at the conversion's peak of
-      // memory, with the output's arrays.)
-      for (vtkIdType t = 0; t < n; ++t)
-      {
-        const vtkIdType m = this->Faces.MateOf(t);
-        const vtkIdType first = (m < 0) | (t < m);
-        cells += first;
-        corners += first * (m < 0 ? 3 : 4);
-      }
-      ReserveLarge(this->FirstOfFace, cells + 1);
-      this->FirstOfFace.resize(cells + 1); // (one more: a triangle that is not first is written
-                                           // past the faces listed so far)
-      std::int32_t* list = this->FirstOfFace.data();
-      for (vtkIdType t = 0, k = 0; t < n; ++t)
-      {
-        const vtkIdType m = this->Faces.MateOf(t);
-        list[k] = static_cast<std::int32_t>(t);
-        k += (m < 0) | (t < m);
-      }
-      this->FirstOfFace.resize(cells);
+      const vtkIdType m = this->Faces.MateOf(t);
+      const vtkIdType first = (m < 0) | (t < m);
+      faces += first;
+      quads += first & (m >= 0);
     }
-    else
+    ReserveLarge(this->FirstOfFace, faces + 1);
+    this->FirstOfFace.resize(faces + 1); // (one more: a triangle that is not first is written
+                                         // past the faces listed so far)
+    std::int32_t* list = this->FirstOfFace.data();
+    for (vtkIdType t = 0, k = 0; t < n; ++t)
+    {
+      const vtkIdType m = this->Faces.MateOf(t);
+      list[k] = static_cast<std::int32_t>(t);
+      k += (m < 0) | (t < m);
+    }
+    // Count the cells, so that the output arrays are allocated once, at their size; each quad's
+    // cut sides kept for the output (found again there, they took about 0.004 s more of the
+    // million-triangle grid's conforming conversion). Where no side is split (Keep Triangles, or
+    // no triangle divided and so no path laid: the repair left none) each face is one cell, and
+    // no quad's sides are read for a mask that could only be 0.
+    vtkIdType cells = faces, corners = 3 * faces + quads;
+    if (std::any_of(this->Split.begin(), this->Split.end(), [](unsigned char s) { return s != 0; }))
     {
       AssignLarge<unsigned char>(this->Masks, n, 0);
-      for (vtkIdType t = 0; t < n; ++t)
+      cells = corners = 0;
+      for (vtkIdType k = 0; k < faces; ++k)
       {
-        if (this->Faces.FaceOf(t) == t)
+        const vtkIdType t = list[k];
+        const bool quad = this->Faces.IsQuad(t);
+        const int mask = quad ? this->CutSides(t) : 0;
+        if (mask != 0)
         {
-          const bool quad = this->Faces.IsQuad(t);
-          const int mask = quad ? this->CutSides(t) : 0;
-          if (mask != 0)
-          {
-            this->Masks[t] = static_cast<unsigned char>(mask);
-          }
-          const vtkIdType pieces = quad ? NumberOfPieces(mask) : (this->Divided[t] ? 3 : 1);
-          cells += pieces;
-          corners += quad || this->Divided[t] ? 4 * pieces : 3;
+          this->Masks[t] = static_cast<unsigned char>(mask);
         }
+        const vtkIdType pieces = quad ? NumberOfPieces(mask) : (this->Divided[t] ? 3 : 1);
+        cells += pieces;
+        corners += quad || this->Divided[t] ? 4 * pieces : 3;
       }
     }
     this->Output.Offsets.reserve(cells + 1);
@@ -406,49 +399,20 @@ private:
     ReserveLarge(this->Output.Parent, cells);
     ReserveLarge(this->Output.Partner, cells);
     ReserveLarge(this->Output.Origin, cells);
-    if (listed)
+    for (vtkIdType k = 0; k < faces; ++k)
     {
-      const vtkIdType faces = static_cast<vtkIdType>(this->FirstOfFace.size());
-      for (vtkIdType k = 0; k < faces; ++k)
-      {
-        if ((k & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * k / faces))
-        {
-          return;
-        }
-        if (k + PrefetchDistance < faces)
-        {
-          const vtkIdType ahead = this->FirstOfFace[k + PrefetchDistance];
-          Prefetch(this->Tris + 3 * std::max(ahead, this->Faces.MateOf(ahead)));
-        }
-        const vtkIdType t = this->FirstOfFace[k];
-        if (this->Faces.IsQuad(t))
-        {
-          this->EmitQuad(t);
-        }
-        else
-        {
-          this->AddCell(3, this->Tris + 3 * t, t, -1, KeptTriangle);
-        }
-      }
-      LargeVector<std::int32_t>().swap(this->FirstOfFace);
-      return;
-    }
-    for (vtkIdType t = 0; t < n; ++t)
-    {
-      if ((t & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * t / n))
+      if ((k & 0x3FFF) == 0 && !this->Report(0.5 + 0.5 * k / faces))
       {
         return;
       }
-      // The corners of a quad's other triangle, asked for a few triangles ahead (see Prefetch):
-      // the mate is a neighbour, often a row of the mesh away in memory.
-      if (t + PrefetchDistance < n && this->Faces.IsQuad(t + PrefetchDistance))
+      // The corners of a quad's other triangle (the face's higher one), asked for a few faces
+      // ahead (see Prefetch): the mate is a neighbour, often a row of the mesh away in memory.
+      if (k + PrefetchDistance < faces)
       {
-        Prefetch(this->Tris + 3 * this->Faces.MateOf(t + PrefetchDistance));
+        const vtkIdType ahead = list[k + PrefetchDistance];
+        Prefetch(this->Tris + 3 * std::max(ahead, this->Faces.MateOf(ahead)));
       }
-      if (this->Faces.FaceOf(t) != t)
-      {
-        continue;
-      }
+      const vtkIdType t = list[k];
       if (this->Faces.IsQuad(t))
       {
         this->EmitQuad(t);
@@ -462,6 +426,7 @@ private:
         this->AddCell(3, this->Tris + 3 * t, t, -1, KeptTriangle);
       }
     }
+    LargeVector<std::int32_t>().swap(this->FirstOfFace);
   }
 
   // (e) A midpoint is a hanging node when a face on its edge was output without it.
@@ -551,7 +516,7 @@ private:
   LargeVector<unsigned char> Divided;    // per triangle: an isolated triangle being divided
   LargeVector<unsigned char> Consumed;   // per face: output with its split sides' midpoints
   LargeVector<unsigned char> Masks;      // per quad: the sides it is cut along (see CutSides)
-  LargeVector<std::int32_t> FirstOfFace; // Keep Triangles: the faces by their first triangle
+  LargeVector<std::int32_t> FirstOfFace; // the faces by their first triangle (EmitCells)
   // The faces that can be odd: across the edges forced to split, and with a split seam side.
   std::vector<vtkIdType> OddCandidates;
   LargeVector<vtkIdType> MidpointSides; // per edge midpoint: the side it was made on
