@@ -458,7 +458,7 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   const bool renumber = CanRenumber(mesh) &&
     (options.Renumber == Options::Renumbering::Always ||
       (options.Renumber == Options::Renumbering::Auto &&
-        mesh.NumberOfTriangles >= MinimumTrianglesToRenumber && !IsNumberedLocally(mesh)));
+        mesh.NumberOfTriangles >= GetRenumberingThreshold() && !IsNumberedLocally(mesh)));
   LocalMesh local;
   if (renumber)
   {

@@ -5,6 +5,7 @@
 #include "vtkSMPTools.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 
@@ -189,6 +190,27 @@ void SortByCode(const LargeVector<std::uint32_t>& code, LargeVector<std::int32_t
   }
 }
 } // namespace
+
+//------------------------------------------------------------------------------
+namespace
+{
+std::atomic<vtkIdType> RenumberingThreshold(MinimumTrianglesToRenumber);
+}
+
+vtkIdType GetRenumberingThreshold()
+{
+  return RenumberingThreshold.load();
+}
+
+RenumberingThresholdForTesting::RenumberingThresholdForTesting(vtkIdType triangles)
+  : Before(RenumberingThreshold.exchange(triangles))
+{
+}
+
+RenumberingThresholdForTesting::~RenumberingThresholdForTesting()
+{
+  RenumberingThreshold.store(this->Before);
+}
 
 //------------------------------------------------------------------------------
 bool IsNumberedLocally(const TriangleMesh& mesh)

@@ -46,9 +46,42 @@ struct LocalMesh
   void ReleaseMesh();
 };
 
-/// Whether the steps gain from a renumbered copy: meshes of this many triangles and more (below,
-/// the arrays stay in the caches and the copy would only cost).
-constexpr vtkIdType MinimumTrianglesToRenumber = 32768;
+/**
+ * Whether the steps gain from a renumbered copy: meshes of this many triangles and more. Below,
+ * the steps' arrays are near enough in the caches that the copy costs about as much time as it
+ * saves, and it costs 40 to 55 bytes per triangle of memory while the steps run. Measured on
+ * Gmsh's frontal squares (Gmsh's numbering, and shuffled) and tori, conforming, Sequential
+ * (tritoquad_speed, best of 7; renumbered against not):
+ * - 100 thousand triangles: 0.024-0.031 s against 0.025-0.030 s (the shuffled square gains 10%,
+ *   the torus loses 20%), and a peak of 143 bytes per triangle against 100;
+ * - 200 thousand: 0.050-0.055 s against 0.043-0.050 s; 130-142 bytes against 86-87;
+ * - 400 thousand: 0.108-0.117 s against 0.094-0.122 s (only the shuffled square gains, 4%);
+ *   128-135 bytes against 80-81;
+ * - 600 thousand: 0.144-0.171 s against 0.154-0.264 s: from there on the copy pays, and at a
+ *   million triangles the conversion takes 0.24 s against 0.34-0.44 s.
+ */
+constexpr vtkIdType MinimumTrianglesToRenumber = vtkIdType(1) << 19;
+
+/// The threshold that Options::Renumbering::Auto uses: MinimumTrianglesToRenumber, unless a
+/// RenumberingThresholdForTesting is in scope.
+TRITOQUADFILTERS_EXPORT vtkIdType GetRenumberingThreshold();
+
+/**
+ * For the tests of the filter's renumbered path on meshes smaller than MinimumTrianglesToRenumber:
+ * while one lives, Auto renumbers meshes of `triangles` and more (numbered locally or not, as
+ * always). Set it before a conversion starts, not while one runs.
+ */
+class TRITOQUADFILTERS_EXPORT RenumberingThresholdForTesting
+{
+public:
+  explicit RenumberingThresholdForTesting(vtkIdType triangles);
+  ~RenumberingThresholdForTesting();
+  RenumberingThresholdForTesting(const RenumberingThresholdForTesting&) = delete;
+  RenumberingThresholdForTesting& operator=(const RenumberingThresholdForTesting&) = delete;
+
+private:
+  vtkIdType Before;
+};
 
 /**
  * Whether mesh is numbered locally already (a grid numbered row by row): windows of 64

@@ -117,7 +117,7 @@ int main(int argc, char* argv[])
     const vtkIdType n = mesh.NumberOfTriangles;
     // The steps before the repair, as tqConvert.cxx runs them with the default options.
     LocalMesh local;
-    if (CanRenumber(mesh) && n >= MinimumTrianglesToRenumber && !IsNumberedLocally(mesh))
+    if (CanRenumber(mesh) && n >= GetRenumberingThreshold() && !IsNumberedLocally(mesh))
     {
       RenumberForLocality(mesh, local);
       mesh = local.Mesh;

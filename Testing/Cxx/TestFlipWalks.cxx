@@ -7,6 +7,7 @@
 
 #include "tqConvert.h"
 #include "tqGeometry.h"
+#include "tqLocality.h" // RenumberingThresholdForTesting
 
 #include "vtkCellData.h"
 #include "vtkCommand.h"
@@ -430,11 +431,12 @@ TEST(FlipWalks, WalkedQuadsCarryTheDataOfTheTriangleUnderThem)
 
 TEST(FlipWalks, SameOutputOnEveryBackend)
 {
-  // About 40 thousand triangles: the conversion runs on a copy renumbered for locality
-  // (tqLocality.h), and the walks search in parallel; the output is the same whatever the
-  // backend, and valid.
+  // About 40 thousand triangles: with tqLocality.h's threshold lowered to 32,768 triangles the
+  // conversion runs on a copy renumbered for locality, and the walks search in parallel; the
+  // output is the same whatever the backend, and valid.
+  const tritoquad::RenumberingThresholdForTesting lowered(32768);
   vtkSmartPointer<vtkPolyData> input = ScatteredDisk(20000, 3, false);
-  ASSERT_GT(input->GetNumberOfCells(), 32768);
+  ASSERT_GE(input->GetNumberOfCells(), tritoquad::GetRenumberingThreshold());
   std::vector<vtkSmartPointer<vtkPolyData>> outs;
   const std::string before = vtkSMPTools::GetBackend() ? vtkSMPTools::GetBackend() : "Sequential";
   for (const char* backend : { "Sequential", "STDThread" })

@@ -225,10 +225,12 @@ TEST(Locality, RenumberedStepsGiveTheInputsNumbering)
 
 TEST(Locality, FilterOutputOfAMeshersNumberingIsNumberedAsItsInput)
 {
-  // Large enough for the filter to renumber on its own (tqLocality.h's threshold), with point and
-  // cell data that name their own ids.
+  // Large enough for the filter to renumber on its own once tqLocality.h's threshold is lowered
+  // to 32,768 triangles (a mesh of half a million would make a slow test), with point and cell
+  // data that name their own ids.
+  const tritoquad::RenumberingThresholdForTesting lowered(32768);
   vtkSmartPointer<vtkPolyData> original = ScatteredDisk(19000, 11, false);
-  ASSERT_GE(original->GetNumberOfCells(), tritoquad::MinimumTrianglesToRenumber);
+  ASSERT_GE(original->GetNumberOfCells(), tritoquad::GetRenumberingThreshold());
   const vtkIdType maximum = MaximumMatchingSize(original, 30.0, 0.0);
   for (vtkSmartPointer<vtkPolyData> input : { original, Shuffled(original, 4) })
   {
