@@ -458,7 +458,8 @@ QuadMesh Convert(const TriangleMesh& mesh, const Options& options, Monitor* moni
   const bool renumber = CanRenumber(mesh) &&
     (options.Renumber == Options::Renumbering::Always ||
       (options.Renumber == Options::Renumbering::Auto &&
-        mesh.NumberOfTriangles >= GetRenumberingThreshold() && !IsNumberedLocally(mesh)));
+        mesh.NumberOfTriangles >= GetRenumberingThreshold(options.Distributed != nullptr) &&
+        !IsNumberedLocally(mesh)));
   LocalMesh local;
   if (renumber)
   {

@@ -194,22 +194,26 @@ void SortByCode(const LargeVector<std::uint32_t>& code, LargeVector<std::int32_t
 //------------------------------------------------------------------------------
 namespace
 {
-std::atomic<vtkIdType> RenumberingThreshold(MinimumTrianglesToRenumber);
+// (0: no test's threshold.)
+std::atomic<vtkIdType> TestingThreshold(0);
 }
 
-vtkIdType GetRenumberingThreshold()
+vtkIdType GetRenumberingThreshold(bool piece)
 {
-  return RenumberingThreshold.load();
+  const vtkIdType testing = TestingThreshold.load();
+  return testing > 0 ? testing
+    : piece          ? MinimumPieceTrianglesToRenumber
+                     : MinimumTrianglesToRenumber;
 }
 
 RenumberingThresholdForTesting::RenumberingThresholdForTesting(vtkIdType triangles)
-  : Before(RenumberingThreshold.exchange(triangles))
+  : Before(TestingThreshold.exchange(triangles))
 {
 }
 
 RenumberingThresholdForTesting::~RenumberingThresholdForTesting()
 {
-  RenumberingThreshold.store(this->Before);
+  TestingThreshold.store(this->Before);
 }
 
 //------------------------------------------------------------------------------

@@ -13,7 +13,8 @@
  * points are in the order of the same curve (their own cells), then maps the result back:
  * output cells, point ids and parent triangles are as they would be for the input's numbering
  * (tqConvert.h), and the result does not depend on how the input was numbered, up to triangles
- * with the same curve cell.
+ * with the same curve cell. Only for meshes large enough to gain from it
+ * (MinimumTrianglesToRenumber) and not numbered locally already (IsNumberedLocally).
  */
 #ifndef tqLocality_h
 #define tqLocality_h
@@ -62,14 +63,24 @@ struct LocalMesh
  */
 constexpr vtkIdType MinimumTrianglesToRenumber = vtkIdType(1) << 19;
 
-/// The threshold that Options::Renumbering::Auto uses: MinimumTrianglesToRenumber, unless a
+/**
+ * The same for a piece of a distributed conversion. Its ranks run side by side and share the
+ * caches and the memory of their machine, so that the copy pays from smaller pieces on: Gmsh's
+ * million-triangle frontal square on 2 ranks of this 2-core machine (pieces of about 500 thousand
+ * triangles) took 0.147 s renumbered, 0.198-0.210 s not.
+ */
+constexpr vtkIdType MinimumPieceTrianglesToRenumber = 32768;
+
+/// The threshold that Options::Renumbering::Auto uses: MinimumTrianglesToRenumber (for a piece
+/// of a distributed conversion MinimumPieceTrianglesToRenumber), unless a
 /// RenumberingThresholdForTesting is in scope.
-TRITOQUADFILTERS_EXPORT vtkIdType GetRenumberingThreshold();
+TRITOQUADFILTERS_EXPORT vtkIdType GetRenumberingThreshold(bool piece = false);
 
 /**
  * For the tests of the filter's renumbered path on meshes smaller than MinimumTrianglesToRenumber:
  * while one lives, Auto renumbers meshes of `triangles` and more (numbered locally or not, as
- * always). Set it before a conversion starts, not while one runs.
+ * always; pieces of a distributed conversion too). Set it before a conversion starts, not while
+ * one runs.
  */
 class TRITOQUADFILTERS_EXPORT RenumberingThresholdForTesting
 {
