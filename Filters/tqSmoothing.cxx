@@ -110,7 +110,9 @@ public:
   // so threads that find one at once store the same value).
   void PrepareWalls()
   {
-    this->WallState = std::vector<std::atomic<unsigned char>>(3 * this->Topology.NumberOfTriangles);
+    // (A LargeVector: in a std::vector, from malloc, the 3 bytes per triangle were written to
+    // fresh 4 KiB pages, 6.6 ms at a million triangles.)
+    this->WallState = LargeVector<std::atomic<unsigned char>>(3 * this->Topology.NumberOfTriangles);
   }
 
   // (b) Which points may move and where each is: new points always (hanging nodes excepted),
@@ -1737,7 +1739,7 @@ private:
   // Per face, the normal of the input triangles it came from.
   LargeVector<float> FaceReference;
   // Per half-edge: 0 not known yet, 1 not a wall, 2 a wall.
-  mutable std::vector<std::atomic<unsigned char>> WallState;
+  mutable LargeVector<std::atomic<unsigned char>> WallState;
   // The movable points by colour.
   LargeVector<vtkIdType> ColourStart, ByColour;
   // AllPoints: per input point, its walls.
