@@ -244,22 +244,25 @@ inline void ScoreRange(
   flush();
 }
 
-#if defined(TRITOQUAD_HAVE_FOUR_LANES)
-// Four lanes at once where the processor has AVX2, eight where it has AVX-512 (chosen at run time
-// for the whole range; the build's baseline is SSE2): the same values, without FMA, whose fused
-// roundings would change them. On the 1M frontal square the candidates took 0.053 s in two
-// lanes, 0.046 s in four and 0.042 s in eight.
-__attribute__((target("avx2"), flatten)) void ScoreRangeInFourLanes(
-  const CandidateJob& job, vtkIdType begin, vtkIdType end)
+// The scoring of a range, in lanes of V or one by one (RunInLanes). On the 1M frontal square the
+// candidates took 0.053 s in SSE2's two lanes, 0.046 s in AVX2's four and 0.042 s in AVX-512's
+// eight: the same values, without FMA, whose fused roundings would change them.
+struct ScoreRangeKernel
 {
-  ScoreRange(job, begin, end, ScoreInLanes<FourLanes>);
-}
-__attribute__((target("avx512f"), flatten)) void ScoreRangeInEightLanes(
-  const CandidateJob& job, vtkIdType begin, vtkIdType end)
-{
-  ScoreRange(job, begin, end, ScoreInLanes<EightLanes>);
-}
+  const CandidateJob& Job;
+  vtkIdType Begin, End;
+#if defined(__SSE2__)
+  template <class V>
+  void InLanes() const
+  {
+    ScoreRange(this->Job, this->Begin, this->End, ScoreInLanes<V>);
+  }
 #endif
+  void OneByOne() const
+  {
+    ScoreRange(this->Job, this->Begin, this->End, ScoreOneByOne);
+  }
+};
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -299,28 +302,8 @@ void ScoreCandidatePairs(const double* points, const vtkIdType* tris, const Mesh
   const CandidateJob job{ points, tris, topology, options, cosFeature, quality };
   const int lanes = ScoringLanes(options.MaximumLanes);
   vtkSMPTools::For(0, topology.NumberOfTriangles,
-    [&](vtkIdType begin, vtkIdType end)
-    {
-#if defined(TRITOQUAD_HAVE_FOUR_LANES)
-      if (lanes == 8)
-      {
-        ScoreRangeInEightLanes(job, begin, end);
-        return;
-      }
-      if (lanes == 4)
-      {
-        ScoreRangeInFourLanes(job, begin, end);
-        return;
-      }
-#endif
-#if defined(__SSE2__)
-      if (lanes == 2)
-      {
-        ScoreRange(job, begin, end, ScoreInLanes<__m128d>);
-        return;
-      }
-#endif
-      ScoreRange(job, begin, end, ScoreOneByOne);
+    [&](vtkIdType begin, vtkIdType end) {
+      RunInLanes(lanes, ScoreRangeKernel{ job, begin, end });
     });
 }
 

@@ -313,6 +313,53 @@ inline V LaneArcSineOfRoot(V q)
 }
 #endif
 
+#if defined(TRITOQUAD_HAVE_FOUR_LANES)
+/// RunInLanes's wide widths, each in a function compiled for its instruction set, into which the
+/// kernel's work is inlined whole (flatten), so that it runs in the wide registers.
+template <class Kernel>
+__attribute__((target("avx2"), flatten)) void RunInFourLanes(const Kernel& kernel)
+{
+  kernel.template InLanes<FourLanes>();
+}
+template <class Kernel>
+__attribute__((target("avx512f"), flatten)) void RunInEightLanes(const Kernel& kernel)
+{
+  kernel.template InLanes<EightLanes>();
+}
+#endif
+
+/**
+ * Runs a kernel `lanes` at a time (8, 4, 2 or 1, as ScoringLanes chose for the processor):
+ * kernel.InLanes<V>() with V the lanes of doubles of that width (AVX-512, AVX2, SSE2), or
+ * kernel.OneByOne(). The kernel defines InLanes only where __SSE2__ is defined. Widths this build
+ * has no lanes for run one by one.
+ */
+template <class Kernel>
+void RunInLanes(int lanes, const Kernel& kernel)
+{
+#if defined(TRITOQUAD_HAVE_FOUR_LANES)
+  if (lanes == 8)
+  {
+    RunInEightLanes(kernel);
+    return;
+  }
+  if (lanes == 4)
+  {
+    RunInFourLanes(kernel);
+    return;
+  }
+#endif
+#if defined(__SSE2__)
+  if (lanes == 2)
+  {
+    kernel.template InLanes<__m128d>();
+    return;
+  }
+#endif
+  (void)lanes;
+  kernel.OneByOne();
+}
+
 /// Unit normal of triangle a b c; returns twice its area.
 TRITOQUADFILTERS_EXPORT double TriangleNormal(
   const double* a, const double* b, const double* c, double normal[3]);

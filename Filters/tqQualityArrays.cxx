@@ -473,22 +473,26 @@ void MeasureRange(
   }
 }
 
-#if defined(TRITOQUAD_HAVE_FOUR_LANES)
-// Four quads at once where the processor has AVX2, eight where it has AVX-512 (chosen at run
-// time for the whole range, as the candidates' scores: tqCandidatePairs.cxx), to the same values.
+// The measures of a range, in lanes of V or one by one (RunInLanes): four quads at once where the
+// processor has AVX2, eight where it has AVX-512, chosen at run time for the whole range as the
+// candidates' scores (tqCandidatePairs.cxx), to the same values.
 template <typename PointArray>
-__attribute__((target("avx2"), flatten)) void MeasureRangeInFourLanes(
-  const MeasureJob<PointArray>& job, vtkIdType begin, vtkIdType end)
+struct MeasureRangeKernel
 {
-  MeasureRange(job, begin, end, MeasureInLanes<FourLanes>);
-}
-template <typename PointArray>
-__attribute__((target("avx512f"), flatten)) void MeasureRangeInEightLanes(
-  const MeasureJob<PointArray>& job, vtkIdType begin, vtkIdType end)
-{
-  MeasureRange(job, begin, end, MeasureInLanes<EightLanes>);
-}
+  const MeasureJob<PointArray>& Job;
+  vtkIdType Begin, End;
+#if defined(__SSE2__)
+  template <class V>
+  void InLanes() const
+  {
+    MeasureRange(this->Job, this->Begin, this->End, MeasureInLanes<V>);
+  }
 #endif
+  void OneByOne() const
+  {
+    MeasureRange(this->Job, this->Begin, this->End, MeasureOneByOne);
+  }
+};
 
 // The five measures of every cell, one pass per cell over its corners (read straight from the
 // connectivity when it is stored in vtkIdType, through a vtkIdList per thread otherwise), in
@@ -511,28 +515,8 @@ void Measure(vtkPolyData* output, PointArray* pointArray, vtkDoubleArray* arrays
     job.Values[k] = arrays[k]->GetPointer(0);
   }
   vtkSMPTools::For(0, n,
-    [&](vtkIdType begin, vtkIdType end)
-    {
-#if defined(TRITOQUAD_HAVE_FOUR_LANES)
-      if (lanes == 8)
-      {
-        MeasureRangeInEightLanes(job, begin, end);
-        return;
-      }
-      if (lanes == 4)
-      {
-        MeasureRangeInFourLanes(job, begin, end);
-        return;
-      }
-#endif
-#if defined(__SSE2__)
-      if (lanes == 2)
-      {
-        MeasureRange(job, begin, end, MeasureInLanes<__m128d>);
-        return;
-      }
-#endif
-      MeasureRange(job, begin, end, MeasureOneByOne);
+    [&](vtkIdType begin, vtkIdType end) {
+      RunInLanes(lanes, MeasureRangeKernel<PointArray>{ job, begin, end });
     });
 }
 } // namespace
