@@ -13,11 +13,22 @@ namespace tritoquad
 {
 namespace
 {
-// Bits per axis of the Morton code: 2^30 cells in the points' bounding cube, so that on a surface
-// of a few million triangles a cell holds a few triangles at most.
+// Bits per axis of the locality codes: 2^30 cells in the points' bounding cube, so that on a
+// surface of a few million triangles a cell holds a few triangles at most.
 constexpr int BitsPerAxis = 10;
+constexpr std::uint32_t CellMask = (1u << BitsPerAxis) - 1;
 // Digits of the radix sort: three passes of 10 bits.
 constexpr int DigitBits = 10;
+// The rows of the row order (see LocalityCodes): each spans two cells of the bounds' longest
+// side. Measured on Gmsh's frontal squares of 1 and 4 million triangles, conforming, one core:
+// 512 rows 0.234 / 0.972 s, 1,024 rows 0.247 / 0.981 s, 256 rows 0.240 / 1.027 s (Morton order
+// in the same runs 0.243 / 1.020 s). Thinner rows keep a sweep's neighbours nearer in memory (the
+// topology and the scoring gain), thicker ones a front's region in fewer places (the front and
+// the repair gain).
+constexpr int RowShift = 1;
+// A surface is taken as flat for the row order where at least this share of the sampled
+// triangles face the bounds' shortest side within 30 degrees (see FacesShortestSide).
+constexpr double FlatShare = 0.9;
 
 // The bits of x (BitsPerAxis of them) spread to every third bit.
 constexpr std::uint32_t Spread(std::uint32_t x)
@@ -46,8 +57,10 @@ struct SpreadTable
 constexpr SpreadTable Spreads;
 
 // Each point's cell in the cube around the finite points (BitsPerAxis bits per axis; non-finite
-// coordinates: the last cell), so that the triangles' codes read 6 bytes per corner, not 24.
-void PointCells(const double* points, vtkIdType numberOfPoints, LargeVector<std::uint16_t>& cells)
+// coordinates: the last cell), so that the triangles' codes read 6 bytes per corner, not 24; and
+// the axes from the longest side of the points' bounds to the shortest.
+void PointCells(
+  const double* points, vtkIdType numberOfPoints, LargeVector<std::uint16_t>& cells, int axes[3])
 {
   double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
   double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
@@ -63,12 +76,15 @@ void PointCells(const double* points, vtkIdType numberOfPoints, LargeVector<std:
       }
     }
   }
-  double extent = 0.0;
+  double extent = 0.0, side[3];
   for (int c = 0; c < 3; ++c)
   {
+    side[c] = lo[c] <= hi[c] ? hi[c] - lo[c] : 0.0;
     lo[c] = lo[c] <= hi[c] ? lo[c] : 0.0;
     extent = std::max(extent, hi[c] - lo[c]);
+    axes[c] = c;
   }
+  std::stable_sort(axes, axes + 3, [&side](int a, int b) { return side[a] > side[b]; });
   constexpr double top = (1 << BitsPerAxis) - 1;
   const double scale = extent > 0.0 && std::isfinite(extent) ? top / extent : 0.0;
   ReserveLarge(cells, 3 * numberOfPoints);
@@ -90,14 +106,67 @@ void PointCells(const double* points, vtkIdType numberOfPoints, LargeVector<std:
     });
 }
 
-// The Morton code of each point's cell and of each triangle's centroid (from its corners' cells).
-void MortonCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCode,
+// Whether at least FlatShare of 1,024 triangles sampled along the mesh face the axis `shortest`
+// within 30 degrees (degenerate and non-finite ones do not count): a surface that is nearly a
+// graph over the other two sides, as a planar or gently curved patch is, and a closed surface is
+// not.
+bool FacesShortestSide(const TriangleMesh& mesh, int shortest)
+{
+  constexpr vtkIdType Samples = 1024;
+  const vtkIdType n = mesh.NumberOfTriangles;
+  const vtkIdType samples = std::min(Samples, n);
+  vtkIdType facing = 0;
+  for (vtkIdType k = 0; k < samples; ++k)
+  {
+    const vtkIdType* t = mesh.Triangles + 3 * (k * n / samples);
+    const double* a = mesh.Points + 3 * t[0];
+    const double* b = mesh.Points + 3 * t[1];
+    const double* c = mesh.Points + 3 * t[2];
+    double u[3], v[3], normal[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      u[i] = b[i] - a[i];
+      v[i] = c[i] - a[i];
+    }
+    normal[0] = u[1] * v[2] - u[2] * v[1];
+    normal[1] = u[2] * v[0] - u[0] * v[2];
+    normal[2] = u[0] * v[1] - u[1] * v[0];
+    const double length2 = normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2];
+    // cos 30 degrees squared: 3/4.
+    facing += normal[shortest] * normal[shortest] >= 0.75 * length2 && length2 > 0.0 ? 1 : 0;
+  }
+  return samples > 0 && facing >= FlatShare * static_cast<double>(samples);
+}
+
+// The locality code of each point's cell and of each triangle's centroid (from its corners'
+// cells). On a flat surface (FacesShortestSide) row by row across the bounds' two longest sides,
+// as a grid is numbered: each row along the second longest side and back in the next (so that a
+// row's end is next to the next row's start). A sweep in id order then finds every neighbour
+// within about two rows, where the Morton order, a space-filling curve, leaves some neighbours in
+// every region far apart (on Gmsh's 4-million-triangle frontal squares the topology and the
+// scoring took 4.4 to 4.9 times as long as at a million triangles that way, and the conversion
+// 1.016-1.133 s against 0.930-0.984 s row by row; at a million triangles 0.227-0.244 against
+// 0.214-0.233 s). On any other surface, the Morton order: row by row, a closed surface meets each
+// row in two sheets or more, and the row holds them all (on Gmsh's 4-million-triangle torus the
+// conversion took 0.922-1.016 s row by row against 0.903-0.986 s).
+void LocalityCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCode,
   LargeVector<std::uint32_t>& triangleCode)
 {
   LargeVector<std::uint16_t> cells;
-  PointCells(mesh.Points, mesh.NumberOfPoints, cells);
-  auto code = [](std::uint32_t x, std::uint32_t y, std::uint32_t z)
-  { return Spreads.Value[x] | (Spreads.Value[y] << 1) | (Spreads.Value[z] << 2); };
+  int axes[3];
+  PointCells(mesh.Points, mesh.NumberOfPoints, cells, axes);
+  const bool rows = FacesShortestSide(mesh, axes[2]);
+  auto code = [rows, &axes](std::uint32_t x, std::uint32_t y, std::uint32_t z)
+  {
+    if (rows)
+    {
+      const std::uint32_t cell[3] = { x, y, z };
+      const std::uint32_t row = cell[axes[0]] >> RowShift, along = cell[axes[1]];
+      return (row << (2 * BitsPerAxis)) | (((row & 1) ? CellMask - along : along) << BitsPerAxis) |
+        cell[axes[2]];
+    }
+    return Spreads.Value[x] | (Spreads.Value[y] << 1) | (Spreads.Value[z] << 2);
+  };
   ReserveLarge(pointCode, mesh.NumberOfPoints);
   pointCode.resize(mesh.NumberOfPoints);
   vtkSMPTools::For(0, mesh.NumberOfPoints,
@@ -254,10 +323,10 @@ void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local)
   const vtkIdType n = mesh.NumberOfTriangles;
   const vtkIdType numberOfPoints = mesh.NumberOfPoints;
   const vtkIdType* tris = mesh.Triangles;
-  // Triangles and points along the curve.
+  // Triangles and points in locality order.
   {
     LargeVector<std::uint32_t> pointCode, triangleCode;
-    MortonCodes(mesh, pointCode, triangleCode);
+    LocalityCodes(mesh, pointCode, triangleCode);
     SortByCode(triangleCode, local.InputTriangle);
     SortByCode(pointCode, local.InputPoint);
   }

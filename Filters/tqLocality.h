@@ -9,12 +9,13 @@
  * of those reads miss the caches: on Gmsh's frontal-Delaunay meshes the topology and the scoring
  * took 3 to 4 times as long as on a mesh numbered row by row, and the front's ties, broken by
  * triangle id, left four times as many isolated triangles. So the driver converts a copy whose
- * triangles are in the order of a space-filling curve (Morton order of their centroids) and whose
- * points are in the order of the same curve (their own cells), then maps the result back:
- * output cells, point ids and parent triangles are as they would be for the input's numbering
- * (tqConvert.h), and the result does not depend on how the input was numbered, up to triangles
- * with the same curve cell. Only for meshes large enough to gain from it
- * (MinimumTrianglesToRenumber) and not numbered locally already (IsNumberedLocally).
+ * triangles are in a locality order of their centroids (on a flat surface row by row, as a grid
+ * is numbered; otherwise a space-filling curve, the Morton order) and whose points are in the
+ * same order (their own cells), then maps the result back: output cells, point ids and parent
+ * triangles are as they would be for the input's numbering (tqConvert.h), and the result does not
+ * depend on how the input was numbered, up to triangles in the same cell of the order. Only for
+ * meshes large enough to gain from it (MinimumTrianglesToRenumber) and not numbered locally already
+ * (IsNumberedLocally).
  */
 #ifndef tqLocality_h
 #define tqLocality_h
@@ -111,9 +112,12 @@ inline bool CanRenumber(const TriangleMesh& mesh)
 }
 
 /**
- * The copy of mesh in locality order: triangles by the Morton code of their centroid (10 bits
- * per axis in the cube of the points' bounds; ties in input order), points by the Morton code of
- * their own cell (ties in input order).
+ * The copy of mesh in locality order: triangles by the cell of their centroid (2^10 cells per
+ * axis in the cube of the points' bounds; ties in input order), points by their own cell (ties in
+ * input order). Where nine in ten of the triangles sampled face the bounds' shortest side within
+ * 30 degrees (a flat surface), the cells go row by row: 512 rows across the longest side, each
+ * along the second longest side and back in the next, the shortest side last; on any other
+ * surface in Morton order.
  */
 TRITOQUADFILTERS_EXPORT void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local);
 
