@@ -1,6 +1,7 @@
 #include "tqLocality.h"
 
-#include "tqMemory.h" // AssignLarge, ReserveLarge, Prefetch
+#include "tqGeometry.h" // TriangleNormal
+#include "tqMemory.h"   // AssignLarge, ReserveLarge, Prefetch
 
 #include "vtkSMPTools.h"
 
@@ -85,7 +86,7 @@ void PointCells(
     axes[c] = c;
   }
   std::stable_sort(axes, axes + 3, [&side](int a, int b) { return side[a] > side[b]; });
-  constexpr double top = (1 << BitsPerAxis) - 1;
+  constexpr double top = CellMask;
   const double scale = extent > 0.0 && std::isfinite(extent) ? top / extent : 0.0;
   ReserveLarge(cells, 3 * numberOfPoints);
   cells.resize(3 * numberOfPoints);
@@ -119,21 +120,11 @@ bool FacesShortestSide(const TriangleMesh& mesh, int shortest)
   for (vtkIdType k = 0; k < samples; ++k)
   {
     const vtkIdType* t = mesh.Triangles + 3 * (k * n / samples);
-    const double* a = mesh.Points + 3 * t[0];
-    const double* b = mesh.Points + 3 * t[1];
-    const double* c = mesh.Points + 3 * t[2];
-    double u[3], v[3], normal[3];
-    for (int i = 0; i < 3; ++i)
-    {
-      u[i] = b[i] - a[i];
-      v[i] = c[i] - a[i];
-    }
-    normal[0] = u[1] * v[2] - u[2] * v[1];
-    normal[1] = u[2] * v[0] - u[0] * v[2];
-    normal[2] = u[0] * v[1] - u[1] * v[0];
-    const double length2 = normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2];
+    double normal[3];
+    const double twiceArea = TriangleNormal(
+      mesh.Points + 3 * t[0], mesh.Points + 3 * t[1], mesh.Points + 3 * t[2], normal);
     // cos 30 degrees squared: 3/4.
-    facing += normal[shortest] * normal[shortest] >= 0.75 * length2 && length2 > 0.0 ? 1 : 0;
+    facing += twiceArea > 0.0 && normal[shortest] * normal[shortest] >= 0.75 ? 1 : 0;
   }
   return samples > 0 && facing >= FlatShare * static_cast<double>(samples);
 }
