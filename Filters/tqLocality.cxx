@@ -27,6 +27,22 @@ constexpr int DigitBits = 10;
 // topology and the scoring gain), thicker ones a front's region in fewer places (the front and
 // the repair gain).
 constexpr int RowShift = 1;
+// The points' cells are kept FineShift bits finer than the codes' cells: the row order orders a
+// row's cells along it at that resolution (its codes: 9 bits of row, 16 along, 5 of the shortest
+// side, within the radix sort's 30). At the codes' resolution a row cell held about 2 triangles
+// at a million triangles but 8 at 4 million, ties left in the input's order, so that a sweep met
+// a point's neighbours in an order the steps' comparisons could not predict: on Gmsh's
+// 4-million-triangle frontal square the topology's bucket sorts took 7 times their time at a
+// million triangles, and the topology 0.152 s, 0.103 s with the finer order. Its conversion, one
+// core: quad-dominant 0.929-0.939 -> 0.843-0.858 s, conforming 0.958-0.976 -> 0.870-0.892 s (the
+// shuffled copy 0.918-0.926 -> 0.854-0.859 and 0.958-0.962 -> 0.884-0.888 s); at a million
+// triangles the shuffled square 0.211-0.217 -> 0.201-0.205 and 0.220-0.223 -> 0.214-0.216 s, the
+// frontal one 0.209-0.210 -> 0.214-0.216 and 0.217-0.221 -> 0.223-0.225 s (its front leaves 160
+// triangles where 156 before, whose repair takes 0.044 s against 0.032).
+constexpr int FineShift = 6;
+constexpr std::uint32_t FineTop = CellMask << FineShift;
+constexpr int AlongBits = 16;
+constexpr int RowCodeShortBits = 3 * DigitBits - (BitsPerAxis - RowShift) - AlongBits;
 // A surface is taken as flat for the row order where at least this share of the sampled
 // triangles face the bounds' shortest side within 30 degrees (see FacesShortestSide).
 constexpr double FlatShare = 0.9;
@@ -57,8 +73,9 @@ struct SpreadTable
 };
 constexpr SpreadTable Spreads;
 
-// Each point's cell in the cube around the finite points (BitsPerAxis bits per axis; non-finite
-// coordinates: the last cell), so that the triangles' codes read 6 bytes per corner, not 24; and
+// Each point's fine cell in the cube around the finite points (BitsPerAxis bits per axis and
+// FineShift more: its cell is the fine cell shifted down by FineShift; non-finite coordinates:
+// the last cell), so that the triangles' codes read 6 bytes per corner, not 24; and
 // the axes from the longest side of the points' bounds to the shortest.
 void PointCells(
   const double* points, vtkIdType numberOfPoints, LargeVector<std::uint16_t>& cells, int axes[3])
@@ -86,7 +103,7 @@ void PointCells(
     axes[c] = c;
   }
   std::stable_sort(axes, axes + 3, [&side](int a, int b) { return side[a] > side[b]; });
-  constexpr double top = CellMask;
+  constexpr double top = FineTop;
   const double scale = extent > 0.0 && std::isfinite(extent) ? top / extent : 0.0;
   ReserveLarge(cells, 3 * numberOfPoints);
   cells.resize(3 * numberOfPoints);
@@ -131,15 +148,15 @@ bool FacesShortestSide(const TriangleMesh& mesh, int shortest)
 
 // The locality code of each point's cell and of each triangle's centroid (from its corners'
 // cells). On a flat surface (FacesShortestSide) row by row across the bounds' two longest sides,
-// as a grid is numbered: each row along the second longest side and back in the next (so that a
-// row's end is next to the next row's start). A sweep in id order then finds every neighbour
-// within about two rows, where the Morton order, a space-filling curve, leaves some neighbours in
-// every region far apart (on Gmsh's 4-million-triangle frontal squares the topology and the
-// scoring took 4.4 to 4.9 times as long as at a million triangles that way, and the conversion
-// 1.016-1.133 s against 0.930-0.984 s row by row; at a million triangles 0.227-0.244 against
-// 0.214-0.233 s). On any other surface, the Morton order: row by row, a closed surface meets each
-// row in two sheets or more, and the row holds them all (on Gmsh's 4-million-triangle torus the
-// conversion took 0.922-1.016 s row by row against 0.903-0.986 s).
+// as a grid is numbered: each row along the second longest side (in fine cells: FineShift) and
+// back in the next (so that a row's end is next to the next row's start). A sweep in id order then
+// finds every neighbour within about two rows, where the Morton order, a space-filling curve,
+// leaves some neighbours in every region far apart (on Gmsh's 4-million-triangle frontal squares
+// the topology and the scoring took 4.4 to 4.9 times as long as at a million triangles that way,
+// and the conversion 1.016-1.133 s against 0.930-0.984 s row by row; at a million triangles
+// 0.227-0.244 against 0.214-0.233 s). On any other surface, the Morton order: row by row, a closed
+// surface meets each row in two sheets or more, and the row holds them all (on Gmsh's
+// 4-million-triangle torus the conversion took 0.922-1.016 s row by row against 0.903-0.986 s).
 void LocalityCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCode,
   LargeVector<std::uint32_t>& triangleCode)
 {
@@ -147,17 +164,19 @@ void LocalityCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCo
   int axes[3];
   PointCells(mesh.Points, mesh.NumberOfPoints, cells, axes);
   const bool rows = FacesShortestSide(mesh, axes[2]);
+  // (x, y, z: fine cells in rows, cells otherwise.)
   auto code = [rows, &axes](std::uint32_t x, std::uint32_t y, std::uint32_t z)
   {
     if (rows)
     {
       const std::uint32_t cell[3] = { x, y, z };
-      const std::uint32_t row = cell[axes[0]] >> RowShift, along = cell[axes[1]];
-      return (row << (2 * BitsPerAxis)) | (((row & 1) ? CellMask - along : along) << BitsPerAxis) |
-        cell[axes[2]];
+      const std::uint32_t row = cell[axes[0]] >> (FineShift + RowShift), along = cell[axes[1]];
+      return (((row << AlongBits) | ((row & 1) ? FineTop - along : along)) << RowCodeShortBits) |
+        (cell[axes[2]] >> (FineShift + BitsPerAxis - RowCodeShortBits));
     }
     return Spreads.Value[x] | (Spreads.Value[y] << 1) | (Spreads.Value[z] << 2);
   };
+  const int shift = rows ? 0 : FineShift;
   ReserveLarge(pointCode, mesh.NumberOfPoints);
   pointCode.resize(mesh.NumberOfPoints);
   vtkSMPTools::For(0, mesh.NumberOfPoints,
@@ -165,7 +184,8 @@ void LocalityCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCo
     {
       for (vtkIdType p = begin; p < end; ++p)
       {
-        pointCode[p] = code(cells[3 * p], cells[3 * p + 1], cells[3 * p + 2]);
+        pointCode[p] =
+          code(cells[3 * p] >> shift, cells[3 * p + 1] >> shift, cells[3 * p + 2] >> shift);
       }
     });
   const vtkIdType* tris = mesh.Triangles;
@@ -187,8 +207,9 @@ void LocalityCodes(const TriangleMesh& mesh, LargeVector<std::uint32_t>& pointCo
         std::uint32_t centroid[3];
         for (int c = 0; c < 3; ++c)
         {
-          centroid[c] = (std::uint32_t(cells[3 * tris[3 * t] + c]) +
-                          cells[3 * tris[3 * t + 1] + c] + cells[3 * tris[3 * t + 2] + c]) /
+          centroid[c] = ((std::uint32_t(cells[3 * tris[3 * t] + c]) >> shift) +
+                          (cells[3 * tris[3 * t + 1] + c] >> shift) +
+                          (cells[3 * tris[3 * t + 2] + c] >> shift)) /
             3;
         }
         triangleCode[t] = code(centroid[0], centroid[1], centroid[2]);

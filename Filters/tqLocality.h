@@ -116,8 +116,8 @@ inline bool CanRenumber(const TriangleMesh& mesh)
  * axis in the cube of the points' bounds; ties in input order), points by their own cell (ties in
  * input order). Where nine in ten of the triangles sampled face the bounds' shortest side within
  * 30 degrees (a flat surface), the cells go row by row: 512 rows across the longest side, each
- * along the second longest side and back in the next, the shortest side last; on any other
- * surface in Morton order.
+ * along the second longest side (at 64 times the cells' resolution, where ties are rare) and back
+ * in the next, the shortest side last; on any other surface in Morton order.
  */
 TRITOQUADFILTERS_EXPORT void RenumberForLocality(const TriangleMesh& mesh, LocalMesh& local);
 

@@ -528,3 +528,44 @@ TEST(Locality, RowByRowGridsAreLeftAsTheyAreMeshersNumberingsAreNot)
   EXPECT_FALSE(numberedLocally(Shuffled(grid, 1)));
   EXPECT_FALSE(numberedLocally(ScatteredDisk(19000, 11, false)));
 }
+
+TEST(Locality, AFlatSurfacesOrderHardlyDependsOnTheInputsNumbering)
+{
+  // A flat mesh large enough that the row order's cells (512 rows of 1,024) hold about a
+  // triangle each: ties among their triangles would follow the input's numbering. Along its rows
+  // the order is 64 times finer, so that the grid and a shuffled copy of it are renumbered in
+  // nearly the same order: the same triangle at nearly every place of the copy.
+  const vtkSmartPointer<vtkPolyData> grid = JitteredGrid(600000, false);
+  const vtkSmartPointer<vtkPolyData> shuffled = Shuffled(grid, 5);
+  auto centroids = [](vtkPolyData* input)
+  {
+    const CoreMesh core = ToCore(input);
+    tritoquad::TriangleMesh mesh;
+    mesh.Points = core.Coords.data();
+    mesh.NumberOfPoints = input->GetNumberOfPoints();
+    mesh.Triangles = core.Tris.data();
+    mesh.NumberOfTriangles = core.NumberOfTriangles;
+    tritoquad::LocalMesh local;
+    tritoquad::RenumberForLocality(mesh, local);
+    std::vector<std::pair<double, double>> result(core.NumberOfTriangles);
+    for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
+    {
+      const vtkIdType* corners = local.Mesh.Triangles + 3 * t;
+      for (int k = 0; k < 3; ++k)
+      {
+        result[t].first += local.Mesh.Points[3 * corners[k]] / 3.0;
+        result[t].second += local.Mesh.Points[3 * corners[k] + 1] / 3.0;
+      }
+    }
+    return result;
+  };
+  const auto a = centroids(grid), b = centroids(shuffled);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), size_t(524288));
+  vtkIdType same = 0;
+  for (size_t t = 0; t < a.size(); ++t)
+  {
+    same += std::abs(a[t].first - b[t].first) < 1e-9 && std::abs(a[t].second - b[t].second) < 1e-9;
+  }
+  EXPECT_GE(same, static_cast<vtkIdType>(0.95 * a.size())) << same << " of " << a.size();
+}
