@@ -43,6 +43,8 @@ constexpr int FineShift = 6;
 constexpr std::uint32_t FineTop = CellMask << FineShift;
 constexpr int AlongBits = 16;
 constexpr int RowCodeShortBits = 3 * DigitBits - (BitsPerAxis - RowShift) - AlongBits;
+static_assert(FineTop <= 0xFFFF && FineTop < (1u << AlongBits), "fine cells fit 16 bits");
+static_assert(RowCodeShortBits > 0 && RowCodeShortBits <= BitsPerAxis, "row codes fit 30 bits");
 // A surface is taken as flat for the row order where at least this share of the sampled
 // triangles face the bounds' shortest side within 30 degrees (see FacesShortestSide).
 constexpr double FlatShare = 0.9;

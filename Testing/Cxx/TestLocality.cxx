@@ -540,13 +540,8 @@ TEST(Locality, AFlatSurfacesOrderHardlyDependsOnTheInputsNumbering)
   auto centroids = [](vtkPolyData* input)
   {
     const CoreMesh core = ToCore(input);
-    tritoquad::TriangleMesh mesh;
-    mesh.Points = core.Coords.data();
-    mesh.NumberOfPoints = input->GetNumberOfPoints();
-    mesh.Triangles = core.Tris.data();
-    mesh.NumberOfTriangles = core.NumberOfTriangles;
     tritoquad::LocalMesh local;
-    tritoquad::RenumberForLocality(mesh, local);
+    tritoquad::RenumberForLocality(core.Mesh(), local);
     std::vector<std::pair<double, double>> result(core.NumberOfTriangles);
     for (vtkIdType t = 0; t < core.NumberOfTriangles; ++t)
     {
