@@ -1,12 +1,13 @@
 // Speed and memory of vtkTriangleToQuadFilter against vtkPolyDataNormals on the same meshes.
 //
-//   tritoquad_speed [--all-points] [--flip-walks] [max triangles, default 4000000]
+//   tritoquad_speed [--all-points] [--flip-walks] [--cold] [max triangles, default 4000000]
 //                   [min triangles, default 0] [backend ...]
-//   tritoquad_speed [--all-points] [--flip-walks] --files BACKEND MESH.vtp ...
+//   tritoquad_speed [--all-points] [--flip-walks] [--cold] --files BACKEND MESH.vtp ...
 //
 // (--all-points: a row per mesh conforming with Smoothing All Points, the quality mode; best of
 // 2 runs instead of 7, since it takes tens of seconds at 4 million triangles; --flip-walks: a
-// row per mesh in Flip Walks mode, default smoothing)
+// row per mesh in Flip Walks mode, default smoothing; --cold: each run after a pause of a few
+// seconds instead of in warm memory, see PrepareMemory)
 // (backends default to Sequential and STDThread; --files: the given meshes instead of the
 // generated ones, for instance those of make_user_meshes.py)
 // Generates planar and curved triangle meshes (a jittered grid, each cell split along its
@@ -32,12 +33,16 @@
 #include "vtksys/SystemTools.hxx"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <malloc.h> // malloc_trim: return freed heap pages before measuring
 #include <numeric>
 #include <string>
+#include <sys/mman.h> // mmap, madvise: the warm memory before each run
+#include <thread>     // std::this_thread::sleep_for: --cold
 #include <vector>
 
 namespace
@@ -45,6 +50,51 @@ namespace
 // Each figure is the best of this many runs: on the 2-core VM the figures were measured on, one
 // run of the same conversion takes up to 15% longer than another.
 constexpr int Repeats = 7;
+
+// The state of the system's free memory each timed run starts in. This virtual machine hands the
+// memory freed to the system back to the hypervisor a moment later (free page reporting), and a
+// run then writes such pages at about 1 ms per MB where recently freed ones cost 0.05 ms per MB (a
+// small program: 500 MB in huge pages, 0.55-0.78 s after a 3 s pause, 0.022 s at once): how much
+// of a conversion's fresh memory is warm depended on when the system last handed memory back, and
+// a row could run slow in all its 7 runs (Gmsh's 4-million-triangle torus, conforming: 0.95-0.98
+// s, or 1.15-1.18 s with its repair and stage 2 slow, 1.33-1.57 s after a pause of 3 s). Right
+// before each run, ours and vtkPolyDataNormals' alike, the benchmark writes and frees WarmBytes
+// per triangle in huge pages, more than either maps (a 4-million-triangle conversion maps about
+// 190 bytes per triangle afresh), so that every run finds warm memory, as on a machine without
+// page reporting (the 4-million-triangle torus: 0.945-0.965 s in every one of 17 runs, the first
+// of each process included). With --cold, each run follows a pause instead, so that its memory
+// is what a single conversion (one Apply) after the application has been idle finds here.
+constexpr std::size_t WarmBytes = 256;
+constexpr int ColdPauseSeconds = 4;
+bool ColdRuns = false;
+
+void PrepareMemory(vtkIdType triangles)
+{
+  if (ColdRuns)
+  {
+    std::this_thread::sleep_for(std::chrono::seconds(ColdPauseSeconds));
+    return;
+  }
+  constexpr std::size_t huge = std::size_t(1) << 21;
+  const std::size_t bytes =
+    (std::max<std::size_t>(std::size_t(64) << 20, WarmBytes * triangles) + huge - 1) & ~(huge - 1);
+  void* raw =
+    mmap(nullptr, bytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED)
+  {
+    return;
+  }
+  char* warm = reinterpret_cast<char*>(
+    (reinterpret_cast<std::uintptr_t>(raw) + huge - 1) & ~static_cast<std::uintptr_t>(huge - 1));
+#ifdef MADV_HUGEPAGE
+  madvise(warm, bytes, MADV_HUGEPAGE);
+#endif
+  for (std::size_t i = 0; i < bytes; i += 4096)
+  {
+    warm[i] = 1;
+  }
+  munmap(raw, bytes + huge);
+}
 
 long StatusKB(const char* key)
 {
@@ -73,6 +123,7 @@ struct Measure
 Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, bool quality)
 {
   Measure m;
+  PrepareMemory(mesh->GetNumberOfCells());
   malloc_trim(0); // so that the peak counts pages this call touches, not reused free ones
   std::ofstream("/proc/self/clear_refs") << "5"; // reset VmHWM to the current RSS
   const long before = StatusKB("VmRSS:");
@@ -104,6 +155,7 @@ Measure RunFilter(vtkPolyData* mesh, int mode, int smoothing, bool quality)
 // One run of vtkPolyDataNormals (defaults, splitting off): its time.
 double RunNormals(vtkPolyData* mesh)
 {
+  PrepareMemory(mesh->GetNumberOfCells());
   vtkNew<vtkPolyDataNormals> normals;
   normals->SetInputData(mesh);
   normals->SplittingOff();
@@ -213,16 +265,18 @@ void PrintHeader()
 int main(int argc, char* argv[])
 {
   const char* usage =
-    "usage: tritoquad_speed [--all-points] [--flip-walks] [max triangles, default 4000000]\n"
+    "usage: tritoquad_speed [--all-points] [--flip-walks] [--cold] [max triangles, default "
+    "4000000]\n"
     "                       [min triangles, default 0] [backend ...]\n"
-    "       tritoquad_speed [--all-points] [--flip-walks] --files BACKEND MESH.vtp ...\n";
+    "       tritoquad_speed [--all-points] [--flip-walks] [--cold] --files BACKEND MESH.vtp ...\n";
   for (; argc > 1 && std::string(argv[1]).rfind("--", 0) == 0 && std::string(argv[1]) != "--files";
        --argc, ++argv)
   {
     const std::string option = argv[1];
     AllPointsRows = AllPointsRows || option == "--all-points";
     FlipWalksRows = FlipWalksRows || option == "--flip-walks";
-    if (option != "--all-points" && option != "--flip-walks")
+    ColdRuns = ColdRuns || option == "--cold";
+    if (option != "--all-points" && option != "--flip-walks" && option != "--cold")
     {
       // (An unknown option, --help among them, would otherwise run the whole benchmark.)
       std::fputs(usage, option == "--help" ? stdout : stderr);
