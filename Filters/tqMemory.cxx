@@ -265,7 +265,7 @@ void* AllocateLarge(std::size_t bytes)
   {
     std::size_t length = (total + Page - 1) & ~(Page - 1);
     const std::size_t whole = (length + HugePage - 1) & ~(HugePage - 1);
-    if (whole - length <= length / 4)
+    if (whole - length <= length / 16)
     {
       length = whole;
     }

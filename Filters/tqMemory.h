@@ -33,14 +33,18 @@ TRITOQUADFILTERS_EXPORT void PrepareForWriting(void* data, std::size_t bytes);
 /**
  * Room for `bytes` in a mapping of its own that starts on a huge page and is advised for huge
  * pages over its whole length (Linux; elsewhere, and below LargeAllocationBytes, std::malloc).
- * The mapping's last part is rounded up to a whole huge page when that adds at most a quarter to
- * it, so that the array's end is in huge pages too; otherwise it stays in small pages (no more
- * memory than asked for). malloc's blocks start anywhere in a huge page, and where malloc serves
- * a large array from its heap (once a process has freed a few large blocks, below 32 MiB) the
- * array lies in pages the heap had mapped as 4 KiB pages: on the virtual machines we measure on,
- * such a page costs about 0.5 ns a byte to write even when mapped at once (4 MiB: 2.2 ms, 0.16
- * ms in huge pages), and a TLB miss on every gather. FreeLarge gives it back. Throws
- * std::bad_alloc when the memory is not there.
+ * The mapping's last part is rounded up to a whole huge page when that adds at most a sixteenth
+ * to it, so that the array's end is in huge pages too; otherwise it stays in small pages (no more
+ * memory than asked for: the huge page of an array's end is committed whole once written, and up
+ * to a quarter, as before 2026-12-25, Gmsh's meshes of 600 and 800 thousand triangles peaked at
+ * 132 to 136 bytes per triangle, conforming, where they now peak at 124 to 128, their conversions
+ * 2 to 6% slower; an eighth left the shuffled 800-thousand-triangle square at 136; at 1 and 4
+ * million triangles the peak and the time are the same). malloc's blocks start anywhere in a huge
+ * page, and where malloc serves a large array from its heap (once a process has freed a few large
+ * blocks, below 32 MiB) the array lies in pages the heap had mapped as 4 KiB pages: on the virtual
+ * machines we measure on, such a page costs about 0.5 ns a byte to write even when mapped at once
+ * (4 MiB: 2.2 ms, 0.16 ms in huge pages), and a TLB miss on every gather. FreeLarge gives it back.
+ * Throws std::bad_alloc when the memory is not there.
  */
 TRITOQUADFILTERS_EXPORT void* AllocateLarge(std::size_t bytes);
 /// Frees what AllocateLarge returned (nullptr: nothing); inside a LargeBlockScope its mapping is
