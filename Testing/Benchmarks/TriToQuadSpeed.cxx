@@ -19,6 +19,7 @@
 // time of vtkPolyDataNormals (defaults, splitting off) with the ratio of the two. Not a test: it
 // only prints figures.
 #include "TestHelpers.h" // the generated meshes
+#include "tqMemory.h"    // AllocateLarge, PrepareForWriting: the warm memory before each run
 #include "vtkTriangleToQuadFilter.h"
 
 #include "vtkDataArray.h"
@@ -34,15 +35,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <malloc.h> // malloc_trim: return freed heap pages before measuring
+#include <new>      // std::bad_alloc
 #include <numeric>
 #include <string>
-#include <sys/mman.h> // mmap, madvise: the warm memory before each run
-#include <thread>     // std::this_thread::sleep_for: --cold
+#include <thread> // std::this_thread::sleep_for: --cold
 #include <vector>
 
 namespace
@@ -75,25 +75,18 @@ void PrepareMemory(vtkIdType triangles)
     std::this_thread::sleep_for(std::chrono::seconds(ColdPauseSeconds));
     return;
   }
-  constexpr std::size_t huge = std::size_t(1) << 21;
-  const std::size_t bytes =
-    (std::max<std::size_t>(std::size_t(64) << 20, WarmBytes * triangles) + huge - 1) & ~(huge - 1);
-  void* raw =
-    mmap(nullptr, bytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED)
+  // (Outside a LargeBlockScope AllocateLarge maps afresh, in huge pages, and FreeLarge unmaps.)
+  const std::size_t bytes = std::max<std::size_t>(std::size_t(64) << 20, WarmBytes * triangles);
+  try
   {
-    return;
+    void* warm = tritoquad::AllocateLarge(bytes);
+    tritoquad::PrepareForWriting(warm, bytes);
+    tritoquad::FreeLarge(warm);
   }
-  char* warm = reinterpret_cast<char*>(
-    (reinterpret_cast<std::uintptr_t>(raw) + huge - 1) & ~static_cast<std::uintptr_t>(huge - 1));
-#ifdef MADV_HUGEPAGE
-  madvise(warm, bytes, MADV_HUGEPAGE);
-#endif
-  for (std::size_t i = 0; i < bytes; i += 4096)
+  catch (const std::bad_alloc&)
   {
-    warm[i] = 1;
+    // No warm memory to be had: the run starts as it is.
   }
-  munmap(raw, bytes + huge);
 }
 
 long StatusKB(const char* key)
