@@ -1,7 +1,6 @@
 #include "tqAdvancingFront.h"
 
-#include "tqMemory.h"    // AssignLarge, Prefetch
-#include "tqPairGraph.h" // CopyMates
+#include "tqMemory.h" // AssignLarge, Prefetch
 
 #include <cstdint>
 
@@ -17,8 +16,14 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
   LargeVector<vtkIdType>& mateOut, Monitor* monitor)
 {
   const vtkIdType n = topology.NumberOfTriangles;
+  // Per triangle, one word: its mate once paired (>= 0); while unpaired, -1 - (its number of
+  // unpaired admissible neighbours, 0..3, + 4 while it is on the next front). The front asks for
+  // all three of a triangle and of its neighbours at once, and a wave crosses the rows of the
+  // numbering: in three arrays, each triangle it reached cost three cache misses instead of one.
   LargeVector<Id> mate;
-  AssignLarge<Id>(mate, n, -1);
+  ReserveLarge(mate, n);
+  auto freeDegree = [&](Id t) { return int((-1 - mate[t]) & 3); };
+  auto inFront = [&](Id t) { return ((-1 - mate[t]) & 4) != 0; };
   // The neighbour across half-edge h: the triangle when joining the two is admissible, -2 - the
   // triangle when it is a manifold neighbour that may not be joined, -1 on the boundary (read
   // from the twins and the qualities: a copy of the mesh's size would cost more than it saves).
@@ -28,23 +33,28 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
     return static_cast<Id>(twin < 0 ? -1 : (quality[h] >= 0.0f ? twin / 3 : -2 - twin / 3));
   };
   LargeVector<Id> front, next, forced;
-  LargeVector<Id> byDegree[3];        // front triangles with 1, 2, 3 free neighbours
-  LargeVector<unsigned char> inFront; // set while a triangle is on the next front
-  AssignLarge<unsigned char>(inFront, n, 0);
+  LargeVector<Id> byDegree[3]; // front triangles with 1, 2, 3 free neighbours
 
   // Unpaired admissible neighbours of each unpaired triangle, kept as pairs are made (join): the
   // front asks for it several times per triangle (its order, Karp and Sipser's forced moves), and
-  // counting it each time read the neighbours' neighbours.
-  LargeVector<unsigned char> degree;
-  AssignLarge<unsigned char>(degree, n, 0);
+  // counting it each time read the neighbours' neighbours. The same pass gathers the initial
+  // front: the triangles on the boundary (and on non-manifold edges).
   for (vtkIdType t = 0; t < n; ++t)
   {
+    int degree = 0;
+    bool boundary = false;
     for (vtkIdType h = 3 * t; h < 3 * t + 3; ++h)
     {
-      degree[t] += across(h) >= 0 ? 1 : 0;
+      const Id a = across(h);
+      degree += a >= 0 ? 1 : 0;
+      boundary = boundary || a == -1;
+    }
+    mate.push_back(Id(-1 - degree));
+    if (boundary)
+    {
+      front.push_back(static_cast<Id>(t));
     }
   }
-  auto freeDegree = [&](Id t) { return int(degree[t]); };
   // t is paired: its unpaired neighbours have one option less, and those across any manifold
   // edge of it (admissible or not) are on the next front. (Taken here, as each pair is made,
   // rather than from the wave's new quads after it: the same triangles in the same order, since
@@ -63,10 +73,10 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
       const Id v = a >= 0 ? a : Id(-2 - a);
       if (mate[v] < 0)
       {
-        degree[v] -= a >= 0 ? 1 : 0;
-        if (!inFront[v])
+        mate[v] += a >= 0 ? 1 : 0; // one admissible neighbour less
+        if (!inFront(v))
         {
-          inFront[v] = 1;
+          mate[v] -= 4;
           next.push_back(v);
         }
       }
@@ -91,15 +101,6 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
     }
     return best < 0 ? Id(-1) : across(best);
   };
-
-  // Initial front: the triangles on the boundary (and on non-manifold edges).
-  for (vtkIdType t = 0; t < n; ++t)
-  {
-    if (across(3 * t) == -1 || across(3 * t + 1) == -1 || across(3 * t + 2) == -1)
-    {
-      front.push_back(static_cast<Id>(t));
-    }
-  }
 
   vtkIdType seedCursor = 0;
   vtkIdType paired = 0;
@@ -183,7 +184,6 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
       {
         const Id ahead = front[k + PrefetchDistance];
         Prefetch(&mate[ahead]);
-        Prefetch(&degree[ahead]);
         Prefetch(&topology.Twin[3 * vtkIdType(ahead)]);
         Prefetch(&quality[3 * vtkIdType(ahead)]);
       }
@@ -226,10 +226,16 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
     next.clear();
     for (const Id v : front)
     {
-      inFront[v] = 0;
+      mate[v] += mate[v] < 0 ? 4 : 0; // (a triangle paired since has its mate there)
     }
   }
-  CopyMates(mate, mateOut);
+  // The mates, -1 for the unpaired.
+  mateOut.clear();
+  ReserveLarge(mateOut, n);
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    mateOut.push_back(mate[t] < 0 ? -1 : mate[t]);
+  }
 }
 
 } // namespace
