@@ -1516,10 +1516,19 @@ private:
     return FaceScore(count, x, reference, this->CosFeature);
   }
 
-  LocalScore Around(vtkIdType m) const
+  // The faces around movable point m scored. Given the move's standards (Try), it stops at the
+  // first face that already fails them, leaving s partial, and returns false: a face below its
+  // floor or below worstBefore, or (when best's faces are all valid) a shortfall summed so far
+  // that can only grow to at least best's (the terms are not negative, and adding one never
+  // lowers a rounded sum). Rejected moves cost a fraction of their faces' scores; kept ones,
+  // whose faces are all scored, get the same figures as without the standards.
+  bool Around(
+    vtkIdType m, LocalScore& s, const LocalScore* best = nullptr, double worstBefore = 0.0) const
   {
-    LocalScore s;
+    s = LocalScore();
     const vtkIdType begin = this->FaceStart[m], end = this->FaceStart[m + 1];
+    const bool byShortfall = best && best->Minimum >= 0.0;
+    const double shortfallLimit = byShortfall ? best->Shortfall - MeanTolerance : 0.0;
     double sum = 0.0, cubed = 0.0;
     for (vtkIdType j = begin; j < end; ++j)
     {
@@ -1529,10 +1538,15 @@ private:
       sum += q;
       cubed += FaceShortfall(q);
       s.Floors = s.Floors && q >= std::min<double>(this->FaceScoreBefore[slot], QualityFloor);
+      if (best &&
+        (!s.Floors || q < worstBefore || (byShortfall && cubed / (end - begin) >= shortfallLimit)))
+      {
+        return false;
+      }
     }
     s.Mean = end > begin ? sum / (end - begin) : 0.0;
     s.Shortfall = end > begin ? cubed / (end - begin) : 0.0;
-    return s;
+    return true;
   }
 
   // Where the faces around movable point m would like it: the mean of their parallelogram
@@ -1630,9 +1644,10 @@ private:
       place = this->Walk(start, d);
     }
     this->Evaluate(place, x);
-    const LocalScore s = this->Around(m);
     // Never worse: the worst face around stays at least as good, every face keeps its floor.
-    if (!s.Floors || s.Minimum < now.Minimum || !Better(s, best))
+    LocalScore s;
+    if (!this->Around(m, s, &best, now.Minimum) || !s.Floors || s.Minimum < now.Minimum ||
+      !Better(s, best))
     {
       return false;
     }
@@ -1649,7 +1664,8 @@ private:
     double* x = &this->X[3 * m];
     const double here[3] = { x[0], x[1], x[2] };
     const Place start = this->Places[m];
-    const LocalScore now = this->Around(m);
+    LocalScore now;
+    this->Around(m, now);
     double targets[2][3], scale, normal[3];
     this->Targets(m, targets[0], targets[1], scale, normal);
     LocalScore best = now;
