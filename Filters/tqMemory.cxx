@@ -232,10 +232,11 @@ void* AllocateLarge(std::size_t bytes)
   const std::size_t total = HeaderBytes + bytes;
 #if defined(__linux__)
   static const std::size_t Page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  if (bytes >= MidSizeAllocationBytes && bytes < LargeAllocationBytes && total > bytes)
+  if (bytes >= SmallReuseAllocationBytes && bytes < LargeAllocationBytes && total > bytes)
   {
     // Inside a scope, cut from a mapping of a huge page's length the cache keeps (see
-    // MidSizeAllocationBytes).
+    // MidSizeAllocationBytes); below MidSizeAllocationBytes only from a block it holds already
+    // (see SmallReuseAllocationBytes), else from malloc.
     const std::size_t length = (total + Page - 1) & ~(Page - 1);
     bool inScope = false;
     {
@@ -243,21 +244,21 @@ void* AllocateLarge(std::size_t bytes)
       std::lock_guard<std::mutex> guard(cache.Lock);
       inScope = cache.Scopes > 0;
     }
-    if (inScope)
+    // (Never cut from a larger block: a large array could not take it whole any more.)
+    std::uintptr_t start = inScope ? TakeCached(length, HugePage, nullptr) : 0;
+    if (start == 0 && inScope && bytes >= MidSizeAllocationBytes)
     {
-      // (Never cut from a larger block: a large array could not take it whole any more.)
-      std::uintptr_t start = TakeCached(length, HugePage, nullptr);
-      if (start == 0)
-      {
-        // In a huge page for a block of an eighth of one or more: a huge page is committed whole
-        // when first written, and a small mesh's arrays would take several times their size
-        // (Gmsh's 10-thousand-triangle square: 225 bytes per triangle at its peak, 91-110 with
-        // small pages; at 100 thousand triangles the huge pages gain a fifth of the time).
-        start = length >= HugePage / 8 ? MapHugePages(HugePage) : MapPages(HugePage);
-        BlockCache& cache = Cache();
-        std::lock_guard<std::mutex> guard(cache.Lock);
-        KeepCached(cache.Blocks, start + length, HugePage - length);
-      }
+      // In a huge page for a block of an eighth of one or more: a huge page is committed whole
+      // when first written, and a small mesh's arrays would take several times their size
+      // (Gmsh's 10-thousand-triangle square: 225 bytes per triangle at its peak, 91-110 with
+      // small pages; at 100 thousand triangles the huge pages gain a fifth of the time).
+      start = length >= HugePage / 8 ? MapHugePages(HugePage) : MapPages(HugePage);
+      BlockCache& cache = Cache();
+      std::lock_guard<std::mutex> guard(cache.Lock);
+      KeepCached(cache.Blocks, start + length, HugePage - length);
+    }
+    if (start != 0)
+    {
       return HeadedBlock(start, length);
     }
   }

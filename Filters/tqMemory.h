@@ -85,6 +85,19 @@ constexpr std::size_t LargeAllocationBytes = std::size_t(1) << 20;
  * huge pages (pvpython, best of 8, three processes each); its peak memory went from 121 to 119 MB.
  */
 constexpr std::size_t MidSizeAllocationBytes = std::size_t(1) << 16;
+/**
+ * The size from which AllocateLarge, inside a LargeBlockScope, takes a block below
+ * MidSizeAllocationBytes from the scope's kept blocks when one has room (never mapping one for
+ * it; otherwise malloc): the pages an earlier step's array freed there are the process's already,
+ * where malloc's would add to the peak. On a small mesh every array is such a block (the speed
+ * benchmark's 10-thousand-triangle grids: an output's quality arrays, its cells' ids and
+ * connectivity, 40 KB each), and a conversion's peak went with where malloc put them: 90 to 137
+ * bytes per triangle in repeated runs of the same row, now 60 to 100 (tritoquad_speed, Sequential
+ * and STDThread, 10 runs of the benchmark: the worst of 7 conversions each); Gmsh's
+ * 10-thousand-triangle squares and torus 89 to 127, now 62 to 94. From 100 thousand triangles on,
+ * the same peaks and times.
+ */
+constexpr std::size_t SmallReuseAllocationBytes = std::size_t(1) << 14;
 
 /// A std::allocator for the steps' large arrays: AllocateLarge's memory (see there).
 template <typename T>

@@ -1277,6 +1277,45 @@ TEST(Memory, MidSizeBlocksShareHugePagesInsideAScopeAndOutliveIt)
   tritoquad::FreeLarge(data);
 }
 
+TEST(Memory, SmallBlocksTakeTheScopesFreedPages)
+{
+  constexpr std::size_t KiB = std::size_t(1) << 10;
+  const std::size_t small = 40 * KiB; // a 10-thousand-triangle output's array
+  ASSERT_GE(small, tritoquad::SmallReuseAllocationBytes);
+  ASSERT_LT(small, tritoquad::MidSizeAllocationBytes);
+  unsigned char* outliving = nullptr;
+  {
+    tritoquad::LargeBlockScope scope;
+    // A step's array freed: the next smaller block lies in its pages (mapped already), not in
+    // fresh ones of malloc's, and keeps its bytes while the rest is handed out again.
+    auto* freed = static_cast<unsigned char*>(tritoquad::AllocateLarge(200 * KiB));
+    std::fill(freed, freed + 200 * KiB, static_cast<unsigned char>(1));
+    tritoquad::FreeLarge(freed);
+    auto* first = static_cast<unsigned char*>(tritoquad::AllocateLarge(small));
+    auto* second = static_cast<unsigned char*>(tritoquad::AllocateLarge(small));
+#if defined(__linux__)
+    EXPECT_EQ(first, freed) << "a small block inside a scope did not reuse a freed block";
+    EXPECT_TRUE(second > first && second < freed + 200 * KiB)
+      << "the second small block is not in the rest of the freed block";
+#endif
+    std::fill(first, first + small, static_cast<unsigned char>(2));
+    std::fill(second, second + small, static_cast<unsigned char>(3));
+    EXPECT_EQ(std::count(first, first + small, static_cast<unsigned char>(2)),
+      static_cast<std::ptrdiff_t>(small));
+    tritoquad::FreeLarge(second);
+    outliving = first; // freed after the scope, as VTK frees the output's arrays
+  }
+  EXPECT_EQ(std::count(outliving, outliving + small, static_cast<unsigned char>(2)),
+    static_cast<std::ptrdiff_t>(small));
+  tritoquad::FreeLarge(outliving);
+  // With nothing kept (outside a scope), from malloc: the bytes are kept there too.
+  auto* data = static_cast<unsigned char*>(tritoquad::AllocateLarge(small));
+  std::fill(data, data + small, static_cast<unsigned char>(4));
+  EXPECT_EQ(std::count(data, data + small, static_cast<unsigned char>(4)),
+    static_cast<std::ptrdiff_t>(small));
+  tritoquad::FreeLarge(data);
+}
+
 TEST(Driver, GivesTheFiltersCellsAndPoints)
 {
   // The driver on plain arrays and the filter on the same mesh: the same cells, parents and
