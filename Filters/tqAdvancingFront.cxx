@@ -1,6 +1,6 @@
 #include "tqAdvancingFront.h"
 
-#include "tqMemory.h" // AssignLarge, Prefetch
+#include "tqMemory.h" // ReserveLarge, Prefetch
 
 #include <cstdint>
 
@@ -20,10 +20,11 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
   // unpaired admissible neighbours, 0..3, + 4 while it is on the next front). The front asks for
   // all three of a triangle and of its neighbours at once, and a wave crosses the rows of the
   // numbering: in three arrays, each triangle it reached cost three cache misses instead of one.
+  constexpr Id OnNextFront = 4;
   LargeVector<Id> mate;
   ReserveLarge(mate, n);
-  auto freeDegree = [&](Id t) { return int((-1 - mate[t]) & 3); };
-  auto inFront = [&](Id t) { return ((-1 - mate[t]) & 4) != 0; };
+  auto freeDegree = [&](Id t) { return int((-1 - mate[t]) & (OnNextFront - 1)); };
+  auto inFront = [&](Id t) { return ((-1 - mate[t]) & OnNextFront) != 0; };
   // The neighbour across half-edge h: the triangle when joining the two is admissible, -2 - the
   // triangle when it is a manifold neighbour that may not be joined, -1 on the boundary (read
   // from the twins and the qualities: a copy of the mesh's size would cost more than it saves).
@@ -76,7 +77,7 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
         mate[v] += a >= 0 ? 1 : 0; // one admissible neighbour less
         if (!inFront(v))
         {
-          mate[v] -= 4;
+          mate[v] -= OnNextFront;
           next.push_back(v);
         }
       }
@@ -226,7 +227,7 @@ void AdvancingFront(const MeshTopology& topology, const LargeVector<float>& qual
     next.clear();
     for (const Id v : front)
     {
-      mate[v] += mate[v] < 0 ? 4 : 0; // (a triangle paired since has its mate there)
+      mate[v] += mate[v] < 0 ? OnNextFront : 0; // (a triangle paired since has its mate there)
     }
   }
   // The mates, -1 for the unpaired.

@@ -1521,7 +1521,8 @@ private:
   // floor or below worstBefore, or (when best's faces are all valid) a shortfall summed so far
   // that can only grow to at least best's (the terms are not negative, and adding one never
   // lowers a rounded sum). Rejected moves cost a fraction of their faces' scores; kept ones,
-  // whose faces are all scored, get the same figures as without the standards.
+  // whose faces are all scored, get the same figures as without the standards, and keep every
+  // floor with no face below worstBefore (what remains to check is Better, for invalid bests).
   bool Around(
     vtkIdType m, LocalScore& s, const LocalScore* best = nullptr, double worstBefore = 0.0) const
   {
@@ -1646,8 +1647,7 @@ private:
     this->Evaluate(place, x);
     // Never worse: the worst face around stays at least as good, every face keeps its floor.
     LocalScore s;
-    if (!this->Around(m, s, &best, now.Minimum) || !s.Floors || s.Minimum < now.Minimum ||
-      !Better(s, best))
+    if (!this->Around(m, s, &best, now.Minimum) || !Better(s, best))
     {
       return false;
     }
